@@ -1,0 +1,265 @@
+//! A bounding volume hierarchy built with the binned surface area heuristic (Wald 2007, "On fast
+//! Construction of SAH-based Bounding Volume Hierarchies"), flattened depth-first for traversal.
+
+use glam::Vec3;
+
+use crate::math::{Bounds3, Ray};
+
+/// Number of SAH bins per split.
+const BIN_COUNT: usize = 16;
+/// Largest number of primitives in a leaf.
+const MAX_LEAF_SIZE: usize = 4;
+/// Relative cost of a traversal step against one primitive test.
+const TRAVERSAL_COST: f32 = 1.0;
+/// Subtrees with more primitives than this are built in parallel.
+const PARALLEL_THRESHOLD: usize = 4096;
+
+/// A flattened BVH node: a leaf when `primitive_count > 0`.
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    bounds: Bounds3,
+    /// Leaf: first index into `primitives`; interior: index of the second child (the first follows directly).
+    offset: u32,
+    primitive_count: u16,
+    split_axis: u8,
+}
+
+/// A BVH over primitive indices.
+#[derive(Debug, Default)]
+pub struct Bvh {
+    nodes: Vec<Node>,
+    primitives: Vec<u32>,
+}
+
+/// Build-time tree before flattening.
+enum BuildNode {
+    Leaf { bounds: Bounds3, primitives: Vec<u32> },
+    Interior { bounds: Bounds3, axis: u8, children: Box<[BuildNode; 2]> },
+}
+
+#[derive(Clone, Copy)]
+struct Item {
+    index: u32,
+    bounds: Bounds3,
+    centroid: Vec3,
+}
+
+impl Bvh {
+    /// Builds the hierarchy over `(primitive index, bounds)` pairs.
+    #[must_use]
+    pub fn build(primitives: &[(u32, Bounds3)]) -> Self {
+        if primitives.is_empty() {
+            return Self::default();
+        }
+        let mut items: Vec<Item> =
+            primitives.iter().map(|&(index, bounds)| Item { index, bounds, centroid: bounds.centroid() }).collect();
+        let root = build_recursive(&mut items);
+        let mut bvh = Self { nodes: Vec::with_capacity(2 * primitives.len()), primitives: Vec::with_capacity(primitives.len()) };
+        bvh.flatten(root);
+        bvh
+    }
+
+    /// Number of nodes.
+    #[must_use]
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Bounds of everything in the hierarchy.
+    #[must_use]
+    pub fn bounds(&self) -> Bounds3 {
+        self.nodes.first().map_or(Bounds3::EMPTY, |n| n.bounds)
+    }
+
+    fn flatten(&mut self, node: BuildNode) -> u32 {
+        let index = self.nodes.len() as u32;
+        match node {
+            BuildNode::Leaf { bounds, primitives } => {
+                self.nodes.push(Node {
+                    bounds,
+                    offset: self.primitives.len() as u32,
+                    primitive_count: primitives.len() as u16,
+                    split_axis: 0,
+                });
+                self.primitives.extend(primitives);
+            }
+            BuildNode::Interior { bounds, axis, children } => {
+                self.nodes.push(Node { bounds, offset: 0, primitive_count: 0, split_axis: axis });
+                let [first, second] = *children;
+                self.flatten(first);
+                let second_index = self.flatten(second);
+                self.nodes[index as usize].offset = second_index;
+            }
+        }
+        index
+    }
+
+    /// Visits leaves front to back along the ray; `visit(primitive, t_max)` returns the new `t_max`.
+    #[inline]
+    pub fn traverse_closest(&self, ray: &Ray, mut t_max: f32, mut visit: impl FnMut(u32, f32) -> f32) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let inverse_direction = ray.direction.recip();
+        let negative = [inverse_direction.x < 0.0, inverse_direction.y < 0.0, inverse_direction.z < 0.0];
+        let mut stack = [0u32; 64];
+        let mut stack_size = 0usize;
+        let mut current = 0u32;
+        loop {
+            let node = &self.nodes[current as usize];
+            if node.bounds.hit_by(ray.origin, inverse_direction, t_max) {
+                if node.primitive_count > 0 {
+                    let first = node.offset as usize;
+                    for &primitive in &self.primitives[first..first + node.primitive_count as usize] {
+                        t_max = visit(primitive, t_max);
+                    }
+                } else {
+                    // Visit the near child first.
+                    let (near, far) = if negative[node.split_axis as usize] {
+                        (node.offset, current + 1)
+                    } else {
+                        (current + 1, node.offset)
+                    };
+                    stack[stack_size] = far;
+                    stack_size += 1;
+                    current = near;
+                    continue;
+                }
+            }
+            if stack_size == 0 {
+                break;
+            }
+            stack_size -= 1;
+            current = stack[stack_size];
+        }
+    }
+
+    /// Whether `test(primitive)` holds for some primitive whose bounds the ray meets before `t_max`.
+    #[inline]
+    pub fn traverse_any(&self, ray: &Ray, t_max: f32, mut test: impl FnMut(u32) -> bool) -> bool {
+        let mut found = false;
+        self.traverse_closest(ray, t_max, |primitive, limit| {
+            if !found && test(primitive) {
+                found = true;
+                // A negative limit prunes every remaining node.
+                return -1.0;
+            }
+            limit
+        });
+        found
+    }
+}
+
+fn leaf(items: &[Item], bounds: Bounds3) -> BuildNode {
+    BuildNode::Leaf { bounds, primitives: items.iter().map(|i| i.index).collect() }
+}
+
+fn build_recursive(items: &mut [Item]) -> BuildNode {
+    let bounds = items.iter().fold(Bounds3::EMPTY, |b, i| b.union(i.bounds));
+    if items.len() <= 1 {
+        return leaf(items, bounds);
+    }
+    let centroid_bounds = items.iter().fold(Bounds3::EMPTY, |b, i| b.with_point(i.centroid));
+    let axis = centroid_bounds.longest_axis();
+    let (low, high) = (centroid_bounds.min[axis], centroid_bounds.max[axis]);
+    if !(high > low) {
+        // All centroids coincide: split in the middle of the list if the leaf would be too big.
+        if items.len() <= MAX_LEAF_SIZE {
+            return leaf(items, bounds);
+        }
+        let middle = items.len() / 2;
+        return interior(items, middle, bounds, axis);
+    }
+    // Bin the centroids and sweep for the cheapest split (surface area heuristic).
+    let bin_of = |c: Vec3| (((c[axis] - low) / (high - low) * BIN_COUNT as f32) as usize).min(BIN_COUNT - 1);
+    let mut bin_bounds = [Bounds3::EMPTY; BIN_COUNT];
+    let mut bin_counts = [0usize; BIN_COUNT];
+    for item in items.iter() {
+        let bin = bin_of(item.centroid);
+        bin_counts[bin] += 1;
+        bin_bounds[bin] = bin_bounds[bin].union(item.bounds);
+    }
+    let mut right_area = [0.0f32; BIN_COUNT];
+    let mut right_count = [0usize; BIN_COUNT];
+    let (mut accumulated, mut count) = (Bounds3::EMPTY, 0);
+    for bin in (1..BIN_COUNT).rev() {
+        accumulated = accumulated.union(bin_bounds[bin]);
+        count += bin_counts[bin];
+        right_area[bin] = accumulated.surface_area();
+        right_count[bin] = count;
+    }
+    let (mut best_cost, mut best_split) = (f32::INFINITY, 1);
+    let (mut accumulated, mut count) = (Bounds3::EMPTY, 0);
+    for split in 1..BIN_COUNT {
+        accumulated = accumulated.union(bin_bounds[split - 1]);
+        count += bin_counts[split - 1];
+        if count == 0 || right_count[split] == 0 {
+            continue;
+        }
+        let cost = accumulated.surface_area() * count as f32 + right_area[split] * right_count[split] as f32;
+        if cost < best_cost {
+            best_cost = cost;
+            best_split = split;
+        }
+    }
+    let leaf_cost = items.len() as f32;
+    let split_cost = TRAVERSAL_COST + best_cost / bounds.surface_area().max(f32::MIN_POSITIVE);
+    if items.len() <= MAX_LEAF_SIZE && leaf_cost <= split_cost {
+        return leaf(items, bounds);
+    }
+    // Partition by bin.
+    let mut middle = 0;
+    for i in 0..items.len() {
+        if bin_of(items[i].centroid) < best_split {
+            items.swap(i, middle);
+            middle += 1;
+        }
+    }
+    if middle == 0 || middle == items.len() {
+        middle = items.len() / 2;
+    }
+    interior(items, middle, bounds, axis)
+}
+
+fn interior(items: &mut [Item], middle: usize, bounds: Bounds3, axis: usize) -> BuildNode {
+    let parallel = items.len() > PARALLEL_THRESHOLD;
+    let (left_items, right_items) = items.split_at_mut(middle);
+    let (left, right) = if parallel {
+        rayon::join(|| build_recursive(left_items), || build_recursive(right_items))
+    } else {
+        (build_recursive(left_items), build_recursive(right_items))
+    };
+    BuildNode::Interior { bounds, axis: axis as u8, children: Box::new([left, right]) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::sampling::Pcg32;
+
+    #[test]
+    fn every_primitive_lands_in_exactly_one_leaf() {
+        let mut rng = Pcg32::new(5, 6);
+        let prims: Vec<(u32, Bounds3)> = (0..10_000)
+            .map(|i| {
+                let c = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 100.0;
+                (i, Bounds3::from_corners(c - 0.5, c + 0.5))
+            })
+            .collect();
+        let bvh = Bvh::build(&prims);
+        let mut seen = vec![0u32; prims.len()];
+        for &p in &bvh.primitives {
+            seen[p as usize] += 1;
+        }
+        assert!(seen.iter().all(|&s| s == 1));
+        // Children lie inside their parent.
+        for (i, node) in bvh.nodes.iter().enumerate() {
+            if node.primitive_count == 0 {
+                for child in [i + 1, node.offset as usize] {
+                    let c = bvh.nodes[child].bounds;
+                    assert!(c.min.cmpge(node.bounds.min).all() && c.max.cmple(node.bounds.max).all());
+                }
+            }
+        }
+    }
+}

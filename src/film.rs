@@ -1,0 +1,176 @@
+//! The film: per-pixel sums of linear radiance and the first-hit AOVs, accumulated in double precision so
+//! that large sample counts keep their precision, and resolved to the framebuffer written as EXR.
+
+use glam::Vec3;
+
+use crate::radiance::Rgb;
+
+/// What one camera sample contributes to its pixel.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FilmSample {
+    /// Linear Rec.709 radiance.
+    pub radiance: Rgb,
+    /// First-hit geometry, `None` when the camera ray escaped.
+    pub first_hit: Option<FirstHit>,
+}
+
+/// AOVs of the surface a camera ray sees first.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FirstHit {
+    /// Base colour of the material (denoiser albedo).
+    pub albedo: Rgb,
+    /// World-space unit shading normal.
+    pub normal: Vec3,
+    /// Distance from the camera.
+    pub depth: f32,
+}
+
+/// Running sums of one pixel.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PixelSums {
+    radiance: [f64; 3],
+    albedo: [f64; 3],
+    normal: [f64; 3],
+    depth: f64,
+    hits: u32,
+    samples: u32,
+}
+
+impl PixelSums {
+    /// Adds one sample; its radiance must already be finite.
+    #[inline]
+    pub fn add(&mut self, sample: &FilmSample) {
+        self.samples += 1;
+        let r = sample.radiance;
+        self.radiance[0] += f64::from(r.r);
+        self.radiance[1] += f64::from(r.g);
+        self.radiance[2] += f64::from(r.b);
+        if let Some(hit) = sample.first_hit {
+            self.hits += 1;
+            self.albedo[0] += f64::from(hit.albedo.r);
+            self.albedo[1] += f64::from(hit.albedo.g);
+            self.albedo[2] += f64::from(hit.albedo.b);
+            self.normal[0] += f64::from(hit.normal.x);
+            self.normal[1] += f64::from(hit.normal.y);
+            self.normal[2] += f64::from(hit.normal.z);
+            self.depth += f64::from(hit.depth);
+        }
+    }
+
+    /// Number of samples added.
+    #[must_use]
+    pub fn sample_count(&self) -> u32 {
+        self.samples
+    }
+}
+
+/// The resolved image: one `f32` plane per channel, row-major, top row first.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameBuffer {
+    /// Width in pixels.
+    pub width: usize,
+    /// Height in pixels.
+    pub height: usize,
+    /// Mean radiance, red.
+    pub red: Vec<f32>,
+    /// Mean radiance, green.
+    pub green: Vec<f32>,
+    /// Mean radiance, blue.
+    pub blue: Vec<f32>,
+    /// Fraction of samples that hit geometry (coverage).
+    pub alpha: Vec<f32>,
+    /// Mean first-hit albedo per channel.
+    pub albedo: [Vec<f32>; 3],
+    /// Mean first-hit normal, renormalised (zero where nothing was hit).
+    pub normal: [Vec<f32>; 3],
+    /// Mean camera distance over the samples that hit (zero where nothing was hit).
+    pub depth: Vec<f32>,
+    /// Samples accumulated per pixel (zero for pixels an interrupted render never reached).
+    pub sample_counts: Vec<u32>,
+}
+
+impl FrameBuffer {
+    /// Means of the given pixel sums (`width × height` of them); an empty pixel resolves to 0, never NaN.
+    #[must_use]
+    pub fn resolve(width: usize, height: usize, sums: &[PixelSums]) -> Self {
+        let count = width * height;
+        let mut fb = Self {
+            width,
+            height,
+            red: vec![0.0; count],
+            green: vec![0.0; count],
+            blue: vec![0.0; count],
+            alpha: vec![0.0; count],
+            albedo: [vec![0.0; count], vec![0.0; count], vec![0.0; count]],
+            normal: [vec![0.0; count], vec![0.0; count], vec![0.0; count]],
+            depth: vec![0.0; count],
+            sample_counts: vec![0; count],
+        };
+        for (i, pixel) in sums.iter().enumerate().take(count) {
+            fb.sample_counts[i] = pixel.samples;
+            if pixel.samples == 0 {
+                continue;
+            }
+            let inverse = 1.0 / f64::from(pixel.samples);
+            fb.red[i] = (pixel.radiance[0] * inverse) as f32;
+            fb.green[i] = (pixel.radiance[1] * inverse) as f32;
+            fb.blue[i] = (pixel.radiance[2] * inverse) as f32;
+            fb.alpha[i] = (f64::from(pixel.hits) * inverse) as f32;
+            if pixel.hits > 0 {
+                let inverse_hits = 1.0 / f64::from(pixel.hits);
+                for c in 0..3 {
+                    fb.albedo[c][i] = (pixel.albedo[c] * inverse_hits) as f32;
+                }
+                let n = Vec3::new(pixel.normal[0] as f32, pixel.normal[1] as f32, pixel.normal[2] as f32).normalize_or_zero();
+                fb.normal[0][i] = n.x;
+                fb.normal[1][i] = n.y;
+                fb.normal[2][i] = n.z;
+                fb.depth[i] = (pixel.depth * inverse_hits) as f32;
+            }
+        }
+        fb
+    }
+
+    /// Mean radiance at `(x, y)`.
+    #[must_use]
+    pub fn radiance(&self, x: usize, y: usize) -> Rgb {
+        let i = y * self.width + x;
+        Rgb::new(self.red[i], self.green[i], self.blue[i])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn empty_pixel_is_zero_and_means_are_exact() {
+        let mut sums = vec![PixelSums::default(); 2];
+        for _ in 0..4 {
+            sums[1].add(&FilmSample {
+                radiance: Rgb::new(1.0, 2.0, 3.0),
+                first_hit: Some(FirstHit { albedo: Rgb::WHITE, normal: Vec3::Y, depth: 2.0 }),
+            });
+        }
+        let fb = FrameBuffer::resolve(2, 1, &sums);
+        assert_eq!(fb.radiance(0, 0), Rgb::BLACK);
+        assert_eq!(fb.alpha[0], 0.0);
+        assert_eq!(fb.radiance(1, 0), Rgb::new(1.0, 2.0, 3.0));
+        assert_eq!(fb.normal[1][1], 1.0);
+        assert_eq!(fb.depth[1], 2.0);
+        assert_eq!(fb.alpha[1], 1.0);
+    }
+
+    #[test]
+    fn million_sample_sums_keep_precision() {
+        let mut pixel = PixelSums::default();
+        let value = 0.1f32;
+        for _ in 0..1_000_000 {
+            pixel.add(&FilmSample { radiance: Rgb::new(value, 1e-8, 1e4), first_hit: None });
+        }
+        let fb = FrameBuffer::resolve(1, 1, &[pixel]);
+        assert_eq!(fb.red[0], value);
+        assert!((fb.green[0] - 1e-8).abs() < 1e-14);
+        assert_eq!(fb.blue[0], 1e4);
+    }
+}

@@ -1,0 +1,483 @@
+//! The recursive ray tree of the lecture (Whitted 1980), as POV-Ray evaluates it for classic materials.
+//!
+//! A camera ray finds its closest hit; there the local illumination is computed with one shadow ray per
+//! light, and reflected and refracted children form a binary tree. A branch stops when it hits nothing (it
+//! returns the background), at a surface that neither reflects nor transmits (an emitter is such a leaf),
+//! when the depth limit is reached, or when its weight falls below the cutoff; a branch refused by the depth
+//! limit or the cutoff contributes black, as in POV-Ray. Intensities propagate from the leaves up,
+//! attenuated by the distance travelled inside media and by the lights' radial attenuation.
+//!
+//! Depth counts surface interactions along a branch: the primary hit is depth 1, and `max_depth = N` allows
+//! N (POV-Ray's `max_trace_level`). A ray passing straight through an index-matched surface does not use up
+//! depth.
+
+use glam::Vec3;
+
+use super::trace_record::{NodeKind, Recorder, TraceNode};
+use crate::film::{FilmSample, FirstHit};
+use crate::lights::Light;
+use crate::materials::classic::{povray_greyscale, ShadingFrame};
+use crate::materials::fresnel::{fresnel_conductor, fresnel_dielectric, reflect, refract};
+use crate::materials::{ConductorFresnel, Interior, Material, SurfaceColor};
+use crate::math::Ray;
+use crate::radiance::{Radiance, Rgb};
+use crate::scene::Scene;
+use crate::shapes::SurfaceHit;
+
+/// The ray-tree integrator.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RayTree {
+    /// Largest number of surface interactions along one branch.
+    pub max_depth: u32,
+    /// Branches with a weight below this are not traced.
+    pub cutoff: f32,
+}
+
+/// Where a branch stands in the tree.
+#[derive(Clone, Copy, Debug)]
+struct Branch {
+    kind: NodeKind,
+    /// Surface interactions before this ray (0 for the camera ray); in `trace`, after the hit, the level of
+    /// the hit itself.
+    depth: u32,
+    /// Product of the scalar weights from the root, compared with the cutoff.
+    weight: f32,
+    /// The object whose interior the ray travels through.
+    inside: Option<u32>,
+    parent: Option<usize>,
+    /// Factor of this ray's radiance in its parent's sum (for the recorded tree only).
+    coefficient: Rgb,
+}
+
+/// The local frame at a hit, oriented toward the viewer.
+struct HitFrame {
+    surface: SurfaceHit,
+    /// Geometric normal on the side the ray came from.
+    geometric_normal: Vec3,
+    /// Shading normal on the side the ray came from.
+    shading_normal: Vec3,
+    /// Whether the ray arrived from the back of the surface (leaving the object).
+    exiting: bool,
+    object: u32,
+}
+
+impl RayTree {
+    /// Radiance along a camera ray and its first-hit AOVs.
+    pub fn sample<R: Radiance, T: Recorder>(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        wavelengths: &R::Wavelengths,
+        recorder: &mut T,
+    ) -> (R, FilmSample) {
+        let root = Branch { kind: NodeKind::Primary, depth: 0, weight: 1.0, inside: None, parent: None, coefficient: Rgb::WHITE };
+        let mut first_hit = None;
+        let radiance = self.trace::<R, T>(scene, ray, root, wavelengths, recorder, &mut first_hit);
+        (radiance, FilmSample { radiance: radiance.to_rgb(wavelengths), first_hit })
+    }
+
+    /// Traces a child branch if the depth limit and cutoff allow it; black otherwise.
+    #[allow(clippy::too_many_arguments)]
+    fn child<R: Radiance, T: Recorder>(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        parent: &Branch,
+        node: usize,
+        kind: NodeKind,
+        weight: f32,
+        inside: Option<u32>,
+        coefficient: Rgb,
+        wavelengths: &R::Wavelengths,
+        recorder: &mut T,
+    ) -> R {
+        // `parent.depth` is the level of the parent's hit; the child's own hit adds one unless it is a
+        // continued ray. The limit is checked at the parent's level either way (POV-Ray's `TraceRay`).
+        let branch = Branch { kind, depth: parent.depth, weight, inside, parent: Some(node), coefficient };
+        if parent.depth >= self.max_depth || weight < self.cutoff || !(weight > 0.0) {
+            if T::ENABLED {
+                let reason = if weight < self.cutoff || !(weight > 0.0) { "cut off (weight below cutoff)" } else { "depth limit" };
+                let index = recorder.push(empty_node(&branch, ray, reason));
+                recorder.finish(index, Rgb::BLACK);
+            }
+            return R::default();
+        }
+        self.trace::<R, T>(scene, ray, branch, wavelengths, recorder, &mut None)
+    }
+
+    fn trace<R: Radiance, T: Recorder>(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        branch: Branch,
+        wavelengths: &R::Wavelengths,
+        recorder: &mut T,
+        first_hit: &mut Option<FirstHit>,
+    ) -> R {
+        let node = if T::ENABLED { recorder.push(empty_node(&branch, ray, "background")) } else { 0 };
+        let Some((primitive, candidate)) = scene.aggregate.closest_hit(ray, f32::INFINITY, |_| true) else {
+            let background = R::from_rgb(scene.background, wavelengths);
+            recorder.finish(node, background.to_rgb(wavelengths));
+            return background;
+        };
+        let surface = scene.aggregate.shapes[primitive as usize].surface(ray, &candidate);
+        let object_index = scene.primitive_objects[primitive as usize];
+        let object = &scene.objects[object_index as usize];
+        let material = &scene.materials[object.material as usize];
+        let exiting = ray.direction.dot(surface.geometric_normal) > 0.0;
+        let geometric_normal = if exiting { -surface.geometric_normal } else { surface.geometric_normal };
+        let shading_normal = if ray.direction.dot(surface.shading_normal) > 0.0 { -surface.shading_normal } else { surface.shading_normal };
+        let frame = HitFrame { surface, geometric_normal, shading_normal, exiting, object: object_index };
+        if T::ENABLED {
+            let name = format!("{} ({} material '{}')", object.name, material.kind_name(), scene.material_names[object.material as usize]);
+            recorder.annotate(node, |n| {
+                n.hit = name;
+                n.distance = frame.surface.t;
+            });
+        }
+        let texture_point = object.texture_point(frame.surface.point);
+        let branch = Branch { depth: branch.depth + u32::from(branch.kind != NodeKind::Continued), ..branch };
+        let radiance = match material {
+            Material::Classic(classic) => {
+                let color = classic.pigment.evaluate(texture_point);
+                if branch.kind == NodeKind::Primary {
+                    *first_hit = Some(FirstHit { albedo: color.rgb, normal: frame.shading_normal, depth: frame.surface.t });
+                }
+                self.shade_classic::<R, T>(scene, ray, &branch, node, &frame, classic, &color, wavelengths, recorder)
+            }
+            Material::Lambertian(lambertian) => {
+                let albedo = lambertian.albedo.evaluate(texture_point).rgb;
+                if branch.kind == NodeKind::Primary {
+                    *first_hit = Some(FirstHit { albedo, normal: frame.shading_normal, depth: frame.surface.t });
+                }
+                let albedo_over_pi = R::from_rgb(albedo * std::f32::consts::FRAC_1_PI, wavelengths);
+                let mut local = R::default();
+                for (light_index, light) in scene.lights.iter().enumerate() {
+                    if let Some((wi, arriving)) = self.light_arriving::<R, T>(scene, &frame, light, light_index, node, wavelengths, recorder) {
+                        let cos = frame.shading_normal.dot(wi).max(0.0);
+                        local += albedo_over_pi * arriving * cos;
+                    }
+                }
+                if T::ENABLED {
+                    let l = local.to_rgb(wavelengths);
+                    recorder.annotate(node, |n| n.local = l);
+                }
+                local
+            }
+            Material::Conductor(conductor) => {
+                let cos = (-ray.direction.dot(frame.shading_normal)).clamp(0.0, 1.0);
+                let reflectance = match &conductor.fresnel {
+                    ConductorFresnel::Constant(r) => *r,
+                    ConductorFresnel::Complex { eta, k } => Rgb::new(
+                        fresnel_conductor(cos, eta.r, k.r),
+                        fresnel_conductor(cos, eta.g, k.g),
+                        fresnel_conductor(cos, eta.b, k.b),
+                    ),
+                };
+                if branch.kind == NodeKind::Primary {
+                    *first_hit = Some(FirstHit { albedo: reflectance, normal: frame.shading_normal, depth: frame.surface.t });
+                }
+                let reflected = self.spawn_reflection(ray, &frame);
+                let weight = branch.weight * reflectance.max_value();
+                let child = self.child::<R, T>(scene, &reflected, &branch, node, NodeKind::Reflected, weight, branch.inside, reflectance, wavelengths, recorder);
+                R::from_rgb(reflectance, wavelengths) * child
+            }
+            Material::Dielectric(dielectric) => {
+                if branch.kind == NodeKind::Primary {
+                    *first_hit = Some(FirstHit { albedo: Rgb::WHITE, normal: frame.shading_normal, depth: frame.surface.t });
+                }
+                self.shade_dielectric::<R, T>(scene, ray, &branch, node, &frame, &dielectric.interior, wavelengths, recorder)
+            }
+        };
+        // Physical media attenuate everything that reaches the ray through them (Beer–Lambert along the
+        // segment); classic interiors fade as POV-Ray does, inside `shade_classic`.
+        let radiance = match branch.inside.map(|o| &scene.materials[scene.objects[o as usize].material as usize]) {
+            Some(Material::Dielectric(d)) if d.interior.attenuates() => {
+                let transmittance: R = d.interior.transmittance(frame.surface.t, wavelengths);
+                if T::ENABLED {
+                    let t = transmittance.to_rgb(wavelengths);
+                    recorder.annotate(node, |n| n.attenuation = t);
+                }
+                radiance * transmittance
+            }
+            _ => radiance,
+        };
+        recorder.finish(node, radiance.to_rgb(wavelengths));
+        radiance
+    }
+
+    /// The mirror-reflected ray, leaving on the viewer's side.
+    fn spawn_reflection(&self, ray: &Ray, frame: &HitFrame) -> Ray {
+        let mut direction = reflect(ray.direction, frame.shading_normal);
+        // A shading normal can send the mirror direction below the geometric surface: reflect it back.
+        if direction.dot(frame.geometric_normal) < 0.0 {
+            direction = reflect(direction, frame.geometric_normal);
+        }
+        Ray::spawn(frame.surface.point, frame.surface.point_error, frame.geometric_normal, direction.normalize_or(frame.geometric_normal))
+    }
+
+    /// A light's colour arriving at the hit, after radial attenuation and shadow filtering, with the
+    /// direction toward it. `None` when the light is behind the surface or fully shadowed.
+    #[allow(clippy::too_many_arguments)]
+    fn light_arriving<R: Radiance, T: Recorder>(
+        &self,
+        scene: &Scene,
+        frame: &HitFrame,
+        light: &Light,
+        light_index: usize,
+        node: usize,
+        wavelengths: &R::Wavelengths,
+        recorder: &mut T,
+    ) -> Option<(Vec3, R)> {
+        let sample = light.sample(frame.surface.point)?;
+        // No light from behind the surface, and no shadow ray wasted on it.
+        if frame.shading_normal.dot(sample.wi) < 1e-10 || frame.geometric_normal.dot(sample.wi) <= 0.0 {
+            return None;
+        }
+        let mut arriving = R::from_rgb(sample.arriving(), wavelengths);
+        let mut transmittance = R::splat(1.0);
+        let mut blocker = String::new();
+        if sample.casts_shadows {
+            let shadow = Ray::spawn(frame.surface.point, frame.surface.point_error, frame.geometric_normal, sample.wi);
+            transmittance = self.shadow_transmittance::<R>(scene, shadow, sample.distance, wavelengths, &mut blocker, T::ENABLED);
+            arriving *= transmittance;
+        }
+        if T::ENABLED {
+            let branch = Branch { kind: NodeKind::Shadow, depth: 0, weight: 0.0, inside: None, parent: Some(node), coefficient: Rgb::WHITE };
+            let origin_ray = Ray::new(frame.surface.point, sample.wi);
+            let hit = if blocker.is_empty() { format!("light {light_index} ({})", light.kind_name()) } else { blocker };
+            let mut record = empty_node(&branch, &origin_ray, &hit);
+            record.distance = sample.distance;
+            record.local = arriving.to_rgb(wavelengths);
+            let t = transmittance.to_rgb(wavelengths);
+            record.attenuation = t * sample.attenuation;
+            record.coefficient = Rgb::BLACK;
+            let index = recorder.push(record);
+            recorder.finish(index, arriving.to_rgb(wavelengths));
+        }
+        if arriving.is_black() { None } else { Some((sample.wi, arriving)) }
+    }
+
+    /// Fraction of light passing from the shadow ray's origin to `distance` along it: 0 behind an opaque
+    /// shadow caster; through transparent classic surfaces, filtered by `P·f + t` at every crossing and
+    /// faded inside them (POV-Ray's filtered shadows; shadow rays are not refracted).
+    fn shadow_transmittance<R: Radiance>(
+        &self,
+        scene: &Scene,
+        mut ray: Ray,
+        distance: f32,
+        wavelengths: &R::Wavelengths,
+        blocker: &mut String,
+        describe: bool,
+    ) -> R {
+        let casts = |primitive: u32| scene.object_of(primitive).casts_shadows;
+        if !scene.has_transmitting_shadow_casters {
+            return if scene.aggregate.any_hit(&ray, distance, casts) {
+                if describe {
+                    *blocker = "blocked".to_owned();
+                }
+                R::default()
+            } else {
+                R::splat(1.0)
+            };
+        }
+        let mut transmittance = R::splat(1.0);
+        let mut remaining = distance;
+        // Entry distance into each classic interior the shadow ray is inside.
+        let mut inside: Vec<(u32, f32)> = Vec::new();
+        let mut travelled = 0.0f32;
+        for _ in 0..1024 {
+            let Some((primitive, candidate)) = scene.aggregate.closest_hit(&ray, remaining, casts) else {
+                return transmittance;
+            };
+            let surface = scene.aggregate.shapes[primitive as usize].surface(&ray, &candidate);
+            let object_index = scene.primitive_objects[primitive as usize];
+            let object = &scene.objects[object_index as usize];
+            let Material::Classic(classic) = &scene.materials[object.material as usize] else {
+                if describe {
+                    *blocker = format!("blocked by {}", object.name);
+                }
+                return R::default();
+            };
+            let color = classic.pigment.evaluate(object.texture_point(surface.point));
+            if color.filter + color.transmit < self.cutoff {
+                if describe {
+                    *blocker = format!("blocked by {}", object.name);
+                }
+                return R::default();
+            }
+            transmittance *= R::from_rgb(color.transmitted(), wavelengths);
+            let exiting = ray.direction.dot(surface.geometric_normal) > 0.0;
+            travelled += surface.t;
+            if exiting {
+                if let Some(position) = inside.iter().position(|(o, _)| *o == object_index) {
+                    let (_, entered) = inside.swap_remove(position);
+                    if classic.interior.attenuates() {
+                        transmittance *= classic.interior.transmittance::<R>(travelled - entered, wavelengths);
+                    }
+                }
+            } else {
+                inside.push((object_index, travelled));
+            }
+            if describe {
+                *blocker = format!("filtered by {}", object.name);
+            }
+            if transmittance.max_component() < self.cutoff {
+                return R::default();
+            }
+            remaining -= surface.t;
+            if !(remaining > 0.0) {
+                return transmittance;
+            }
+            let normal = if exiting { -surface.geometric_normal } else { surface.geometric_normal };
+            ray = Ray::spawn(surface.point, surface.point_error, normal, ray.direction);
+        }
+        transmittance
+    }
+
+    /// POV-Ray's classic shading (see [`crate::materials::classic`]).
+    #[allow(clippy::too_many_arguments)]
+    fn shade_classic<R: Radiance, T: Recorder>(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        branch: &Branch,
+        node: usize,
+        frame: &HitFrame,
+        material: &crate::materials::ClassicMaterial,
+        color: &SurfaceColor,
+        wavelengths: &R::Wavelengths,
+        recorder: &mut T,
+    ) -> R {
+        let shading = ShadingFrame { ray_direction: ray.direction, normal: frame.shading_normal };
+        let mut local = material.ambient_and_emission(color, scene.ambient_light);
+        let mut radiance = R::default();
+        for (light_index, light) in scene.lights.iter().enumerate() {
+            if let Some((wi, arriving)) = self.light_arriving::<R, T>(scene, frame, light, light_index, node, wavelengths, recorder) {
+                // Highlights need the light's colour; in the RGB variant this is exact, spectral variants
+                // evaluate the same expression per wavelength through `from_rgb`.
+                let highlights = match light {
+                    Light::Point(p) => p.casts_shadows,
+                    Light::Directional(d) => d.casts_shadows,
+                };
+                if let Some(c) = material.direct(color, &shading, wi, arriving.to_rgb(wavelengths), highlights) {
+                    local += c;
+                }
+            }
+        }
+        radiance += R::from_rgb(local, wavelengths);
+        if T::ENABLED {
+            recorder.annotate(node, |n| n.local = local);
+        }
+
+        let interior = &material.interior;
+        let cos_incidence = (-ray.direction.dot(frame.shading_normal)).clamp(0.0, 1.0);
+        // Relative index beyond the surface over the index here (η₂/η₁).
+        let relative_ior = if frame.exiting { 1.0 / interior.ior } else { interior.ior };
+        let (reflectivity, reflection_weight) = material.reflectivity(color, cos_incidence, relative_ior);
+        let filter = material.transmission_filter(color, reflectivity);
+        let transmitted_share = povray_greyscale(filter).abs().min(1.0);
+        let mut total_internal_reflection = false;
+        if color.is_transparent() && transmitted_share > self.cutoff {
+            let weight = branch.weight * filter.r.abs().max(filter.g.abs()).max(filter.b.abs());
+            // Fade over the path inside, applied where the ray leaves the object (POV-Ray's placement).
+            let fade = if frame.exiting && interior.attenuates() {
+                interior.transmittance::<R>(frame.surface.t, wavelengths)
+            } else {
+                R::splat(1.0)
+            };
+            let eta_ti = 1.0 / relative_ior;
+            let inside_after = if frame.exiting { None } else { Some(frame.object) };
+            let (kind, direction) = if (eta_ti - 1.0).abs() < 1e-10 {
+                (NodeKind::Continued, Some(ray.direction))
+            } else {
+                (NodeKind::Refracted, refract(ray.direction, frame.shading_normal, eta_ti))
+            };
+            match direction {
+                Some(direction) => {
+                    let refracted = Ray::spawn(frame.surface.point, frame.surface.point_error, -frame.geometric_normal, direction);
+                    let coefficient = fade.to_rgb(wavelengths) * filter;
+                    let child = self.child::<R, T>(scene, &refracted, branch, node, kind, weight, inside_after, coefficient, wavelengths, recorder);
+                    radiance += fade * child * R::from_rgb(filter, wavelengths);
+                }
+                None => {
+                    // Total internal reflection: the reflected light is added unfiltered.
+                    total_internal_reflection = true;
+                    let reflected = self.spawn_reflection(ray, frame);
+                    let coefficient = fade.to_rgb(wavelengths);
+                    let child = self.child::<R, T>(scene, &reflected, branch, node, NodeKind::Reflected, weight, branch.inside, coefficient, wavelengths, recorder);
+                    radiance += fade * child;
+                }
+            }
+        }
+        if material.reflection.is_reflective() && !total_internal_reflection {
+            let reflected = self.spawn_reflection(ray, frame);
+            let weight = branch.weight * reflection_weight;
+            let child = self.child::<R, T>(scene, &reflected, branch, node, NodeKind::Reflected, weight, branch.inside, reflectivity, wavelengths, recorder);
+            let child = if material.reflection.exponent == 1.0 { child } else { child.powf(1.0 / material.reflection.exponent) };
+            radiance += R::from_rgb(reflectivity, wavelengths) * child;
+        }
+        radiance
+    }
+
+    /// A smooth dielectric: exact Fresnel split into a reflected and a refracted child, total internal
+    /// reflection, and the `η_i²/η_t²` radiance scaling across the interface.
+    #[allow(clippy::too_many_arguments)]
+    fn shade_dielectric<R: Radiance, T: Recorder>(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        branch: &Branch,
+        node: usize,
+        frame: &HitFrame,
+        interior: &Interior,
+        wavelengths: &R::Wavelengths,
+        recorder: &mut T,
+    ) -> R {
+        let cos_incidence = (-ray.direction.dot(frame.shading_normal)).clamp(0.0, 1.0);
+        let fresnel = fresnel_dielectric(if frame.exiting { -cos_incidence } else { cos_incidence }, interior.ior);
+        let mut radiance = R::default();
+        let inside_after = if frame.exiting { None } else { Some(frame.object) };
+        if fresnel.reflectance < 1.0 {
+            let (kind, direction) = if interior.ior == 1.0 {
+                (NodeKind::Continued, Some(ray.direction))
+            } else {
+                (NodeKind::Refracted, refract(ray.direction, frame.shading_normal, fresnel.eta_ti))
+            };
+            if let Some(direction) = direction {
+                let share = (1.0 - fresnel.reflectance) * fresnel.eta_ti * fresnel.eta_ti;
+                let refracted = Ray::spawn(frame.surface.point, frame.surface.point_error, -frame.geometric_normal, direction);
+                let coefficient = Rgb::new(share, share, share);
+                let child = self.child::<R, T>(scene, &refracted, branch, node, kind, branch.weight * share, inside_after, coefficient, wavelengths, recorder);
+                radiance += child * share;
+            }
+        }
+        if fresnel.reflectance > 0.0 {
+            let reflected = self.spawn_reflection(ray, frame);
+            let share = fresnel.reflectance;
+            let coefficient = Rgb::new(share, share, share);
+            let child = self.child::<R, T>(scene, &reflected, branch, node, NodeKind::Reflected, branch.weight * share, branch.inside, coefficient, wavelengths, recorder);
+            radiance += child * share;
+        }
+        radiance
+    }
+}
+
+/// A node with the branch's data and nothing hit yet.
+fn empty_node(branch: &Branch, ray: &Ray, hit: &str) -> TraceNode {
+    TraceNode {
+        parent: branch.parent,
+        kind: branch.kind,
+        depth: branch.depth + u32::from(branch.kind != NodeKind::Continued && branch.kind != NodeKind::Shadow),
+        origin: ray.origin,
+        direction: ray.direction,
+        hit: hit.to_owned(),
+        distance: f32::INFINITY,
+        local: Rgb::BLACK,
+        attenuation: Rgb::WHITE,
+        weight: branch.weight,
+        coefficient: branch.coefficient,
+        radiance: Rgb::BLACK,
+        contribution: Rgb::BLACK,
+    }
+}

@@ -1,0 +1,16 @@
+//! prism: an HDR ray tracer that renders scene-referred linear radiance into OpenEXR, with a separate
+//! tonemapping stage for display output. See ARCHITECTURE.md for the layers and what may import what.
+
+pub mod accel;
+pub mod camera;
+pub mod film;
+pub mod integrators;
+pub mod lights;
+pub mod materials;
+pub mod math;
+pub mod output;
+pub mod radiance;
+pub mod render;
+pub mod scene;
+pub mod shapes;
+pub mod tonemap;

@@ -1,0 +1,302 @@
+//! The classic illumination model of the lecture, with POV-Ray 3.7's `finish` and `interior` semantics so
+//! that POV-Ray scenes map onto it exactly (read from POV-Ray 3.7.0.10 `source/backend/render/trace.cpp`:
+//! `ComputeLightedTexture`, `ComputeDiffuseColour`, `ComputePhongColour`, `ComputeSpecularColour`,
+//! `ComputeReflectivity`, `ComputeRefraction`; checked against renders of POV-Ray itself).
+//!
+//! For a surface with pigment colour `P`, filter `f` and transmit `t`, seen along `D` with normal `N` facing
+//! the viewer, the radiance is
+//! `P·(ambient·ambient_light + emission)·(1−f−t) + Σ_lights [kd·|N·L|^brilliance·(1−f−t)·P + highlights]·Lc
+//!  + reflectivity·C_reflected + (P·f + t)·fade·C_transmitted`,
+//! where `Lc` is the light's colour after distance fade and shadow filtering. Highlights are Phong
+//! (`phong·(R·L)^phong_size`, `R` the mirrored eye ray) and Blinn (`specular·(H·N)^(1/roughness)`); they are
+//! not scaled by the pigment unless `metallic`, and shadowless lights give none. Reflection is added on top
+//! of the local colour; transmission has no Fresnel loss unless `conserve_energy`.
+
+use glam::Vec3;
+
+use super::interior::{Interior, InteriorAttenuation};
+use super::texture::{SurfaceColor, Texture};
+use crate::radiance::Rgb;
+
+/// The `reflection { min max fresnel falloff exponent metallic }` block.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reflection {
+    /// Reflectivity at normal incidence (or at Fresnel 0).
+    pub min: Rgb,
+    /// Reflectivity at grazing incidence (or at Fresnel 1).
+    pub max: Rgb,
+    /// Whether the blend between `min` and `max` follows the Fresnel reflectance of the interior's ior.
+    pub fresnel: bool,
+    /// Exponent of the `(1 − cos θ)` blend when not Fresnel.
+    pub falloff: f32,
+    /// The reflected colour is raised to `1/exponent`.
+    pub exponent: f32,
+    /// How much the reflection is tinted by the pigment.
+    pub metallic: f32,
+}
+
+impl Default for Reflection {
+    fn default() -> Self {
+        Self { min: Rgb::BLACK, max: Rgb::BLACK, fresnel: false, falloff: 1.0, exponent: 1.0, metallic: 0.0 }
+    }
+}
+
+impl Reflection {
+    /// Whether there is any reflection.
+    #[must_use]
+    pub fn is_reflective(&self) -> bool {
+        self.min.max_value() > 0.0 || self.max.max_value() > 0.0
+    }
+}
+
+/// A classic-model material: POV-Ray's `pigment` + `finish` + `interior`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClassicMaterial {
+    /// Surface colour with filter and transmit.
+    pub pigment: Texture,
+    /// Ambient coefficient per channel (multiplied by the pigment and the global ambient light).
+    pub ambient: Rgb,
+    /// Emitted colour per channel (multiplied by the pigment).
+    pub emission: Rgb,
+    /// Diffuse coefficient `kd`.
+    pub diffuse: f32,
+    /// Exponent of the diffuse cosine.
+    pub brilliance: f32,
+    /// Phong highlight amount.
+    pub phong: f32,
+    /// Phong exponent.
+    pub phong_size: f32,
+    /// Blinn highlight amount.
+    pub specular: f32,
+    /// Blinn roughness; the exponent is `1/roughness`.
+    pub roughness: f32,
+    /// How much the highlights are tinted by the pigment.
+    pub metallic: f32,
+    /// Mirror reflection.
+    pub reflection: Reflection,
+    /// Whether transmitted light is reduced by the reflectivity.
+    pub conserve_energy: bool,
+    /// The medium inside.
+    pub interior: Interior,
+}
+
+impl Default for ClassicMaterial {
+    /// POV-Ray 3.7's defaults (`Create_Finish`), with a white pigment.
+    fn default() -> Self {
+        Self {
+            pigment: Texture::Solid(SurfaceColor::opaque(Rgb::WHITE)),
+            ambient: Rgb::new(0.1, 0.1, 0.1),
+            emission: Rgb::BLACK,
+            diffuse: 0.6,
+            brilliance: 1.0,
+            phong: 0.0,
+            phong_size: 40.0,
+            specular: 0.0,
+            roughness: 0.05,
+            metallic: 0.0,
+            reflection: Reflection::default(),
+            conserve_energy: false,
+            interior: Interior::default(),
+        }
+    }
+}
+
+/// POV-Ray's greyscale weights (`RED/GREEN/BLUE_INTENSITY` in base/types.h).
+#[must_use]
+pub fn povray_greyscale(c: Rgb) -> f32 {
+    0.297 * c.r + 0.589 * c.g + 0.114 * c.b
+}
+
+/// POV-Ray's empirical Fresnel-like term for metallic tinting, `x` the angle over π/2.
+#[must_use]
+fn empirical_fresnel(cos: f32) -> f32 {
+    let x = cos.clamp(-1.0, 1.0).acos().abs() / std::f32::consts::FRAC_PI_2;
+    (0.014_567_225 / ((x - 1.12) * (x - 1.12)) - 0.011_612_903).clamp(0.0, 1.0)
+}
+
+/// The geometry one classic shading evaluation needs.
+#[derive(Clone, Copy, Debug)]
+pub struct ShadingFrame {
+    /// Unit ray direction, away from the eye.
+    pub ray_direction: Vec3,
+    /// Unit shading normal facing the viewer (`N·D ≤ 0`).
+    pub normal: Vec3,
+}
+
+impl ClassicMaterial {
+    /// The interior attenuation POV-Ray's `fade_distance`/`fade_power`/`fade_color` describe: exponential
+    /// (Beer–Lambert with coefficient `(1 − fade_color)/fade_distance`) when `fade_power ≥ 1000`.
+    #[must_use]
+    pub fn fade_attenuation(distance: f32, power: f32, color: Rgb) -> InteriorAttenuation {
+        if power >= 1000.0 {
+            InteriorAttenuation::Exponential { coefficient: color.map(|c| (1.0 - c) / distance) }
+        } else {
+            InteriorAttenuation::Fade { distance, power, color }
+        }
+    }
+
+    /// Ambient and emission: `P·(ambient·ambient_light + emission)·(1 − f − t)`.
+    #[must_use]
+    pub fn ambient_and_emission(&self, surface: &SurfaceColor, ambient_light: Rgb) -> Rgb {
+        let opacity = 1.0 - surface.filter - surface.transmit;
+        surface.rgb * (self.ambient * ambient_light + self.emission) * opacity
+    }
+
+    /// One light's contribution: `light` is the light's colour after distance fade and shadow filtering,
+    /// `wi` the unit direction to it. `None` when the light is behind the surface (it then contributes
+    /// nothing at all). `highlights` is false for shadowless lights.
+    #[must_use]
+    pub fn direct(&self, surface: &SurfaceColor, frame: &ShadingFrame, wi: Vec3, light: Rgb, highlights: bool) -> Option<Rgb> {
+        let cos_light = frame.normal.dot(wi);
+        if cos_light < 1e-10 {
+            return None;
+        }
+        let opacity = 1.0 - surface.filter - surface.transmit;
+        let mut color = Rgb::BLACK;
+        if self.diffuse > 0.0 {
+            let intensity = if self.brilliance == 1.0 { cos_light } else { cos_light.powf(self.brilliance) };
+            color += surface.rgb * light * (intensity * self.diffuse * opacity);
+        }
+        if !highlights {
+            return Some(color);
+        }
+        let tint = |intensity: f32| -> Rgb {
+            if self.metallic > 0.0 {
+                let f = empirical_fresnel(cos_light);
+                let tinted = (surface.rgb - Rgb::WHITE) * (self.metallic * (1.0 - f)) + Rgb::WHITE;
+                light * tinted * intensity
+            } else {
+                light * intensity
+            }
+        };
+        if self.phong > 0.0 {
+            let mirrored = frame.ray_direction - 2.0 * frame.ray_direction.dot(frame.normal) * frame.normal;
+            let cos = mirrored.dot(wi);
+            // POV-Ray skips tiny cosines for large exponents.
+            if cos > 0.0 && (self.phong_size < 60.0 || cos > 0.0008) {
+                color += tint(self.phong * cos.powf(self.phong_size));
+            }
+        }
+        if self.specular > 0.0 {
+            let half = 0.5 * (wi - frame.ray_direction);
+            let length = half.length();
+            if length > 0.0 {
+                let cos = half.dot(frame.normal) / length;
+                if cos > 0.0 {
+                    color += tint(self.specular * cos.powf(1.0 / self.roughness));
+                }
+            }
+        }
+        Some(color)
+    }
+
+    /// Reflectivity toward the mirror direction and the scalar weight POV-Ray compares with `adc_bailout`.
+    /// `cos_incidence = −D·N ≥ 0`; `relative_ior` is `η_beyond/η_here` (POV-Ray's `ComputeRelativeIOR`).
+    #[must_use]
+    pub fn reflectivity(&self, surface: &SurfaceColor, cos_incidence: f32, relative_ior: f32) -> (Rgb, f32) {
+        let r = &self.reflection;
+        let c = cos_incidence.clamp(0.0, 1.0);
+        let (mut reflectivity, weight) = if r.fresnel {
+            let s = relative_ior * relative_ior + c * c - 1.0;
+            let reflectivity = if s > 0.0 {
+                // Exact unpolarised Fresnel in Cook–Torrance's g-form.
+                let g = s.sqrt();
+                let a = (g - c) / (g + c);
+                let b = (c * (g + c) - 1.0) / (c * (g - c) + 1.0);
+                let f = (0.5 * a * a * (1.0 + b * b)).clamp(0.0, 1.0);
+                r.max * f + r.min * (1.0 - f)
+            } else {
+                r.max
+            };
+            (reflectivity, reflectivity.max_value())
+        } else {
+            let fraction = if r.falloff == 1.0 { 1.0 - c } else { (1.0 - c).powf(r.falloff) };
+            (r.max * fraction + r.min * (1.0 - fraction), r.max.max_value().max(r.min.max_value()))
+        };
+        if r.metallic > 0.0 {
+            let f = empirical_fresnel(c);
+            reflectivity *= (surface.rgb - Rgb::WHITE) * (r.metallic * (1.0 - f)) + Rgb::WHITE;
+        }
+        (reflectivity, weight)
+    }
+
+    /// The filter colour transmitted light keeps: `P·f + t`, reduced by `1 − reflectivity` when
+    /// `conserve_energy`.
+    #[must_use]
+    pub fn transmission_filter(&self, surface: &SurfaceColor, reflectivity: Rgb) -> Rgb {
+        let filter = surface.transmitted();
+        if self.conserve_energy {
+            filter * reflectivity.map(|r| (1.0 - r).min(1.0))
+        } else {
+            filter
+        }
+    }
+}
+
+impl Rgb {
+    /// Largest component (as a plain value, also for non-radiance uses).
+    #[inline]
+    #[must_use]
+    pub fn max_value(self) -> f32 {
+        self.r.max(self.g).max(self.b)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame_head_on() -> ShadingFrame {
+        ShadingFrame { ray_direction: -Vec3::Z, normal: Vec3::Z }
+    }
+
+    #[test]
+    fn povray_defaults_head_on_light() {
+        // POV-Ray renders 0.7 for a white default-finish surface lit head-on by a white light: 0.1 + 0.6.
+        let m = ClassicMaterial::default();
+        let s = SurfaceColor::opaque(Rgb::WHITE);
+        let total = m.ambient_and_emission(&s, Rgb::WHITE) + m.direct(&s, &frame_head_on(), Vec3::Z, Rgb::WHITE, true).expect("lit");
+        assert!((total.r - 0.7).abs() < 1e-6);
+    }
+
+    #[test]
+    fn brilliance_phong_and_specular_match_povray() {
+        let s = SurfaceColor::opaque(Rgb::WHITE);
+        // Brilliance 2 at cos 0.94868: 0.6 · 0.9 = 0.54 (checked against POV-Ray).
+        let m = ClassicMaterial { ambient: Rgb::BLACK, brilliance: 2.0, ..ClassicMaterial::default() };
+        let wi = Vec3::new(0.0, 1.0, 3.0).normalize();
+        let c = m.direct(&s, &frame_head_on(), wi, Rgb::WHITE, true).expect("lit");
+        assert!((c.r - 0.54).abs() < 1e-5, "{c:?}");
+        // Blinn, roughness 0.05, L = (0,1,3)/√10 (POV-Ray: 0.77110).
+        let m = ClassicMaterial { ambient: Rgb::BLACK, diffuse: 0.0, specular: 1.0, ..ClassicMaterial::default() };
+        let c = m.direct(&s, &frame_head_on(), wi, Rgb::WHITE, true).expect("lit");
+        assert!((c.r - 0.77110).abs() < 1e-4, "{c:?}");
+        // Shadowless lights: no highlight.
+        assert_eq!(m.direct(&s, &frame_head_on(), wi, Rgb::WHITE, false), Some(Rgb::BLACK));
+        // Light behind: nothing.
+        assert_eq!(m.direct(&s, &frame_head_on(), -wi, Rgb::WHITE, true), None);
+    }
+
+    #[test]
+    fn reflectivity_blends_and_fresnel() {
+        let s = SurfaceColor::opaque(Rgb::WHITE);
+        let mut m = ClassicMaterial::default();
+        m.reflection = Reflection { min: Rgb::new(0.1, 0.1, 0.1), max: Rgb::new(0.9, 0.9, 0.9), falloff: 2.0, ..Reflection::default() };
+        // At 45°: (1 − cos)^2 blend (POV-Ray: 0.16863).
+        let (r, w) = m.reflectivity(&s, std::f32::consts::FRAC_1_SQRT_2, 1.0);
+        assert!((r.r - 0.16863).abs() < 1e-4, "{r:?}");
+        assert_eq!(w, 0.9);
+        m.reflection = Reflection { min: Rgb::BLACK, max: Rgb::WHITE, fresnel: true, ..Reflection::default() };
+        let (r, _) = m.reflectivity(&s, 1.0, 1.5);
+        assert!((r.r - 0.04).abs() < 1e-6);
+        // Leaving glass beyond the critical angle: total reflection.
+        let (r, _) = m.reflectivity(&s, 0.5, 1.0 / 1.5);
+        assert_eq!(r, Rgb::WHITE);
+    }
+
+    #[test]
+    fn fade_power_1000_is_exponential() {
+        assert!(matches!(ClassicMaterial::fade_attenuation(1.0, 1001.0, Rgb::BLACK), InteriorAttenuation::Exponential { .. }));
+        assert!(matches!(ClassicMaterial::fade_attenuation(1.0, 2.0, Rgb::BLACK), InteriorAttenuation::Fade { .. }));
+    }
+}

@@ -1,0 +1,86 @@
+//! The medium inside a closed object: its index of refraction and how light fades with the distance travelled
+//! through it.
+
+use crate::radiance::{Radiance, Rgb};
+
+/// Attenuation of light with distance inside an object.
+#[derive(Clone, Debug, PartialEq)]
+pub enum InteriorAttenuation {
+    /// Clear: nothing is absorbed.
+    None,
+    /// Beer–Lambert: `T(d) = exp(−σ·d)` per channel, `σ` in inverse scene units.
+    Exponential {
+        /// Absorption coefficient per channel.
+        coefficient: Rgb,
+    },
+    /// POV-Ray's `fade_distance`/`fade_power`/`fade_color` for powers below 1000:
+    /// `T(d) = fade_color + (1 − fade_color)/(1 + (d/fade_distance)^fade_power)` per channel.
+    Fade {
+        /// Distance scale.
+        distance: f32,
+        /// Exponent.
+        power: f32,
+        /// Colour the transmittance tends to far away.
+        color: Rgb,
+    },
+}
+
+/// An object's interior.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Interior {
+    /// Index of refraction relative to the outside (≥ some small positive value; 1 is index-matched).
+    pub ior: f32,
+    /// Fading with distance.
+    pub attenuation: InteriorAttenuation,
+}
+
+impl Default for Interior {
+    fn default() -> Self {
+        Self { ior: 1.0, attenuation: InteriorAttenuation::None }
+    }
+}
+
+impl Interior {
+    /// Transmittance over a path of `distance` through the interior; 1 for clear interiors, exact 0 for
+    /// absorbing ones at infinite distance (never NaN).
+    #[inline]
+    #[must_use]
+    pub fn transmittance<R: Radiance>(&self, distance: f32, wavelengths: &R::Wavelengths) -> R {
+        let distance = if distance.is_finite() { distance.max(0.0) } else { f32::MAX };
+        match &self.attenuation {
+            InteriorAttenuation::None => R::splat(1.0),
+            InteriorAttenuation::Exponential { coefficient } => {
+                let optical_depth = coefficient.map(|sigma| if sigma == 0.0 { 0.0 } else { -(sigma * distance) });
+                R::from_rgb(optical_depth, wavelengths).exp()
+            }
+            InteriorAttenuation::Fade { distance: scale, power, color } => {
+                let falloff = 1.0 / (1.0 + (distance / scale).powf(*power));
+                let t = color.map(|c| c + (1.0 - c) * falloff);
+                R::from_rgb(t, wavelengths)
+            }
+        }
+    }
+
+    /// Whether light fades inside.
+    #[must_use]
+    pub fn attenuates(&self) -> bool {
+        !matches!(self.attenuation, InteriorAttenuation::None)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn beer_lambert_limits_are_finite() {
+        let clear = Interior { ior: 1.5, attenuation: InteriorAttenuation::Exponential { coefficient: Rgb::new(0.0, 1.0, 2.0) } };
+        let t: Rgb = clear.transmittance(f32::INFINITY, &());
+        assert_eq!(t, Rgb::new(1.0, 0.0, 0.0));
+        let t: Rgb = clear.transmittance(1.0, &());
+        assert!((t.g - (-1.0f32).exp()).abs() < 1e-7);
+        let fade = Interior { ior: 1.5, attenuation: InteriorAttenuation::Fade { distance: 2.0, power: 2.0, color: Rgb::new(0.5, 0.0, 1.0) } };
+        let t: Rgb = fade.transmittance(2.0, &());
+        assert_eq!(t, Rgb::new(0.75, 0.5, 1.0));
+    }
+}

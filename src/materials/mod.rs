@@ -1,0 +1,98 @@
+//! Materials, dispatched by a plain `enum` in the hot loop. Two families:
+//!
+//! - the classic illumination model of the lecture (and of POV-Ray's `finish`/`interior`), [`ClassicMaterial`];
+//! - physical materials: [`Lambertian`], [`Conductor`] (perfect mirror or complex-index metal) and
+//!   [`Dielectric`] (smooth glass with exact Fresnel and total internal reflection).
+//!
+//! Materials are plain values, independent of the radiance variant and of any scene format.
+
+pub mod classic;
+pub mod fresnel;
+pub mod interior;
+pub mod texture;
+
+pub use classic::{ClassicMaterial, Reflection};
+pub use interior::{Interior, InteriorAttenuation};
+pub use texture::{SurfaceColor, Texture};
+
+use crate::radiance::Rgb;
+
+/// An ideal diffuse reflector: `f = albedo/π`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lambertian {
+    /// Hemispherical reflectance.
+    pub albedo: Texture,
+}
+
+/// How a conductor's reflectance depends on angle.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ConductorFresnel {
+    /// A constant reflectance at every angle (the perfect mirror when white).
+    Constant(Rgb),
+    /// Exact Fresnel reflectance of the complex index `eta + i·k` per channel.
+    Complex {
+        /// Real part of the index.
+        eta: Rgb,
+        /// Imaginary part (extinction coefficient).
+        k: Rgb,
+    },
+}
+
+/// A smooth conductor: a perfect specular reflector.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Conductor {
+    /// Its reflectance model.
+    pub fresnel: ConductorFresnel,
+}
+
+/// A smooth dielectric interface (glass, water) with exact Fresnel splitting and total internal reflection.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dielectric {
+    /// The medium inside: index of refraction (relative to the outside, vacuum/air = 1) and absorption.
+    pub interior: Interior,
+}
+
+/// Every kind of material.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Material {
+    /// The classic (POV-Ray-compatible) illumination model.
+    Classic(ClassicMaterial),
+    /// Ideal diffuse.
+    Lambertian(Lambertian),
+    /// Smooth conductor / mirror.
+    Conductor(Conductor),
+    /// Smooth dielectric.
+    Dielectric(Dielectric),
+}
+
+impl Material {
+    /// The interior medium a refracted ray enters, if the material transmits.
+    #[must_use]
+    pub fn interior(&self) -> Option<&Interior> {
+        match self {
+            Self::Classic(c) => c.pigment.may_be_transparent().then_some(&c.interior),
+            Self::Dielectric(d) => Some(&d.interior),
+            Self::Lambertian(_) | Self::Conductor(_) => None,
+        }
+    }
+
+    /// Whether a shadow ray may pass through this material (filtered classic surfaces).
+    #[must_use]
+    pub fn may_transmit_shadows(&self) -> bool {
+        match self {
+            Self::Classic(c) => c.pigment.may_be_transparent(),
+            _ => false,
+        }
+    }
+
+    /// Short kind name for diagnostics.
+    #[must_use]
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Self::Classic(_) => "classic",
+            Self::Lambertian(_) => "lambertian",
+            Self::Conductor(_) => "conductor",
+            Self::Dielectric(_) => "dielectric",
+        }
+    }
+}

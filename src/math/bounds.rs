@@ -1,0 +1,157 @@
+//! Axis-aligned bounding boxes and the NaN-safe slab test used by the BVH.
+
+use glam::Vec3;
+
+use super::error_bounds::gamma;
+
+/// An axis-aligned box `[min, max]`. The empty box has `min = +∞`, `max = −∞`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds3 {
+    /// Lower corner.
+    pub min: Vec3,
+    /// Upper corner.
+    pub max: Vec3,
+}
+
+impl Default for Bounds3 {
+    fn default() -> Self {
+        Self::EMPTY
+    }
+}
+
+impl Bounds3 {
+    /// The box that contains nothing; the identity of [`Bounds3::union`].
+    pub const EMPTY: Self = Self { min: Vec3::INFINITY, max: Vec3::NEG_INFINITY };
+
+    /// The box spanned by two corners in any order.
+    #[inline]
+    #[must_use]
+    pub fn from_corners(a: Vec3, b: Vec3) -> Self {
+        Self { min: a.min(b), max: a.max(b) }
+    }
+
+    /// The smallest box holding both boxes.
+    #[inline]
+    #[must_use]
+    pub fn union(self, other: Self) -> Self {
+        Self { min: self.min.min(other.min), max: self.max.max(other.max) }
+    }
+
+    /// The smallest box holding this box and a point.
+    #[inline]
+    #[must_use]
+    pub fn with_point(self, point: Vec3) -> Self {
+        Self { min: self.min.min(point), max: self.max.max(point) }
+    }
+
+    /// Whether the box contains no point.
+    #[inline]
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.min.x > self.max.x || self.min.y > self.max.y || self.min.z > self.max.z
+    }
+
+    /// Centre of the box.
+    #[inline]
+    #[must_use]
+    pub fn centroid(&self) -> Vec3 {
+        0.5 * (self.min + self.max)
+    }
+
+    /// Edge lengths (zero for the empty box).
+    #[inline]
+    #[must_use]
+    pub fn extent(&self) -> Vec3 {
+        (self.max - self.min).max(Vec3::ZERO)
+    }
+
+    /// Surface area, the cost weight of the surface area heuristic.
+    #[inline]
+    #[must_use]
+    pub fn surface_area(&self) -> f32 {
+        if self.is_empty() {
+            return 0.0;
+        }
+        let e = self.extent();
+        2.0 * (e.x * e.y + e.y * e.z + e.z * e.x)
+    }
+
+    /// Index of the longest axis.
+    #[inline]
+    #[must_use]
+    pub fn longest_axis(&self) -> usize {
+        let e = self.extent();
+        if e.x >= e.y && e.x >= e.z {
+            0
+        } else if e.y >= e.z {
+            1
+        } else {
+            2
+        }
+    }
+
+    /// The box grown by a relative margin of its own magnitude, so that rounding in the shapes' bounds cannot
+    /// clip a surface.
+    #[inline]
+    #[must_use]
+    pub fn padded(self) -> Self {
+        let pad = gamma(4) * self.min.abs().max(self.max.abs()) + Vec3::splat(f32::MIN_POSITIVE);
+        Self { min: self.min - pad, max: self.max + pad }
+    }
+
+    /// Slab test: whether the ray `origin + t·d` with `inverse_direction = 1/d` overlaps the box for some
+    /// `t ∈ [0, t_max]`. Comparisons are ordered so that the NaN of `0·∞` (an axis-parallel ray starting on a
+    /// slab plane) never replaces an interval end (pbrt-v4 `Bounds3::IntersectP`), and the far distance is
+    /// widened by 1 + 2γ₃ to stay conservative.
+    #[inline]
+    #[must_use]
+    pub fn hit_by(&self, origin: Vec3, inverse_direction: Vec3, t_max: f32) -> bool {
+        let mut t0 = 0.0f32;
+        let mut t1 = t_max;
+        for axis in 0..3 {
+            let t_near_raw = (self.min[axis] - origin[axis]) * inverse_direction[axis];
+            let t_far_raw = (self.max[axis] - origin[axis]) * inverse_direction[axis];
+            let (t_near, t_far) =
+                if t_near_raw > t_far_raw { (t_far_raw, t_near_raw) } else { (t_near_raw, t_far_raw) };
+            let t_far = t_far * (1.0 + 2.0 * gamma(3));
+            t0 = if t_near > t0 { t_near } else { t0 };
+            t1 = if t_far < t1 { t_far } else { t1 };
+            if t0 > t1 {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn union_and_area() {
+        let a = Bounds3::from_corners(Vec3::ZERO, Vec3::ONE);
+        let b = Bounds3::from_corners(Vec3::splat(2.0), Vec3::splat(3.0));
+        let u = a.union(b);
+        assert_eq!(u.min, Vec3::ZERO);
+        assert_eq!(u.max, Vec3::splat(3.0));
+        assert_eq!(a.surface_area(), 6.0);
+        assert_eq!(Bounds3::EMPTY.surface_area(), 0.0);
+        assert!(Bounds3::EMPTY.is_empty());
+    }
+
+    #[test]
+    fn slab_test_survives_axis_parallel_rays_on_a_face() {
+        let b = Bounds3::from_corners(Vec3::ZERO, Vec3::ONE);
+        // Origin exactly on the x = 0 face plane, travelling along +z: 0·∞ appears on the x axis.
+        let origin = Vec3::new(0.0, 0.5, -1.0);
+        let direction = Vec3::Z;
+        assert!(b.hit_by(origin, direction.recip(), f32::INFINITY));
+        // Outside the slab along y: must miss.
+        let origin = Vec3::new(0.5, 1.5, -1.0);
+        assert!(!b.hit_by(origin, direction.recip(), f32::INFINITY));
+        // Behind the ray: must miss.
+        let origin = Vec3::new(0.5, 0.5, 2.0);
+        assert!(!b.hit_by(origin, direction.recip(), f32::INFINITY));
+    }
+}

@@ -1,0 +1,81 @@
+//! Floating-point error bounds (Higham's γₙ) and the error-bounded ray-origin offset of pbrt-v4
+//! (Pharr, Jakob, Humphreys, *Physically Based Rendering*, 4th ed., §6.8).
+
+use glam::Vec3;
+
+/// Unit roundoff of `f32`: half the distance from 1 to the next float.
+pub const MACHINE_EPSILON: f32 = f32::EPSILON * 0.5;
+
+/// Higham's bound γₙ = nε/(1 − nε) on the relative error of `n` successive rounded operations.
+#[inline]
+#[must_use]
+pub const fn gamma(n: i32) -> f32 {
+    let n_epsilon = n as f32 * MACHINE_EPSILON;
+    n_epsilon / (1.0 - n_epsilon)
+}
+
+/// Move `point` off its surface along ±`normal` far enough that the rounding error `point_error` cannot put it
+/// on the wrong side, on the side `direction` leaves towards, then one ulp further away from the surface.
+#[inline]
+#[must_use]
+pub fn offset_ray_origin(point: Vec3, point_error: Vec3, normal: Vec3, direction: Vec3) -> Vec3 {
+    // Distance along the normal that covers the error box: the box's support in direction |n|.
+    let distance = normal.abs().dot(point_error);
+    let mut offset = distance * normal;
+    if direction.dot(normal) < 0.0 {
+        offset = -offset;
+    }
+    let moved = point + offset;
+    // Round away from the surface so the addition above cannot round back onto it.
+    let away = |value: f32, step: f32| {
+        if step > 0.0 {
+            value.next_up()
+        } else if step < 0.0 {
+            value.next_down()
+        } else {
+            value
+        }
+    };
+    Vec3::new(away(moved.x, offset.x), away(moved.y, offset.y), away(moved.z, offset.z))
+}
+
+/// The conservative error of a point obtained by rounding an exactly (double-precision) computed position to
+/// `f32`, with room for a few more rounded operations: γ₃·|p| per component.
+#[inline]
+#[must_use]
+pub fn rounding_error(point: Vec3) -> Vec3 {
+    gamma(3) * point.abs()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gamma_grows_with_operation_count() {
+        assert!(gamma(1) > MACHINE_EPSILON * 0.99);
+        assert!(gamma(5) > gamma(3));
+        assert!(gamma(3) < 2e-7);
+    }
+
+    #[test]
+    fn offset_moves_to_the_side_of_the_direction() {
+        let n = Vec3::Y;
+        let p = Vec3::new(1.0, 2.0, 3.0);
+        let error = Vec3::splat(1e-6);
+        let above = offset_ray_origin(p, error, n, Vec3::new(0.0, 1.0, 0.0));
+        let below = offset_ray_origin(p, error, n, Vec3::new(0.0, -1.0, 0.0));
+        assert!(above.y > p.y + 1e-6);
+        assert!(below.y < p.y - 1e-6);
+        assert_eq!(above.x, p.x);
+    }
+
+    #[test]
+    fn zero_error_still_moves_one_ulp() {
+        let p = Vec3::new(0.5, 0.5, 0.5);
+        let moved = offset_ray_origin(p, Vec3::ZERO, Vec3::Z, Vec3::Z);
+        assert_eq!(moved, p);
+        let moved = offset_ray_origin(p, Vec3::splat(1e-9), Vec3::Z, Vec3::Z);
+        assert!(moved.z > p.z);
+    }
+}

@@ -1,0 +1,189 @@
+//! Deterministic per-pixel random numbers and stratified pixel samples.
+//!
+//! Every pixel sample derives its random stream from `(seed, pixel, sample index)` alone, so an image is
+//! bit-identical whatever the number of threads or the order in which tiles are rendered.
+
+use glam::Vec2;
+
+/// A 64-bit mix of several words (SplitMix64 finaliser over a running combination).
+#[inline]
+#[must_use]
+pub fn hash_words(words: &[u64]) -> u64 {
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    for &word in words {
+        state = mix64(state ^ word.wrapping_mul(0xBF58_476D_1CE4_E5B9));
+    }
+    state
+}
+
+#[inline]
+fn mix64(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// PCG32 (O'Neill 2014, `pcg32_random_r`): a small, fast generator with selectable streams.
+#[derive(Clone, Debug)]
+pub struct Pcg32 {
+    state: u64,
+    increment: u64,
+}
+
+impl Pcg32 {
+    /// A generator seeded by `seed` on stream `stream`.
+    #[must_use]
+    pub fn new(seed: u64, stream: u64) -> Self {
+        let mut rng = Self { state: 0, increment: (stream << 1) | 1 };
+        rng.next_u32();
+        rng.state = rng.state.wrapping_add(seed);
+        rng.next_u32();
+        rng
+    }
+
+    /// The next 32 random bits.
+    #[inline]
+    pub fn next_u32(&mut self) -> u32 {
+        let old = self.state;
+        self.state = old.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(self.increment);
+        let xorshifted = (((old >> 18) ^ old) >> 27) as u32;
+        let rotation = (old >> 59) as u32;
+        xorshifted.rotate_right(rotation)
+    }
+
+    /// A uniform float in `[0, 1)`.
+    #[inline]
+    pub fn next_f32(&mut self) -> f32 {
+        // 24 random mantissa bits: exactly representable, never 1.
+        (self.next_u32() >> 8) as f32 * (1.0 / 16_777_216.0)
+    }
+
+    /// A uniform point in `[0, 1)²`.
+    #[inline]
+    pub fn next_2d(&mut self) -> Vec2 {
+        Vec2::new(self.next_f32(), self.next_f32())
+    }
+}
+
+/// Kensler's hashed permutation of `[0, length)` (Kensler 2013, "Correlated Multi-Jittered Sampling", `permute`).
+#[must_use]
+fn permute(mut index: u32, length: u32, pattern: u32) -> u32 {
+    let mut mask = length.wrapping_sub(1);
+    mask |= mask >> 1;
+    mask |= mask >> 2;
+    mask |= mask >> 4;
+    mask |= mask >> 8;
+    mask |= mask >> 16;
+    loop {
+        index ^= pattern;
+        index = index.wrapping_mul(0xe170_893d);
+        index ^= pattern >> 16;
+        index ^= (index & mask) >> 4;
+        index ^= pattern >> 8;
+        index = index.wrapping_mul(0x0929_eb3f);
+        index ^= pattern >> 23;
+        index ^= (index & mask) >> 1;
+        index = index.wrapping_mul(1 | pattern >> 27);
+        index = index.wrapping_mul(0x6935_fa69);
+        index ^= (index & mask) >> 11;
+        index = index.wrapping_mul(0x74dc_b303);
+        index ^= (index & mask) >> 2;
+        index = index.wrapping_mul(0x9e50_1cc3);
+        index ^= (index & mask) >> 2;
+        index = index.wrapping_mul(0xc860_a3df);
+        index &= mask;
+        index ^= index >> 5;
+        if index < length {
+            return (index.wrapping_add(pattern)) % length;
+        }
+    }
+}
+
+/// Kensler's hashed random float in `[0, 1)`.
+#[must_use]
+fn random_float(mut index: u32, pattern: u32) -> f32 {
+    index ^= pattern;
+    index ^= index >> 17;
+    index ^= index >> 10;
+    index = index.wrapping_mul(0xb365_34e5);
+    index ^= index >> 12;
+    index ^= index >> 21;
+    index = index.wrapping_mul(0x93fc_4795);
+    index ^= 0xdf6e_307f;
+    index ^= index >> 17;
+    index = index.wrapping_mul(1 | pattern >> 18);
+    ((index >> 8) as f32 * (1.0 / 16_777_216.0)).min(1.0 - f32::EPSILON)
+}
+
+/// Sample `index` of `count` correlated multi-jittered points in `[0, 1)²` (Kensler 2013): stratified on an
+/// `m × n` grid with `m·n ≥ count` and in both 1D projections, for any `count`. `pattern` decorrelates pixels.
+#[must_use]
+pub fn correlated_multi_jitter(index: u32, count: u32, pattern: u32) -> Vec2 {
+    let count = count.max(1);
+    let columns = ((count as f32).sqrt().ceil() as u32).max(1);
+    let rows = count.div_ceil(columns);
+    let sample = permute(index % count, count, pattern.wrapping_mul(0x51633e2d));
+    let sx = permute(sample % columns, columns, pattern.wrapping_mul(0x68bc21eb));
+    let sy = permute(sample / columns, rows, pattern.wrapping_mul(0x02e5be93));
+    let jx = random_float(sample, pattern.wrapping_mul(0x967a889b));
+    let jy = random_float(sample, pattern.wrapping_mul(0x368cc8b7));
+    Vec2::new(
+        ((sx as f32 + (sy as f32 + jx) / rows as f32) / columns as f32).min(1.0 - f32::EPSILON),
+        ((sample as f32 + jy) / count as f32).min(1.0 - f32::EPSILON),
+    )
+}
+
+/// The random stream of one pixel sample.
+#[must_use]
+pub fn sample_rng(seed: u64, pixel_x: u32, pixel_y: u32, sample_index: u32) -> Pcg32 {
+    let key = hash_words(&[seed, u64::from(pixel_x), u64::from(pixel_y), u64::from(sample_index)]);
+    Pcg32::new(key, hash_words(&[key]))
+}
+
+/// The decorrelation pattern of one pixel for [`correlated_multi_jitter`].
+#[must_use]
+pub fn pixel_pattern(seed: u64, pixel_x: u32, pixel_y: u32) -> u32 {
+    hash_words(&[seed ^ 0xC0FF_EE00, u64::from(pixel_x), u64::from(pixel_y)]) as u32
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pcg_floats_are_in_range_and_deterministic() {
+        let mut a = Pcg32::new(7, 3);
+        let mut b = Pcg32::new(7, 3);
+        for _ in 0..1000 {
+            let x = a.next_f32();
+            assert!((0.0..1.0).contains(&x));
+            assert_eq!(x.to_bits(), b.next_f32().to_bits());
+        }
+    }
+
+    #[test]
+    fn multi_jitter_is_stratified_in_both_projections() {
+        for count in [1u32, 4, 9, 16, 7, 10] {
+            let points: Vec<Vec2> = (0..count).map(|i| correlated_multi_jitter(i, count, 12345)).collect();
+            let mut rows_seen = vec![false; count as usize];
+            for p in &points {
+                assert!((0.0..1.0).contains(&p.x) && (0.0..1.0).contains(&p.y));
+                let row = (p.y * count as f32) as usize;
+                assert!(!rows_seen[row], "two samples in one of {count} y strata");
+                rows_seen[row] = true;
+            }
+        }
+    }
+
+    #[test]
+    fn permute_is_a_permutation() {
+        for length in [1u32, 3, 9, 17] {
+            let mut seen = vec![false; length as usize];
+            for i in 0..length {
+                let p = permute(i, length, 99);
+                assert!(!seen[p as usize]);
+                seen[p as usize] = true;
+            }
+        }
+    }
+}

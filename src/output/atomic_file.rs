@@ -1,0 +1,65 @@
+//! Atomic file replacement: write to a temporary file beside the target, then rename over it, so that an
+//! interrupted or failed write never leaves a truncated file and never clobbers the previous one.
+
+use std::fs::File;
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// The temporary path used while writing `target`: a hidden sibling in the same directory (so the final
+/// rename stays on one file system).
+#[must_use]
+pub fn temporary_path(target: &Path) -> PathBuf {
+    let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "output".to_owned());
+    let temporary = format!(".{name}.tmp-{}", std::process::id());
+    match target.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent.join(temporary),
+        _ => PathBuf::from(temporary),
+    }
+}
+
+/// Writes `target` through `write`, which receives a buffered temporary file. On success the temporary is
+/// flushed, synced and renamed over `target`; on any error it is removed and `target` is left untouched.
+pub fn write_atomically<E: From<io::Error>>(
+    target: &Path,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<(), E>,
+) -> Result<(), E> {
+    let temporary = temporary_path(target);
+    let result = (|| {
+        let file = File::create(&temporary)?;
+        let mut writer = BufWriter::new(file);
+        write(&mut writer)?;
+        writer.flush()?;
+        let file = writer.into_inner().map_err(|e| e.into_error())?;
+        file.sync_all()?;
+        drop(file);
+        std::fs::rename(&temporary, target)?;
+        Ok(())
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temporary);
+    }
+    result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn failed_write_keeps_the_previous_file_and_leaves_no_temporary() {
+        let directory = std::env::temp_dir().join(format!("prism-atomic-{}", std::process::id()));
+        std::fs::create_dir_all(&directory).expect("temp dir");
+        let target = directory.join("image.bin");
+        std::fs::write(&target, b"previous").expect("seed file");
+        let result: Result<(), io::Error> = write_atomically(&target, |w| {
+            w.write_all(b"partial")?;
+            Err(io::Error::other("interrupted"))
+        });
+        assert!(result.is_err());
+        assert_eq!(std::fs::read(&target).expect("still there"), b"previous");
+        assert!(!temporary_path(&target).exists());
+        write_atomically::<io::Error>(&target, |w| w.write_all(b"new")).expect("write");
+        assert_eq!(std::fs::read(&target).expect("replaced"), b"new");
+        std::fs::remove_dir_all(&directory).expect("cleanup");
+    }
+}

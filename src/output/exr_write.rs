@@ -1,0 +1,180 @@
+//! Linear OpenEXR output: `R G B A` radiance plus `albedo.R/G/B`, `N.X/Y/Z` and `depth.Z` AOVs in one part,
+//! scanline ZIP compression, float32 or half, with header attributes recording what produced the image.
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+use exr::meta::attribute::{AttributeValue, Chromaticities, Text};
+use exr::prelude::*;
+use glam::Mat4;
+use thiserror::Error;
+
+use super::atomic_file::write_atomically;
+use crate::film::FrameBuffer;
+
+/// Largest finite half-precision value.
+pub const HALF_MAX: f32 = 65504.0;
+
+/// Sample precision of the written channels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Precision {
+    /// 32-bit float (the default).
+    #[default]
+    Float,
+    /// 16-bit half float; values beyond ±65504 are clamped and counted.
+    Half,
+}
+
+/// What produced an image, written into the EXR header.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExrMetadata {
+    /// Scene file the image was rendered from.
+    pub scene_file: String,
+    /// Samples per pixel requested.
+    pub samples_per_pixel: u32,
+    /// Maximum ray-tree depth.
+    pub max_depth: u32,
+    /// Contribution cutoff.
+    pub cutoff: f32,
+    /// Sampler seed.
+    pub seed: u64,
+    /// Integrator name.
+    pub integrator: String,
+    /// Wall-clock render time.
+    pub render_time_seconds: f64,
+    /// Threads used.
+    pub threads: usize,
+    /// Whether every pixel received all its samples (false after an interrupt).
+    pub complete: bool,
+    /// Non-finite samples that were zeroed.
+    pub non_finite_samples: u64,
+    /// World-to-camera matrix (camera space: x right, y up, z forward, as OpenEXR specifies).
+    pub world_to_camera: Mat4,
+    /// World-to-NDC matrix.
+    pub world_to_ndc: Mat4,
+    /// Vertical field of view in degrees.
+    pub vertical_fov_degrees: f32,
+    /// Horizontal field of view in degrees.
+    pub horizontal_fov_degrees: f32,
+}
+
+/// Errors writing an EXR.
+#[derive(Debug, Error)]
+pub enum ExrWriteError {
+    /// The encoder or the file system failed.
+    #[error("cannot write EXR {path}: {source}")]
+    Exr {
+        /// Target file.
+        path: PathBuf,
+        /// Cause.
+        source: exr::error::Error,
+    },
+}
+
+/// Facts about a completed write.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct WriteReport {
+    /// Values clamped to ±65504 for half output.
+    pub clamped_to_half: u64,
+}
+
+/// Imath matrices multiply row vectors (`v·M`, translation in the last row): the transpose of glam's
+/// column-vector matrix, whose column-major array is exactly that row-major layout.
+fn imath_matrix(m: Mat4) -> [f32; 16] {
+    m.to_cols_array()
+}
+
+/// Writes `framebuffer` to `path` atomically (temporary file, then rename).
+pub fn write_exr(
+    path: &Path,
+    framebuffer: &FrameBuffer,
+    metadata: &ExrMetadata,
+    precision: Precision,
+) -> std::result::Result<WriteReport, ExrWriteError> {
+    let mut report = WriteReport::default();
+    let mut samples = |name: &str, values: &[f32]| -> AnyChannel<FlatSamples> {
+        let data = match precision {
+            Precision::Float => FlatSamples::F32(values.to_vec()),
+            Precision::Half => FlatSamples::F16(
+                values
+                    .iter()
+                    .map(|&v| {
+                        if v.abs() > HALF_MAX {
+                            report.clamped_to_half += 1;
+                        }
+                        f16::from_f32(v.clamp(-HALF_MAX, HALF_MAX))
+                    })
+                    .collect(),
+            ),
+        };
+        AnyChannel::new(name, data)
+    };
+    let fb = framebuffer;
+    let channels = AnyChannels::sort(SmallVec::from_vec(vec![
+        samples("R", &fb.red),
+        samples("G", &fb.green),
+        samples("B", &fb.blue),
+        samples("A", &fb.alpha),
+        samples("albedo.R", &fb.albedo[0]),
+        samples("albedo.G", &fb.albedo[1]),
+        samples("albedo.B", &fb.albedo[2]),
+        samples("N.X", &fb.normal[0]),
+        samples("N.Y", &fb.normal[1]),
+        samples("N.Z", &fb.normal[2]),
+        samples("depth.Z", &fb.depth),
+    ]));
+    let mut layer_attributes = LayerAttributes::default();
+    layer_attributes.software_name = Some(Text::from(concat!("prism ", env!("CARGO_PKG_VERSION"))));
+    layer_attributes.world_to_camera = Some(imath_matrix(metadata.world_to_camera));
+    layer_attributes.world_to_normalized_device = Some(imath_matrix(metadata.world_to_ndc));
+    layer_attributes.vertical_field_of_view = Some(metadata.vertical_fov_degrees);
+    layer_attributes.horizontal_field_of_view = Some(metadata.horizontal_fov_degrees);
+    let text = |s: &str| AttributeValue::Text(Text::from(s));
+    let other = &mut layer_attributes.other;
+    other.insert(Text::from("samplesPerPixel"), AttributeValue::I32(metadata.samples_per_pixel as i32));
+    other.insert(Text::from("renderTimeSeconds"), AttributeValue::F64(metadata.render_time_seconds));
+    other.insert(Text::from("prismSceneFile"), text(&metadata.scene_file));
+    other.insert(Text::from("prismMaxDepth"), AttributeValue::I32(metadata.max_depth as i32));
+    other.insert(Text::from("prismCutoff"), AttributeValue::F32(metadata.cutoff));
+    other.insert(Text::from("prismSeed"), text(&metadata.seed.to_string()));
+    other.insert(Text::from("prismIntegrator"), text(&metadata.integrator));
+    other.insert(Text::from("prismThreads"), AttributeValue::I32(metadata.threads as i32));
+    other.insert(Text::from("prismComplete"), AttributeValue::I32(i32::from(metadata.complete)));
+    other.insert(Text::from("prismNonFiniteSamples"), text(&metadata.non_finite_samples.to_string()));
+    other.insert(Text::from("prismRadianceUnits"), text("linear Rec.709 radiance, scene-referred"));
+    let encoding = Encoding { compression: Compression::ZIP16, blocks: Blocks::ScanLines, line_order: LineOrder::Increasing };
+    let layer = Layer::new((fb.width, fb.height), layer_attributes, encoding, channels);
+    let mut image = Image::from_layer(layer);
+    // Rec.709 primaries and D65 white, stated explicitly.
+    image.attributes.chromaticities = Some(Chromaticities {
+        red: Vec2(0.64, 0.33),
+        green: Vec2(0.30, 0.60),
+        blue: Vec2(0.15, 0.06),
+        white: Vec2(0.3127, 0.3290),
+    });
+    let clamped = report.clamped_to_half;
+    write_atomically(path, |writer| image.write().non_parallel().to_buffered(writer).map_err(WriteFailure::Exr))
+        .map_err(|failure| ExrWriteError::Exr { path: path.to_owned(), source: failure.into_exr() })?;
+    Ok(WriteReport { clamped_to_half: clamped })
+}
+
+/// Internal error union for the atomic writer.
+enum WriteFailure {
+    Exr(exr::error::Error),
+    Io(io::Error),
+}
+
+impl From<io::Error> for WriteFailure {
+    fn from(e: io::Error) -> Self {
+        Self::Io(e)
+    }
+}
+
+impl WriteFailure {
+    fn into_exr(self) -> exr::error::Error {
+        match self {
+            Self::Exr(e) => e,
+            Self::Io(e) => exr::error::Error::from(e),
+        }
+    }
+}

@@ -1,0 +1,45 @@
+//! Radiance types. The integrators are generic over [`Radiance`] and monomorphized once per variant: [`Rgb`]
+//! now; the sampled-spectrum type joins with spectral transport and reuses every integrator unchanged.
+
+pub mod rgb;
+
+use std::fmt::Debug;
+use std::ops::{Add, AddAssign, Mul, MulAssign};
+
+pub use rgb::Rgb;
+
+/// A quantity carried along rays: radiance, throughput or reflectance, in one colour representation.
+pub trait Radiance:
+    Copy + Send + Sync + Debug + Default + PartialEq + Add<Output = Self> + AddAssign + Mul<Output = Self> + MulAssign
+    + Mul<f32, Output = Self>
+{
+    /// The wavelengths a sample carries; `()` for RGB.
+    type Wavelengths: Copy + Send + Sync + Debug;
+
+    /// Wavelengths for one camera sample, from a uniform number.
+    fn sample_wavelengths(u: f32) -> Self::Wavelengths;
+
+    /// The value of scene colour `rgb` (linear Rec.709) at the sample's wavelengths.
+    fn from_rgb(rgb: Rgb, wavelengths: &Self::Wavelengths) -> Self;
+
+    /// The sample's contribution to the film, in linear Rec.709.
+    fn to_rgb(self, wavelengths: &Self::Wavelengths) -> Rgb;
+
+    /// The same value in every component.
+    fn splat(value: f32) -> Self;
+
+    /// Largest component: the weight compared against the contribution cutoff.
+    fn max_component(self) -> f32;
+
+    /// Whether every component is finite.
+    fn is_finite(self) -> bool;
+
+    /// Whether every component is exactly zero.
+    fn is_black(self) -> bool;
+
+    /// Component-wise `exp`, for Beer–Lambert attenuation.
+    fn exp(self) -> Self;
+
+    /// Component-wise power.
+    fn powf(self, exponent: f32) -> Self;
+}

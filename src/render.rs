@@ -1,0 +1,203 @@
+//! The render loop: tiles in parallel with rayon, per-sample seeding so the image is bit-identical for any
+//! thread count, a progress bar, and cooperative interruption that keeps every finished tile. The only
+//! parallel code in prism besides the BVH build.
+
+use std::io::IsTerminal;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use thiserror::Error;
+
+use crate::film::{FilmSample, FrameBuffer, PixelSums};
+use crate::integrators::{Integrator, NoRecord, Recorder, TraceTree};
+use crate::math::sampling::{correlated_multi_jitter, pixel_pattern, sample_rng};
+use crate::radiance::{Radiance, Rgb};
+use crate::scene::Scene;
+
+/// Edge length of a square tile, pixels.
+pub const TILE_SIZE: u32 = 16;
+
+/// How to run a render.
+#[derive(Clone, Debug, Default)]
+pub struct RenderOptions {
+    /// Worker threads (`None`: all cores).
+    pub threads: Option<usize>,
+    /// Whether to draw a progress bar (it is drawn only when stderr is a terminal).
+    pub progress: bool,
+    /// Set to stop the render after the tiles in flight; finished tiles are kept.
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+/// Facts about a finished (or interrupted) render.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderStats {
+    /// Samples whose radiance was NaN or infinite; they were counted and replaced by 0.
+    pub non_finite_samples: u64,
+    /// Wall-clock time of the pixel loop.
+    pub elapsed: Duration,
+    /// Tiles finished.
+    pub tiles_completed: usize,
+    /// Tiles in the image.
+    pub tiles_total: usize,
+    /// Threads used.
+    pub threads: usize,
+}
+
+impl RenderStats {
+    /// Whether every tile was rendered.
+    #[must_use]
+    pub fn complete(&self) -> bool {
+        self.tiles_completed == self.tiles_total
+    }
+}
+
+/// The rendered image and its statistics.
+#[derive(Clone, Debug)]
+pub struct RenderResult {
+    /// Resolved pixels.
+    pub framebuffer: FrameBuffer,
+    /// Statistics.
+    pub stats: RenderStats,
+}
+
+/// Errors starting a render.
+#[derive(Debug, Error)]
+pub enum RenderError {
+    /// The thread pool could not be created.
+    #[error("cannot start {threads} render threads: {source}")]
+    ThreadPool {
+        /// Threads requested.
+        threads: usize,
+        /// Cause.
+        source: rayon::ThreadPoolBuildError,
+    },
+}
+
+#[derive(Clone, Copy)]
+struct Tile {
+    x0: u32,
+    y0: u32,
+    x1: u32,
+    y1: u32,
+}
+
+fn tiles(width: u32, height: u32) -> Vec<Tile> {
+    let mut tiles = Vec::new();
+    for y0 in (0..height).step_by(TILE_SIZE as usize) {
+        for x0 in (0..width).step_by(TILE_SIZE as usize) {
+            tiles.push(Tile { x0, y0, x1: (x0 + TILE_SIZE).min(width), y1: (y0 + TILE_SIZE).min(height) });
+        }
+    }
+    tiles
+}
+
+/// One camera sample of pixel `(x, y)`: sample `index` of `count`, deterministic in `(seed, x, y, index)`.
+#[inline]
+pub fn sample_pixel<R: Radiance, T: Recorder>(
+    scene: &Scene,
+    integrator: &Integrator,
+    x: u32,
+    y: u32,
+    index: u32,
+    count: u32,
+    recorder: &mut T,
+) -> FilmSample {
+    let seed = scene.settings.seed;
+    let offset = correlated_multi_jitter(index, count, pixel_pattern(seed, x, y));
+    let mut rng = sample_rng(seed, x, y, index);
+    let wavelengths = R::sample_wavelengths(rng.next_f32());
+    let ray = scene.camera.generate_ray(x as f32 + offset.x, y as f32 + offset.y);
+    integrator.sample::<R, T>(scene, &ray, &wavelengths, recorder).1
+}
+
+/// Renders the scene with radiance variant `R`.
+pub fn render<R: Radiance>(scene: &Scene, integrator: &Integrator, options: &RenderOptions) -> Result<RenderResult, RenderError> {
+    let threads = options.threads.unwrap_or_else(rayon::current_num_threads).max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|source| RenderError::ThreadPool { threads, source })?;
+    let (width, height) = (scene.settings.width, scene.settings.height);
+    let spp = scene.settings.samples_per_pixel.max(1);
+    let tiles = tiles(width, height);
+    let progress = if options.progress && std::io::stderr().is_terminal() {
+        let bar = ProgressBar::with_draw_target(Some(u64::from(width) * u64::from(height)), ProgressDrawTarget::stderr());
+        if let Ok(style) = ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% {human_pos}/{human_len} px  {per_sec}  ETA {eta}",
+        ) {
+            bar.set_style(style);
+        }
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+    let non_finite = AtomicU64::new(0);
+    let cancelled = || options.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
+    let start = Instant::now();
+    let rendered: Vec<Option<Vec<PixelSums>>> = pool.install(|| {
+        tiles
+            .par_iter()
+            .map(|tile| {
+                if cancelled() {
+                    return None;
+                }
+                let mut sums = Vec::with_capacity(((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize);
+                let mut tile_non_finite = 0u64;
+                for y in tile.y0..tile.y1 {
+                    for x in tile.x0..tile.x1 {
+                        let mut pixel = PixelSums::default();
+                        for index in 0..spp {
+                            let mut sample = sample_pixel::<R, NoRecord>(scene, integrator, x, y, index, spp, &mut NoRecord);
+                            if !sample.radiance.is_finite() {
+                                tile_non_finite += 1;
+                                sample.radiance = Rgb::BLACK;
+                            }
+                            pixel.add(&sample);
+                        }
+                        sums.push(pixel);
+                    }
+                }
+                non_finite.fetch_add(tile_non_finite, Ordering::Relaxed);
+                progress.inc(sums.len() as u64);
+                Some(sums)
+            })
+            .collect()
+    });
+    let elapsed = start.elapsed();
+    progress.finish_and_clear();
+    let mut all = vec![PixelSums::default(); (width * height) as usize];
+    let mut tiles_completed = 0;
+    for (tile, sums) in tiles.iter().zip(rendered) {
+        let Some(sums) = sums else { continue };
+        tiles_completed += 1;
+        let mut k = 0;
+        for y in tile.y0..tile.y1 {
+            for x in tile.x0..tile.x1 {
+                all[(y * width + x) as usize] = sums[k];
+                k += 1;
+            }
+        }
+    }
+    Ok(RenderResult {
+        framebuffer: FrameBuffer::resolve(width as usize, height as usize, &all),
+        stats: RenderStats {
+            non_finite_samples: non_finite.into_inner(),
+            elapsed,
+            tiles_completed,
+            tiles_total: tiles.len(),
+            threads,
+        },
+    })
+}
+
+/// The recorded ray tree of one camera sample of one pixel (for `prism trace`).
+#[must_use]
+pub fn trace_pixel<R: Radiance>(scene: &Scene, integrator: &Integrator, x: u32, y: u32, sample_index: u32) -> (TraceTree, FilmSample) {
+    let mut tree = TraceTree::default();
+    let spp = scene.settings.samples_per_pixel.max(1);
+    let sample = sample_pixel::<R, TraceTree>(scene, integrator, x, y, sample_index, spp, &mut tree);
+    (tree, sample)
+}

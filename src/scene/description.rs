@@ -1,0 +1,119 @@
+//! The format-neutral scene description: what every front-end (TOML now; POV-Ray SDL and Mitsuba XML later)
+//! produces and what [`super::build`] turns into a renderable scene. Plain data, validated by the front-end.
+
+use std::path::PathBuf;
+
+use glam::{DVec3, Vec3};
+
+use crate::camera::FovAxis;
+use crate::lights::Light;
+use crate::materials::Material;
+use crate::math::Transform;
+use crate::radiance::Rgb;
+use crate::shapes::Triangle;
+
+/// Settings that control the render, overridable from the command line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderSettings {
+    /// Image width, pixels.
+    pub width: u32,
+    /// Image height, pixels.
+    pub height: u32,
+    /// Samples per pixel.
+    pub samples_per_pixel: u32,
+    /// Maximum number of rays along one branch of the ray tree, the primary ray included (POV-Ray's
+    /// `max_trace_level`): 1 means no reflected or refracted rays.
+    pub max_depth: u32,
+    /// Branches whose weight falls below this are not traced (POV-Ray's `adc_bailout`).
+    pub cutoff: f32,
+    /// Sampler seed.
+    pub seed: u64,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        Self { width: 640, height: 480, samples_per_pixel: 4, max_depth: 8, cutoff: 1.0 / 255.0, seed: 0 }
+    }
+}
+
+/// The camera as a scene states it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CameraDescription {
+    /// Projection reference point.
+    pub position: Vec3,
+    /// Point looked at.
+    pub look_at: Vec3,
+    /// Approximate up direction.
+    pub up: Vec3,
+    /// Field of view in degrees.
+    pub fov_degrees: f32,
+    /// Which image axis the field of view spans.
+    pub fov_axis: FovAxis,
+}
+
+/// Geometry of one object, in object space.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ShapeDescription {
+    /// A sphere.
+    Sphere {
+        /// Centre.
+        center: DVec3,
+        /// Radius (> 0).
+        radius: f64,
+    },
+    /// The plane `p·normal = offset`.
+    Plane {
+        /// Non-zero normal (the outward side).
+        normal: DVec3,
+        /// Distance from the origin along the unit normal.
+        offset: f64,
+    },
+    /// An axis-aligned box between two corners.
+    Box {
+        /// One corner.
+        corner_a: DVec3,
+        /// The opposite corner.
+        corner_b: DVec3,
+    },
+    /// Triangles (a single triangle or a mesh), in object space.
+    Mesh {
+        /// The triangles.
+        triangles: Vec<Triangle>,
+    },
+}
+
+/// One object: a shape, its material and transform.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectDescription {
+    /// Optional name.
+    pub name: Option<String>,
+    /// Geometry.
+    pub shape: ShapeDescription,
+    /// Index into [`SceneDescription::materials`].
+    pub material: usize,
+    /// World-from-object transform.
+    pub transform: Transform,
+    /// Whether it blocks shadow rays.
+    pub casts_shadows: bool,
+}
+
+/// A complete scene, independent of the file format it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneDescription {
+    /// The file it was read from.
+    pub source: PathBuf,
+    /// Camera.
+    pub camera: CameraDescription,
+    /// Render settings.
+    pub settings: RenderSettings,
+    /// Radiance of rays that escape.
+    pub background: Rgb,
+    /// Global ambient light for classic materials.
+    pub ambient_light: Rgb,
+    /// Named materials.
+    pub materials: Vec<(String, Material)>,
+    /// Objects.
+    pub objects: Vec<ObjectDescription>,
+    /// Lights.
+    pub lights: Vec<Light>,
+}

@@ -1,0 +1,88 @@
+//! Scenes: the format-neutral description every front-end produces ([`description`]), the native TOML
+//! front-end ([`toml_format`]) with its OBJ loader ([`obj`]), and the renderable [`Scene`] built from a
+//! description ([`build`]).
+
+pub mod build;
+pub mod description;
+pub mod error;
+pub mod obj;
+pub mod toml_format;
+
+use glam::Vec3;
+
+use crate::accel::Aggregate;
+use crate::camera::Camera;
+use crate::lights::Light;
+use crate::materials::Material;
+use crate::math::Transform;
+use crate::radiance::Rgb;
+
+pub use description::{RenderSettings, SceneDescription};
+pub use error::SceneError;
+
+/// One object of the scene as the integrators see it: what its primitives are made of.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectInstance {
+    /// Name for diagnostics (`sphere #2` when the scene gave none).
+    pub name: String,
+    /// Index into [`Scene::materials`].
+    pub material: u32,
+    /// Whether the object blocks shadow rays.
+    pub casts_shadows: bool,
+    /// The object's transform; textures are evaluated in its object space.
+    pub transform: Transform,
+}
+
+impl ObjectInstance {
+    /// World point to the object space its textures use.
+    #[inline]
+    #[must_use]
+    pub fn texture_point(&self, world_point: Vec3) -> Vec3 {
+        if self.transform.is_identity() { world_point } else { self.transform.point_to_object_f32(world_point) }
+    }
+}
+
+/// A scene ready to render: primitives in an acceleration structure, their objects, materials and lights.
+#[derive(Debug)]
+pub struct Scene {
+    /// All primitives and their BVH.
+    pub aggregate: Aggregate,
+    /// For each primitive, its index into `objects`.
+    pub primitive_objects: Vec<u32>,
+    /// Objects.
+    pub objects: Vec<ObjectInstance>,
+    /// Materials.
+    pub materials: Vec<Material>,
+    /// Material names, parallel to `materials`.
+    pub material_names: Vec<String>,
+    /// Lights.
+    pub lights: Vec<Light>,
+    /// The camera.
+    pub camera: Camera,
+    /// Radiance of rays that hit nothing.
+    pub background: Rgb,
+    /// Global ambient light for classic materials (POV-Ray's `ambient_light`).
+    pub ambient_light: Rgb,
+    /// Render settings.
+    pub settings: RenderSettings,
+    /// Whether some shadow caster lets light through (filtered shadows need the slower shadow query).
+    pub has_transmitting_shadow_casters: bool,
+    /// The file the scene came from.
+    pub source: String,
+}
+
+impl Scene {
+    /// The object a primitive belongs to.
+    #[inline]
+    #[must_use]
+    pub fn object_of(&self, primitive: u32) -> &ObjectInstance {
+        &self.objects[self.primitive_objects[primitive as usize] as usize]
+    }
+
+    /// The material of a primitive.
+    #[inline]
+    #[must_use]
+    pub fn material_of(&self, primitive: u32) -> &Material {
+        &self.materials[self.object_of(primitive).material as usize]
+    }
+}

@@ -1,0 +1,858 @@
+//! The native scene format, TOML. Every value is validated as it is read, so that an unknown key, a wrong
+//! type or an impossible value (negative radius, NaN, zero-length direction) is reported with the file, line
+//! and column where it stands. See README.md ("Scene format") for the full reference.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use glam::{DAffine3, DMat3, DVec3, Vec3};
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
+use serde::Deserialize;
+use toml::Spanned;
+
+use super::description::{CameraDescription, ObjectDescription, RenderSettings, SceneDescription, ShapeDescription};
+use super::error::{line_and_column, SceneError};
+use super::obj;
+use crate::camera::{Camera, FovAxis};
+use crate::lights::{Attenuation, DirectionalLight, Light, PointLight};
+use crate::materials::{
+    ClassicMaterial, Conductor, ConductorFresnel, Dielectric, Interior, InteriorAttenuation, Lambertian, Material,
+    Reflection, SurfaceColor, Texture,
+};
+use crate::math::Transform;
+use crate::radiance::Rgb;
+use crate::shapes::Triangle;
+
+/// Reads and validates a TOML scene file.
+pub fn load_file(path: &Path) -> Result<SceneDescription, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: path.to_owned(), source })?;
+    parse(&text, path)
+}
+
+/// Parses TOML scene text; `path` names the file in errors and anchors relative mesh paths.
+pub fn parse(text: &str, path: &Path) -> Result<SceneDescription, SceneError> {
+    let file: SceneFile = toml::from_str(text).map_err(|error| {
+        let (line, column) = error.span().map_or((1, 1), |span| line_and_column(text, span.start));
+        SceneError::Invalid { path: path.to_owned(), line, column, message: error.message().trim().to_owned() }
+    })?;
+    let context = Context { text, path };
+    file.into_description(&context)
+}
+
+/// Where spans are resolved.
+struct Context<'a> {
+    text: &'a str,
+    path: &'a Path,
+}
+
+impl Context<'_> {
+    fn error<T>(&self, span: std::ops::Range<usize>, message: impl Into<String>) -> Result<T, SceneError> {
+        let (line, column) = line_and_column(self.text, span.start);
+        Err(SceneError::Invalid { path: self.path.to_owned(), line, column, message: message.into() })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Validated scalar and vector values. Each rejects bad input inside `Deserialize`, so the TOML reader attaches
+// the value's position to the error.
+
+/// A finite number.
+#[derive(Clone, Copy, Debug)]
+struct Finite(f32);
+
+/// A finite number > 0.
+#[derive(Clone, Copy, Debug)]
+struct Positive(f32);
+
+/// A finite number ≥ 0.
+#[derive(Clone, Copy, Debug)]
+struct NonNegative(f32);
+
+/// A number in [0, 1].
+#[derive(Clone, Copy, Debug)]
+struct UnitInterval(f32);
+
+/// Three finite numbers.
+#[derive(Clone, Copy, Debug)]
+struct Vector([f32; 3]);
+
+/// Three finite numbers, not all zero.
+#[derive(Clone, Copy, Debug)]
+struct Direction([f32; 3]);
+
+/// A colour: three numbers ≥ 0, or one number for grey.
+#[derive(Clone, Copy, Debug)]
+struct Color([f32; 3]);
+
+/// A scale: one positive number, or three non-zero numbers.
+#[derive(Clone, Copy, Debug)]
+struct ScaleValue([f32; 3]);
+
+fn number_from_f64<E: de::Error>(value: f64) -> Result<f32, E> {
+    if !value.is_finite() {
+        return Err(E::custom(format!("expected a finite number, found {value}")));
+    }
+    let narrowed = value as f32;
+    if !narrowed.is_finite() {
+        return Err(E::custom(format!("number {value} is out of range")));
+    }
+    Ok(narrowed)
+}
+
+struct NumberVisitor;
+
+impl Visitor<'_> for NumberVisitor {
+    type Value = f32;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a number")
+    }
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<f32, E> {
+        number_from_f64(v)
+    }
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<f32, E> {
+        number_from_f64(v as f64)
+    }
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<f32, E> {
+        number_from_f64(v as f64)
+    }
+}
+
+impl<'de> Deserialize<'de> for Finite {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(NumberVisitor).map(Self)
+    }
+}
+
+impl<'de> Deserialize<'de> for Positive {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = d.deserialize_any(NumberVisitor)?;
+        if v > 0.0 { Ok(Self(v)) } else { Err(de::Error::custom(format!("expected a positive number, found {v}"))) }
+    }
+}
+
+impl<'de> Deserialize<'de> for NonNegative {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = d.deserialize_any(NumberVisitor)?;
+        if v >= 0.0 { Ok(Self(v)) } else { Err(de::Error::custom(format!("expected a number ≥ 0, found {v}"))) }
+    }
+}
+
+impl<'de> Deserialize<'de> for UnitInterval {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = d.deserialize_any(NumberVisitor)?;
+        if (0.0..=1.0).contains(&v) {
+            Ok(Self(v))
+        } else {
+            Err(de::Error::custom(format!("expected a number between 0 and 1, found {v}")))
+        }
+    }
+}
+
+/// Reads either one number (when `allow_scalar`) or an array of exactly three.
+struct TripleVisitor {
+    allow_scalar: bool,
+    what: &'static str,
+}
+
+impl<'de> Visitor<'de> for TripleVisitor {
+    type Value = [f32; 3];
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(self.what)
+    }
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<[f32; 3], E> {
+        if !self.allow_scalar {
+            return Err(E::invalid_type(de::Unexpected::Float(v), &self));
+        }
+        let x = number_from_f64(v)?;
+        Ok([x, x, x])
+    }
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<[f32; 3], E> {
+        if !self.allow_scalar {
+            return Err(E::invalid_type(de::Unexpected::Signed(v), &self));
+        }
+        self.visit_f64(v as f64)
+    }
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<[f32; 3], E> {
+        self.visit_i64(v as i64)
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<[f32; 3], A::Error> {
+        let mut values = [0.0f32; 3];
+        for (i, value) in values.iter_mut().enumerate() {
+            let Some(Finite(x)) = seq.next_element::<Finite>()? else {
+                return Err(de::Error::invalid_length(i, &self));
+            };
+            *value = x;
+        }
+        if seq.next_element::<de::IgnoredAny>()?.is_some() {
+            return Err(de::Error::custom(format!("too many components: expected {}", self.what)));
+        }
+        Ok(values)
+    }
+}
+
+impl<'de> Deserialize<'de> for Vector {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(TripleVisitor { allow_scalar: false, what: "an array of 3 numbers [x, y, z]" }).map(Self)
+    }
+}
+
+impl<'de> Deserialize<'de> for Direction {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = d.deserialize_any(TripleVisitor { allow_scalar: false, what: "a direction [x, y, z]" })?;
+        if v.iter().all(|&c| c == 0.0) {
+            return Err(de::Error::custom("expected a non-zero direction, found [0, 0, 0]"));
+        }
+        Ok(Self(v))
+    }
+}
+
+impl<'de> Deserialize<'de> for Color {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = d.deserialize_any(TripleVisitor { allow_scalar: true, what: "a colour: [r, g, b] or one number" })?;
+        if v.iter().any(|&c| c < 0.0) {
+            return Err(de::Error::custom(format!("colour components must be ≥ 0, found {v:?}")));
+        }
+        Ok(Self(v))
+    }
+}
+
+impl<'de> Deserialize<'de> for ScaleValue {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = d.deserialize_any(TripleVisitor { allow_scalar: true, what: "a scale: one number or [x, y, z]" })?;
+        if v.iter().any(|&c| c == 0.0) {
+            return Err(de::Error::custom(format!("a scale factor of 0 collapses the object, found {v:?}")));
+        }
+        Ok(Self(v))
+    }
+}
+
+impl Vector {
+    fn vec3(self) -> Vec3 {
+        Vec3::from_array(self.0)
+    }
+    fn dvec3(self) -> DVec3 {
+        self.vec3().as_dvec3()
+    }
+}
+
+impl Direction {
+    fn vec3(self) -> Vec3 {
+        Vec3::from_array(self.0)
+    }
+}
+
+impl Color {
+    fn rgb(self) -> Rgb {
+        Rgb::from_array(self.0)
+    }
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The file's structure.
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    camera: Spanned<CameraSection>,
+    #[serde(default)]
+    render: RenderSection,
+    background: Option<Color>,
+    ambient_light: Option<Color>,
+    #[serde(default)]
+    material: BTreeMap<String, MaterialEntry>,
+    #[serde(default)]
+    sphere: Vec<Spanned<SphereEntry>>,
+    #[serde(default)]
+    plane: Vec<Spanned<PlaneEntry>>,
+    #[serde(default, rename = "box")]
+    boxes: Vec<Spanned<BoxEntry>>,
+    #[serde(default)]
+    triangle: Vec<Spanned<TriangleEntry>>,
+    #[serde(default)]
+    mesh: Vec<Spanned<MeshEntry>>,
+    #[serde(default)]
+    point_light: Vec<PointLightEntry>,
+    #[serde(default)]
+    directional_light: Vec<DirectionalLightEntry>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraSection {
+    position: Vector,
+    look_at: Spanned<Vector>,
+    #[serde(default = "default_up")]
+    up: Spanned<Direction>,
+    #[serde(default = "default_fov")]
+    fov: Positive,
+    #[serde(default)]
+    fov_axis: FovAxisName,
+    #[serde(default = "default_width")]
+    width: Spanned<u32>,
+    #[serde(default = "default_height")]
+    height: Spanned<u32>,
+}
+
+fn default_up() -> Spanned<Direction> {
+    Spanned::new(0..0, Direction([0.0, 1.0, 0.0]))
+}
+fn default_fov() -> Positive {
+    Positive(45.0)
+}
+fn default_width() -> Spanned<u32> {
+    Spanned::new(0..0, RenderSettings::default().width)
+}
+fn default_height() -> Spanned<u32> {
+    Spanned::new(0..0, RenderSettings::default().height)
+}
+
+#[derive(Deserialize, Default, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+enum FovAxisName {
+    #[default]
+    Vertical,
+    Horizontal,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RenderSection {
+    spp: Option<Spanned<u32>>,
+    max_depth: Option<Spanned<u32>>,
+    cutoff: Option<NonNegative>,
+    seed: Option<u64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+enum MaterialEntry {
+    Classic(Box<ClassicEntry>),
+    Lambertian(LambertianEntry),
+    Mirror(MirrorEntry),
+    Conductor(ConductorEntry),
+    Dielectric(DielectricEntry),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PigmentEntry {
+    color: Option<Color>,
+    checker: Option<CheckerEntry>,
+    #[serde(default)]
+    filter: Option<UnitInterval>,
+    #[serde(default)]
+    transmit: Option<UnitInterval>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CheckerEntry {
+    even: Color,
+    odd: Color,
+    #[serde(default)]
+    transform: Vec<TransformStep>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ReflectionEntry {
+    #[serde(default)]
+    min: Option<Color>,
+    max: Color,
+    #[serde(default)]
+    fresnel: bool,
+    #[serde(default)]
+    falloff: Option<Positive>,
+    #[serde(default)]
+    exponent: Option<Positive>,
+    #[serde(default)]
+    metallic: Option<NonNegative>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InteriorEntry {
+    #[serde(default)]
+    ior: Option<Positive>,
+    #[serde(default)]
+    fade_distance: Option<Positive>,
+    #[serde(default)]
+    fade_power: Option<Positive>,
+    #[serde(default)]
+    fade_color: Option<Color>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ClassicEntry {
+    pigment: Spanned<PigmentEntry>,
+    ambient: Option<Color>,
+    emission: Option<Color>,
+    diffuse: Option<NonNegative>,
+    brilliance: Option<Positive>,
+    phong: Option<NonNegative>,
+    phong_size: Option<Positive>,
+    specular: Option<NonNegative>,
+    roughness: Option<Positive>,
+    metallic: Option<NonNegative>,
+    reflection: Option<ReflectionEntry>,
+    #[serde(default)]
+    conserve_energy: bool,
+    interior: Option<InteriorEntry>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LambertianEntry {
+    albedo: Spanned<PigmentEntry>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MirrorEntry {
+    #[serde(default)]
+    reflectance: Option<Color>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ConductorEntry {
+    eta: Color,
+    k: Color,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DielectricEntry {
+    ior: Positive,
+    #[serde(default)]
+    absorption: Option<Color>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+enum TransformStep {
+    Translate(Vector),
+    Rotate(Vector),
+    Scale(ScaleValue),
+    Matrix([Finite; 12]),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SphereEntry {
+    center: Vector,
+    radius: Positive,
+    material: Spanned<String>,
+    name: Option<String>,
+    #[serde(default = "no_transform")]
+    transform: Spanned<Vec<TransformStep>>,
+    #[serde(default = "yes")]
+    shadows: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlaneEntry {
+    normal: Direction,
+    #[serde(default)]
+    offset: Option<Finite>,
+    material: Spanned<String>,
+    name: Option<String>,
+    #[serde(default = "no_transform")]
+    transform: Spanned<Vec<TransformStep>>,
+    #[serde(default = "yes")]
+    shadows: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BoxEntry {
+    min: Vector,
+    max: Vector,
+    material: Spanned<String>,
+    name: Option<String>,
+    #[serde(default = "no_transform")]
+    transform: Spanned<Vec<TransformStep>>,
+    #[serde(default = "yes")]
+    shadows: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TriangleEntry {
+    vertices: [Vector; 3],
+    normals: Option<[Direction; 3]>,
+    material: Spanned<String>,
+    name: Option<String>,
+    #[serde(default = "no_transform")]
+    transform: Spanned<Vec<TransformStep>>,
+    #[serde(default = "yes")]
+    shadows: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MeshEntry {
+    file: Spanned<String>,
+    #[serde(default = "yes")]
+    smooth: bool,
+    material: Spanned<String>,
+    name: Option<String>,
+    #[serde(default = "no_transform")]
+    transform: Spanned<Vec<TransformStep>>,
+    #[serde(default = "yes")]
+    shadows: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PointLightEntry {
+    position: Vector,
+    #[serde(default = "white")]
+    color: Color,
+    #[serde(default = "one")]
+    intensity: NonNegative,
+    #[serde(default)]
+    attenuation: Option<Spanned<[NonNegative; 3]>>,
+    #[serde(default = "yes")]
+    shadows: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DirectionalLightEntry {
+    direction: Direction,
+    #[serde(default = "white")]
+    color: Color,
+    #[serde(default = "one")]
+    intensity: NonNegative,
+    #[serde(default = "yes")]
+    shadows: bool,
+}
+
+fn no_transform() -> Spanned<Vec<TransformStep>> {
+    Spanned::new(0..0, Vec::new())
+}
+fn yes() -> bool {
+    true
+}
+fn white() -> Color {
+    Color([1.0; 3])
+}
+fn one() -> NonNegative {
+    NonNegative(1.0)
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Conversion to the format-neutral description, with the checks that need more than one value.
+
+impl SceneFile {
+    fn into_description(self, context: &Context) -> Result<SceneDescription, SceneError> {
+        let camera_span = self.camera.span();
+        let camera = self.camera.into_inner();
+        let mut settings = RenderSettings::default();
+        for (value, target, name) in [(&camera.width, &mut settings.width, "width"), (&camera.height, &mut settings.height, "height")] {
+            if *value.get_ref() == 0 {
+                return context.error(value.span(), format!("camera {name} must be at least 1 pixel"));
+            }
+            *target = *value.get_ref();
+        }
+        if let Some(spp) = &self.render.spp {
+            if *spp.get_ref() == 0 {
+                return context.error(spp.span(), "spp must be at least 1");
+            }
+            settings.samples_per_pixel = *spp.get_ref();
+        }
+        if let Some(depth) = &self.render.max_depth {
+            if *depth.get_ref() == 0 {
+                return context.error(depth.span(), "max_depth must be at least 1 (the primary ray)");
+            }
+            settings.max_depth = *depth.get_ref();
+        }
+        if let Some(cutoff) = self.render.cutoff {
+            settings.cutoff = cutoff.0;
+        }
+        if let Some(seed) = self.render.seed {
+            settings.seed = seed;
+        }
+        let camera_description = CameraDescription {
+            position: camera.position.vec3(),
+            look_at: camera.look_at.get_ref().vec3(),
+            up: camera.up.get_ref().vec3(),
+            fov_degrees: camera.fov.0,
+            fov_axis: match camera.fov_axis {
+                FovAxisName::Vertical => FovAxis::Vertical,
+                FovAxisName::Horizontal => FovAxis::Horizontal,
+            },
+        };
+        if camera_description.position == camera_description.look_at {
+            return context.error(camera.look_at.span(), "look_at must differ from the camera position");
+        }
+        if !(camera_description.fov_degrees < 180.0) {
+            return context.error(camera_span, format!("fov must be below 180 degrees, found {}", camera_description.fov_degrees));
+        }
+        let camera_check = Camera::look_at(
+            camera_description.position,
+            camera_description.look_at,
+            camera_description.up,
+            camera_description.fov_degrees,
+            camera_description.fov_axis,
+            settings.width,
+            settings.height,
+        );
+        if camera_check.is_none() {
+            let span = if camera.up.span().is_empty() { camera_span } else { camera.up.span() };
+            return context.error(span, "camera up direction must not be parallel to the viewing direction");
+        }
+
+        let mut materials = Vec::new();
+        let mut material_index = BTreeMap::new();
+        for (name, entry) in self.material {
+            material_index.insert(name.clone(), materials.len());
+            materials.push((name, entry.into_material(context)?));
+        }
+        let resolve_material = |name: &Spanned<String>| -> Result<usize, SceneError> {
+            match material_index.get(name.get_ref()) {
+                Some(&index) => Ok(index),
+                None => {
+                    let known: Vec<&str> = material_index.keys().map(String::as_str).collect();
+                    context.error(
+                        name.span(),
+                        format!("unknown material '{}' (defined: {})", name.get_ref(), if known.is_empty() { "none".to_owned() } else { known.join(", ") }),
+                    )
+                }
+            }
+        };
+        let mut objects = Vec::new();
+        let mut push = |name: Option<String>, shape, material: &Spanned<String>, transform: &Spanned<Vec<TransformStep>>, shadows| -> Result<(), SceneError> {
+            objects.push(ObjectDescription {
+                name,
+                shape,
+                material: resolve_material(material)?,
+                transform: build_transform(transform.get_ref()).map_or_else(|| context.error(transform.span(), "transform is singular (not invertible)"), Ok)?,
+                casts_shadows: shadows,
+            });
+            Ok(())
+        };
+        for entry in self.sphere {
+            let e = entry.into_inner();
+            push(e.name, ShapeDescription::Sphere { center: e.center.dvec3(), radius: f64::from(e.radius.0) }, &e.material, &e.transform, e.shadows)?;
+        }
+        for entry in self.plane {
+            let e = entry.into_inner();
+            let shape = ShapeDescription::Plane { normal: e.normal.vec3().as_dvec3(), offset: f64::from(e.offset.map_or(0.0, |o| o.0)) };
+            push(e.name, shape, &e.material, &e.transform, e.shadows)?;
+        }
+        for entry in self.boxes {
+            let span = entry.span();
+            let e = entry.into_inner();
+            let (a, b) = (e.min.dvec3(), e.max.dvec3());
+            if a.cmpge(b).any() {
+                return context.error(span, format!("box min {:?} must be below max {:?} on every axis", e.min.0, e.max.0));
+            }
+            push(e.name, ShapeDescription::Box { corner_a: a, corner_b: b }, &e.material, &e.transform, e.shadows)?;
+        }
+        for entry in self.triangle {
+            let span = entry.span();
+            let e = entry.into_inner();
+            let triangle = Triangle {
+                vertices: e.vertices.map(Vector::vec3),
+                normals: e.normals.map(|n| n.map(|d| d.vec3().normalize())),
+                uvs: None,
+            };
+            if triangle.is_degenerate() {
+                return context.error(span, "triangle is degenerate: its vertices are collinear");
+            }
+            push(e.name, ShapeDescription::Mesh { triangles: vec![triangle] }, &e.material, &e.transform, e.shadows)?;
+        }
+        for entry in self.mesh {
+            let e = entry.into_inner();
+            let file = resolve_relative(context.path, e.file.get_ref());
+            let mut triangles = match obj::load_file(&file) {
+                Ok(mesh) => mesh,
+                Err(SceneError::Io { source, .. }) => {
+                    return context.error(e.file.span(), format!("cannot read mesh file {}: {source}", file.display()));
+                }
+                Err(other) => return Err(other),
+            };
+            if !e.smooth {
+                triangles.iter_mut().for_each(|t| t.normals = None);
+            }
+            if triangles.is_empty() {
+                return context.error(e.file.span(), format!("mesh file {} holds no triangles", file.display()));
+            }
+            let name = e.name.or_else(|| Some(e.file.get_ref().clone()));
+            push(name, ShapeDescription::Mesh { triangles }, &e.material, &e.transform, e.shadows)?;
+        }
+
+        let mut lights = Vec::new();
+        for light in self.point_light {
+            let attenuation = match &light.attenuation {
+                Some(a) => {
+                    let values = a.get_ref().map(|v| v.0);
+                    if values.iter().all(|&v| v == 0.0) {
+                        return context.error(a.span(), "attenuation [0, 0, 0] divides by zero: at least one coefficient must be positive");
+                    }
+                    Attenuation(values)
+                }
+                None => Attenuation::INVERSE_SQUARE,
+            };
+            lights.push(Light::Point(PointLight {
+                position: light.position.vec3(),
+                intensity: light.color.rgb() * light.intensity.0,
+                attenuation,
+                casts_shadows: light.shadows,
+            }));
+        }
+        for light in self.directional_light {
+            lights.push(Light::Directional(DirectionalLight {
+                direction: light.direction.vec3().normalize(),
+                irradiance: light.color.rgb() * light.intensity.0,
+                casts_shadows: light.shadows,
+            }));
+        }
+        Ok(SceneDescription {
+            source: context.path.to_owned(),
+            camera: camera_description,
+            settings,
+            background: self.background.map_or(Rgb::BLACK, Color::rgb),
+            ambient_light: self.ambient_light.map_or(Rgb::WHITE, Color::rgb),
+            materials,
+            objects,
+            lights,
+        })
+    }
+}
+
+fn resolve_relative(scene_path: &Path, file: &str) -> PathBuf {
+    let file = Path::new(file);
+    if file.is_absolute() {
+        return file.to_owned();
+    }
+    scene_path.parent().map_or_else(|| file.to_owned(), |dir| dir.join(file))
+}
+
+/// Composes transform steps in the order listed: the first step is applied to the object first.
+fn build_transform(steps: &[TransformStep]) -> Option<Transform> {
+    let mut world_from_object = DAffine3::IDENTITY;
+    for step in steps {
+        let next = match step {
+            TransformStep::Translate(v) => DAffine3::from_translation(v.dvec3()),
+            // Degrees about x, then y, then z.
+            TransformStep::Rotate(v) => {
+                let r = v.dvec3();
+                DAffine3::from_rotation_z(r.z.to_radians())
+                    * DAffine3::from_rotation_y(r.y.to_radians())
+                    * DAffine3::from_rotation_x(r.x.to_radians())
+            }
+            TransformStep::Scale(s) => DAffine3::from_scale(Vec3::from_array(s.0).as_dvec3()),
+            // Row-major 3×4: [m00 m01 m02 t0  m10 m11 m12 t1  m20 m21 m22 t2].
+            TransformStep::Matrix(m) => {
+                let m: Vec<f64> = m.iter().map(|v| f64::from(v.0)).collect();
+                DAffine3::from_mat3_translation(
+                    DMat3::from_cols(DVec3::new(m[0], m[4], m[8]), DVec3::new(m[1], m[5], m[9]), DVec3::new(m[2], m[6], m[10])),
+                    DVec3::new(m[3], m[7], m[11]),
+                )
+            }
+        };
+        world_from_object = next * world_from_object;
+    }
+    Transform::from_world_from_object(world_from_object)
+}
+
+impl PigmentEntry {
+    fn into_texture(self, span: std::ops::Range<usize>, context: &Context) -> Result<Texture, SceneError> {
+        let filter = self.filter.map_or(0.0, |f| f.0);
+        let transmit = self.transmit.map_or(0.0, |t| t.0);
+        if filter + transmit > 1.0 {
+            return context.error(span, format!("filter + transmit must not exceed 1, found {}", filter + transmit));
+        }
+        let surface = |c: Color| SurfaceColor { rgb: c.rgb(), filter, transmit };
+        match (self.color, self.checker) {
+            (Some(color), None) => Ok(Texture::Solid(surface(color))),
+            (None, Some(checker)) => {
+                let pattern = build_transform(&checker.transform)
+                    .map_or_else(|| context.error(span.clone(), "checker transform is singular"), Ok)?;
+                Ok(Texture::Checker {
+                    even: surface(checker.even),
+                    odd: surface(checker.odd),
+                    pattern_from_object: Transform {
+                        world_from_object: pattern.object_from_world,
+                        object_from_world: pattern.world_from_object,
+                    },
+                })
+            }
+            (Some(_), Some(_)) => context.error(span, "give either color or checker, not both"),
+            (None, None) => context.error(span, "expected color = [r, g, b] or checker = { even, odd }"),
+        }
+    }
+}
+
+impl MaterialEntry {
+    fn into_material(self, context: &Context) -> Result<Material, SceneError> {
+        Ok(match self {
+            Self::Classic(c) => {
+                let span = c.pigment.span();
+                let defaults = ClassicMaterial::default();
+                let interior = match c.interior {
+                    None => Interior::default(),
+                    Some(i) => Interior {
+                        ior: i.ior.map_or(1.0, |v| v.0),
+                        attenuation: match i.fade_distance {
+                            None => InteriorAttenuation::None,
+                            Some(distance) => ClassicMaterial::fade_attenuation(
+                                distance.0,
+                                i.fade_power.map_or(2.0, |p| p.0),
+                                i.fade_color.map_or(Rgb::BLACK, Color::rgb),
+                            ),
+                        },
+                    },
+                };
+                Material::Classic(ClassicMaterial {
+                    pigment: c.pigment.into_inner().into_texture(span, context)?,
+                    ambient: c.ambient.map_or(defaults.ambient, Color::rgb),
+                    emission: c.emission.map_or(defaults.emission, Color::rgb),
+                    diffuse: c.diffuse.map_or(defaults.diffuse, |v| v.0),
+                    brilliance: c.brilliance.map_or(defaults.brilliance, |v| v.0),
+                    phong: c.phong.map_or(defaults.phong, |v| v.0),
+                    phong_size: c.phong_size.map_or(defaults.phong_size, |v| v.0),
+                    specular: c.specular.map_or(defaults.specular, |v| v.0),
+                    roughness: c.roughness.map_or(defaults.roughness, |v| v.0),
+                    metallic: c.metallic.map_or(defaults.metallic, |v| v.0),
+                    reflection: match c.reflection {
+                        None => defaults.reflection,
+                        Some(r) => Reflection {
+                            min: r.min.map_or(r.max.rgb(), Color::rgb),
+                            max: r.max.rgb(),
+                            fresnel: r.fresnel,
+                            falloff: r.falloff.map_or(1.0, |v| v.0),
+                            exponent: r.exponent.map_or(1.0, |v| v.0),
+                            metallic: r.metallic.map_or(0.0, |v| v.0),
+                        },
+                    },
+                    conserve_energy: c.conserve_energy,
+                    interior,
+                })
+            }
+            Self::Lambertian(l) => {
+                let span = l.albedo.span();
+                Material::Lambertian(Lambertian { albedo: l.albedo.into_inner().into_texture(span, context)? })
+            }
+            Self::Mirror(m) => Material::Conductor(Conductor {
+                fresnel: ConductorFresnel::Constant(m.reflectance.map_or(Rgb::WHITE, Color::rgb)),
+            }),
+            Self::Conductor(c) => Material::Conductor(Conductor { fresnel: ConductorFresnel::Complex { eta: c.eta.rgb(), k: c.k.rgb() } }),
+            Self::Dielectric(d) => Material::Dielectric(Dielectric {
+                interior: Interior {
+                    ior: d.ior.0,
+                    attenuation: match d.absorption {
+                        None => InteriorAttenuation::None,
+                        Some(a) => InteriorAttenuation::Exponential { coefficient: a.rgb() },
+                    },
+                },
+            }),
+        })
+    }
+}

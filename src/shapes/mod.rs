@@ -1,0 +1,109 @@
+//! Geometric primitives, dispatched by a plain `enum` in the hot loop.
+//!
+//! Every shape answers two questions: [`Shape::intersect`] (is there a hit closer than `t_max`, cheaply) and
+//! [`Shape::surface`] (the full differential geometry of the accepted closest hit, with a bound on the rounding
+//! error of the hit point that secondary rays use to leave the surface robustly). Quadrics, planes and boxes
+//! solve in double precision; triangles use the watertight single-precision test of Woop et al. with a
+//! conservative bound on `t`.
+
+pub mod cuboid;
+pub mod plane;
+pub mod sphere;
+pub mod triangle;
+
+use glam::{Vec2, Vec3};
+
+use crate::math::{Bounds3, Ray};
+
+pub use cuboid::Cuboid;
+pub use plane::Plane;
+pub use sphere::Sphere;
+pub use triangle::Triangle;
+
+/// A candidate hit found by [`Shape::intersect`]; only the closest one is turned into a [`SurfaceHit`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Candidate {
+    /// Ray parameter, rounded to `f32`, used to order candidates.
+    pub t: f32,
+    /// The same parameter as computed (double precision for the analytic shapes).
+    pub t_precise: f64,
+    /// Shape-specific payload (barycentrics for triangles, face for boxes).
+    pub payload: [f32; 2],
+}
+
+/// The local geometry at a ray–surface hit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceHit {
+    /// Distance along the (unit) ray direction.
+    pub t: f32,
+    /// Hit point, world space.
+    pub point: Vec3,
+    /// Per-component bound on the absolute rounding error of `point`.
+    pub point_error: Vec3,
+    /// Unit geometric normal in the shape's outward orientation, world space.
+    pub geometric_normal: Vec3,
+    /// Unit shading normal (interpolated for smooth triangles), same hemisphere as `geometric_normal`.
+    pub shading_normal: Vec3,
+    /// Surface parameterisation.
+    pub uv: Vec2,
+}
+
+/// Every kind of primitive prism intersects.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// A sphere or, under a non-uniform transform, an ellipsoid.
+    Sphere(Sphere),
+    /// An infinite plane.
+    Plane(Plane),
+    /// A box, axis-aligned in its object space.
+    Cuboid(Cuboid),
+    /// One triangle (of a mesh or on its own).
+    Triangle(Triangle),
+}
+
+impl Shape {
+    /// World-space bounds; `None` for unbounded shapes (planes), which the BVH keeps aside.
+    #[must_use]
+    pub fn bounds(&self) -> Option<Bounds3> {
+        match self {
+            Self::Sphere(s) => Some(s.bounds()),
+            Self::Plane(_) => None,
+            Self::Cuboid(c) => Some(c.bounds()),
+            Self::Triangle(t) => Some(t.bounds()),
+        }
+    }
+
+    /// The nearest hit with `0 < t < t_max`, if any.
+    #[inline]
+    #[must_use]
+    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Candidate> {
+        match self {
+            Self::Sphere(s) => s.intersect(ray, t_max),
+            Self::Plane(p) => p.intersect(ray, t_max),
+            Self::Cuboid(c) => c.intersect(ray, t_max),
+            Self::Triangle(t) => t.intersect(ray, t_max),
+        }
+    }
+
+    /// Full surface geometry of a candidate returned by [`Shape::intersect`] for the same ray.
+    #[must_use]
+    pub fn surface(&self, ray: &Ray, candidate: &Candidate) -> SurfaceHit {
+        match self {
+            Self::Sphere(s) => s.surface(ray, candidate),
+            Self::Plane(p) => p.surface(ray, candidate),
+            Self::Cuboid(c) => c.surface(ray, candidate),
+            Self::Triangle(t) => t.surface(ray, candidate),
+        }
+    }
+
+    /// Short name of the shape kind, for diagnostics.
+    #[must_use]
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Self::Sphere(_) => "sphere",
+            Self::Plane(_) => "plane",
+            Self::Cuboid(_) => "box",
+            Self::Triangle(_) => "triangle",
+        }
+    }
+}

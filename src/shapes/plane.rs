@@ -1,0 +1,96 @@
+//! Infinite planes, intersected in double precision.
+
+use glam::{DVec3, Vec2};
+
+use super::{Candidate, SurfaceHit};
+use crate::math::error_bounds::rounding_error;
+use crate::math::{Ray, Transform};
+
+/// The plane `{p : p·normal = offset}`, with `normal` the outward side.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plane {
+    /// Unit normal, world space.
+    pub normal: DVec3,
+    /// Signed distance of the plane from the origin along `normal`.
+    pub offset: f64,
+    /// Two unit tangents spanning the plane, for surface coordinates.
+    tangents: [DVec3; 2],
+}
+
+impl Plane {
+    /// The object-space plane `p·normal = offset` mapped to world space by `transform`.
+    ///
+    /// `normal` must be non-zero (the scene loader validates it).
+    #[must_use]
+    pub fn new(normal: DVec3, offset: f64, transform: &Transform) -> Self {
+        let normal_object = normal.normalize();
+        let point = transform.point_to_world(normal_object * offset);
+        let normal = transform.normal_to_world(normal_object);
+        let (t0, t1) = normal.any_orthonormal_pair();
+        Self { normal, offset: point.dot(normal), tangents: [t0, t1] }
+    }
+
+    /// Nearest hit with `0 < t < t_max`.
+    #[inline]
+    #[must_use]
+    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Candidate> {
+        let denominator = ray.direction.as_dvec3().dot(self.normal);
+        if denominator == 0.0 {
+            return None;
+        }
+        let t = (self.offset - ray.origin.as_dvec3().dot(self.normal)) / denominator;
+        let t_rounded = t as f32;
+        if !(t > 0.0 && t < f64::from(t_max)) || t_rounded <= 0.0 {
+            return None;
+        }
+        Some(Candidate { t: t_rounded, t_precise: t, payload: [0.0; 2] })
+    }
+
+    /// Surface geometry; the point is projected back onto the plane.
+    #[must_use]
+    pub fn surface(&self, ray: &Ray, candidate: &Candidate) -> SurfaceHit {
+        let mut point = ray.origin.as_dvec3() + candidate.t_precise * ray.direction.as_dvec3();
+        point -= self.normal * (point.dot(self.normal) - self.offset);
+        let point_f32 = point.as_vec3();
+        let normal = self.normal.as_vec3();
+        SurfaceHit {
+            t: candidate.t,
+            point: point_f32,
+            point_error: rounding_error(point_f32),
+            geometric_normal: normal,
+            shading_normal: normal,
+            uv: Vec2::new(point.dot(self.tangents[0]) as f32, point.dot(self.tangents[1]) as f32),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    #[test]
+    fn hit_from_above_and_parallel_miss() {
+        let plane = Plane::new(DVec3::Y, 0.0, &Transform::IDENTITY);
+        let ray = Ray::new(Vec3::new(0.0, 2.0, 0.0), -Vec3::Y);
+        let c = plane.intersect(&ray, f32::INFINITY).expect("hit");
+        assert_eq!(c.t, 2.0);
+        let hit = plane.surface(&ray, &c);
+        assert_eq!(hit.point.y, 0.0);
+        assert!(plane.intersect(&Ray::new(Vec3::new(0.0, 2.0, 0.0), Vec3::X), f32::INFINITY).is_none());
+    }
+
+    #[test]
+    fn grazing_shadow_rays_do_not_rehit_the_plane() {
+        let plane = Plane::new(DVec3::Y, 0.0, &Transform::IDENTITY);
+        for k in 0..200 {
+            let x = 1000.0 * k as f32;
+            let ray = Ray::new(Vec3::new(x, 10.0, 3.0), Vec3::new(0.3, -1.0, 0.2).normalize());
+            let c = plane.intersect(&ray, f32::INFINITY).expect("hit");
+            let hit = plane.surface(&ray, &c);
+            let grazing = Vec3::new(1.0, 1e-4, 0.0).normalize();
+            let spawned = Ray::spawn(hit.point, hit.point_error, hit.geometric_normal, grazing);
+            assert!(plane.intersect(&spawned, f32::INFINITY).is_none());
+        }
+    }
+}

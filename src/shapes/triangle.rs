@@ -1,0 +1,223 @@
+//! Triangles, with the watertight intersection of Woop, Benthin and Wald (JCGT 2013) as pbrt-v4 presents it:
+//! no ray passes between two triangles that share an edge or a vertex.
+
+use glam::{DVec3, Vec2, Vec3};
+
+use super::{Candidate, SurfaceHit};
+use crate::math::error_bounds::gamma;
+use crate::math::{Bounds3, Ray};
+
+/// A triangle in world space with optional per-vertex shading normals and texture coordinates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Triangle {
+    /// Vertices, counter-clockwise seen from the side the geometric normal points to.
+    pub vertices: [Vec3; 3],
+    /// Per-vertex unit shading normals (smooth triangles).
+    pub normals: Option<[Vec3; 3]>,
+    /// Per-vertex texture coordinates.
+    pub uvs: Option<[Vec2; 3]>,
+}
+
+impl Triangle {
+    /// Whether the vertices span a non-zero area (degenerate triangles are dropped at load time).
+    #[must_use]
+    pub fn is_degenerate(&self) -> bool {
+        let [p0, p1, p2] = self.vertices;
+        let cross = (p1 - p0).as_dvec3().cross((p2 - p0).as_dvec3());
+        !(cross.length_squared() > 0.0) || !cross.is_finite()
+    }
+
+    /// World-space bounds.
+    #[must_use]
+    pub fn bounds(&self) -> Bounds3 {
+        let [p0, p1, p2] = self.vertices;
+        Bounds3::from_corners(p0, p1).with_point(p2)
+    }
+
+    /// Watertight hit test; the payload holds barycentrics `(b1, b2)`.
+    #[inline]
+    #[must_use]
+    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Candidate> {
+        let [p0, p1, p2] = self.vertices;
+        // Translate the vertices to the ray origin.
+        let mut p0t = p0 - ray.origin;
+        let mut p1t = p1 - ray.origin;
+        let mut p2t = p2 - ray.origin;
+        // Permute so that the ray's dominant axis becomes z.
+        let d_abs = ray.direction.abs();
+        let kz = if d_abs.x > d_abs.y { if d_abs.x > d_abs.z { 0 } else { 2 } } else if d_abs.y > d_abs.z { 1 } else { 2 };
+        let kx = if kz == 2 { 0 } else { kz + 1 };
+        let ky = if kx == 2 { 0 } else { kx + 1 };
+        let permute = |v: Vec3| Vec3::new(v[kx], v[ky], v[kz]);
+        let d = permute(ray.direction);
+        p0t = permute(p0t);
+        p1t = permute(p1t);
+        p2t = permute(p2t);
+        // Shear so that the ray runs along +z.
+        let shear_x = -d.x / d.z;
+        let shear_y = -d.y / d.z;
+        let shear_z = 1.0 / d.z;
+        p0t.x += shear_x * p0t.z;
+        p0t.y += shear_y * p0t.z;
+        p1t.x += shear_x * p1t.z;
+        p1t.y += shear_y * p1t.z;
+        p2t.x += shear_x * p2t.z;
+        p2t.y += shear_y * p2t.z;
+        // Edge functions; recomputed in double precision when one is exactly zero (the ray meets an edge).
+        let mut e0 = difference_of_products(p1t.x, p2t.y, p1t.y, p2t.x);
+        let mut e1 = difference_of_products(p2t.x, p0t.y, p2t.y, p0t.x);
+        let mut e2 = difference_of_products(p0t.x, p1t.y, p0t.y, p1t.x);
+        if e0 == 0.0 || e1 == 0.0 || e2 == 0.0 {
+            let wide = |a: f32, b: f32, c: f32, d: f32| (f64::from(a) * f64::from(b) - f64::from(c) * f64::from(d)) as f32;
+            e0 = wide(p1t.x, p2t.y, p1t.y, p2t.x);
+            e1 = wide(p2t.x, p0t.y, p2t.y, p0t.x);
+            e2 = wide(p0t.x, p1t.y, p0t.y, p1t.x);
+        }
+        if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+            return None;
+        }
+        let determinant = e0 + e1 + e2;
+        if determinant == 0.0 {
+            return None;
+        }
+        // Scaled hit distance, compared against t_max without dividing.
+        p0t.z *= shear_z;
+        p1t.z *= shear_z;
+        p2t.z *= shear_z;
+        let t_scaled = e0 * p0t.z + e1 * p1t.z + e2 * p2t.z;
+        if determinant < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * determinant) {
+            return None;
+        }
+        if determinant > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * determinant) {
+            return None;
+        }
+        let inverse_determinant = 1.0 / determinant;
+        let b1 = e1 * inverse_determinant;
+        let b2 = e2 * inverse_determinant;
+        let t = t_scaled * inverse_determinant;
+        // Conservative bound on the error of t; reject hits that might lie behind the origin (pbrt-v4 §6.8.5).
+        let max_z = Vec3::new(p0t.z, p1t.z, p2t.z).abs().max_element();
+        let delta_z = gamma(3) * max_z;
+        let max_x = Vec3::new(p0t.x, p1t.x, p2t.x).abs().max_element();
+        let max_y = Vec3::new(p0t.y, p1t.y, p2t.y).abs().max_element();
+        let delta_x = gamma(5) * (max_x + max_z);
+        let delta_y = gamma(5) * (max_y + max_z);
+        let delta_e = 2.0 * (gamma(2) * max_x * max_y + delta_y * max_x + delta_x * max_y);
+        let max_e = Vec3::new(e0, e1, e2).abs().max_element();
+        let delta_t =
+            3.0 * (gamma(3) * max_e * max_z + delta_e * max_z + delta_z * max_e) * inverse_determinant.abs();
+        if t <= delta_t || !t.is_finite() {
+            return None;
+        }
+        Some(Candidate { t, t_precise: f64::from(t), payload: [b1, b2] })
+    }
+
+    /// Surface geometry: the point from barycentrics, with pbrt's γ₇ error bound.
+    #[must_use]
+    pub fn surface(&self, _ray: &Ray, candidate: &Candidate) -> SurfaceHit {
+        let [p0, p1, p2] = self.vertices;
+        let [b1, b2] = candidate.payload;
+        let b0 = (1.0 - b1 - b2).max(0.0);
+        let point = b0 * p0 + b1 * p1 + b2 * p2;
+        let point_error = gamma(7) * ((b0 * p0).abs() + (b1 * p1).abs() + (b2 * p2).abs());
+        // The cross product in double precision: thin triangles keep a usable normal.
+        let cross: DVec3 = (p1 - p0).as_dvec3().cross((p2 - p0).as_dvec3());
+        let geometric_normal = cross.normalize_or(DVec3::Z).as_vec3();
+        let shading_normal = match self.normals {
+            Some([n0, n1, n2]) => {
+                let n = (b0 * n0 + b1 * n1 + b2 * n2).normalize_or(geometric_normal);
+                // Keep the shading normal on the geometric side the mesh author chose.
+                if n.dot(geometric_normal) < 0.0 { -n } else { n }
+            }
+            None => geometric_normal,
+        };
+        let uv = match self.uvs {
+            Some([t0, t1, t2]) => b0 * t0 + b1 * t1 + b2 * t2,
+            None => Vec2::new(b1, b2),
+        };
+        SurfaceHit { t: candidate.t, point, point_error, geometric_normal, shading_normal, uv }
+    }
+}
+
+/// `a·b − c·d` with one rounding of the larger product compensated by FMA (Kahan's algorithm).
+#[inline]
+#[must_use]
+fn difference_of_products(a: f32, b: f32, c: f32, d: f32) -> f32 {
+    let cd = c * d;
+    let difference = a.mul_add(b, -cd);
+    let error = (-c).mul_add(d, cd);
+    difference + error
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn triangle(a: Vec3, b: Vec3, c: Vec3) -> Triangle {
+        Triangle { vertices: [a, b, c], normals: None, uvs: None }
+    }
+
+    #[test]
+    fn hit_inside_and_miss_outside() {
+        let tri = triangle(Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.0));
+        let ray = Ray::new(Vec3::new(0.0, 0.0, -2.0), Vec3::Z);
+        let c = tri.intersect(&ray, f32::INFINITY).expect("hit");
+        assert!((c.t - 2.0).abs() < 1e-6);
+        let hit = tri.surface(&ray, &c);
+        assert!((hit.geometric_normal - Vec3::Z).length() < 1e-6);
+        let miss = Ray::new(Vec3::new(2.0, 0.0, -2.0), Vec3::Z);
+        assert!(tri.intersect(&miss, f32::INFINITY).is_none());
+        assert!(tri.intersect(&ray, 1.0).is_none());
+    }
+
+    #[test]
+    fn shared_edge_is_watertight() {
+        // Two triangles sharing the diagonal of a unit square; rays aimed exactly at the diagonal must hit one.
+        let a = triangle(Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 0.0));
+        let b = triangle(Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(0.0, 1.0, 0.0));
+        // Interior points of the diagonal only: its end points are on the open boundary of the square.
+        for k in 1..64 {
+            let s = k as f32 / 64.0;
+            let origin = Vec3::new(0.3, -0.2, -1.5);
+            let target = Vec3::new(s, s, 0.0);
+            let ray = Ray::new(origin, (target - origin).normalize());
+            let hits = a.intersect(&ray, f32::INFINITY).is_some() as u32 + b.intersect(&ray, f32::INFINITY).is_some() as u32;
+            assert!(hits >= 1, "ray at the shared edge point {s} passed through");
+        }
+    }
+
+    #[test]
+    fn degenerate_triangle_never_hits_or_produces_nan() {
+        let tri = triangle(
+            Vec3::new(-1113.45459, -79.049614, -56.2431908),
+            Vec3::new(-1113.45459, -87.0922699, -56.2431908),
+            Vec3::new(-1113.45459, -29.3315144, -56.2431908),
+        );
+        assert!(tri.is_degenerate());
+        let ray = Ray::new(Vec3::new(-1081.47925, 99.9999542, 87.7701111), Vec3::new(-0.21, -0.7, -0.68).normalize());
+        assert!(tri.intersect(&ray, f32::INFINITY).is_none());
+    }
+
+    #[test]
+    fn spawned_rays_do_not_rehit_the_triangle() {
+        use crate::math::sampling::Pcg32;
+        let mut rng = Pcg32::new(3, 4);
+        for exponent in [-4i32, 0, 4] {
+            let s = 10f32.powi(exponent);
+            let tri = triangle(Vec3::new(1.0, 0.2, 3.0) * s, Vec3::new(2.0, 0.5, 3.5) * s, Vec3::new(1.2, 1.9, 2.8) * s);
+            let origin = Vec3::new(-3.0, -2.0, -4.0) * s;
+            for _ in 0..200 {
+                let (b1, b2) = (rng.next_f32() * 0.5, rng.next_f32() * 0.5);
+                let target = (1.0 - b1 - b2) * tri.vertices[0] + b1 * tri.vertices[1] + b2 * tri.vertices[2];
+                let ray = Ray::new(origin, (target - origin).normalize());
+                let Some(c) = tri.intersect(&ray, f32::INFINITY) else { continue };
+                let hit = tri.surface(&ray, &c);
+                for _ in 0..10 {
+                    let w = (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) - 0.5).normalize_or(Vec3::Z);
+                    let spawned = Ray::spawn(hit.point, hit.point_error, hit.geometric_normal, w);
+                    assert!(tri.intersect(&spawned, f32::INFINITY).is_none(), "re-hit at scale {s}");
+                }
+            }
+        }
+    }
+}
