@@ -1,1 +1,344 @@
-fn main() {}
+//! The `prism` command line: `render`, `tonemap` and `trace`.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use prism::accel::Traversal;
+use prism::integrators::Integrator;
+use prism::output::exr_read::read_rgba;
+use prism::output::exr_write::{write_exr, ExrMetadata, Precision};
+use prism::radiance::Rgb;
+use prism::render::{render, trace_pixel, RenderOptions};
+use prism::scene::{build::build, load_description, SceneDescription};
+use prism::tonemap::png_write::write_png;
+use prism::tonemap::{tonemap, BitDepth, Operator, TonemapOptions};
+
+/// prism: an HDR ray tracer that renders linear radiance to OpenEXR, with a separate tonemapping stage.
+#[derive(Parser)]
+#[command(name = "prism", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene to a linear OpenEXR file.
+    Render(RenderArgs),
+    /// Tonemap an OpenEXR file to PNG.
+    Tonemap(TonemapArgs),
+    /// Print the ray tree of one camera ray.
+    Trace(TraceArgs),
+}
+
+/// Settings that override the scene file.
+#[derive(Args, Clone)]
+struct Overrides {
+    /// Samples per pixel.
+    #[arg(long)]
+    spp: Option<u32>,
+    /// Image width in pixels.
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height in pixels.
+    #[arg(long)]
+    height: Option<u32>,
+    /// Maximum ray-tree depth (surface interactions along a branch).
+    #[arg(long)]
+    max_depth: Option<u32>,
+    /// Sampler seed.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Contribution cutoff (branches with a smaller weight are not traced).
+    #[arg(long)]
+    cutoff: Option<f32>,
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    /// Scene file (.toml).
+    scene: PathBuf,
+    /// Output EXR (default: the scene's name with .exr, in the current directory).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    #[command(flatten)]
+    overrides: Overrides,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Also write a tonemapped PNG preview (the tonemap stage run on the written EXR, default settings).
+    #[arg(long)]
+    preview: Option<PathBuf>,
+    /// Write half-float channels (values beyond ±65504 are clamped and counted).
+    #[arg(long)]
+    half: bool,
+    /// No progress bar or summary.
+    #[arg(short, long)]
+    quiet: bool,
+    /// Test every primitive instead of traversing the BVH (for checking the BVH; slow).
+    #[arg(long, hide = true)]
+    brute_force: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum OperatorName {
+    Clamp,
+    Reinhard,
+    Aces,
+    Agx,
+    Neutral,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum BitDepthName {
+    #[value(name = "8")]
+    Eight,
+    #[value(name = "16")]
+    Sixteen,
+}
+
+#[derive(Args)]
+struct TonemapArgs {
+    /// Input OpenEXR (any RGB(A) file, half or float, any compression).
+    input: PathBuf,
+    /// Output PNG.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Tonemapping operator.
+    #[arg(long, value_enum, default_value = "agx")]
+    operator: OperatorName,
+    /// Exposure in stops (EV), applied as 2^EV (on top of auto exposure).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    exposure: f32,
+    /// Choose the exposure from the image's log-average luminance.
+    #[arg(long)]
+    auto_exposure: bool,
+    /// Luminance mapped to white by `reinhard` (default: the image's maximum).
+    #[arg(long)]
+    white_point: Option<f32>,
+    /// Bits per channel.
+    #[arg(long, value_enum, default_value = "8")]
+    bit_depth: BitDepthName,
+    /// Disable the triangular dither of 8-bit output.
+    #[arg(long)]
+    no_dither: bool,
+    /// Write the EXR's alpha (coverage) into the PNG, with colour un-premultiplied.
+    #[arg(long)]
+    alpha: bool,
+}
+
+#[derive(Args)]
+struct TraceArgs {
+    /// Scene file (.toml).
+    scene: PathBuf,
+    /// Pixel as X,Y (0,0 is the top-left).
+    #[arg(long, value_parser = parse_pixel)]
+    pixel: (u32, u32),
+    /// Which of the pixel's samples (0-based).
+    #[arg(long, default_value_t = 0)]
+    sample: u32,
+    #[command(flatten)]
+    overrides: Overrides,
+}
+
+fn parse_pixel(text: &str) -> std::result::Result<(u32, u32), String> {
+    let (x, y) = text.split_once(',').ok_or_else(|| format!("expected X,Y, found '{text}'"))?;
+    let parse = |s: &str| s.trim().parse::<u32>().map_err(|_| format!("expected a pixel coordinate, found '{s}'"));
+    Ok((parse(x)?, parse(y)?))
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => run_render(args),
+        Command::Tonemap(args) => run_tonemap(&args).map(|()| ExitCode::SUCCESS),
+        Command::Trace(args) => run_trace(&args).map(|()| ExitCode::SUCCESS),
+    };
+    match result {
+        Ok(code) => code,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn load_scene(path: &Path, overrides: &Overrides) -> Result<SceneDescription> {
+    let mut description = load_description(path)?;
+    let settings = &mut description.settings;
+    let check = |value: Option<u32>, name: &str| -> Result<()> {
+        if value == Some(0) {
+            bail!("--{name} must be at least 1");
+        }
+        Ok(())
+    };
+    check(overrides.spp, "spp")?;
+    check(overrides.width, "width")?;
+    check(overrides.height, "height")?;
+    check(overrides.max_depth, "max-depth")?;
+    if let Some(cutoff) = overrides.cutoff {
+        if !(cutoff >= 0.0 && cutoff.is_finite()) {
+            bail!("--cutoff must be a finite number ≥ 0, found {cutoff}");
+        }
+        settings.cutoff = cutoff;
+    }
+    settings.samples_per_pixel = overrides.spp.unwrap_or(settings.samples_per_pixel);
+    settings.width = overrides.width.unwrap_or(settings.width);
+    settings.height = overrides.height.unwrap_or(settings.height);
+    settings.max_depth = overrides.max_depth.unwrap_or(settings.max_depth);
+    settings.seed = overrides.seed.unwrap_or(settings.seed);
+    Ok(description)
+}
+
+fn run_render(args: RenderArgs) -> Result<ExitCode> {
+    let description = load_scene(&args.scene, &args.overrides)?;
+    let traversal = if args.brute_force { Traversal::BruteForce } else { Traversal::Bvh };
+    let scene = build(&description, traversal)?;
+    let integrator = Integrator::for_scene(&scene);
+    let output = args.output.clone().unwrap_or_else(|| {
+        PathBuf::from(args.scene.file_stem().map_or_else(|| "render".into(), |s| s.to_owned())).with_extension("exr")
+    });
+    if args.threads == Some(0) {
+        bail!("--threads must be at least 1");
+    }
+    let cancel = Arc::new(AtomicBool::new(false));
+    {
+        let cancel = Arc::clone(&cancel);
+        // A second interrupt ends the process at once.
+        let result = ctrlc::set_handler(move || {
+            if cancel.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+            eprintln!("\ninterrupted: finishing the tiles in flight and writing what is done (interrupt again to abort)");
+        });
+        if let Err(error) = result {
+            eprintln!("warning: cannot install the interrupt handler: {error}");
+        }
+    }
+    let settings = &scene.settings;
+    if !args.quiet {
+        eprintln!(
+            "rendering {} at {}×{}, {} spp, max depth {}, {} primitives ({} BVH nodes)",
+            args.scene.display(),
+            settings.width,
+            settings.height,
+            settings.samples_per_pixel,
+            settings.max_depth,
+            scene.aggregate.shapes.len(),
+            scene.aggregate.bvh().node_count()
+        );
+    }
+    let options = RenderOptions { threads: args.threads, progress: !args.quiet, cancel: Some(Arc::clone(&cancel)) };
+    let result = render::<Rgb>(&scene, &integrator, &options)?;
+    let stats = &result.stats;
+    let camera = &scene.camera;
+    let metadata = ExrMetadata {
+        scene_file: args.scene.display().to_string(),
+        samples_per_pixel: settings.samples_per_pixel,
+        max_depth: settings.max_depth,
+        cutoff: settings.cutoff,
+        seed: settings.seed,
+        integrator: integrator.name().to_owned(),
+        render_time_seconds: stats.elapsed.as_secs_f64(),
+        threads: stats.threads,
+        complete: stats.complete(),
+        non_finite_samples: stats.non_finite_samples,
+        world_to_camera: camera.world_to_camera(),
+        world_to_ndc: camera.world_to_ndc(),
+        vertical_fov_degrees: 2.0 * camera.tan_half_height.atan().to_degrees(),
+        horizontal_fov_degrees: 2.0 * camera.tan_half_width.atan().to_degrees(),
+    };
+    let precision = if args.half { Precision::Half } else { Precision::Float };
+    let report = write_exr(&output, &result.framebuffer, &metadata, precision)?;
+    if !args.quiet {
+        eprintln!(
+            "wrote {} in {:.3} s ({} threads){}",
+            output.display(),
+            stats.elapsed.as_secs_f64(),
+            stats.threads,
+            if stats.complete() { String::new() } else { format!(", {} of {} tiles", stats.tiles_completed, stats.tiles_total) }
+        );
+    }
+    if stats.non_finite_samples > 0 {
+        eprintln!("warning: {} non-finite samples were zeroed", stats.non_finite_samples);
+    }
+    if report.clamped_to_half > 0 {
+        eprintln!("warning: {} values exceeded the half-float range and were clamped to ±65504", report.clamped_to_half);
+    }
+    if !stats.complete() {
+        eprintln!("render interrupted: {} keeps the {} finished tiles (EXR attribute prismComplete = 0)", output.display(), stats.tiles_completed);
+        return Ok(ExitCode::from(130));
+    }
+    if let Some(preview) = &args.preview {
+        let image = read_rgba(&output).with_context(|| format!("reading back {}", output.display()))?;
+        let mapped = tonemap(&image, &TonemapOptions::default());
+        write_png(preview, &mapped.image)?;
+        if !args.quiet {
+            eprintln!("wrote preview {}", preview.display());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_tonemap(args: &TonemapArgs) -> Result<()> {
+    if !args.exposure.is_finite() {
+        bail!("--exposure must be finite");
+    }
+    if let Some(white) = args.white_point {
+        if !(white > 0.0 && white.is_finite()) {
+            bail!("--white-point must be a positive number, found {white}");
+        }
+    }
+    let image = read_rgba(&args.input)?;
+    let options = TonemapOptions {
+        operator: match args.operator {
+            OperatorName::Clamp => Operator::Clamp,
+            OperatorName::Reinhard => Operator::Reinhard,
+            OperatorName::Aces => Operator::Aces,
+            OperatorName::Agx => Operator::Agx,
+            OperatorName::Neutral => Operator::Neutral,
+        },
+        exposure_ev: args.exposure,
+        auto_exposure: args.auto_exposure,
+        white_point: args.white_point,
+        bit_depth: match args.bit_depth {
+            BitDepthName::Eight => BitDepth::Eight,
+            BitDepthName::Sixteen => BitDepth::Sixteen,
+        },
+        dither: !args.no_dither,
+        keep_alpha: args.alpha,
+    };
+    let mapped = tonemap(&image, &options);
+    if mapped.non_finite_count > 0 {
+        eprintln!("warning: {} non-finite input values were replaced by 0", mapped.non_finite_count);
+    }
+    write_png(&args.output, &mapped.image)?;
+    Ok(())
+}
+
+fn run_trace(args: &TraceArgs) -> Result<()> {
+    let description = load_scene(&args.scene, &args.overrides)?;
+    let scene = build(&description, Traversal::Bvh)?;
+    let (x, y) = args.pixel;
+    if x >= scene.settings.width || y >= scene.settings.height {
+        bail!("pixel {x},{y} is outside the {}×{} image", scene.settings.width, scene.settings.height);
+    }
+    if args.sample >= scene.settings.samples_per_pixel {
+        bail!("--sample {} is out of range: the scene takes {} samples per pixel", args.sample, scene.settings.samples_per_pixel);
+    }
+    let integrator = Integrator::for_scene(&scene);
+    let (tree, sample) = trace_pixel::<Rgb>(&scene, &integrator, x, y, args.sample);
+    println!(
+        "pixel {x},{y} sample {} of {} (max depth {}, cutoff {})",
+        args.sample, scene.settings.samples_per_pixel, scene.settings.max_depth, scene.settings.cutoff
+    );
+    print!("{}", tree.render_text());
+    let r = sample.radiance;
+    println!("sample radiance ({:.6}, {:.6}, {:.6})", r.r, r.g, r.b);
+    Ok(())
+}

@@ -86,3 +86,17 @@ impl Scene {
         &self.materials[self.object_of(primitive).material as usize]
     }
 }
+
+/// Reads a scene file of any supported format, chosen by its extension.
+pub fn load_description(path: &std::path::Path) -> Result<SceneDescription, SceneError> {
+    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("toml") => toml_format::load_file(path),
+        other => Err(SceneError::Scene {
+            path: path.to_owned(),
+            message: format!(
+                "unsupported scene format {}: expected a .toml scene",
+                other.map_or_else(|| "(no extension)".to_owned(), |e| format!("'.{e}'"))
+            ),
+        }),
+    }
+}

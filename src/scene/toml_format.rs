@@ -856,3 +856,103 @@ impl MaterialEntry {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"
+[camera]
+position = [0, 0, 5]
+look_at = [0, 0, 0]
+
+[material.white.lambertian]
+albedo = { color = 0.5 }
+
+[[sphere]]
+center = [0, 0, 0]
+radius = 1
+material = "white"
+
+[[point_light]]
+position = [0, 0, 5]
+intensity = 10
+"#;
+
+    fn error_of(text: &str) -> (usize, usize, String) {
+        match parse(text, Path::new("scene.toml")) {
+            Err(SceneError::Invalid { line, column, message, .. }) => (line, column, message),
+            other => panic!("expected a located error, got {other:?}"),
+        }
+    }
+
+    /// Replaces the first occurrence of `from` in the minimal scene.
+    fn variant(from: &str, to: &str) -> String {
+        assert!(MINIMAL.contains(from), "{from}");
+        MINIMAL.replacen(from, to, 1)
+    }
+
+    #[test]
+    fn minimal_scene_loads_with_defaults() {
+        let scene = parse(MINIMAL, Path::new("scene.toml")).expect("valid scene");
+        assert_eq!(scene.objects.len(), 1);
+        assert_eq!(scene.settings.width, 640);
+        assert_eq!(scene.materials[0].0, "white");
+        let Light::Point(light) = &scene.lights[0] else { panic!("point light expected") };
+        assert_eq!(light.attenuation, Attenuation::INVERSE_SQUARE);
+        assert_eq!(light.intensity, Rgb::new(10.0, 10.0, 10.0));
+    }
+
+    #[test]
+    fn unknown_key_is_located() {
+        let (line, column, message) = error_of(&variant("radius = 1", "radius = 1\nradiuss = 2"));
+        assert_eq!((line, column), (12, 1), "{message}");
+        assert!(message.contains("radiuss"), "{message}");
+    }
+
+    #[test]
+    fn wrong_type_is_located() {
+        let (line, column, message) = error_of(&variant("radius = 1", "radius = \"big\""));
+        assert_eq!((line, column), (11, 10), "{message}");
+    }
+
+    #[test]
+    fn impossible_values_are_located() {
+        let (line, column, message) = error_of(&variant("radius = 1", "radius = -1"));
+        assert_eq!((line, column), (11, 10));
+        assert!(message.contains("positive"), "{message}");
+        let (line, _, message) = error_of(&variant("center = [0, 0, 0]", "center = [0, nan, 0]"));
+        assert_eq!(line, 10);
+        assert!(message.contains("finite"), "{message}");
+        let (line, _, message) = error_of(&variant("look_at = [0, 0, 0]", "look_at = [0, 0, 5]"));
+        assert_eq!(line, 4);
+        assert!(message.contains("look_at"), "{message}");
+        let (_, _, message) = error_of(&variant("look_at = [0, 0, 0]", "look_at = [0, 0, 0]\nup = [0, 0, 0]"));
+        assert!(message.contains("non-zero"), "{message}");
+        let (_, _, message) = error_of(&variant("center = [0, 0, 0]", "center = [0, 0]"));
+        assert!(message.contains("3 numbers"), "{message}");
+        let (line, _, message) = error_of(&variant("material = \"white\"", "material = \"black\""));
+        assert_eq!(line, 12);
+        assert!(message.contains("unknown material 'black'") && message.contains("white"), "{message}");
+        let (_, _, message) = error_of(&variant("intensity = 10", "intensity = 10\nattenuation = [0, 0, 0]"));
+        assert!(message.contains("attenuation"), "{message}");
+    }
+
+    #[test]
+    fn syntax_error_is_located() {
+        let (line, _, _) = error_of(&variant("radius = 1", "radius = = 1"));
+        assert_eq!(line, 11);
+    }
+
+    #[test]
+    fn transforms_apply_in_the_listed_order() {
+        let steps = [TransformStep::Scale(ScaleValue([2.0; 3])), TransformStep::Translate(Vector([1.0, 0.0, 0.0]))];
+        let t = build_transform(&steps).expect("invertible");
+        // Scale first, then translate: (1, 0, 0) → (2, 0, 0) → (3, 0, 0).
+        assert_eq!(t.point_to_world(DVec3::X), DVec3::new(3.0, 0.0, 0.0));
+        let steps = [TransformStep::Rotate(Vector([0.0, 90.0, 0.0]))];
+        let t = build_transform(&steps).expect("invertible");
+        // Right-handed rotation about +y takes +x to −z.
+        assert!((t.point_to_world(DVec3::X) - DVec3::new(0.0, 0.0, -1.0)).length() < 1e-12);
+    }
+}

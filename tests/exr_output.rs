@@ -1,0 +1,125 @@
+//! The EXR writer: values and attributes survive a round trip, half output clamps and counts, the
+//! reader used by `prism tonemap` sees the same pixels, and a failed write never clobbers a previous file.
+
+use exr::meta::attribute::{AttributeValue, Text};
+use exr::prelude::*;
+use glam::{Mat4, Vec3};
+
+use prism::film::FrameBuffer;
+use prism::output::exr_read::read_rgba;
+use prism::output::exr_write::{write_exr, ExrMetadata, Precision};
+
+fn framebuffer(values: &[f32]) -> FrameBuffer {
+    let n = values.len();
+    FrameBuffer {
+        width: n,
+        height: 1,
+        red: values.to_vec(),
+        green: values.iter().map(|v| v * 0.5).collect(),
+        blue: vec![0.25; n],
+        alpha: vec![1.0; n],
+        albedo: [vec![0.1; n], vec![0.2; n], vec![0.3; n]],
+        normal: [vec![0.0; n], vec![1.0; n], vec![0.0; n]],
+        depth: vec![7.5; n],
+        sample_counts: vec![4; n],
+    }
+}
+
+fn metadata() -> ExrMetadata {
+    ExrMetadata {
+        scene_file: "scenes/test.toml".to_owned(),
+        samples_per_pixel: 4,
+        max_depth: 8,
+        cutoff: 1.0 / 255.0,
+        seed: 42,
+        integrator: "ray_tree".to_owned(),
+        render_time_seconds: 1.25,
+        threads: 2,
+        complete: true,
+        non_finite_samples: 0,
+        world_to_camera: Mat4::from_translation(Vec3::new(0.0, 0.0, -5.0)) * Mat4::from_rotation_y(0.3),
+        world_to_ndc: Mat4::IDENTITY,
+        vertical_fov_degrees: 40.0,
+        horizontal_fov_degrees: 51.0,
+    }
+}
+
+fn path(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("prism-exr-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir.join(name)
+}
+
+fn read_image(path: &std::path::Path) -> Image<Layers<AnyChannels<FlatSamples>>> {
+    read().no_deep_data().largest_resolution_level().all_channels().all_layers().all_attributes().from_file(path).expect("readable EXR")
+}
+
+fn channel<'a>(image: &'a Image<Layers<AnyChannels<FlatSamples>>>, name: &str) -> &'a FlatSamples {
+    &image.layer_data[0].channel_data.list.iter().find(|c| c.name == Text::from(name)).unwrap_or_else(|| panic!("channel {name}")).sample_data
+}
+
+#[test]
+fn float_round_trip_keeps_values_channels_and_attributes() {
+    let target = path("float.exr");
+    let values = [0.0, 1e-6, 0.5, 3.0, 1e5];
+    let report = write_exr(&target, &framebuffer(&values), &metadata(), Precision::Float).expect("write");
+    assert_eq!(report.clamped_to_half, 0);
+    let image = read_image(&target);
+    let layer = &image.layer_data[0];
+    let names: Vec<String> = layer.channel_data.list.iter().map(|c| c.name.to_string()).collect();
+    for expected in ["A", "B", "G", "R", "albedo.B", "albedo.G", "albedo.R", "N.X", "N.Y", "N.Z", "depth.Z"] {
+        assert!(names.contains(&expected.to_owned()), "missing {expected} in {names:?}");
+    }
+    match channel(&image, "R") {
+        FlatSamples::F32(r) => assert_eq!(r, &values.to_vec()),
+        other => panic!("R should be f32, got {other:?}"),
+    }
+    assert_eq!(layer.encoding.compression, Compression::ZIP16);
+    let attributes = &layer.attributes;
+    assert!(attributes.software_name.as_ref().is_some_and(|s| s.to_string().starts_with("prism ")));
+    let other = &attributes.other;
+    assert_eq!(other.get(&Text::from("samplesPerPixel")), Some(&AttributeValue::I32(4)));
+    assert_eq!(other.get(&Text::from("prismMaxDepth")), Some(&AttributeValue::I32(8)));
+    assert_eq!(other.get(&Text::from("prismSeed")), Some(&AttributeValue::Text(Text::from("42"))));
+    assert_eq!(other.get(&Text::from("prismSceneFile")), Some(&AttributeValue::Text(Text::from("scenes/test.toml"))));
+    assert_eq!(other.get(&Text::from("renderTimeSeconds")), Some(&AttributeValue::F64(1.25)));
+    assert_eq!(other.get(&Text::from("prismComplete")), Some(&AttributeValue::I32(1)));
+    let world_to_camera = attributes.world_to_camera.expect("worldToCamera");
+    assert_eq!(world_to_camera, metadata().world_to_camera.to_cols_array());
+    assert!(image.attributes.chromaticities.is_some());
+    // The tonemap stage's reader sees the same radiance.
+    let linear = read_rgba(&target).expect("reader");
+    assert_eq!(linear.width, 5);
+    assert_eq!(linear.pixels[3], [3.0, 1.5, 0.25, 1.0]);
+}
+
+#[test]
+fn half_output_clamps_to_65504_and_counts() {
+    let target = path("half.exr");
+    let values = [1.0, 1e5, 65519.99, 65504.0];
+    let report = write_exr(&target, &framebuffer(&values), &metadata(), Precision::Half).expect("write");
+    // 1e5 and 65519.99 in R; G holds half of each (5e4 and 32760 fit).
+    assert_eq!(report.clamped_to_half, 2);
+    let image = read_image(&target);
+    match channel(&image, "R") {
+        FlatSamples::F16(r) => {
+            let r: Vec<f32> = r.iter().map(|h| h.to_f32()).collect();
+            assert_eq!(r, vec![1.0, 65504.0, 65504.0, 65504.0]);
+        }
+        other => panic!("R should be f16, got {other:?}"),
+    }
+}
+
+#[test]
+fn failed_write_keeps_the_previous_file() {
+    let target = path("keep.exr");
+    write_exr(&target, &framebuffer(&[1.0]), &metadata(), Precision::Float).expect("first write");
+    let before = std::fs::read(&target).expect("exists");
+    // A directory in the way of the temporary file makes the write fail.
+    let blocked = target.parent().expect("dir").join(format!(".keep.exr.tmp-{}", std::process::id()));
+    std::fs::create_dir_all(&blocked).expect("block");
+    let result = write_exr(&target, &framebuffer(&[2.0]), &metadata(), Precision::Float);
+    std::fs::remove_dir_all(&blocked).expect("unblock");
+    assert!(result.is_err());
+    assert_eq!(std::fs::read(&target).expect("still there"), before);
+}

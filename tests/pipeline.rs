@@ -1,0 +1,119 @@
+//! Whole-pipeline checks through the library: closed-form radiance, BVH vs brute force, thread-count
+//! determinism, and every bundled scene rendering finite images.
+
+use std::path::Path;
+
+use prism::accel::Traversal;
+use prism::film::FrameBuffer;
+use prism::integrators::Integrator;
+use prism::radiance::Rgb;
+use prism::render::{render, RenderOptions};
+use prism::scene::{build::build, load_description, SceneDescription};
+
+fn scene_path(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name)
+}
+
+fn load(name: &str, width: u32, height: u32, spp: u32) -> SceneDescription {
+    let mut description = load_description(&scene_path(name)).expect("bundled scene loads");
+    description.settings.width = width;
+    description.settings.height = height;
+    description.settings.samples_per_pixel = spp;
+    description
+}
+
+fn render_description(description: &SceneDescription, traversal: Traversal, threads: usize) -> FrameBuffer {
+    let scene = build(description, traversal).expect("scene builds");
+    let integrator = Integrator::for_scene(&scene);
+    let options = RenderOptions { threads: Some(threads), progress: false, cancel: None };
+    let result = render::<Rgb>(&scene, &integrator, &options).expect("render runs");
+    assert!(result.stats.complete());
+    assert_eq!(result.stats.non_finite_samples, 0);
+    result.framebuffer
+}
+
+#[test]
+fn lambertian_sphere_centre_pixel_matches_closed_form() {
+    let description = load("analytic-lambert.toml", 101, 101, 16);
+    let fb = render_description(&description, Traversal::Bvh, 2);
+    // ρ/π · I · cos θ / d², with ρ = 0.5, I = 10, cos θ = 1 at the centre, d = 4.
+    let expected = 0.5 / std::f32::consts::PI * 10.0 / 16.0;
+    let centre = fb.radiance(50, 50);
+    for value in [centre.r, centre.g, centre.b] {
+        // The pixel footprint spans a tiny range of cos θ and d: allow 0.1 %.
+        assert!((value - expected).abs() / expected < 1e-3, "centre pixel {value}, expected {expected}");
+    }
+    // Off-centre, cos θ and d change together: check a pixel against the exact formula for its centre ray.
+    let scene = build(&description, Traversal::Bvh).expect("builds");
+    let ray = scene.camera.generate_ray(60.5, 50.5);
+    let hit = prism::shapes::Sphere::new(glam::DVec3::ZERO, 1.0, &prism::math::Transform::IDENTITY)
+        .intersect(&ray, f32::INFINITY)
+        .expect("pixel 60 sees the sphere");
+    let point = ray.at(hit.t);
+    let to_light = glam::Vec3::new(0.0, 0.0, 5.0) - point;
+    let cos = point.normalize().dot(to_light.normalize());
+    let exact = 0.5 / std::f32::consts::PI * 10.0 * cos / to_light.length_squared();
+    let value = fb.radiance(60, 50).g;
+    assert!((value - exact).abs() / exact < 5e-3, "pixel (60, 50) {value}, expected {exact}");
+    // The background corner is exactly zero and has zero coverage.
+    assert_eq!(fb.radiance(0, 0), Rgb::BLACK);
+    assert_eq!(fb.alpha[0], 0.0);
+    assert_eq!(fb.alpha[50 * 101 + 50], 1.0);
+}
+
+#[test]
+fn bvh_and_brute_force_give_identical_images() {
+    for name in ["whitted.toml", "mesh.toml", "physical.toml"] {
+        let description = load(name, 96, 64, 2);
+        let with_bvh = render_description(&description, Traversal::Bvh, 2);
+        let brute = render_description(&description, Traversal::BruteForce, 2);
+        assert_eq!(with_bvh, brute, "{name}: BVH and brute force differ");
+    }
+}
+
+#[test]
+fn image_is_bit_identical_for_any_thread_count() {
+    let description = load("whitted.toml", 80, 60, 3);
+    let one = render_description(&description, Traversal::Bvh, 1);
+    let two = render_description(&description, Traversal::Bvh, 2);
+    let five = render_description(&description, Traversal::Bvh, 5);
+    assert_eq!(one, two);
+    assert_eq!(one, five);
+    // A different seed gives a different (jittered) image.
+    let mut reseeded = description.clone();
+    reseeded.settings.seed = 7;
+    assert_ne!(render_description(&reseeded, Traversal::Bvh, 2), one);
+}
+
+#[test]
+fn every_bundled_scene_renders_finite_images() {
+    let directory = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let mut count = 0;
+    for entry in std::fs::read_dir(&directory).expect("scenes/ exists") {
+        let path = entry.expect("entry").path();
+        if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+            continue;
+        }
+        let name = path.file_name().and_then(|n| n.to_str()).expect("utf-8 name").to_owned();
+        let fb = render_description(&load(&name, 48, 32, 1), Traversal::Bvh, 2);
+        let all = fb.red.iter().chain(&fb.green).chain(&fb.blue).chain(&fb.depth);
+        assert!(all.clone().all(|v| v.is_finite() && *v >= 0.0), "{name}: non-finite or negative pixel");
+        assert!(fb.red.iter().chain(&fb.green).chain(&fb.blue).any(|&v| v > 0.0), "{name}: image is black");
+        count += 1;
+    }
+    assert!(count >= 5, "expected the bundled scenes, found {count}");
+}
+
+#[test]
+fn depth_limit_truncates_the_mirror_corridor() {
+    // Deeper trees see more reflections of the lit sphere: the image gets brighter with depth and
+    // stops changing once the cutoff prunes every branch.
+    let mut description = load("mirrors.toml", 64, 36, 1);
+    let mut sums = Vec::new();
+    for depth in [1, 2, 4, 12] {
+        description.settings.max_depth = depth;
+        let fb = render_description(&description, Traversal::Bvh, 2);
+        sums.push(fb.red.iter().map(|&v| f64::from(v)).sum::<f64>());
+    }
+    assert!(sums[0] < sums[1] && sums[1] < sums[2] && sums[2] < sums[3], "{sums:?}");
+}
