@@ -60,7 +60,16 @@ impl Camera {
             FovAxis::Vertical => (tan_half * aspect, tan_half),
             FovAxis::Horizontal => (tan_half, tan_half / aspect),
         };
-        Some(Self { position, forward, right, up: true_up, width, height, tan_half_width, tan_half_height })
+        Some(Self {
+            position,
+            forward,
+            right,
+            up: true_up,
+            width,
+            height,
+            tan_half_width,
+            tan_half_height,
+        })
     }
 
     /// The primary ray through film position `(x, y)` in pixels, `(0, 0)` the top-left corner of the image.
@@ -69,15 +78,21 @@ impl Camera {
     pub fn generate_ray(&self, x: f32, y: f32) -> Ray {
         let ndc_x = 2.0 * x / self.width as f32 - 1.0;
         let ndc_y = 1.0 - 2.0 * y / self.height as f32;
-        let direction = self.forward + (ndc_x * self.tan_half_width) * self.right + (ndc_y * self.tan_half_height) * self.up;
+        let direction = self.forward
+            + (ndc_x * self.tan_half_width) * self.right
+            + (ndc_y * self.tan_half_height) * self.up;
         Ray::new(self.position, direction.normalize())
     }
 
     /// The world-to-camera matrix (camera looks along −z, y up), as OpenEXR's `worldToCamera` attribute.
     #[must_use]
     pub fn world_to_camera(&self) -> Mat4 {
-        let camera_to_world =
-            Mat4::from_cols(self.right.extend(0.0), self.up.extend(0.0), (-self.forward).extend(0.0), self.position.extend(1.0));
+        let camera_to_world = Mat4::from_cols(
+            self.right.extend(0.0),
+            self.up.extend(0.0),
+            (-self.forward).extend(0.0),
+            self.position.extend(1.0),
+        );
         camera_to_world.inverse()
     }
 
@@ -86,10 +101,22 @@ impl Camera {
     pub fn world_to_ndc(&self) -> Mat4 {
         let (near, far) = (0.01f32, 1.0e4f32);
         let projection = Mat4::from_cols_array(&[
-            1.0 / self.tan_half_width, 0.0, 0.0, 0.0,
-            0.0, 1.0 / self.tan_half_height, 0.0, 0.0,
-            0.0, 0.0, -(far + near) / (far - near), -1.0,
-            0.0, 0.0, -2.0 * far * near / (far - near), 0.0,
+            1.0 / self.tan_half_width,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            1.0 / self.tan_half_height,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            -(far + near) / (far - near),
+            -1.0,
+            0.0,
+            0.0,
+            -2.0 * far * near / (far - near),
+            0.0,
         ]);
         projection * self.world_to_camera()
     }
@@ -101,8 +128,16 @@ mod tests {
 
     #[test]
     fn centre_ray_looks_at_target_and_corners_span_the_fov() {
-        let camera = Camera::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y, 90.0, FovAxis::Vertical, 200, 100)
-            .expect("valid camera");
+        let camera = Camera::look_at(
+            Vec3::new(0.0, 0.0, 5.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            90.0,
+            FovAxis::Vertical,
+            200,
+            100,
+        )
+        .expect("valid camera");
         let centre = camera.generate_ray(100.0, 50.0);
         assert!((centre.direction - -Vec3::Z).length() < 1e-6);
         let top = camera.generate_ray(100.0, 0.0);
@@ -115,8 +150,41 @@ mod tests {
 
     #[test]
     fn degenerate_cameras_are_rejected() {
-        assert!(Camera::look_at(Vec3::ZERO, Vec3::ZERO, Vec3::Y, 45.0, FovAxis::Vertical, 10, 10).is_none());
-        assert!(Camera::look_at(Vec3::ZERO, Vec3::Y, Vec3::Y, 45.0, FovAxis::Vertical, 10, 10).is_none());
-        assert!(Camera::look_at(Vec3::ZERO, Vec3::Z, Vec3::Y, 180.0, FovAxis::Vertical, 10, 10).is_none());
+        assert!(
+            Camera::look_at(
+                Vec3::ZERO,
+                Vec3::ZERO,
+                Vec3::Y,
+                45.0,
+                FovAxis::Vertical,
+                10,
+                10
+            )
+            .is_none()
+        );
+        assert!(
+            Camera::look_at(
+                Vec3::ZERO,
+                Vec3::Y,
+                Vec3::Y,
+                45.0,
+                FovAxis::Vertical,
+                10,
+                10
+            )
+            .is_none()
+        );
+        assert!(
+            Camera::look_at(
+                Vec3::ZERO,
+                Vec3::Z,
+                Vec3::Y,
+                180.0,
+                FovAxis::Vertical,
+                10,
+                10
+            )
+            .is_none()
+        );
     }
 }

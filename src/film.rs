@@ -121,7 +121,12 @@ impl FrameBuffer {
                 for c in 0..3 {
                     fb.albedo[c][i] = (pixel.albedo[c] * inverse_hits) as f32;
                 }
-                let n = Vec3::new(pixel.normal[0] as f32, pixel.normal[1] as f32, pixel.normal[2] as f32).normalize_or_zero();
+                let n = Vec3::new(
+                    pixel.normal[0] as f32,
+                    pixel.normal[1] as f32,
+                    pixel.normal[2] as f32,
+                )
+                .normalize_or_zero();
                 fb.normal[0][i] = n.x;
                 fb.normal[1][i] = n.y;
                 fb.normal[2][i] = n.z;
@@ -149,7 +154,11 @@ mod tests {
         for _ in 0..4 {
             sums[1].add(&FilmSample {
                 radiance: Rgb::new(1.0, 2.0, 3.0),
-                first_hit: Some(FirstHit { albedo: Rgb::WHITE, normal: Vec3::Y, depth: 2.0 }),
+                first_hit: Some(FirstHit {
+                    albedo: Rgb::WHITE,
+                    normal: Vec3::Y,
+                    depth: 2.0,
+                }),
             });
         }
         let fb = FrameBuffer::resolve(2, 1, &sums);
@@ -166,7 +175,10 @@ mod tests {
         let mut pixel = PixelSums::default();
         let value = 0.1f32;
         for _ in 0..1_000_000 {
-            pixel.add(&FilmSample { radiance: Rgb::new(value, 1e-8, 1e4), first_hit: None });
+            pixel.add(&FilmSample {
+                radiance: Rgb::new(value, 1e-8, 1e4),
+                first_hit: None,
+            });
         }
         let fb = FrameBuffer::resolve(1, 1, &[pixel]);
         assert_eq!(fb.red[0], value);

@@ -2,21 +2,21 @@
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use prism::accel::Traversal;
 use prism::integrators::Integrator;
 use prism::output::exr_read::read_rgba;
-use prism::output::exr_write::{write_exr, ExrMetadata, Precision};
+use prism::output::exr_write::{ExrMetadata, Precision, write_exr};
 use prism::radiance::Rgb;
-use prism::render::{render, trace_pixel, RenderOptions};
-use prism::scene::{build::build, load_description, SceneDescription};
+use prism::render::{RenderOptions, render, trace_pixel};
+use prism::scene::{SceneDescription, build::build, load_description};
 use prism::tonemap::png_write::write_png;
-use prism::tonemap::{tonemap, BitDepth, Operator, TonemapOptions};
+use prism::tonemap::{BitDepth, Operator, TonemapOptions, tonemap};
 
 /// prism: an HDR ray tracer that renders linear radiance to OpenEXR, with a separate tonemapping stage.
 #[derive(Parser)]
@@ -147,8 +147,14 @@ struct TraceArgs {
 }
 
 fn parse_pixel(text: &str) -> std::result::Result<(u32, u32), String> {
-    let (x, y) = text.split_once(',').ok_or_else(|| format!("expected X,Y, found '{text}'"))?;
-    let parse = |s: &str| s.trim().parse::<u32>().map_err(|_| format!("expected a pixel coordinate, found '{s}'"));
+    let (x, y) = text
+        .split_once(',')
+        .ok_or_else(|| format!("expected X,Y, found '{text}'"))?;
+    let parse = |s: &str| {
+        s.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("expected a pixel coordinate, found '{s}'"))
+    };
     Ok((parse(x)?, parse(y)?))
 }
 
@@ -197,11 +203,20 @@ fn load_scene(path: &Path, overrides: &Overrides) -> Result<SceneDescription> {
 
 fn run_render(args: RenderArgs) -> Result<ExitCode> {
     let description = load_scene(&args.scene, &args.overrides)?;
-    let traversal = if args.brute_force { Traversal::BruteForce } else { Traversal::Bvh };
+    let traversal = if args.brute_force {
+        Traversal::BruteForce
+    } else {
+        Traversal::Bvh
+    };
     let scene = build(&description, traversal)?;
     let integrator = Integrator::for_scene(&scene);
     let output = args.output.clone().unwrap_or_else(|| {
-        PathBuf::from(args.scene.file_stem().map_or_else(|| "render".into(), |s| s.to_owned())).with_extension("exr")
+        PathBuf::from(
+            args.scene
+                .file_stem()
+                .map_or_else(|| "render".into(), |s| s.to_owned()),
+        )
+        .with_extension("exr")
     });
     if args.threads == Some(0) {
         bail!("--threads must be at least 1");
@@ -214,7 +229,9 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
             if cancel.swap(true, Ordering::SeqCst) {
                 std::process::exit(130);
             }
-            eprintln!("\ninterrupted: finishing the tiles in flight and writing what is done (interrupt again to abort)");
+            eprintln!(
+                "\ninterrupted: finishing the tiles in flight and writing what is done (interrupt again to abort)"
+            );
         });
         if let Err(error) = result {
             eprintln!("warning: cannot install the interrupt handler: {error}");
@@ -233,7 +250,11 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
             scene.aggregate.bvh().node_count()
         );
     }
-    let options = RenderOptions { threads: args.threads, progress: !args.quiet, cancel: Some(Arc::clone(&cancel)) };
+    let options = RenderOptions {
+        threads: args.threads,
+        progress: !args.quiet,
+        cancel: Some(Arc::clone(&cancel)),
+    };
     let result = render::<Rgb>(&scene, &integrator, &options)?;
     let stats = &result.stats;
     let camera = &scene.camera;
@@ -253,7 +274,11 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         vertical_fov_degrees: 2.0 * camera.tan_half_height.atan().to_degrees(),
         horizontal_fov_degrees: 2.0 * camera.tan_half_width.atan().to_degrees(),
     };
-    let precision = if args.half { Precision::Half } else { Precision::Float };
+    let precision = if args.half {
+        Precision::Half
+    } else {
+        Precision::Float
+    };
     let report = write_exr(&output, &result.framebuffer, &metadata, precision)?;
     if !args.quiet {
         eprintln!(
@@ -261,21 +286,36 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
             output.display(),
             stats.elapsed.as_secs_f64(),
             stats.threads,
-            if stats.complete() { String::new() } else { format!(", {} of {} tiles", stats.tiles_completed, stats.tiles_total) }
+            if stats.complete() {
+                String::new()
+            } else {
+                format!(", {} of {} tiles", stats.tiles_completed, stats.tiles_total)
+            }
         );
     }
     if stats.non_finite_samples > 0 {
-        eprintln!("warning: {} non-finite samples were zeroed", stats.non_finite_samples);
+        eprintln!(
+            "warning: {} non-finite samples were zeroed",
+            stats.non_finite_samples
+        );
     }
     if report.clamped_to_half > 0 {
-        eprintln!("warning: {} values exceeded the half-float range and were clamped to ±65504", report.clamped_to_half);
+        eprintln!(
+            "warning: {} values exceeded the half-float range and were clamped to ±65504",
+            report.clamped_to_half
+        );
     }
     if !stats.complete() {
-        eprintln!("render interrupted: {} keeps the {} finished tiles (EXR attribute prismComplete = 0)", output.display(), stats.tiles_completed);
+        eprintln!(
+            "render interrupted: {} keeps the {} finished tiles (EXR attribute prismComplete = 0)",
+            output.display(),
+            stats.tiles_completed
+        );
         return Ok(ExitCode::from(130));
     }
     if let Some(preview) = &args.preview {
-        let image = read_rgba(&output).with_context(|| format!("reading back {}", output.display()))?;
+        let image =
+            read_rgba(&output).with_context(|| format!("reading back {}", output.display()))?;
         let mapped = tonemap(&image, &TonemapOptions::default());
         write_png(preview, &mapped.image)?;
         if !args.quiet {
@@ -289,10 +329,10 @@ fn run_tonemap(args: &TonemapArgs) -> Result<()> {
     if !args.exposure.is_finite() {
         bail!("--exposure must be finite");
     }
-    if let Some(white) = args.white_point {
-        if !(white > 0.0 && white.is_finite()) {
-            bail!("--white-point must be a positive number, found {white}");
-        }
+    if let Some(white) = args.white_point
+        && !(white > 0.0 && white.is_finite())
+    {
+        bail!("--white-point must be a positive number, found {white}");
     }
     let image = read_rgba(&args.input)?;
     let options = TonemapOptions {
@@ -315,7 +355,10 @@ fn run_tonemap(args: &TonemapArgs) -> Result<()> {
     };
     let mapped = tonemap(&image, &options);
     if mapped.non_finite_count > 0 {
-        eprintln!("warning: {} non-finite input values were replaced by 0", mapped.non_finite_count);
+        eprintln!(
+            "warning: {} non-finite input values were replaced by 0",
+            mapped.non_finite_count
+        );
     }
     write_png(&args.output, &mapped.image)?;
     Ok(())
@@ -326,16 +369,27 @@ fn run_trace(args: &TraceArgs) -> Result<()> {
     let scene = build(&description, Traversal::Bvh)?;
     let (x, y) = args.pixel;
     if x >= scene.settings.width || y >= scene.settings.height {
-        bail!("pixel {x},{y} is outside the {}×{} image", scene.settings.width, scene.settings.height);
+        bail!(
+            "pixel {x},{y} is outside the {}×{} image",
+            scene.settings.width,
+            scene.settings.height
+        );
     }
     if args.sample >= scene.settings.samples_per_pixel {
-        bail!("--sample {} is out of range: the scene takes {} samples per pixel", args.sample, scene.settings.samples_per_pixel);
+        bail!(
+            "--sample {} is out of range: the scene takes {} samples per pixel",
+            args.sample,
+            scene.settings.samples_per_pixel
+        );
     }
     let integrator = Integrator::for_scene(&scene);
     let (tree, sample) = trace_pixel::<Rgb>(&scene, &integrator, x, y, args.sample);
     println!(
         "pixel {x},{y} sample {} of {} (max depth {}, cutoff {})",
-        args.sample, scene.settings.samples_per_pixel, scene.settings.max_depth, scene.settings.cutoff
+        args.sample,
+        scene.settings.samples_per_pixel,
+        scene.settings.max_depth,
+        scene.settings.cutoff
     );
     print!("{}", tree.render_text());
     let r = sample.radiance;

@@ -3,8 +3,8 @@
 //! parallel code in prism besides the BVH build.
 
 use std::io::IsTerminal;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -88,7 +88,12 @@ fn tiles(width: u32, height: u32) -> Vec<Tile> {
     let mut tiles = Vec::new();
     for y0 in (0..height).step_by(TILE_SIZE as usize) {
         for x0 in (0..width).step_by(TILE_SIZE as usize) {
-            tiles.push(Tile { x0, y0, x1: (x0 + TILE_SIZE).min(width), y1: (y0 + TILE_SIZE).min(height) });
+            tiles.push(Tile {
+                x0,
+                y0,
+                x1: (x0 + TILE_SIZE).min(width),
+                y1: (y0 + TILE_SIZE).min(height),
+            });
         }
     }
     tiles
@@ -109,13 +114,24 @@ pub fn sample_pixel<R: Radiance, T: Recorder>(
     let offset = correlated_multi_jitter(index, count, pixel_pattern(seed, x, y));
     let mut rng = sample_rng(seed, x, y, index);
     let wavelengths = R::sample_wavelengths(rng.next_f32());
-    let ray = scene.camera.generate_ray(x as f32 + offset.x, y as f32 + offset.y);
-    integrator.sample::<R, T>(scene, &ray, &wavelengths, recorder).1
+    let ray = scene
+        .camera
+        .generate_ray(x as f32 + offset.x, y as f32 + offset.y);
+    integrator
+        .sample::<R, T>(scene, &ray, &wavelengths, recorder)
+        .1
 }
 
 /// Renders the scene with radiance variant `R`.
-pub fn render<R: Radiance>(scene: &Scene, integrator: &Integrator, options: &RenderOptions) -> Result<RenderResult, RenderError> {
-    let threads = options.threads.unwrap_or_else(rayon::current_num_threads).max(1);
+pub fn render<R: Radiance>(
+    scene: &Scene,
+    integrator: &Integrator,
+    options: &RenderOptions,
+) -> Result<RenderResult, RenderError> {
+    let threads = options
+        .threads
+        .unwrap_or_else(rayon::current_num_threads)
+        .max(1);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -124,7 +140,10 @@ pub fn render<R: Radiance>(scene: &Scene, integrator: &Integrator, options: &Ren
     let spp = scene.settings.samples_per_pixel.max(1);
     let tiles = tiles(width, height);
     let progress = if options.progress && std::io::stderr().is_terminal() {
-        let bar = ProgressBar::with_draw_target(Some(u64::from(width) * u64::from(height)), ProgressDrawTarget::stderr());
+        let bar = ProgressBar::with_draw_target(
+            Some(u64::from(width) * u64::from(height)),
+            ProgressDrawTarget::stderr(),
+        );
         if let Ok(style) = ProgressStyle::with_template(
             "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% {human_pos}/{human_len} px  {per_sec}  ETA {eta}",
         ) {
@@ -135,7 +154,12 @@ pub fn render<R: Radiance>(scene: &Scene, integrator: &Integrator, options: &Ren
         ProgressBar::hidden()
     };
     let non_finite = AtomicU64::new(0);
-    let cancelled = || options.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
+    let cancelled = || {
+        options
+            .cancel
+            .as_ref()
+            .is_some_and(|c| c.load(Ordering::Relaxed))
+    };
     let start = Instant::now();
     let rendered: Vec<Option<Vec<PixelSums>>> = pool.install(|| {
         tiles
@@ -144,13 +168,22 @@ pub fn render<R: Radiance>(scene: &Scene, integrator: &Integrator, options: &Ren
                 if cancelled() {
                     return None;
                 }
-                let mut sums = Vec::with_capacity(((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize);
+                let mut sums =
+                    Vec::with_capacity(((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize);
                 let mut tile_non_finite = 0u64;
                 for y in tile.y0..tile.y1 {
                     for x in tile.x0..tile.x1 {
                         let mut pixel = PixelSums::default();
                         for index in 0..spp {
-                            let mut sample = sample_pixel::<R, NoRecord>(scene, integrator, x, y, index, spp, &mut NoRecord);
+                            let mut sample = sample_pixel::<R, NoRecord>(
+                                scene,
+                                integrator,
+                                x,
+                                y,
+                                index,
+                                spp,
+                                &mut NoRecord,
+                            );
                             if !sample.radiance.is_finite() {
                                 tile_non_finite += 1;
                                 sample.radiance = Rgb::BLACK;
@@ -195,9 +228,16 @@ pub fn render<R: Radiance>(scene: &Scene, integrator: &Integrator, options: &Ren
 
 /// The recorded ray tree of one camera sample of one pixel (for `prism trace`).
 #[must_use]
-pub fn trace_pixel<R: Radiance>(scene: &Scene, integrator: &Integrator, x: u32, y: u32, sample_index: u32) -> (TraceTree, FilmSample) {
+pub fn trace_pixel<R: Radiance>(
+    scene: &Scene,
+    integrator: &Integrator,
+    x: u32,
+    y: u32,
+    sample_index: u32,
+) -> (TraceTree, FilmSample) {
     let mut tree = TraceTree::default();
     let spp = scene.settings.samples_per_pixel.max(1);
-    let sample = sample_pixel::<R, TraceTree>(scene, integrator, x, y, sample_index, spp, &mut tree);
+    let sample =
+        sample_pixel::<R, TraceTree>(scene, integrator, x, y, sample_index, spp, &mut tree);
     (tree, sample)
 }

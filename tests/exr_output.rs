@@ -7,7 +7,7 @@ use glam::{Mat4, Vec3};
 
 use prism::film::FrameBuffer;
 use prism::output::exr_read::read_rgba;
-use prism::output::exr_write::{write_exr, ExrMetadata, Precision};
+use prism::output::exr_write::{ExrMetadata, Precision, write_exr};
 
 fn framebuffer(values: &[f32]) -> FrameBuffer {
     let n = values.len();
@@ -37,7 +37,8 @@ fn metadata() -> ExrMetadata {
         threads: 2,
         complete: true,
         non_finite_samples: 0,
-        world_to_camera: Mat4::from_translation(Vec3::new(0.0, 0.0, -5.0)) * Mat4::from_rotation_y(0.3),
+        world_to_camera: Mat4::from_translation(Vec3::new(0.0, 0.0, -5.0))
+            * Mat4::from_rotation_y(0.3),
         world_to_ndc: Mat4::IDENTITY,
         vertical_fov_degrees: 40.0,
         horizontal_fov_degrees: 51.0,
@@ -51,24 +52,53 @@ fn path(name: &str) -> std::path::PathBuf {
 }
 
 fn read_image(path: &std::path::Path) -> Image<Layers<AnyChannels<FlatSamples>>> {
-    read().no_deep_data().largest_resolution_level().all_channels().all_layers().all_attributes().from_file(path).expect("readable EXR")
+    read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .all_layers()
+        .all_attributes()
+        .from_file(path)
+        .expect("readable EXR")
 }
 
 fn channel<'a>(image: &'a Image<Layers<AnyChannels<FlatSamples>>>, name: &str) -> &'a FlatSamples {
-    &image.layer_data[0].channel_data.list.iter().find(|c| c.name == Text::from(name)).unwrap_or_else(|| panic!("channel {name}")).sample_data
+    &image.layer_data[0]
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == name)
+        .unwrap_or_else(|| panic!("channel {name}"))
+        .sample_data
 }
 
 #[test]
 fn float_round_trip_keeps_values_channels_and_attributes() {
     let target = path("float.exr");
     let values = [0.0, 1e-6, 0.5, 3.0, 1e5];
-    let report = write_exr(&target, &framebuffer(&values), &metadata(), Precision::Float).expect("write");
+    let report = write_exr(
+        &target,
+        &framebuffer(&values),
+        &metadata(),
+        Precision::Float,
+    )
+    .expect("write");
     assert_eq!(report.clamped_to_half, 0);
     let image = read_image(&target);
     let layer = &image.layer_data[0];
-    let names: Vec<String> = layer.channel_data.list.iter().map(|c| c.name.to_string()).collect();
-    for expected in ["A", "B", "G", "R", "albedo.B", "albedo.G", "albedo.R", "N.X", "N.Y", "N.Z", "depth.Z"] {
-        assert!(names.contains(&expected.to_owned()), "missing {expected} in {names:?}");
+    let names: Vec<String> = layer
+        .channel_data
+        .list
+        .iter()
+        .map(|c| c.name.to_string())
+        .collect();
+    for expected in [
+        "A", "B", "G", "R", "albedo.B", "albedo.G", "albedo.R", "N.X", "N.Y", "N.Z", "depth.Z",
+    ] {
+        assert!(
+            names.contains(&expected.to_owned()),
+            "missing {expected} in {names:?}"
+        );
     }
     match channel(&image, "R") {
         FlatSamples::F32(r) => assert_eq!(r, &values.to_vec()),
@@ -76,14 +106,37 @@ fn float_round_trip_keeps_values_channels_and_attributes() {
     }
     assert_eq!(layer.encoding.compression, Compression::ZIP16);
     let attributes = &layer.attributes;
-    assert!(attributes.software_name.as_ref().is_some_and(|s| s.to_string().starts_with("prism ")));
+    assert!(
+        attributes
+            .software_name
+            .as_ref()
+            .is_some_and(|s| s.to_string().starts_with("prism "))
+    );
     let other = &attributes.other;
-    assert_eq!(other.get(&Text::from("samplesPerPixel")), Some(&AttributeValue::I32(4)));
-    assert_eq!(other.get(&Text::from("prismMaxDepth")), Some(&AttributeValue::I32(8)));
-    assert_eq!(other.get(&Text::from("prismSeed")), Some(&AttributeValue::Text(Text::from("42"))));
-    assert_eq!(other.get(&Text::from("prismSceneFile")), Some(&AttributeValue::Text(Text::from("scenes/test.toml"))));
-    assert_eq!(other.get(&Text::from("renderTimeSeconds")), Some(&AttributeValue::F64(1.25)));
-    assert_eq!(other.get(&Text::from("prismComplete")), Some(&AttributeValue::I32(1)));
+    assert_eq!(
+        other.get(&Text::from("samplesPerPixel")),
+        Some(&AttributeValue::I32(4))
+    );
+    assert_eq!(
+        other.get(&Text::from("prismMaxDepth")),
+        Some(&AttributeValue::I32(8))
+    );
+    assert_eq!(
+        other.get(&Text::from("prismSeed")),
+        Some(&AttributeValue::Text(Text::from("42")))
+    );
+    assert_eq!(
+        other.get(&Text::from("prismSceneFile")),
+        Some(&AttributeValue::Text(Text::from("scenes/test.toml")))
+    );
+    assert_eq!(
+        other.get(&Text::from("renderTimeSeconds")),
+        Some(&AttributeValue::F64(1.25))
+    );
+    assert_eq!(
+        other.get(&Text::from("prismComplete")),
+        Some(&AttributeValue::I32(1))
+    );
     let world_to_camera = attributes.world_to_camera.expect("worldToCamera");
     assert_eq!(world_to_camera, metadata().world_to_camera.to_cols_array());
     assert!(image.attributes.chromaticities.is_some());
@@ -97,7 +150,8 @@ fn float_round_trip_keeps_values_channels_and_attributes() {
 fn half_output_clamps_to_65504_and_counts() {
     let target = path("half.exr");
     let values = [1.0, 1e5, 65519.99, 65504.0];
-    let report = write_exr(&target, &framebuffer(&values), &metadata(), Precision::Half).expect("write");
+    let report =
+        write_exr(&target, &framebuffer(&values), &metadata(), Precision::Half).expect("write");
     // 1e5 and 65519.99 in R; G holds half of each (5e4 and 32760 fit).
     assert_eq!(report.clamped_to_half, 2);
     let image = read_image(&target);
@@ -116,7 +170,10 @@ fn failed_write_keeps_the_previous_file() {
     write_exr(&target, &framebuffer(&[1.0]), &metadata(), Precision::Float).expect("first write");
     let before = std::fs::read(&target).expect("exists");
     // A directory in the way of the temporary file makes the write fail.
-    let blocked = target.parent().expect("dir").join(format!(".keep.exr.tmp-{}", std::process::id()));
+    let blocked = target
+        .parent()
+        .expect("dir")
+        .join(format!(".keep.exr.tmp-{}", std::process::id()));
     std::fs::create_dir_all(&blocked).expect("block");
     let result = write_exr(&target, &framebuffer(&[2.0]), &metadata(), Precision::Float);
     std::fs::remove_dir_all(&blocked).expect("unblock");

@@ -7,11 +7,13 @@ use prism::accel::Traversal;
 use prism::film::FrameBuffer;
 use prism::integrators::Integrator;
 use prism::radiance::Rgb;
-use prism::render::{render, RenderOptions};
-use prism::scene::{build::build, load_description, SceneDescription};
+use prism::render::{RenderOptions, render};
+use prism::scene::{SceneDescription, build::build, load_description};
 
 fn scene_path(name: &str) -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name)
 }
 
 fn load(name: &str, width: u32, height: u32, spp: u32) -> SceneDescription {
@@ -22,10 +24,18 @@ fn load(name: &str, width: u32, height: u32, spp: u32) -> SceneDescription {
     description
 }
 
-fn render_description(description: &SceneDescription, traversal: Traversal, threads: usize) -> FrameBuffer {
+fn render_description(
+    description: &SceneDescription,
+    traversal: Traversal,
+    threads: usize,
+) -> FrameBuffer {
     let scene = build(description, traversal).expect("scene builds");
     let integrator = Integrator::for_scene(&scene);
-    let options = RenderOptions { threads: Some(threads), progress: false, cancel: None };
+    let options = RenderOptions {
+        threads: Some(threads),
+        progress: false,
+        cancel: None,
+    };
     let result = render::<Rgb>(&scene, &integrator, &options).expect("render runs");
     assert!(result.stats.complete());
     assert_eq!(result.stats.non_finite_samples, 0);
@@ -41,7 +51,10 @@ fn lambertian_sphere_centre_pixel_matches_closed_form() {
     let centre = fb.radiance(50, 50);
     for value in [centre.r, centre.g, centre.b] {
         // The pixel footprint spans a tiny range of cos θ and d: allow 0.1 %.
-        assert!((value - expected).abs() / expected < 1e-3, "centre pixel {value}, expected {expected}");
+        assert!(
+            (value - expected).abs() / expected < 1e-3,
+            "centre pixel {value}, expected {expected}"
+        );
     }
     // Off-centre, cos θ and d change together: check a pixel against the exact formula for its centre ray.
     let scene = build(&description, Traversal::Bvh).expect("builds");
@@ -54,7 +67,10 @@ fn lambertian_sphere_centre_pixel_matches_closed_form() {
     let cos = point.normalize().dot(to_light.normalize());
     let exact = 0.5 / std::f32::consts::PI * 10.0 * cos / to_light.length_squared();
     let value = fb.radiance(60, 50).g;
-    assert!((value - exact).abs() / exact < 5e-3, "pixel (60, 50) {value}, expected {exact}");
+    assert!(
+        (value - exact).abs() / exact < 5e-3,
+        "pixel (60, 50) {value}, expected {exact}"
+    );
     // The background corner is exactly zero and has zero coverage.
     assert_eq!(fb.radiance(0, 0), Rgb::BLACK);
     assert_eq!(fb.alpha[0], 0.0);
@@ -94,11 +110,30 @@ fn every_bundled_scene_renders_finite_images() {
         if path.extension().and_then(|e| e.to_str()) != Some("toml") {
             continue;
         }
-        let name = path.file_name().and_then(|n| n.to_str()).expect("utf-8 name").to_owned();
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .expect("utf-8 name")
+            .to_owned();
         let fb = render_description(&load(&name, 48, 32, 1), Traversal::Bvh, 2);
-        let all = fb.red.iter().chain(&fb.green).chain(&fb.blue).chain(&fb.depth);
-        assert!(all.clone().all(|v| v.is_finite() && *v >= 0.0), "{name}: non-finite or negative pixel");
-        assert!(fb.red.iter().chain(&fb.green).chain(&fb.blue).any(|&v| v > 0.0), "{name}: image is black");
+        let all = fb
+            .red
+            .iter()
+            .chain(&fb.green)
+            .chain(&fb.blue)
+            .chain(&fb.depth);
+        assert!(
+            all.clone().all(|v| v.is_finite() && *v >= 0.0),
+            "{name}: non-finite or negative pixel"
+        );
+        assert!(
+            fb.red
+                .iter()
+                .chain(&fb.green)
+                .chain(&fb.blue)
+                .any(|&v| v > 0.0),
+            "{name}: image is black"
+        );
         count += 1;
     }
     assert!(count >= 5, "expected the bundled scenes, found {count}");
@@ -115,5 +150,8 @@ fn depth_limit_truncates_the_mirror_corridor() {
         let fb = render_description(&description, Traversal::Bvh, 2);
         sums.push(fb.red.iter().map(|&v| f64::from(v)).sum::<f64>());
     }
-    assert!(sums[0] < sums[1] && sums[1] < sums[2] && sums[2] < sums[3], "{sums:?}");
+    assert!(
+        sums[0] < sums[1] && sums[1] < sums[2] && sums[2] < sums[3],
+        "{sums:?}"
+    );
 }

@@ -33,8 +33,15 @@ pub struct Bvh {
 
 /// Build-time tree before flattening.
 enum BuildNode {
-    Leaf { bounds: Bounds3, primitives: Vec<u32> },
-    Interior { bounds: Bounds3, axis: u8, children: Box<[BuildNode; 2]> },
+    Leaf {
+        bounds: Bounds3,
+        primitives: Vec<u32>,
+    },
+    Interior {
+        bounds: Bounds3,
+        axis: u8,
+        children: Box<[BuildNode; 2]>,
+    },
 }
 
 #[derive(Clone, Copy)]
@@ -51,10 +58,19 @@ impl Bvh {
         if primitives.is_empty() {
             return Self::default();
         }
-        let mut items: Vec<Item> =
-            primitives.iter().map(|&(index, bounds)| Item { index, bounds, centroid: bounds.centroid() }).collect();
+        let mut items: Vec<Item> = primitives
+            .iter()
+            .map(|&(index, bounds)| Item {
+                index,
+                bounds,
+                centroid: bounds.centroid(),
+            })
+            .collect();
         let root = build_recursive(&mut items);
-        let mut bvh = Self { nodes: Vec::with_capacity(2 * primitives.len()), primitives: Vec::with_capacity(primitives.len()) };
+        let mut bvh = Self {
+            nodes: Vec::with_capacity(2 * primitives.len()),
+            primitives: Vec::with_capacity(primitives.len()),
+        };
         bvh.flatten(root);
         bvh
     }
@@ -83,8 +99,17 @@ impl Bvh {
                 });
                 self.primitives.extend(primitives);
             }
-            BuildNode::Interior { bounds, axis, children } => {
-                self.nodes.push(Node { bounds, offset: 0, primitive_count: 0, split_axis: axis });
+            BuildNode::Interior {
+                bounds,
+                axis,
+                children,
+            } => {
+                self.nodes.push(Node {
+                    bounds,
+                    offset: 0,
+                    primitive_count: 0,
+                    split_axis: axis,
+                });
                 let [first, second] = *children;
                 self.flatten(first);
                 let second_index = self.flatten(second);
@@ -96,12 +121,21 @@ impl Bvh {
 
     /// Visits leaves front to back along the ray; `visit(primitive, t_max)` returns the new `t_max`.
     #[inline]
-    pub fn traverse_closest(&self, ray: &Ray, mut t_max: f32, mut visit: impl FnMut(u32, f32) -> f32) {
+    pub fn traverse_closest(
+        &self,
+        ray: &Ray,
+        mut t_max: f32,
+        mut visit: impl FnMut(u32, f32) -> f32,
+    ) {
         if self.nodes.is_empty() {
             return;
         }
         let inverse_direction = ray.direction.recip();
-        let negative = [inverse_direction.x < 0.0, inverse_direction.y < 0.0, inverse_direction.z < 0.0];
+        let negative = [
+            inverse_direction.x < 0.0,
+            inverse_direction.y < 0.0,
+            inverse_direction.z < 0.0,
+        ];
         let mut stack = [0u32; 64];
         let mut stack_size = 0usize;
         let mut current = 0u32;
@@ -110,7 +144,8 @@ impl Bvh {
             if node.bounds.hit_by(ray.origin, inverse_direction, t_max) {
                 if node.primitive_count > 0 {
                     let first = node.offset as usize;
-                    for &primitive in &self.primitives[first..first + node.primitive_count as usize] {
+                    for &primitive in &self.primitives[first..first + node.primitive_count as usize]
+                    {
                         t_max = visit(primitive, t_max);
                     }
                 } else {
@@ -151,7 +186,10 @@ impl Bvh {
 }
 
 fn leaf(items: &[Item], bounds: Bounds3) -> BuildNode {
-    BuildNode::Leaf { bounds, primitives: items.iter().map(|i| i.index).collect() }
+    BuildNode::Leaf {
+        bounds,
+        primitives: items.iter().map(|i| i.index).collect(),
+    }
 }
 
 fn build_recursive(items: &mut [Item]) -> BuildNode {
@@ -159,7 +197,9 @@ fn build_recursive(items: &mut [Item]) -> BuildNode {
     if items.len() <= 1 {
         return leaf(items, bounds);
     }
-    let centroid_bounds = items.iter().fold(Bounds3::EMPTY, |b, i| b.with_point(i.centroid));
+    let centroid_bounds = items
+        .iter()
+        .fold(Bounds3::EMPTY, |b, i| b.with_point(i.centroid));
     let axis = centroid_bounds.longest_axis();
     let (low, high) = (centroid_bounds.min[axis], centroid_bounds.max[axis]);
     if !(high > low) {
@@ -171,7 +211,8 @@ fn build_recursive(items: &mut [Item]) -> BuildNode {
         return interior(items, middle, bounds, axis);
     }
     // Bin the centroids and sweep for the cheapest split (surface area heuristic).
-    let bin_of = |c: Vec3| (((c[axis] - low) / (high - low) * BIN_COUNT as f32) as usize).min(BIN_COUNT - 1);
+    let bin_of =
+        |c: Vec3| (((c[axis] - low) / (high - low) * BIN_COUNT as f32) as usize).min(BIN_COUNT - 1);
     let mut bin_bounds = [Bounds3::EMPTY; BIN_COUNT];
     let mut bin_counts = [0usize; BIN_COUNT];
     for item in items.iter() {
@@ -196,7 +237,8 @@ fn build_recursive(items: &mut [Item]) -> BuildNode {
         if count == 0 || right_count[split] == 0 {
             continue;
         }
-        let cost = accumulated.surface_area() * count as f32 + right_area[split] * right_count[split] as f32;
+        let cost = accumulated.surface_area() * count as f32
+            + right_area[split] * right_count[split] as f32;
         if cost < best_cost {
             best_cost = cost;
             best_split = split;
@@ -225,11 +267,18 @@ fn interior(items: &mut [Item], middle: usize, bounds: Bounds3, axis: usize) -> 
     let parallel = items.len() > PARALLEL_THRESHOLD;
     let (left_items, right_items) = items.split_at_mut(middle);
     let (left, right) = if parallel {
-        rayon::join(|| build_recursive(left_items), || build_recursive(right_items))
+        rayon::join(
+            || build_recursive(left_items),
+            || build_recursive(right_items),
+        )
     } else {
         (build_recursive(left_items), build_recursive(right_items))
     };
-    BuildNode::Interior { bounds, axis: axis as u8, children: Box::new([left, right]) }
+    BuildNode::Interior {
+        bounds,
+        axis: axis as u8,
+        children: Box::new([left, right]),
+    }
 }
 
 #[cfg(test)]
@@ -257,7 +306,9 @@ mod tests {
             if node.primitive_count == 0 {
                 for child in [i + 1, node.offset as usize] {
                     let c = bvh.nodes[child].bounds;
-                    assert!(c.min.cmpge(node.bounds.min).all() && c.max.cmple(node.bounds.max).all());
+                    assert!(
+                        c.min.cmpge(node.bounds.min).all() && c.max.cmple(node.bounds.max).all()
+                    );
                 }
             }
         }

@@ -46,7 +46,13 @@ impl Aggregate {
             }
         }
         let bvh = Bvh::build(&bounded);
-        Self { shapes, bounded: bounded_indices, unbounded, bvh, traversal }
+        Self {
+            shapes,
+            bounded: bounded_indices,
+            unbounded,
+            bvh,
+            traversal,
+        }
     }
 
     /// The BVH (for statistics and benches).
@@ -63,16 +69,20 @@ impl Aggregate {
 
     /// Closest hit with `0 < t < t_max` among the primitives `accept` admits: `(primitive index, candidate)`.
     #[inline]
-    pub fn closest_hit(&self, ray: &Ray, t_max: f32, accept: impl Fn(u32) -> bool) -> Option<(u32, Candidate)> {
+    pub fn closest_hit(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        accept: impl Fn(u32) -> bool,
+    ) -> Option<(u32, Candidate)> {
         let mut best: Option<(u32, Candidate)> = None;
         let mut test = |index: u32, t_limit: f32| -> f32 {
-            if accept(index) {
-                if let Some(candidate) = self.shapes[index as usize].intersect(ray, t_limit) {
-                    if candidate.t < t_limit {
-                        best = Some((index, candidate));
-                        return candidate.t;
-                    }
-                }
+            if accept(index)
+                && let Some(candidate) = self.shapes[index as usize].intersect(ray, t_limit)
+                && candidate.t < t_limit
+            {
+                best = Some((index, candidate));
+                return candidate.t;
             }
             t_limit
         };
@@ -96,7 +106,9 @@ impl Aggregate {
     /// Whether any primitive that `accept` admits is hit with `0 < t < t_max` (shadow rays).
     #[inline]
     pub fn any_hit(&self, ray: &Ray, t_max: f32, accept: impl Fn(u32) -> bool) -> bool {
-        let test = |index: u32| accept(index) && self.shapes[index as usize].intersect(ray, t_max).is_some();
+        let test = |index: u32| {
+            accept(index) && self.shapes[index as usize].intersect(ray, t_max).is_some()
+        };
         if self.unbounded.iter().any(|&index| test(index)) {
             return true;
         }

@@ -23,7 +23,10 @@ impl Integrator {
     /// The integrator a scene's settings ask for.
     #[must_use]
     pub fn for_scene(scene: &Scene) -> Self {
-        Self::RayTree(RayTree { max_depth: scene.settings.max_depth, cutoff: scene.settings.cutoff })
+        Self::RayTree(RayTree {
+            max_depth: scene.settings.max_depth,
+            cutoff: scene.settings.cutoff,
+        })
     }
 
     /// Name recorded in output metadata.

@@ -16,7 +16,7 @@ use glam::Vec3;
 use super::trace_record::{NodeKind, Recorder, TraceNode};
 use crate::film::{FilmSample, FirstHit};
 use crate::lights::Light;
-use crate::materials::classic::{povray_greyscale, ShadingFrame};
+use crate::materials::classic::{ShadingFrame, povray_greyscale};
 use crate::materials::fresnel::{fresnel_conductor, fresnel_dielectric, reflect, refract};
 use crate::materials::{ConductorFresnel, Interior, Material, SurfaceColor};
 use crate::math::Ray;
@@ -70,10 +70,23 @@ impl RayTree {
         wavelengths: &R::Wavelengths,
         recorder: &mut T,
     ) -> (R, FilmSample) {
-        let root = Branch { kind: NodeKind::Primary, depth: 0, weight: 1.0, inside: None, parent: None, coefficient: Rgb::WHITE };
+        let root = Branch {
+            kind: NodeKind::Primary,
+            depth: 0,
+            weight: 1.0,
+            inside: None,
+            parent: None,
+            coefficient: Rgb::WHITE,
+        };
         let mut first_hit = None;
         let radiance = self.trace::<R, T>(scene, ray, root, wavelengths, recorder, &mut first_hit);
-        (radiance, FilmSample { radiance: radiance.to_rgb(wavelengths), first_hit })
+        (
+            radiance,
+            FilmSample {
+                radiance: radiance.to_rgb(wavelengths),
+                first_hit,
+            },
+        )
     }
 
     /// Traces a child branch if the depth limit and cutoff allow it; black otherwise.
@@ -93,10 +106,21 @@ impl RayTree {
     ) -> R {
         // `parent.depth` is the level of the parent's hit; the child's own hit adds one unless it is a
         // continued ray. The limit is checked at the parent's level either way (POV-Ray's `TraceRay`).
-        let branch = Branch { kind, depth: parent.depth, weight, inside, parent: Some(node), coefficient };
+        let branch = Branch {
+            kind,
+            depth: parent.depth,
+            weight,
+            inside,
+            parent: Some(node),
+            coefficient,
+        };
         if parent.depth >= self.max_depth || weight < self.cutoff || !(weight > 0.0) {
             if T::ENABLED {
-                let reason = if weight < self.cutoff || !(weight > 0.0) { "cut off (weight below cutoff)" } else { "depth limit" };
+                let reason = if weight < self.cutoff || !(weight > 0.0) {
+                    "cut off (weight below cutoff)"
+                } else {
+                    "depth limit"
+                };
                 let index = recorder.push(empty_node(&branch, ray, reason));
                 recorder.finish(index, Rgb::BLACK);
             }
@@ -114,8 +138,14 @@ impl RayTree {
         recorder: &mut T,
         first_hit: &mut Option<FirstHit>,
     ) -> R {
-        let node = if T::ENABLED { recorder.push(empty_node(&branch, ray, "background")) } else { 0 };
-        let Some((primitive, candidate)) = scene.aggregate.closest_hit(ray, f32::INFINITY, |_| true) else {
+        let node = if T::ENABLED {
+            recorder.push(empty_node(&branch, ray, "background"))
+        } else {
+            0
+        };
+        let Some((primitive, candidate)) =
+            scene.aggregate.closest_hit(ray, f32::INFINITY, |_| true)
+        else {
             let background = R::from_rgb(scene.background, wavelengths);
             recorder.finish(node, background.to_rgb(wavelengths));
             return background;
@@ -125,35 +155,83 @@ impl RayTree {
         let object = &scene.objects[object_index as usize];
         let material = &scene.materials[object.material as usize];
         let exiting = ray.direction.dot(surface.geometric_normal) > 0.0;
-        let geometric_normal = if exiting { -surface.geometric_normal } else { surface.geometric_normal };
-        let shading_normal = if ray.direction.dot(surface.shading_normal) > 0.0 { -surface.shading_normal } else { surface.shading_normal };
-        let frame = HitFrame { surface, geometric_normal, shading_normal, exiting, object: object_index };
+        let geometric_normal = if exiting {
+            -surface.geometric_normal
+        } else {
+            surface.geometric_normal
+        };
+        let shading_normal = if ray.direction.dot(surface.shading_normal) > 0.0 {
+            -surface.shading_normal
+        } else {
+            surface.shading_normal
+        };
+        let frame = HitFrame {
+            surface,
+            geometric_normal,
+            shading_normal,
+            exiting,
+            object: object_index,
+        };
         if T::ENABLED {
-            let name = format!("{} ({} material '{}')", object.name, material.kind_name(), scene.material_names[object.material as usize]);
+            let name = format!(
+                "{} ({} material '{}')",
+                object.name,
+                material.kind_name(),
+                scene.material_names[object.material as usize]
+            );
             recorder.annotate(node, |n| {
                 n.hit = name;
                 n.distance = frame.surface.t;
             });
         }
         let texture_point = object.texture_point(frame.surface.point);
-        let branch = Branch { depth: branch.depth + u32::from(branch.kind != NodeKind::Continued), ..branch };
+        let branch = Branch {
+            depth: branch.depth + u32::from(branch.kind != NodeKind::Continued),
+            ..branch
+        };
         let radiance = match material {
             Material::Classic(classic) => {
                 let color = classic.pigment.evaluate(texture_point);
                 if branch.kind == NodeKind::Primary {
-                    *first_hit = Some(FirstHit { albedo: color.rgb, normal: frame.shading_normal, depth: frame.surface.t });
+                    *first_hit = Some(FirstHit {
+                        albedo: color.rgb,
+                        normal: frame.shading_normal,
+                        depth: frame.surface.t,
+                    });
                 }
-                self.shade_classic::<R, T>(scene, ray, &branch, node, &frame, classic, &color, wavelengths, recorder)
+                self.shade_classic::<R, T>(
+                    scene,
+                    ray,
+                    &branch,
+                    node,
+                    &frame,
+                    classic,
+                    &color,
+                    wavelengths,
+                    recorder,
+                )
             }
             Material::Lambertian(lambertian) => {
                 let albedo = lambertian.albedo.evaluate(texture_point).rgb;
                 if branch.kind == NodeKind::Primary {
-                    *first_hit = Some(FirstHit { albedo, normal: frame.shading_normal, depth: frame.surface.t });
+                    *first_hit = Some(FirstHit {
+                        albedo,
+                        normal: frame.shading_normal,
+                        depth: frame.surface.t,
+                    });
                 }
                 let albedo_over_pi = R::from_rgb(albedo * std::f32::consts::FRAC_1_PI, wavelengths);
                 let mut local = R::default();
                 for (light_index, light) in scene.lights.iter().enumerate() {
-                    if let Some((wi, arriving)) = self.light_arriving::<R, T>(scene, &frame, light, light_index, node, wavelengths, recorder) {
+                    if let Some((wi, arriving)) = self.light_arriving::<R, T>(
+                        scene,
+                        &frame,
+                        light,
+                        light_index,
+                        node,
+                        wavelengths,
+                        recorder,
+                    ) {
                         let cos = frame.shading_normal.dot(wi).max(0.0);
                         local += albedo_over_pi * arriving * cos;
                     }
@@ -175,23 +253,54 @@ impl RayTree {
                     ),
                 };
                 if branch.kind == NodeKind::Primary {
-                    *first_hit = Some(FirstHit { albedo: reflectance, normal: frame.shading_normal, depth: frame.surface.t });
+                    *first_hit = Some(FirstHit {
+                        albedo: reflectance,
+                        normal: frame.shading_normal,
+                        depth: frame.surface.t,
+                    });
                 }
                 let reflected = self.spawn_reflection(ray, &frame);
                 let weight = branch.weight * reflectance.max_value();
-                let child = self.child::<R, T>(scene, &reflected, &branch, node, NodeKind::Reflected, weight, branch.inside, reflectance, wavelengths, recorder);
+                let child = self.child::<R, T>(
+                    scene,
+                    &reflected,
+                    &branch,
+                    node,
+                    NodeKind::Reflected,
+                    weight,
+                    branch.inside,
+                    reflectance,
+                    wavelengths,
+                    recorder,
+                );
                 R::from_rgb(reflectance, wavelengths) * child
             }
             Material::Dielectric(dielectric) => {
                 if branch.kind == NodeKind::Primary {
-                    *first_hit = Some(FirstHit { albedo: Rgb::WHITE, normal: frame.shading_normal, depth: frame.surface.t });
+                    *first_hit = Some(FirstHit {
+                        albedo: Rgb::WHITE,
+                        normal: frame.shading_normal,
+                        depth: frame.surface.t,
+                    });
                 }
-                self.shade_dielectric::<R, T>(scene, ray, &branch, node, &frame, &dielectric.interior, wavelengths, recorder)
+                self.shade_dielectric::<R, T>(
+                    scene,
+                    ray,
+                    &branch,
+                    node,
+                    &frame,
+                    &dielectric.interior,
+                    wavelengths,
+                    recorder,
+                )
             }
         };
         // Physical media attenuate everything that reaches the ray through them (Beer–Lambert along the
         // segment); classic interiors fade as POV-Ray does, inside `shade_classic`.
-        let radiance = match branch.inside.map(|o| &scene.materials[scene.objects[o as usize].material as usize]) {
+        let radiance = match branch
+            .inside
+            .map(|o| &scene.materials[scene.objects[o as usize].material as usize])
+        {
             Some(Material::Dielectric(d)) if d.interior.attenuates() => {
                 let transmittance: R = d.interior.transmittance(frame.surface.t, wavelengths);
                 if T::ENABLED {
@@ -213,7 +322,12 @@ impl RayTree {
         if direction.dot(frame.geometric_normal) < 0.0 {
             direction = reflect(direction, frame.geometric_normal);
         }
-        Ray::spawn(frame.surface.point, frame.surface.point_error, frame.geometric_normal, direction.normalize_or(frame.geometric_normal))
+        Ray::spawn(
+            frame.surface.point,
+            frame.surface.point_error,
+            frame.geometric_normal,
+            direction.normalize_or(frame.geometric_normal),
+        )
     }
 
     /// A light's colour arriving at the hit, after radial attenuation and shadow filtering, with the
@@ -231,21 +345,46 @@ impl RayTree {
     ) -> Option<(Vec3, R)> {
         let sample = light.sample(frame.surface.point)?;
         // No light from behind the surface, and no shadow ray wasted on it.
-        if frame.shading_normal.dot(sample.wi) < 1e-10 || frame.geometric_normal.dot(sample.wi) <= 0.0 {
+        if frame.shading_normal.dot(sample.wi) < 1e-10
+            || frame.geometric_normal.dot(sample.wi) <= 0.0
+        {
             return None;
         }
         let mut arriving = R::from_rgb(sample.arriving(), wavelengths);
         let mut transmittance = R::splat(1.0);
         let mut blocker = String::new();
         if sample.casts_shadows {
-            let shadow = Ray::spawn(frame.surface.point, frame.surface.point_error, frame.geometric_normal, sample.wi);
-            transmittance = self.shadow_transmittance::<R>(scene, shadow, sample.distance, wavelengths, &mut blocker, T::ENABLED);
+            let shadow = Ray::spawn(
+                frame.surface.point,
+                frame.surface.point_error,
+                frame.geometric_normal,
+                sample.wi,
+            );
+            transmittance = self.shadow_transmittance::<R>(
+                scene,
+                shadow,
+                sample.distance,
+                wavelengths,
+                &mut blocker,
+                T::ENABLED,
+            );
             arriving *= transmittance;
         }
         if T::ENABLED {
-            let branch = Branch { kind: NodeKind::Shadow, depth: 0, weight: 0.0, inside: None, parent: Some(node), coefficient: Rgb::WHITE };
+            let branch = Branch {
+                kind: NodeKind::Shadow,
+                depth: 0,
+                weight: 0.0,
+                inside: None,
+                parent: Some(node),
+                coefficient: Rgb::WHITE,
+            };
             let origin_ray = Ray::new(frame.surface.point, sample.wi);
-            let hit = if blocker.is_empty() { format!("light {light_index} ({})", light.kind_name()) } else { blocker };
+            let hit = if blocker.is_empty() {
+                format!("light {light_index} ({})", light.kind_name())
+            } else {
+                blocker
+            };
             let mut record = empty_node(&branch, &origin_ray, &hit);
             record.distance = sample.distance;
             record.local = arriving.to_rgb(wavelengths);
@@ -255,7 +394,11 @@ impl RayTree {
             let index = recorder.push(record);
             recorder.finish(index, arriving.to_rgb(wavelengths));
         }
-        if arriving.is_black() { None } else { Some((sample.wi, arriving)) }
+        if arriving.is_black() {
+            None
+        } else {
+            Some((sample.wi, arriving))
+        }
     }
 
     /// Fraction of light passing from the shadow ray's origin to `distance` along it: 0 behind an opaque
@@ -287,7 +430,8 @@ impl RayTree {
         let mut inside: Vec<(u32, f32)> = Vec::new();
         let mut travelled = 0.0f32;
         for _ in 0..1024 {
-            let Some((primitive, candidate)) = scene.aggregate.closest_hit(&ray, remaining, casts) else {
+            let Some((primitive, candidate)) = scene.aggregate.closest_hit(&ray, remaining, casts)
+            else {
                 return transmittance;
             };
             let surface = scene.aggregate.shapes[primitive as usize].surface(&ray, &candidate);
@@ -299,7 +443,9 @@ impl RayTree {
                 }
                 return R::default();
             };
-            let color = classic.pigment.evaluate(object.texture_point(surface.point));
+            let color = classic
+                .pigment
+                .evaluate(object.texture_point(surface.point));
             if color.filter + color.transmit < self.cutoff {
                 if describe {
                     *blocker = format!("blocked by {}", object.name);
@@ -313,7 +459,9 @@ impl RayTree {
                 if let Some(position) = inside.iter().position(|(o, _)| *o == object_index) {
                     let (_, entered) = inside.swap_remove(position);
                     if classic.interior.attenuates() {
-                        transmittance *= classic.interior.transmittance::<R>(travelled - entered, wavelengths);
+                        transmittance *= classic
+                            .interior
+                            .transmittance::<R>(travelled - entered, wavelengths);
                     }
                 }
             } else {
@@ -329,7 +477,11 @@ impl RayTree {
             if !(remaining > 0.0) {
                 return transmittance;
             }
-            let normal = if exiting { -surface.geometric_normal } else { surface.geometric_normal };
+            let normal = if exiting {
+                -surface.geometric_normal
+            } else {
+                surface.geometric_normal
+            };
             ray = Ray::spawn(surface.point, surface.point_error, normal, ray.direction);
         }
         transmittance
@@ -349,18 +501,35 @@ impl RayTree {
         wavelengths: &R::Wavelengths,
         recorder: &mut T,
     ) -> R {
-        let shading = ShadingFrame { ray_direction: ray.direction, normal: frame.shading_normal };
+        let shading = ShadingFrame {
+            ray_direction: ray.direction,
+            normal: frame.shading_normal,
+        };
         let mut local = material.ambient_and_emission(color, scene.ambient_light);
         let mut radiance = R::default();
         for (light_index, light) in scene.lights.iter().enumerate() {
-            if let Some((wi, arriving)) = self.light_arriving::<R, T>(scene, frame, light, light_index, node, wavelengths, recorder) {
+            if let Some((wi, arriving)) = self.light_arriving::<R, T>(
+                scene,
+                frame,
+                light,
+                light_index,
+                node,
+                wavelengths,
+                recorder,
+            ) {
                 // Highlights need the light's colour; in the RGB variant this is exact, spectral variants
                 // evaluate the same expression per wavelength through `from_rgb`.
                 let highlights = match light {
                     Light::Point(p) => p.casts_shadows,
                     Light::Directional(d) => d.casts_shadows,
                 };
-                if let Some(c) = material.direct(color, &shading, wi, arriving.to_rgb(wavelengths), highlights) {
+                if let Some(c) = material.direct(
+                    color,
+                    &shading,
+                    wi,
+                    arriving.to_rgb(wavelengths),
+                    highlights,
+                ) {
                     local += c;
                 }
             }
@@ -373,8 +542,13 @@ impl RayTree {
         let interior = &material.interior;
         let cos_incidence = (-ray.direction.dot(frame.shading_normal)).clamp(0.0, 1.0);
         // Relative index beyond the surface over the index here (η₂/η₁).
-        let relative_ior = if frame.exiting { 1.0 / interior.ior } else { interior.ior };
-        let (reflectivity, reflection_weight) = material.reflectivity(color, cos_incidence, relative_ior);
+        let relative_ior = if frame.exiting {
+            1.0 / interior.ior
+        } else {
+            interior.ior
+        };
+        let (reflectivity, reflection_weight) =
+            material.reflectivity(color, cos_incidence, relative_ior);
         let filter = material.transmission_filter(color, reflectivity);
         let transmitted_share = povray_greyscale(filter).abs().min(1.0);
         let mut total_internal_reflection = false;
@@ -387,17 +561,40 @@ impl RayTree {
                 R::splat(1.0)
             };
             let eta_ti = 1.0 / relative_ior;
-            let inside_after = if frame.exiting { None } else { Some(frame.object) };
+            let inside_after = if frame.exiting {
+                None
+            } else {
+                Some(frame.object)
+            };
             let (kind, direction) = if (eta_ti - 1.0).abs() < 1e-10 {
                 (NodeKind::Continued, Some(ray.direction))
             } else {
-                (NodeKind::Refracted, refract(ray.direction, frame.shading_normal, eta_ti))
+                (
+                    NodeKind::Refracted,
+                    refract(ray.direction, frame.shading_normal, eta_ti),
+                )
             };
             match direction {
                 Some(direction) => {
-                    let refracted = Ray::spawn(frame.surface.point, frame.surface.point_error, -frame.geometric_normal, direction);
+                    let refracted = Ray::spawn(
+                        frame.surface.point,
+                        frame.surface.point_error,
+                        -frame.geometric_normal,
+                        direction,
+                    );
                     let coefficient = fade.to_rgb(wavelengths) * filter;
-                    let child = self.child::<R, T>(scene, &refracted, branch, node, kind, weight, inside_after, coefficient, wavelengths, recorder);
+                    let child = self.child::<R, T>(
+                        scene,
+                        &refracted,
+                        branch,
+                        node,
+                        kind,
+                        weight,
+                        inside_after,
+                        coefficient,
+                        wavelengths,
+                        recorder,
+                    );
                     radiance += fade * child * R::from_rgb(filter, wavelengths);
                 }
                 None => {
@@ -405,7 +602,18 @@ impl RayTree {
                     total_internal_reflection = true;
                     let reflected = self.spawn_reflection(ray, frame);
                     let coefficient = fade.to_rgb(wavelengths);
-                    let child = self.child::<R, T>(scene, &reflected, branch, node, NodeKind::Reflected, weight, branch.inside, coefficient, wavelengths, recorder);
+                    let child = self.child::<R, T>(
+                        scene,
+                        &reflected,
+                        branch,
+                        node,
+                        NodeKind::Reflected,
+                        weight,
+                        branch.inside,
+                        coefficient,
+                        wavelengths,
+                        recorder,
+                    );
                     radiance += fade * child;
                 }
             }
@@ -413,8 +621,23 @@ impl RayTree {
         if material.reflection.is_reflective() && !total_internal_reflection {
             let reflected = self.spawn_reflection(ray, frame);
             let weight = branch.weight * reflection_weight;
-            let child = self.child::<R, T>(scene, &reflected, branch, node, NodeKind::Reflected, weight, branch.inside, reflectivity, wavelengths, recorder);
-            let child = if material.reflection.exponent == 1.0 { child } else { child.powf(1.0 / material.reflection.exponent) };
+            let child = self.child::<R, T>(
+                scene,
+                &reflected,
+                branch,
+                node,
+                NodeKind::Reflected,
+                weight,
+                branch.inside,
+                reflectivity,
+                wavelengths,
+                recorder,
+            );
+            let child = if material.reflection.exponent == 1.0 {
+                child
+            } else {
+                child.powf(1.0 / material.reflection.exponent)
+            };
             radiance += R::from_rgb(reflectivity, wavelengths) * child;
         }
         radiance
@@ -435,20 +658,50 @@ impl RayTree {
         recorder: &mut T,
     ) -> R {
         let cos_incidence = (-ray.direction.dot(frame.shading_normal)).clamp(0.0, 1.0);
-        let fresnel = fresnel_dielectric(if frame.exiting { -cos_incidence } else { cos_incidence }, interior.ior);
+        let fresnel = fresnel_dielectric(
+            if frame.exiting {
+                -cos_incidence
+            } else {
+                cos_incidence
+            },
+            interior.ior,
+        );
         let mut radiance = R::default();
-        let inside_after = if frame.exiting { None } else { Some(frame.object) };
+        let inside_after = if frame.exiting {
+            None
+        } else {
+            Some(frame.object)
+        };
         if fresnel.reflectance < 1.0 {
             let (kind, direction) = if interior.ior == 1.0 {
                 (NodeKind::Continued, Some(ray.direction))
             } else {
-                (NodeKind::Refracted, refract(ray.direction, frame.shading_normal, fresnel.eta_ti))
+                (
+                    NodeKind::Refracted,
+                    refract(ray.direction, frame.shading_normal, fresnel.eta_ti),
+                )
             };
             if let Some(direction) = direction {
                 let share = (1.0 - fresnel.reflectance) * fresnel.eta_ti * fresnel.eta_ti;
-                let refracted = Ray::spawn(frame.surface.point, frame.surface.point_error, -frame.geometric_normal, direction);
+                let refracted = Ray::spawn(
+                    frame.surface.point,
+                    frame.surface.point_error,
+                    -frame.geometric_normal,
+                    direction,
+                );
                 let coefficient = Rgb::new(share, share, share);
-                let child = self.child::<R, T>(scene, &refracted, branch, node, kind, branch.weight * share, inside_after, coefficient, wavelengths, recorder);
+                let child = self.child::<R, T>(
+                    scene,
+                    &refracted,
+                    branch,
+                    node,
+                    kind,
+                    branch.weight * share,
+                    inside_after,
+                    coefficient,
+                    wavelengths,
+                    recorder,
+                );
                 radiance += child * share;
             }
         }
@@ -456,7 +709,18 @@ impl RayTree {
             let reflected = self.spawn_reflection(ray, frame);
             let share = fresnel.reflectance;
             let coefficient = Rgb::new(share, share, share);
-            let child = self.child::<R, T>(scene, &reflected, branch, node, NodeKind::Reflected, branch.weight * share, branch.inside, coefficient, wavelengths, recorder);
+            let child = self.child::<R, T>(
+                scene,
+                &reflected,
+                branch,
+                node,
+                NodeKind::Reflected,
+                branch.weight * share,
+                branch.inside,
+                coefficient,
+                wavelengths,
+                recorder,
+            );
             radiance += child * share;
         }
         radiance
@@ -468,7 +732,8 @@ fn empty_node(branch: &Branch, ray: &Ray, hit: &str) -> TraceNode {
     TraceNode {
         parent: branch.parent,
         kind: branch.kind,
-        depth: branch.depth + u32::from(branch.kind != NodeKind::Continued && branch.kind != NodeKind::Shadow),
+        depth: branch.depth
+            + u32::from(branch.kind != NodeKind::Continued && branch.kind != NodeKind::Shadow),
         origin: ray.origin,
         direction: ray.direction,
         hit: hit.to_owned(),

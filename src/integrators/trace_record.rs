@@ -138,7 +138,11 @@ impl TraceTree {
 
     /// Children of a node, in creation order.
     pub fn children(&self, index: usize) -> impl Iterator<Item = usize> + '_ {
-        self.nodes.iter().enumerate().filter(move |(_, n)| n.parent == Some(index)).map(|(i, _)| i)
+        self.nodes
+            .iter()
+            .enumerate()
+            .filter(move |(_, n)| n.parent == Some(index))
+            .map(|(i, _)| i)
     }
 
     /// An indented, human-readable rendering of the tree.
@@ -156,8 +160,18 @@ impl TraceTree {
     fn write_node(&self, out: &mut String, index: usize, indent: usize) {
         let n = &self.nodes[index];
         let pad = "  ".repeat(indent);
-        let distance = if n.distance.is_finite() { format!("{:.6}", n.distance) } else { "inf".to_owned() };
-        let _ = writeln!(out, "{pad}[{index}] {} depth {} → {} at distance {distance}", n.kind.label(), n.depth, n.hit);
+        let distance = if n.distance.is_finite() {
+            format!("{:.6}", n.distance)
+        } else {
+            "inf".to_owned()
+        };
+        let _ = writeln!(
+            out,
+            "{pad}[{index}] {} depth {} → {} at distance {distance}",
+            n.kind.label(),
+            n.depth,
+            n.hit
+        );
         let _ = writeln!(
             out,
             "{pad}    origin ({:.5}, {:.5}, {:.5}) direction ({:.5}, {:.5}, {:.5})",
@@ -171,7 +185,12 @@ impl TraceTree {
             n.weight,
             format_rgb(n.coefficient)
         );
-        let _ = writeln!(out, "{pad}    radiance {}  contribution {}", format_rgb(n.radiance), format_rgb(n.contribution));
+        let _ = writeln!(
+            out,
+            "{pad}    radiance {}  contribution {}",
+            format_rgb(n.radiance),
+            format_rgb(n.contribution)
+        );
         let children: Vec<usize> = self.children(index).collect();
         for child in children {
             self.write_node(out, child, indent + 1);

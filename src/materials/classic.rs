@@ -37,7 +37,14 @@ pub struct Reflection {
 
 impl Default for Reflection {
     fn default() -> Self {
-        Self { min: Rgb::BLACK, max: Rgb::BLACK, fresnel: false, falloff: 1.0, exponent: 1.0, metallic: 0.0 }
+        Self {
+            min: Rgb::BLACK,
+            max: Rgb::BLACK,
+            fresnel: false,
+            falloff: 1.0,
+            exponent: 1.0,
+            metallic: 0.0,
+        }
     }
 }
 
@@ -129,9 +136,15 @@ impl ClassicMaterial {
     #[must_use]
     pub fn fade_attenuation(distance: f32, power: f32, color: Rgb) -> InteriorAttenuation {
         if power >= 1000.0 {
-            InteriorAttenuation::Exponential { coefficient: color.map(|c| (1.0 - c) / distance) }
+            InteriorAttenuation::Exponential {
+                coefficient: color.map(|c| (1.0 - c) / distance),
+            }
         } else {
-            InteriorAttenuation::Fade { distance, power, color }
+            InteriorAttenuation::Fade {
+                distance,
+                power,
+                color,
+            }
         }
     }
 
@@ -146,7 +159,14 @@ impl ClassicMaterial {
     /// `wi` the unit direction to it. `None` when the light is behind the surface (it then contributes
     /// nothing at all). `highlights` is false for shadowless lights.
     #[must_use]
-    pub fn direct(&self, surface: &SurfaceColor, frame: &ShadingFrame, wi: Vec3, light: Rgb, highlights: bool) -> Option<Rgb> {
+    pub fn direct(
+        &self,
+        surface: &SurfaceColor,
+        frame: &ShadingFrame,
+        wi: Vec3,
+        light: Rgb,
+        highlights: bool,
+    ) -> Option<Rgb> {
         let cos_light = frame.normal.dot(wi);
         if cos_light < 1e-10 {
             return None;
@@ -154,7 +174,11 @@ impl ClassicMaterial {
         let opacity = 1.0 - surface.filter - surface.transmit;
         let mut color = Rgb::BLACK;
         if self.diffuse > 0.0 {
-            let intensity = if self.brilliance == 1.0 { cos_light } else { cos_light.powf(self.brilliance) };
+            let intensity = if self.brilliance == 1.0 {
+                cos_light
+            } else {
+                cos_light.powf(self.brilliance)
+            };
             color += surface.rgb * light * (intensity * self.diffuse * opacity);
         }
         if !highlights {
@@ -170,7 +194,8 @@ impl ClassicMaterial {
             }
         };
         if self.phong > 0.0 {
-            let mirrored = frame.ray_direction - 2.0 * frame.ray_direction.dot(frame.normal) * frame.normal;
+            let mirrored =
+                frame.ray_direction - 2.0 * frame.ray_direction.dot(frame.normal) * frame.normal;
             let cos = mirrored.dot(wi);
             // POV-Ray skips tiny cosines for large exponents.
             if cos > 0.0 && (self.phong_size < 60.0 || cos > 0.0008) {
@@ -193,7 +218,12 @@ impl ClassicMaterial {
     /// Reflectivity toward the mirror direction and the scalar weight POV-Ray compares with `adc_bailout`.
     /// `cos_incidence = −D·N ≥ 0`; `relative_ior` is `η_beyond/η_here` (POV-Ray's `ComputeRelativeIOR`).
     #[must_use]
-    pub fn reflectivity(&self, surface: &SurfaceColor, cos_incidence: f32, relative_ior: f32) -> (Rgb, f32) {
+    pub fn reflectivity(
+        &self,
+        surface: &SurfaceColor,
+        cos_incidence: f32,
+        relative_ior: f32,
+    ) -> (Rgb, f32) {
         let r = &self.reflection;
         let c = cos_incidence.clamp(0.0, 1.0);
         let (mut reflectivity, weight) = if r.fresnel {
@@ -210,8 +240,15 @@ impl ClassicMaterial {
             };
             (reflectivity, reflectivity.max_value())
         } else {
-            let fraction = if r.falloff == 1.0 { 1.0 - c } else { (1.0 - c).powf(r.falloff) };
-            (r.max * fraction + r.min * (1.0 - fraction), r.max.max_value().max(r.min.max_value()))
+            let fraction = if r.falloff == 1.0 {
+                1.0 - c
+            } else {
+                (1.0 - c).powf(r.falloff)
+            };
+            (
+                r.max * fraction + r.min * (1.0 - fraction),
+                r.max.max_value().max(r.min.max_value()),
+            )
         };
         if r.metallic > 0.0 {
             let f = empirical_fresnel(c);
@@ -247,7 +284,10 @@ mod tests {
     use super::*;
 
     fn frame_head_on() -> ShadingFrame {
-        ShadingFrame { ray_direction: -Vec3::Z, normal: Vec3::Z }
+        ShadingFrame {
+            ray_direction: -Vec3::Z,
+            normal: Vec3::Z,
+        }
     }
 
     #[test]
@@ -255,7 +295,9 @@ mod tests {
         // POV-Ray renders 0.7 for a white default-finish surface lit head-on by a white light: 0.1 + 0.6.
         let m = ClassicMaterial::default();
         let s = SurfaceColor::opaque(Rgb::WHITE);
-        let total = m.ambient_and_emission(&s, Rgb::WHITE) + m.direct(&s, &frame_head_on(), Vec3::Z, Rgb::WHITE, true).expect("lit");
+        let total = m.ambient_and_emission(&s, Rgb::WHITE)
+            + m.direct(&s, &frame_head_on(), Vec3::Z, Rgb::WHITE, true)
+                .expect("lit");
         assert!((total.r - 0.7).abs() < 1e-6);
     }
 
@@ -263,16 +305,32 @@ mod tests {
     fn brilliance_phong_and_specular_match_povray() {
         let s = SurfaceColor::opaque(Rgb::WHITE);
         // Brilliance 2 at cos 0.94868: 0.6 · 0.9 = 0.54 (checked against POV-Ray).
-        let m = ClassicMaterial { ambient: Rgb::BLACK, brilliance: 2.0, ..ClassicMaterial::default() };
+        let m = ClassicMaterial {
+            ambient: Rgb::BLACK,
+            brilliance: 2.0,
+            ..ClassicMaterial::default()
+        };
         let wi = Vec3::new(0.0, 1.0, 3.0).normalize();
-        let c = m.direct(&s, &frame_head_on(), wi, Rgb::WHITE, true).expect("lit");
+        let c = m
+            .direct(&s, &frame_head_on(), wi, Rgb::WHITE, true)
+            .expect("lit");
         assert!((c.r - 0.54).abs() < 1e-5, "{c:?}");
         // Blinn, roughness 0.05, L = (0,1,3)/√10 (POV-Ray: 0.77110).
-        let m = ClassicMaterial { ambient: Rgb::BLACK, diffuse: 0.0, specular: 1.0, ..ClassicMaterial::default() };
-        let c = m.direct(&s, &frame_head_on(), wi, Rgb::WHITE, true).expect("lit");
+        let m = ClassicMaterial {
+            ambient: Rgb::BLACK,
+            diffuse: 0.0,
+            specular: 1.0,
+            ..ClassicMaterial::default()
+        };
+        let c = m
+            .direct(&s, &frame_head_on(), wi, Rgb::WHITE, true)
+            .expect("lit");
         assert!((c.r - 0.77110).abs() < 1e-4, "{c:?}");
         // Shadowless lights: no highlight.
-        assert_eq!(m.direct(&s, &frame_head_on(), wi, Rgb::WHITE, false), Some(Rgb::BLACK));
+        assert_eq!(
+            m.direct(&s, &frame_head_on(), wi, Rgb::WHITE, false),
+            Some(Rgb::BLACK)
+        );
         // Light behind: nothing.
         assert_eq!(m.direct(&s, &frame_head_on(), -wi, Rgb::WHITE, true), None);
     }
@@ -280,13 +338,25 @@ mod tests {
     #[test]
     fn reflectivity_blends_and_fresnel() {
         let s = SurfaceColor::opaque(Rgb::WHITE);
-        let mut m = ClassicMaterial::default();
-        m.reflection = Reflection { min: Rgb::new(0.1, 0.1, 0.1), max: Rgb::new(0.9, 0.9, 0.9), falloff: 2.0, ..Reflection::default() };
+        let mut m = ClassicMaterial {
+            reflection: Reflection {
+                min: Rgb::new(0.1, 0.1, 0.1),
+                max: Rgb::new(0.9, 0.9, 0.9),
+                falloff: 2.0,
+                ..Reflection::default()
+            },
+            ..ClassicMaterial::default()
+        };
         // At 45°: (1 − cos)^2 blend (POV-Ray: 0.16863).
         let (r, w) = m.reflectivity(&s, std::f32::consts::FRAC_1_SQRT_2, 1.0);
         assert!((r.r - 0.16863).abs() < 1e-4, "{r:?}");
         assert_eq!(w, 0.9);
-        m.reflection = Reflection { min: Rgb::BLACK, max: Rgb::WHITE, fresnel: true, ..Reflection::default() };
+        m.reflection = Reflection {
+            min: Rgb::BLACK,
+            max: Rgb::WHITE,
+            fresnel: true,
+            ..Reflection::default()
+        };
         let (r, _) = m.reflectivity(&s, 1.0, 1.5);
         assert!((r.r - 0.04).abs() < 1e-6);
         // Leaving glass beyond the critical angle: total reflection.
@@ -296,7 +366,13 @@ mod tests {
 
     #[test]
     fn fade_power_1000_is_exponential() {
-        assert!(matches!(ClassicMaterial::fade_attenuation(1.0, 1001.0, Rgb::BLACK), InteriorAttenuation::Exponential { .. }));
-        assert!(matches!(ClassicMaterial::fade_attenuation(1.0, 2.0, Rgb::BLACK), InteriorAttenuation::Fade { .. }));
+        assert!(matches!(
+            ClassicMaterial::fade_attenuation(1.0, 1001.0, Rgb::BLACK),
+            InteriorAttenuation::Exponential { .. }
+        ));
+        assert!(matches!(
+            ClassicMaterial::fade_attenuation(1.0, 2.0, Rgb::BLACK),
+            InteriorAttenuation::Fade { .. }
+        ));
     }
 }

@@ -35,19 +35,34 @@ pub fn fresnel_dielectric(cos_theta_i: f32, eta: f32) -> DielectricFresnel {
     let eta_it = if outside { eta } else { 1.0 / eta };
     let eta_ti = 1.0 / eta_it;
     if eta == 1.0 {
-        return DielectricFresnel { reflectance: 0.0, cos_theta_t: -cos_theta_i, eta_it, eta_ti };
+        return DielectricFresnel {
+            reflectance: 0.0,
+            cos_theta_t: -cos_theta_i,
+            eta_it,
+            eta_ti,
+        };
     }
     // Snell: cos²θt = 1 − η_ti²(1 − cos²θi).
     let cos_theta_t_squared = 1.0 - eta_ti * eta_ti * (1.0 - cos_theta_i * cos_theta_i).max(0.0);
     if cos_theta_t_squared <= 0.0 {
-        return DielectricFresnel { reflectance: 1.0, cos_theta_t: 0.0, eta_it, eta_ti };
+        return DielectricFresnel {
+            reflectance: 1.0,
+            cos_theta_t: 0.0,
+            eta_it,
+            eta_ti,
+        };
     }
     let cos_i = cos_theta_i.abs();
     let cos_t = cos_theta_t_squared.sqrt();
     let a_s = (cos_i - eta_it * cos_t) / (cos_i + eta_it * cos_t);
     let a_p = (cos_t - eta_it * cos_i) / (cos_t + eta_it * cos_i);
     let reflectance = (0.5 * (a_s * a_s + a_p * a_p)).clamp(0.0, 1.0);
-    DielectricFresnel { reflectance, cos_theta_t: if outside { -cos_t } else { cos_t }, eta_it, eta_ti }
+    DielectricFresnel {
+        reflectance,
+        cos_theta_t: if outside { -cos_t } else { cos_t },
+        eta_it,
+        eta_ti,
+    }
 }
 
 /// Refraction of incident direction `u` (toward the surface) through unit normal `n` facing the incident side
@@ -82,10 +97,16 @@ pub fn fresnel_conductor(cos_theta_i: f32, eta: f32, k: f32) -> f32 {
     let eta_cos_i = (er * cos_i, ei * cos_i);
     let eta_cos_t = mul((er, ei), cos_t);
     // r_parl = (η cosθi − cosθt)/(η cosθi + cosθt); r_perp = (cosθi − η cosθt)/(cosθi + η cosθt).
-    let parallel = norm((eta_cos_i.0 - cos_t.0, eta_cos_i.1 - cos_t.1)) / norm((eta_cos_i.0 + cos_t.0, eta_cos_i.1 + cos_t.1));
-    let perpendicular = norm((cos_i - eta_cos_t.0, -eta_cos_t.1)) / norm((cos_i + eta_cos_t.0, eta_cos_t.1));
+    let parallel = norm((eta_cos_i.0 - cos_t.0, eta_cos_i.1 - cos_t.1))
+        / norm((eta_cos_i.0 + cos_t.0, eta_cos_i.1 + cos_t.1));
+    let perpendicular =
+        norm((cos_i - eta_cos_t.0, -eta_cos_t.1)) / norm((cos_i + eta_cos_t.0, eta_cos_t.1));
     let reflectance = 0.5 * (parallel + perpendicular);
-    if reflectance.is_finite() { reflectance.clamp(0.0, 1.0) } else { 1.0 }
+    if reflectance.is_finite() {
+        reflectance.clamp(0.0, 1.0)
+    } else {
+        1.0
+    }
 }
 
 fn complex_sqrt(z: (f32, f32)) -> (f32, f32) {
@@ -115,10 +136,15 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::excessive_precision)] // Mitsuba's reference values, verbatim
     fn forty_five_degrees_matches_closed_form() {
         let f = fresnel_dielectric(std::f32::consts::FRAC_1_SQRT_2, 1.5);
         let expected = 0.5 * (0.092_013_36f32.powi(2) + 0.303_337_05f32.powi(2));
-        assert!((f.reflectance - expected).abs() < 1e-6, "{} vs {expected}", f.reflectance);
+        assert!(
+            (f.reflectance - expected).abs() < 1e-6,
+            "{} vs {expected}",
+            f.reflectance
+        );
         let theta_t = (-f.cos_theta_t).acos().to_degrees();
         assert!((theta_t - 28.125_505_7).abs() < 1e-4);
     }
@@ -161,7 +187,10 @@ mod tests {
         }
         let inside = Vec3::new(0.8, -0.6, 0.0);
         assert!(refract(inside, Vec3::Y, 1.5).is_none());
-        assert_eq!(reflect(Vec3::new(1.0, -1.0, 0.0), Vec3::Y), Vec3::new(1.0, 1.0, 0.0));
+        assert_eq!(
+            reflect(Vec3::new(1.0, -1.0, 0.0), Vec3::Y),
+            Vec3::new(1.0, 1.0, 0.0)
+        );
     }
 
     #[test]

@@ -36,7 +36,10 @@ pub struct Interior {
 
 impl Default for Interior {
     fn default() -> Self {
-        Self { ior: 1.0, attenuation: InteriorAttenuation::None }
+        Self {
+            ior: 1.0,
+            attenuation: InteriorAttenuation::None,
+        }
     }
 }
 
@@ -46,14 +49,28 @@ impl Interior {
     #[inline]
     #[must_use]
     pub fn transmittance<R: Radiance>(&self, distance: f32, wavelengths: &R::Wavelengths) -> R {
-        let distance = if distance.is_finite() { distance.max(0.0) } else { f32::MAX };
+        let distance = if distance.is_finite() {
+            distance.max(0.0)
+        } else {
+            f32::MAX
+        };
         match &self.attenuation {
             InteriorAttenuation::None => R::splat(1.0),
             InteriorAttenuation::Exponential { coefficient } => {
-                let optical_depth = coefficient.map(|sigma| if sigma == 0.0 { 0.0 } else { -(sigma * distance) });
+                let optical_depth = coefficient.map(|sigma| {
+                    if sigma == 0.0 {
+                        0.0
+                    } else {
+                        -(sigma * distance)
+                    }
+                });
                 R::from_rgb(optical_depth, wavelengths).exp()
             }
-            InteriorAttenuation::Fade { distance: scale, power, color } => {
+            InteriorAttenuation::Fade {
+                distance: scale,
+                power,
+                color,
+            } => {
                 let falloff = 1.0 / (1.0 + (distance / scale).powf(*power));
                 let t = color.map(|c| c + (1.0 - c) * falloff);
                 R::from_rgb(t, wavelengths)
@@ -74,12 +91,24 @@ mod tests {
 
     #[test]
     fn beer_lambert_limits_are_finite() {
-        let clear = Interior { ior: 1.5, attenuation: InteriorAttenuation::Exponential { coefficient: Rgb::new(0.0, 1.0, 2.0) } };
+        let clear = Interior {
+            ior: 1.5,
+            attenuation: InteriorAttenuation::Exponential {
+                coefficient: Rgb::new(0.0, 1.0, 2.0),
+            },
+        };
         let t: Rgb = clear.transmittance(f32::INFINITY, &());
         assert_eq!(t, Rgb::new(1.0, 0.0, 0.0));
         let t: Rgb = clear.transmittance(1.0, &());
         assert!((t.g - (-1.0f32).exp()).abs() < 1e-7);
-        let fade = Interior { ior: 1.5, attenuation: InteriorAttenuation::Fade { distance: 2.0, power: 2.0, color: Rgb::new(0.5, 0.0, 1.0) } };
+        let fade = Interior {
+            ior: 1.5,
+            attenuation: InteriorAttenuation::Fade {
+                distance: 2.0,
+                power: 2.0,
+                color: Rgb::new(0.5, 0.0, 1.0),
+            },
+        };
         let t: Rgb = fade.transmittance(2.0, &());
         assert_eq!(t, Rgb::new(0.75, 0.5, 1.0));
     }

@@ -22,7 +22,11 @@ impl SurfaceColor {
     /// An opaque colour.
     #[must_use]
     pub const fn opaque(rgb: Rgb) -> Self {
-        Self { rgb, filter: 0.0, transmit: 0.0 }
+        Self {
+            rgb,
+            filter: 0.0,
+            transmit: 0.0,
+        }
     }
 
     /// Whether any light passes through.
@@ -51,7 +55,7 @@ pub enum Texture {
         /// Colour of the other cells.
         odd: SurfaceColor,
         /// Map from object space to pattern space (the inverse of the pattern's own transforms).
-        pattern_from_object: Transform,
+        pattern_from_object: Box<Transform>,
     },
 }
 
@@ -66,10 +70,20 @@ impl Texture {
     pub fn evaluate(&self, object_point: Vec3) -> SurfaceColor {
         match self {
             Self::Solid(color) => *color,
-            Self::Checker { even, odd, pattern_from_object } => {
+            Self::Checker {
+                even,
+                odd,
+                pattern_from_object,
+            } => {
                 let p = pattern_from_object.point_to_world(object_point.as_dvec3());
-                let sum = (p.x + CELL_EPSILON).floor() + (p.y + CELL_EPSILON).floor() + (p.z + CELL_EPSILON).floor();
-                if sum.rem_euclid(2.0) < 0.5 { *even } else { *odd }
+                let sum = (p.x + CELL_EPSILON).floor()
+                    + (p.y + CELL_EPSILON).floor()
+                    + (p.z + CELL_EPSILON).floor();
+                if sum.rem_euclid(2.0) < 0.5 {
+                    *even
+                } else {
+                    *odd
+                }
             }
         }
     }
@@ -92,7 +106,11 @@ mod tests {
     fn checker_alternates_and_is_stable_on_boundaries() {
         let black = SurfaceColor::opaque(Rgb::BLACK);
         let white = SurfaceColor::opaque(Rgb::WHITE);
-        let checker = Texture::Checker { even: white, odd: black, pattern_from_object: Transform::IDENTITY };
+        let checker = Texture::Checker {
+            even: white,
+            odd: black,
+            pattern_from_object: Box::new(Transform::IDENTITY),
+        };
         assert_eq!(checker.evaluate(Vec3::new(0.5, 0.0, 0.5)), white);
         assert_eq!(checker.evaluate(Vec3::new(1.5, 0.0, 0.5)), black);
         assert_eq!(checker.evaluate(Vec3::new(-0.5, 0.0, 0.5)), black);
@@ -101,7 +119,11 @@ mod tests {
 
     #[test]
     fn transmitted_colour() {
-        let c = SurfaceColor { rgb: Rgb::new(1.0, 0.5, 0.0), filter: 0.5, transmit: 0.25 };
+        let c = SurfaceColor {
+            rgb: Rgb::new(1.0, 0.5, 0.0),
+            filter: 0.5,
+            transmit: 0.25,
+        };
         assert_eq!(c.transmitted(), Rgb::new(0.75, 0.5, 0.25));
         assert!(c.is_transparent());
     }

@@ -21,27 +21,39 @@ impl Default for Bounds3 {
 
 impl Bounds3 {
     /// The box that contains nothing; the identity of [`Bounds3::union`].
-    pub const EMPTY: Self = Self { min: Vec3::INFINITY, max: Vec3::NEG_INFINITY };
+    pub const EMPTY: Self = Self {
+        min: Vec3::INFINITY,
+        max: Vec3::NEG_INFINITY,
+    };
 
     /// The box spanned by two corners in any order.
     #[inline]
     #[must_use]
     pub fn from_corners(a: Vec3, b: Vec3) -> Self {
-        Self { min: a.min(b), max: a.max(b) }
+        Self {
+            min: a.min(b),
+            max: a.max(b),
+        }
     }
 
     /// The smallest box holding both boxes.
     #[inline]
     #[must_use]
     pub fn union(self, other: Self) -> Self {
-        Self { min: self.min.min(other.min), max: self.max.max(other.max) }
+        Self {
+            min: self.min.min(other.min),
+            max: self.max.max(other.max),
+        }
     }
 
     /// The smallest box holding this box and a point.
     #[inline]
     #[must_use]
     pub fn with_point(self, point: Vec3) -> Self {
-        Self { min: self.min.min(point), max: self.max.max(point) }
+        Self {
+            min: self.min.min(point),
+            max: self.max.max(point),
+        }
     }
 
     /// Whether the box contains no point.
@@ -96,7 +108,10 @@ impl Bounds3 {
     #[must_use]
     pub fn padded(self) -> Self {
         let pad = gamma(4) * self.min.abs().max(self.max.abs()) + Vec3::splat(f32::MIN_POSITIVE);
-        Self { min: self.min - pad, max: self.max + pad }
+        Self {
+            min: self.min - pad,
+            max: self.max + pad,
+        }
     }
 
     /// Slab test: whether the ray `origin + t·d` with `inverse_direction = 1/d` overlaps the box for some
@@ -111,8 +126,11 @@ impl Bounds3 {
         for axis in 0..3 {
             let t_near_raw = (self.min[axis] - origin[axis]) * inverse_direction[axis];
             let t_far_raw = (self.max[axis] - origin[axis]) * inverse_direction[axis];
-            let (t_near, t_far) =
-                if t_near_raw > t_far_raw { (t_far_raw, t_near_raw) } else { (t_near_raw, t_far_raw) };
+            let (t_near, t_far) = if t_near_raw > t_far_raw {
+                (t_far_raw, t_near_raw)
+            } else {
+                (t_near_raw, t_far_raw)
+            };
             let t_far = t_far * (1.0 + 2.0 * gamma(3));
             t0 = if t_near > t0 { t_near } else { t0 };
             t1 = if t_far < t1 { t_far } else { t1 };

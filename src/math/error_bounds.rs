@@ -36,7 +36,11 @@ pub fn offset_ray_origin(point: Vec3, point_error: Vec3, normal: Vec3, direction
             value
         }
     };
-    Vec3::new(away(moved.x, offset.x), away(moved.y, offset.y), away(moved.z, offset.z))
+    Vec3::new(
+        away(moved.x, offset.x),
+        away(moved.y, offset.y),
+        away(moved.z, offset.z),
+    )
 }
 
 /// The conservative error of a point obtained by rounding an exactly (double-precision) computed position to

@@ -33,6 +33,9 @@ impl Ray {
     #[inline]
     #[must_use]
     pub fn spawn(point: Vec3, point_error: Vec3, normal: Vec3, direction: Vec3) -> Self {
-        Self::new(offset_ray_origin(point, point_error, normal, direction), direction)
+        Self::new(
+            offset_ray_origin(point, point_error, normal, direction),
+            direction,
+        )
     }
 }

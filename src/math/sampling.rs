@@ -34,7 +34,10 @@ impl Pcg32 {
     /// A generator seeded by `seed` on stream `stream`.
     #[must_use]
     pub fn new(seed: u64, stream: u64) -> Self {
-        let mut rng = Self { state: 0, increment: (stream << 1) | 1 };
+        let mut rng = Self {
+            state: 0,
+            increment: (stream << 1) | 1,
+        };
         rng.next_u32();
         rng.state = rng.state.wrapping_add(seed);
         rng.next_u32();
@@ -45,7 +48,9 @@ impl Pcg32 {
     #[inline]
     pub fn next_u32(&mut self) -> u32 {
         let old = self.state;
-        self.state = old.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(self.increment);
+        self.state = old
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(self.increment);
         let xorshifted = (((old >> 18) ^ old) >> 27) as u32;
         let rotation = (old >> 59) as u32;
         xorshifted.rotate_right(rotation)
@@ -136,7 +141,12 @@ pub fn correlated_multi_jitter(index: u32, count: u32, pattern: u32) -> Vec2 {
 /// The random stream of one pixel sample.
 #[must_use]
 pub fn sample_rng(seed: u64, pixel_x: u32, pixel_y: u32, sample_index: u32) -> Pcg32 {
-    let key = hash_words(&[seed, u64::from(pixel_x), u64::from(pixel_y), u64::from(sample_index)]);
+    let key = hash_words(&[
+        seed,
+        u64::from(pixel_x),
+        u64::from(pixel_y),
+        u64::from(sample_index),
+    ]);
     Pcg32::new(key, hash_words(&[key]))
 }
 
@@ -164,7 +174,9 @@ mod tests {
     #[test]
     fn multi_jitter_is_stratified_in_both_projections() {
         for count in [1u32, 4, 9, 16, 7, 10] {
-            let points: Vec<Vec2> = (0..count).map(|i| correlated_multi_jitter(i, count, 12345)).collect();
+            let points: Vec<Vec2> = (0..count)
+                .map(|i| correlated_multi_jitter(i, count, 12345))
+                .collect();
             let mut rows_seen = vec![false; count as usize];
             for p in &points {
                 assert!((0.0..1.0).contains(&p.x) && (0.0..1.0).contains(&p.y));

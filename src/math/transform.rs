@@ -19,22 +19,32 @@ impl Default for Transform {
 
 impl Transform {
     /// The identity map.
-    pub const IDENTITY: Self = Self { world_from_object: DAffine3::IDENTITY, object_from_world: DAffine3::IDENTITY };
+    pub const IDENTITY: Self = Self {
+        world_from_object: DAffine3::IDENTITY,
+        object_from_world: DAffine3::IDENTITY,
+    };
 
     /// A transform from its forward map; `None` when the map is singular or not finite.
     #[must_use]
     pub fn from_world_from_object(world_from_object: DAffine3) -> Option<Self> {
         let determinant = world_from_object.matrix3.determinant();
-        if !determinant.is_finite() || determinant.abs() < 1e-300 || !world_from_object.is_finite() {
+        if !determinant.is_finite() || determinant.abs() < 1e-300 || !world_from_object.is_finite()
+        {
             return None;
         }
-        Some(Self { world_from_object, object_from_world: world_from_object.inverse() })
+        Some(Self {
+            world_from_object,
+            object_from_world: world_from_object.inverse(),
+        })
     }
 
     /// Translation by `offset`.
     #[must_use]
     pub fn translation(offset: DVec3) -> Self {
-        Self { world_from_object: DAffine3::from_translation(offset), object_from_world: DAffine3::from_translation(-offset) }
+        Self {
+            world_from_object: DAffine3::from_translation(offset),
+            object_from_world: DAffine3::from_translation(-offset),
+        }
     }
 
     /// `self` applied after `first`: the map `x ↦ self(first(x))`.
@@ -97,7 +107,11 @@ impl Transform {
     #[inline]
     #[must_use]
     pub fn normal_to_world(&self, normal: DVec3) -> DVec3 {
-        self.object_from_world.matrix3.transpose().mul_vec3(normal).normalize()
+        self.object_from_world
+            .matrix3
+            .transpose()
+            .mul_vec3(normal)
+            .normalize()
     }
 
     /// Single-precision convenience for [`Transform::point_to_world`].
@@ -121,7 +135,8 @@ mod tests {
 
     #[test]
     fn composition_order_and_inverse() {
-        let scale = Transform::from_world_from_object(DAffine3::from_scale(DVec3::splat(2.0))).expect("invertible");
+        let scale = Transform::from_world_from_object(DAffine3::from_scale(DVec3::splat(2.0)))
+            .expect("invertible");
         let shift = Transform::translation(DVec3::new(1.0, 0.0, 0.0));
         // Scale first, then translate.
         let both = shift.after(&scale);
@@ -129,14 +144,21 @@ mod tests {
         assert_eq!(p, DVec3::new(3.0, 2.0, 2.0));
         assert!((both.point_to_object(p) - DVec3::ONE).length() < 1e-15);
         assert_eq!(both.uniform_scale(), Some(2.0));
-        let squash = Transform::from_world_from_object(DAffine3::from_scale(DVec3::new(1.0, 2.0, 1.0))).expect("ok");
+        let squash =
+            Transform::from_world_from_object(DAffine3::from_scale(DVec3::new(1.0, 2.0, 1.0)))
+                .expect("ok");
         assert_eq!(squash.uniform_scale(), None);
-        assert!(Transform::from_world_from_object(DAffine3::from_scale(DVec3::new(1.0, 0.0, 1.0))).is_none());
+        assert!(
+            Transform::from_world_from_object(DAffine3::from_scale(DVec3::new(1.0, 0.0, 1.0)))
+                .is_none()
+        );
     }
 
     #[test]
     fn normals_use_the_inverse_transpose() {
-        let squash = Transform::from_world_from_object(DAffine3::from_scale(DVec3::new(1.0, 4.0, 1.0))).expect("ok");
+        let squash =
+            Transform::from_world_from_object(DAffine3::from_scale(DVec3::new(1.0, 4.0, 1.0)))
+                .expect("ok");
         // A 45° normal in object space tilts towards the unstretched axis.
         let n = squash.normal_to_world(DVec3::new(1.0, 1.0, 0.0).normalize());
         assert!(n.x > n.y);

@@ -9,7 +9,10 @@ use std::path::{Path, PathBuf};
 /// rename stays on one file system).
 #[must_use]
 pub fn temporary_path(target: &Path) -> PathBuf {
-    let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "output".to_owned());
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "output".to_owned());
     let temporary = format!(".{name}.tmp-{}", std::process::id());
     match target.parent() {
         Some(parent) if !parent.as_os_str().is_empty() => parent.join(temporary),

@@ -123,26 +123,55 @@ pub fn write_exr(
         samples("N.Z", &fb.normal[2]),
         samples("depth.Z", &fb.depth),
     ]));
-    let mut layer_attributes = LayerAttributes::default();
-    layer_attributes.software_name = Some(Text::from(concat!("prism ", env!("CARGO_PKG_VERSION"))));
-    layer_attributes.world_to_camera = Some(imath_matrix(metadata.world_to_camera));
-    layer_attributes.world_to_normalized_device = Some(imath_matrix(metadata.world_to_ndc));
-    layer_attributes.vertical_field_of_view = Some(metadata.vertical_fov_degrees);
-    layer_attributes.horizontal_field_of_view = Some(metadata.horizontal_fov_degrees);
     let text = |s: &str| AttributeValue::Text(Text::from(s));
-    let other = &mut layer_attributes.other;
-    other.insert(Text::from("samplesPerPixel"), AttributeValue::I32(metadata.samples_per_pixel as i32));
-    other.insert(Text::from("renderTimeSeconds"), AttributeValue::F64(metadata.render_time_seconds));
-    other.insert(Text::from("prismSceneFile"), text(&metadata.scene_file));
-    other.insert(Text::from("prismMaxDepth"), AttributeValue::I32(metadata.max_depth as i32));
-    other.insert(Text::from("prismCutoff"), AttributeValue::F32(metadata.cutoff));
-    other.insert(Text::from("prismSeed"), text(&metadata.seed.to_string()));
-    other.insert(Text::from("prismIntegrator"), text(&metadata.integrator));
-    other.insert(Text::from("prismThreads"), AttributeValue::I32(metadata.threads as i32));
-    other.insert(Text::from("prismComplete"), AttributeValue::I32(i32::from(metadata.complete)));
-    other.insert(Text::from("prismNonFiniteSamples"), text(&metadata.non_finite_samples.to_string()));
-    other.insert(Text::from("prismRadianceUnits"), text("linear Rec.709 radiance, scene-referred"));
-    let encoding = Encoding { compression: Compression::ZIP16, blocks: Blocks::ScanLines, line_order: LineOrder::Increasing };
+    let other = [
+        (
+            "samplesPerPixel",
+            AttributeValue::I32(metadata.samples_per_pixel as i32),
+        ),
+        (
+            "renderTimeSeconds",
+            AttributeValue::F64(metadata.render_time_seconds),
+        ),
+        ("prismSceneFile", text(&metadata.scene_file)),
+        (
+            "prismMaxDepth",
+            AttributeValue::I32(metadata.max_depth as i32),
+        ),
+        ("prismCutoff", AttributeValue::F32(metadata.cutoff)),
+        ("prismSeed", text(&metadata.seed.to_string())),
+        ("prismIntegrator", text(&metadata.integrator)),
+        ("prismThreads", AttributeValue::I32(metadata.threads as i32)),
+        (
+            "prismComplete",
+            AttributeValue::I32(i32::from(metadata.complete)),
+        ),
+        (
+            "prismNonFiniteSamples",
+            text(&metadata.non_finite_samples.to_string()),
+        ),
+        (
+            "prismRadianceUnits",
+            text("linear Rec.709 radiance, scene-referred"),
+        ),
+    ]
+    .into_iter()
+    .map(|(name, value)| (Text::from(name), value))
+    .collect();
+    let layer_attributes = LayerAttributes {
+        software_name: Some(Text::from(concat!("prism ", env!("CARGO_PKG_VERSION")))),
+        world_to_camera: Some(imath_matrix(metadata.world_to_camera)),
+        world_to_normalized_device: Some(imath_matrix(metadata.world_to_ndc)),
+        vertical_field_of_view: Some(metadata.vertical_fov_degrees),
+        horizontal_field_of_view: Some(metadata.horizontal_fov_degrees),
+        other,
+        ..LayerAttributes::default()
+    };
+    let encoding = Encoding {
+        compression: Compression::ZIP16,
+        blocks: Blocks::ScanLines,
+        line_order: LineOrder::Increasing,
+    };
     let layer = Layer::new((fb.width, fb.height), layer_attributes, encoding, channels);
     let mut image = Image::from_layer(layer);
     // Rec.709 primaries and D65 white, stated explicitly.
@@ -153,9 +182,20 @@ pub fn write_exr(
         white: Vec2(0.3127, 0.3290),
     });
     let clamped = report.clamped_to_half;
-    write_atomically(path, |writer| image.write().non_parallel().to_buffered(writer).map_err(WriteFailure::Exr))
-        .map_err(|failure| ExrWriteError::Exr { path: path.to_owned(), source: failure.into_exr() })?;
-    Ok(WriteReport { clamped_to_half: clamped })
+    write_atomically(path, |writer| {
+        image
+            .write()
+            .non_parallel()
+            .to_buffered(writer)
+            .map_err(WriteFailure::Exr)
+    })
+    .map_err(|failure| ExrWriteError::Exr {
+        path: path.to_owned(),
+        source: failure.into_exr(),
+    })?;
+    Ok(WriteReport {
+        clamped_to_half: clamped,
+    })
 }
 
 /// Internal error union for the atomic writer.

@@ -10,7 +10,16 @@ pub use rgb::Rgb;
 
 /// A quantity carried along rays: radiance, throughput or reflectance, in one colour representation.
 pub trait Radiance:
-    Copy + Send + Sync + Debug + Default + PartialEq + Add<Output = Self> + AddAssign + Mul<Output = Self> + MulAssign
+    Copy
+    + Send
+    + Sync
+    + Debug
+    + Default
+    + PartialEq
+    + Add<Output = Self>
+    + AddAssign
+    + Mul<Output = Self>
+    + MulAssign
     + Mul<f32, Output = Self>
 {
     /// The wavelengths a sample carries; `()` for RGB.

@@ -17,9 +17,17 @@ pub struct Rgb {
 
 impl Rgb {
     /// Black.
-    pub const BLACK: Self = Self { r: 0.0, g: 0.0, b: 0.0 };
+    pub const BLACK: Self = Self {
+        r: 0.0,
+        g: 0.0,
+        b: 0.0,
+    };
     /// White (1, 1, 1).
-    pub const WHITE: Self = Self { r: 1.0, g: 1.0, b: 1.0 };
+    pub const WHITE: Self = Self {
+        r: 1.0,
+        g: 1.0,
+        b: 1.0,
+    };
 
     /// A triple from its components.
     #[inline]
@@ -32,7 +40,11 @@ impl Rgb {
     #[inline]
     #[must_use]
     pub const fn from_array(c: [f32; 3]) -> Self {
-        Self { r: c[0], g: c[1], b: c[2] }
+        Self {
+            r: c[0],
+            g: c[1],
+            b: c[2],
+        }
     }
 
     /// As an array `[r, g, b]`.

@@ -48,7 +48,9 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
                     } else {
                         Triangle {
                             vertices: triangle.vertices.map(|v| transform.point_to_world_f32(v)),
-                            normals: triangle.normals.map(|ns| ns.map(|n| transform.normal_to_world(n.as_dvec3()).as_vec3())),
+                            normals: triangle.normals.map(|ns| {
+                                ns.map(|n| transform.normal_to_world(n.as_dvec3()).as_vec3())
+                            }),
                             uvs: triangle.uvs,
                         }
                     };
@@ -59,22 +61,38 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
                     shapes.push(Shape::Triangle(world));
                     primitive_objects.push(object_index);
                 }
-                if triangles.len() == 1 { "triangle" } else { "mesh" }
+                if triangles.len() == 1 {
+                    "triangle"
+                } else {
+                    "mesh"
+                }
             }
         };
         let count = kind_counts.entry(kind).or_insert(0);
         *count += 1;
         objects.push(ObjectInstance {
-            name: object.name.clone().unwrap_or_else(|| format!("{kind} #{count}")),
+            name: object
+                .name
+                .clone()
+                .unwrap_or_else(|| format!("{kind} #{count}")),
             material: object.material as u32,
             casts_shadows: object.casts_shadows,
             transform: *transform,
         });
     }
-    let materials: Vec<Material> = description.materials.iter().map(|(_, m)| m.clone()).collect();
-    let material_names = description.materials.iter().map(|(n, _)| n.clone()).collect();
-    let has_transmitting_shadow_casters =
-        objects.iter().any(|o| o.casts_shadows && materials[o.material as usize].may_transmit_shadows());
+    let materials: Vec<Material> = description
+        .materials
+        .iter()
+        .map(|(_, m)| m.clone())
+        .collect();
+    let material_names = description
+        .materials
+        .iter()
+        .map(|(n, _)| n.clone())
+        .collect();
+    let has_transmitting_shadow_casters = objects
+        .iter()
+        .any(|o| o.casts_shadows && materials[o.material as usize].may_transmit_shadows());
     Ok(Scene {
         aggregate: Aggregate::new(shapes, traversal),
         primitive_objects,

@@ -32,7 +32,14 @@ pub struct RenderSettings {
 
 impl Default for RenderSettings {
     fn default() -> Self {
-        Self { width: 640, height: 480, samples_per_pixel: 4, max_depth: 8, cutoff: 1.0 / 255.0, seed: 0 }
+        Self {
+            width: 640,
+            height: 480,
+            samples_per_pixel: 4,
+            max_depth: 8,
+            cutoff: 1.0 / 255.0,
+            seed: 0,
+        }
     }
 }
 

@@ -38,7 +38,11 @@ impl ObjectInstance {
     #[inline]
     #[must_use]
     pub fn texture_point(&self, world_point: Vec3) -> Vec3 {
-        if self.transform.is_identity() { world_point } else { self.transform.point_to_object_f32(world_point) }
+        if self.transform.is_identity() {
+            world_point
+        } else {
+            self.transform.point_to_object_f32(world_point)
+        }
     }
 }
 
@@ -89,7 +93,12 @@ impl Scene {
 
 /// Reads a scene file of any supported format, chosen by its extension.
 pub fn load_description(path: &std::path::Path) -> Result<SceneDescription, SceneError> {
-    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
         Some("toml") => toml_format::load_file(path),
         other => Err(SceneError::Scene {
             path: path.to_owned(),

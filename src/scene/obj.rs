@@ -11,7 +11,10 @@ use crate::shapes::Triangle;
 
 /// Reads an OBJ file into object-space triangles; degenerate faces are dropped.
 pub fn load_file(path: &Path) -> Result<Vec<Triangle>, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: path.to_owned(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
     parse(&text, path)
 }
 
@@ -24,29 +27,44 @@ pub fn parse(text: &str, path: &Path) -> Result<Vec<Triangle>, SceneError> {
     for (line_index, raw_line) in text.lines().enumerate() {
         let line_number = line_index + 1;
         let line = raw_line.split('#').next().unwrap_or("");
-        let error = |column: usize, message: String| SceneError::Invalid { path: path.to_owned(), line: line_number, column, message };
+        let error = |column: usize, message: String| SceneError::Invalid {
+            path: path.to_owned(),
+            line: line_number,
+            column,
+            message,
+        };
         // Tokens with their 1-based columns.
         let tokens: Vec<(usize, &str)> = line
             .char_indices()
-            .filter(|&(i, c)| !c.is_whitespace() && (i == 0 || line[..i].ends_with(char::is_whitespace)))
+            .filter(|&(i, c)| {
+                !c.is_whitespace() && (i == 0 || line[..i].ends_with(char::is_whitespace))
+            })
             .map(|(i, _)| {
                 let rest = &line[i..];
                 let end = rest.find(char::is_whitespace).unwrap_or(rest.len());
                 (line[..i].chars().count() + 1, &rest[..end])
             })
             .collect();
-        let Some(&(keyword_column, keyword)) = tokens.first() else { continue };
+        let Some(&(keyword_column, keyword)) = tokens.first() else {
+            continue;
+        };
         let numbers = |count: usize| -> Result<Vec<f32>, SceneError> {
             let values = &tokens[1..];
             if values.len() < count {
-                return Err(error(keyword_column, format!("'{keyword}' needs {count} numbers, found {}", values.len())));
+                return Err(error(
+                    keyword_column,
+                    format!("'{keyword}' needs {count} numbers, found {}", values.len()),
+                ));
             }
             values
                 .iter()
                 .take(count)
                 .map(|&(column, token)| match token.parse::<f32>() {
                     Ok(v) if v.is_finite() => Ok(v),
-                    _ => Err(error(column, format!("expected a finite number, found '{token}'"))),
+                    _ => Err(error(
+                        column,
+                        format!("expected a finite number, found '{token}'"),
+                    )),
                 })
                 .collect()
         };
@@ -61,24 +79,47 @@ pub fn parse(text: &str, path: &Path) -> Result<Vec<Triangle>, SceneError> {
             }
             "vt" => {
                 let v = numbers(1)?;
-                let second = tokens.get(2).and_then(|(_, t)| t.parse::<f32>().ok()).unwrap_or(0.0);
+                let second = tokens
+                    .get(2)
+                    .and_then(|(_, t)| t.parse::<f32>().ok())
+                    .unwrap_or(0.0);
                 uvs.push(Vec2::new(v[0], second));
             }
             "f" => {
                 if tokens.len() < 4 {
-                    return Err(error(keyword_column, format!("a face needs at least 3 vertices, found {}", tokens.len() - 1)));
+                    return Err(error(
+                        keyword_column,
+                        format!(
+                            "a face needs at least 3 vertices, found {}",
+                            tokens.len() - 1
+                        ),
+                    ));
                 }
                 let mut corners = Vec::with_capacity(tokens.len() - 1);
                 for &(column, token) in &tokens[1..] {
                     let mut parts = token.split('/');
-                    let resolve = |part: Option<&str>, count: usize, what: &str| -> Result<Option<usize>, SceneError> {
+                    let resolve = |part: Option<&str>,
+                                   count: usize,
+                                   what: &str|
+                     -> Result<Option<usize>, SceneError> {
                         match part {
                             None | Some("") => Ok(None),
                             Some(p) => {
-                                let index: i64 = p.parse().map_err(|_| error(column, format!("expected a {what} index, found '{p}'")))?;
-                                let resolved = if index > 0 { index - 1 } else { count as i64 + index };
+                                let index: i64 = p.parse().map_err(|_| {
+                                    error(column, format!("expected a {what} index, found '{p}'"))
+                                })?;
+                                let resolved = if index > 0 {
+                                    index - 1
+                                } else {
+                                    count as i64 + index
+                                };
                                 if index == 0 || resolved < 0 || resolved >= count as i64 {
-                                    return Err(error(column, format!("{what} index {index} is out of range (1..={count})")));
+                                    return Err(error(
+                                        column,
+                                        format!(
+                                            "{what} index {index} is out of range (1..={count})"
+                                        ),
+                                    ));
                                 }
                                 Ok(Some(resolved as usize))
                             }
@@ -94,12 +135,19 @@ pub fn parse(text: &str, path: &Path) -> Result<Vec<Triangle>, SceneError> {
                     let face = [corners[0], corners[k], corners[k + 1]];
                     let triangle = Triangle {
                         vertices: face.map(|c| positions[c.0]),
-                        normals: if face.iter().all(|c| c.2.is_some_and(|n| normals[n] != Vec3::ZERO)) {
+                        normals: if face
+                            .iter()
+                            .all(|c| c.2.is_some_and(|n| normals[n] != Vec3::ZERO))
+                        {
                             Some(face.map(|c| c.2.map_or(Vec3::Z, |n| normals[n])))
                         } else {
                             None
                         },
-                        uvs: if face.iter().all(|c| c.1.is_some()) { Some(face.map(|c| c.1.map_or(Vec2::ZERO, |t| uvs[t]))) } else { None },
+                        uvs: if face.iter().all(|c| c.1.is_some()) {
+                            Some(face.map(|c| c.1.map_or(Vec2::ZERO, |t| uvs[t])))
+                        } else {
+                            None
+                        },
                     };
                     if !triangle.is_degenerate() {
                         triangles.push(triangle);
@@ -108,7 +156,12 @@ pub fn parse(text: &str, path: &Path) -> Result<Vec<Triangle>, SceneError> {
             }
             "o" | "g" | "s" | "usemtl" | "mtllib" => {}
             other => {
-                return Err(error(keyword_column, format!("unsupported OBJ statement '{other}' (supported: v, vn, vt, f, o, g, s, usemtl, mtllib)")));
+                return Err(error(
+                    keyword_column,
+                    format!(
+                        "unsupported OBJ statement '{other}' (supported: v, vn, vt, f, o, g, s, usemtl, mtllib)"
+                    ),
+                ));
             }
         }
     }
@@ -121,7 +174,8 @@ mod tests {
 
     #[test]
     fn quad_with_normals_and_negative_indices() {
-        let text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\nf -4 -3 -2\n";
+        let text =
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\nf -4 -3 -2\n";
         let triangles = parse(text, Path::new("quad.obj")).expect("valid");
         assert_eq!(triangles.len(), 3);
         assert!(triangles[0].normals.is_some());
@@ -136,6 +190,9 @@ mod tests {
         let err = parse("v 0 0 0\nf 1 2 3\n", Path::new("bad.obj")).expect_err("bad index");
         assert!(err.to_string().starts_with("bad.obj:2:5:"), "{err}");
         let err = parse("curv 0 1\n", Path::new("bad.obj")).expect_err("unsupported");
-        assert!(err.to_string().contains("unsupported OBJ statement"), "{err}");
+        assert!(
+            err.to_string().contains("unsupported OBJ statement"),
+            "{err}"
+        );
     }
 }

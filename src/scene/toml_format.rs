@@ -7,18 +7,20 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use glam::{DAffine3, DMat3, DVec3, Vec3};
-use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::Deserialize;
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use toml::Spanned;
 
-use super::description::{CameraDescription, ObjectDescription, RenderSettings, SceneDescription, ShapeDescription};
-use super::error::{line_and_column, SceneError};
+use super::description::{
+    CameraDescription, ObjectDescription, RenderSettings, SceneDescription, ShapeDescription,
+};
+use super::error::{SceneError, line_and_column};
 use super::obj;
 use crate::camera::{Camera, FovAxis};
 use crate::lights::{Attenuation, DirectionalLight, Light, PointLight};
 use crate::materials::{
-    ClassicMaterial, Conductor, ConductorFresnel, Dielectric, Interior, InteriorAttenuation, Lambertian, Material,
-    Reflection, SurfaceColor, Texture,
+    ClassicMaterial, Conductor, ConductorFresnel, Dielectric, Interior, InteriorAttenuation,
+    Lambertian, Material, Reflection, SurfaceColor, Texture,
 };
 use crate::math::Transform;
 use crate::radiance::Rgb;
@@ -26,15 +28,25 @@ use crate::shapes::Triangle;
 
 /// Reads and validates a TOML scene file.
 pub fn load_file(path: &Path) -> Result<SceneDescription, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: path.to_owned(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
     parse(&text, path)
 }
 
 /// Parses TOML scene text; `path` names the file in errors and anchors relative mesh paths.
 pub fn parse(text: &str, path: &Path) -> Result<SceneDescription, SceneError> {
     let file: SceneFile = toml::from_str(text).map_err(|error| {
-        let (line, column) = error.span().map_or((1, 1), |span| line_and_column(text, span.start));
-        SceneError::Invalid { path: path.to_owned(), line, column, message: error.message().trim().to_owned() }
+        let (line, column) = error
+            .span()
+            .map_or((1, 1), |span| line_and_column(text, span.start));
+        SceneError::Invalid {
+            path: path.to_owned(),
+            line,
+            column,
+            message: error.message().trim().to_owned(),
+        }
     })?;
     let context = Context { text, path };
     file.into_description(&context)
@@ -47,9 +59,18 @@ struct Context<'a> {
 }
 
 impl Context<'_> {
-    fn error<T>(&self, span: std::ops::Range<usize>, message: impl Into<String>) -> Result<T, SceneError> {
+    fn error<T>(
+        &self,
+        span: std::ops::Range<usize>,
+        message: impl Into<String>,
+    ) -> Result<T, SceneError> {
         let (line, column) = line_and_column(self.text, span.start);
-        Err(SceneError::Invalid { path: self.path.to_owned(), line, column, message: message.into() })
+        Err(SceneError::Invalid {
+            path: self.path.to_owned(),
+            line,
+            column,
+            message: message.into(),
+        })
     }
 }
 
@@ -91,7 +112,9 @@ struct ScaleValue([f32; 3]);
 
 fn number_from_f64<E: de::Error>(value: f64) -> Result<f32, E> {
     if !value.is_finite() {
-        return Err(E::custom(format!("expected a finite number, found {value}")));
+        return Err(E::custom(format!(
+            "expected a finite number, found {value}"
+        )));
     }
     let narrowed = value as f32;
     if !narrowed.is_finite() {
@@ -127,14 +150,26 @@ impl<'de> Deserialize<'de> for Finite {
 impl<'de> Deserialize<'de> for Positive {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let v = d.deserialize_any(NumberVisitor)?;
-        if v > 0.0 { Ok(Self(v)) } else { Err(de::Error::custom(format!("expected a positive number, found {v}"))) }
+        if v > 0.0 {
+            Ok(Self(v))
+        } else {
+            Err(de::Error::custom(format!(
+                "expected a positive number, found {v}"
+            )))
+        }
     }
 }
 
 impl<'de> Deserialize<'de> for NonNegative {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let v = d.deserialize_any(NumberVisitor)?;
-        if v >= 0.0 { Ok(Self(v)) } else { Err(de::Error::custom(format!("expected a number ≥ 0, found {v}"))) }
+        if v >= 0.0 {
+            Ok(Self(v))
+        } else {
+            Err(de::Error::custom(format!(
+                "expected a number ≥ 0, found {v}"
+            )))
+        }
     }
 }
 
@@ -144,7 +179,9 @@ impl<'de> Deserialize<'de> for UnitInterval {
         if (0.0..=1.0).contains(&v) {
             Ok(Self(v))
         } else {
-            Err(de::Error::custom(format!("expected a number between 0 and 1, found {v}")))
+            Err(de::Error::custom(format!(
+                "expected a number between 0 and 1, found {v}"
+            )))
         }
     }
 }
@@ -185,7 +222,10 @@ impl<'de> Visitor<'de> for TripleVisitor {
             *value = x;
         }
         if seq.next_element::<de::IgnoredAny>()?.is_some() {
-            return Err(de::Error::custom(format!("too many components: expected {}", self.what)));
+            return Err(de::Error::custom(format!(
+                "too many components: expected {}",
+                self.what
+            )));
         }
         Ok(values)
     }
@@ -193,15 +233,24 @@ impl<'de> Visitor<'de> for TripleVisitor {
 
 impl<'de> Deserialize<'de> for Vector {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        d.deserialize_any(TripleVisitor { allow_scalar: false, what: "an array of 3 numbers [x, y, z]" }).map(Self)
+        d.deserialize_any(TripleVisitor {
+            allow_scalar: false,
+            what: "an array of 3 numbers [x, y, z]",
+        })
+        .map(Self)
     }
 }
 
 impl<'de> Deserialize<'de> for Direction {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let v = d.deserialize_any(TripleVisitor { allow_scalar: false, what: "a direction [x, y, z]" })?;
+        let v = d.deserialize_any(TripleVisitor {
+            allow_scalar: false,
+            what: "a direction [x, y, z]",
+        })?;
         if v.iter().all(|&c| c == 0.0) {
-            return Err(de::Error::custom("expected a non-zero direction, found [0, 0, 0]"));
+            return Err(de::Error::custom(
+                "expected a non-zero direction, found [0, 0, 0]",
+            ));
         }
         Ok(Self(v))
     }
@@ -209,9 +258,14 @@ impl<'de> Deserialize<'de> for Direction {
 
 impl<'de> Deserialize<'de> for Color {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let v = d.deserialize_any(TripleVisitor { allow_scalar: true, what: "a colour: [r, g, b] or one number" })?;
+        let v = d.deserialize_any(TripleVisitor {
+            allow_scalar: true,
+            what: "a colour: [r, g, b] or one number",
+        })?;
         if v.iter().any(|&c| c < 0.0) {
-            return Err(de::Error::custom(format!("colour components must be ≥ 0, found {v:?}")));
+            return Err(de::Error::custom(format!(
+                "colour components must be ≥ 0, found {v:?}"
+            )));
         }
         Ok(Self(v))
     }
@@ -219,9 +273,14 @@ impl<'de> Deserialize<'de> for Color {
 
 impl<'de> Deserialize<'de> for ScaleValue {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let v = d.deserialize_any(TripleVisitor { allow_scalar: true, what: "a scale: one number or [x, y, z]" })?;
-        if v.iter().any(|&c| c == 0.0) {
-            return Err(de::Error::custom(format!("a scale factor of 0 collapses the object, found {v:?}")));
+        let v = d.deserialize_any(TripleVisitor {
+            allow_scalar: true,
+            what: "a scale: one number or [x, y, z]",
+        })?;
+        if v.contains(&0.0) {
+            return Err(de::Error::custom(format!(
+                "a scale factor of 0 collapses the object, found {v:?}"
+            )));
         }
         Ok(Self(v))
     }
@@ -553,9 +612,15 @@ impl SceneFile {
         let camera_span = self.camera.span();
         let camera = self.camera.into_inner();
         let mut settings = RenderSettings::default();
-        for (value, target, name) in [(&camera.width, &mut settings.width, "width"), (&camera.height, &mut settings.height, "height")] {
+        for (value, target, name) in [
+            (&camera.width, &mut settings.width, "width"),
+            (&camera.height, &mut settings.height, "height"),
+        ] {
             if *value.get_ref() == 0 {
-                return context.error(value.span(), format!("camera {name} must be at least 1 pixel"));
+                return context.error(
+                    value.span(),
+                    format!("camera {name} must be at least 1 pixel"),
+                );
             }
             *target = *value.get_ref();
         }
@@ -567,7 +632,10 @@ impl SceneFile {
         }
         if let Some(depth) = &self.render.max_depth {
             if *depth.get_ref() == 0 {
-                return context.error(depth.span(), "max_depth must be at least 1 (the primary ray)");
+                return context.error(
+                    depth.span(),
+                    "max_depth must be at least 1 (the primary ray)",
+                );
             }
             settings.max_depth = *depth.get_ref();
         }
@@ -588,10 +656,19 @@ impl SceneFile {
             },
         };
         if camera_description.position == camera_description.look_at {
-            return context.error(camera.look_at.span(), "look_at must differ from the camera position");
+            return context.error(
+                camera.look_at.span(),
+                "look_at must differ from the camera position",
+            );
         }
         if !(camera_description.fov_degrees < 180.0) {
-            return context.error(camera_span, format!("fov must be below 180 degrees, found {}", camera_description.fov_degrees));
+            return context.error(
+                camera_span,
+                format!(
+                    "fov must be below 180 degrees, found {}",
+                    camera_description.fov_degrees
+                ),
+            );
         }
         let camera_check = Camera::look_at(
             camera_description.position,
@@ -603,8 +680,15 @@ impl SceneFile {
             settings.height,
         );
         if camera_check.is_none() {
-            let span = if camera.up.span().is_empty() { camera_span } else { camera.up.span() };
-            return context.error(span, "camera up direction must not be parallel to the viewing direction");
+            let span = if camera.up.span().is_empty() {
+                camera_span
+            } else {
+                camera.up.span()
+            };
+            return context.error(
+                span,
+                "camera up direction must not be parallel to the viewing direction",
+            );
         }
 
         let mut materials = Vec::new();
@@ -620,29 +704,57 @@ impl SceneFile {
                     let known: Vec<&str> = material_index.keys().map(String::as_str).collect();
                     context.error(
                         name.span(),
-                        format!("unknown material '{}' (defined: {})", name.get_ref(), if known.is_empty() { "none".to_owned() } else { known.join(", ") }),
+                        format!(
+                            "unknown material '{}' (defined: {})",
+                            name.get_ref(),
+                            if known.is_empty() {
+                                "none".to_owned()
+                            } else {
+                                known.join(", ")
+                            }
+                        ),
                     )
                 }
             }
         };
         let mut objects = Vec::new();
-        let mut push = |name: Option<String>, shape, material: &Spanned<String>, transform: &Spanned<Vec<TransformStep>>, shadows| -> Result<(), SceneError> {
+        let mut push = |name: Option<String>,
+                        shape,
+                        material: &Spanned<String>,
+                        transform: &Spanned<Vec<TransformStep>>,
+                        shadows|
+         -> Result<(), SceneError> {
             objects.push(ObjectDescription {
                 name,
                 shape,
                 material: resolve_material(material)?,
-                transform: build_transform(transform.get_ref()).map_or_else(|| context.error(transform.span(), "transform is singular (not invertible)"), Ok)?,
+                transform: build_transform(transform.get_ref()).map_or_else(
+                    || context.error(transform.span(), "transform is singular (not invertible)"),
+                    Ok,
+                )?,
                 casts_shadows: shadows,
             });
             Ok(())
         };
         for entry in self.sphere {
             let e = entry.into_inner();
-            push(e.name, ShapeDescription::Sphere { center: e.center.dvec3(), radius: f64::from(e.radius.0) }, &e.material, &e.transform, e.shadows)?;
+            push(
+                e.name,
+                ShapeDescription::Sphere {
+                    center: e.center.dvec3(),
+                    radius: f64::from(e.radius.0),
+                },
+                &e.material,
+                &e.transform,
+                e.shadows,
+            )?;
         }
         for entry in self.plane {
             let e = entry.into_inner();
-            let shape = ShapeDescription::Plane { normal: e.normal.vec3().as_dvec3(), offset: f64::from(e.offset.map_or(0.0, |o| o.0)) };
+            let shape = ShapeDescription::Plane {
+                normal: e.normal.vec3().as_dvec3(),
+                offset: f64::from(e.offset.map_or(0.0, |o| o.0)),
+            };
             push(e.name, shape, &e.material, &e.transform, e.shadows)?;
         }
         for entry in self.boxes {
@@ -650,9 +762,24 @@ impl SceneFile {
             let e = entry.into_inner();
             let (a, b) = (e.min.dvec3(), e.max.dvec3());
             if a.cmpge(b).any() {
-                return context.error(span, format!("box min {:?} must be below max {:?} on every axis", e.min.0, e.max.0));
+                return context.error(
+                    span,
+                    format!(
+                        "box min {:?} must be below max {:?} on every axis",
+                        e.min.0, e.max.0
+                    ),
+                );
             }
-            push(e.name, ShapeDescription::Box { corner_a: a, corner_b: b }, &e.material, &e.transform, e.shadows)?;
+            push(
+                e.name,
+                ShapeDescription::Box {
+                    corner_a: a,
+                    corner_b: b,
+                },
+                &e.material,
+                &e.transform,
+                e.shadows,
+            )?;
         }
         for entry in self.triangle {
             let span = entry.span();
@@ -665,7 +792,15 @@ impl SceneFile {
             if triangle.is_degenerate() {
                 return context.error(span, "triangle is degenerate: its vertices are collinear");
             }
-            push(e.name, ShapeDescription::Mesh { triangles: vec![triangle] }, &e.material, &e.transform, e.shadows)?;
+            push(
+                e.name,
+                ShapeDescription::Mesh {
+                    triangles: vec![triangle],
+                },
+                &e.material,
+                &e.transform,
+                e.shadows,
+            )?;
         }
         for entry in self.mesh {
             let e = entry.into_inner();
@@ -673,7 +808,10 @@ impl SceneFile {
             let mut triangles = match obj::load_file(&file) {
                 Ok(mesh) => mesh,
                 Err(SceneError::Io { source, .. }) => {
-                    return context.error(e.file.span(), format!("cannot read mesh file {}: {source}", file.display()));
+                    return context.error(
+                        e.file.span(),
+                        format!("cannot read mesh file {}: {source}", file.display()),
+                    );
                 }
                 Err(other) => return Err(other),
             };
@@ -681,10 +819,19 @@ impl SceneFile {
                 triangles.iter_mut().for_each(|t| t.normals = None);
             }
             if triangles.is_empty() {
-                return context.error(e.file.span(), format!("mesh file {} holds no triangles", file.display()));
+                return context.error(
+                    e.file.span(),
+                    format!("mesh file {} holds no triangles", file.display()),
+                );
             }
             let name = e.name.or_else(|| Some(e.file.get_ref().clone()));
-            push(name, ShapeDescription::Mesh { triangles }, &e.material, &e.transform, e.shadows)?;
+            push(
+                name,
+                ShapeDescription::Mesh { triangles },
+                &e.material,
+                &e.transform,
+                e.shadows,
+            )?;
         }
 
         let mut lights = Vec::new();
@@ -731,7 +878,9 @@ fn resolve_relative(scene_path: &Path, file: &str) -> PathBuf {
     if file.is_absolute() {
         return file.to_owned();
     }
-    scene_path.parent().map_or_else(|| file.to_owned(), |dir| dir.join(file))
+    scene_path
+        .parent()
+        .map_or_else(|| file.to_owned(), |dir| dir.join(file))
 }
 
 /// Composes transform steps in the order listed: the first step is applied to the object first.
@@ -752,7 +901,11 @@ fn build_transform(steps: &[TransformStep]) -> Option<Transform> {
             TransformStep::Matrix(m) => {
                 let m: Vec<f64> = m.iter().map(|v| f64::from(v.0)).collect();
                 DAffine3::from_mat3_translation(
-                    DMat3::from_cols(DVec3::new(m[0], m[4], m[8]), DVec3::new(m[1], m[5], m[9]), DVec3::new(m[2], m[6], m[10])),
+                    DMat3::from_cols(
+                        DVec3::new(m[0], m[4], m[8]),
+                        DVec3::new(m[1], m[5], m[9]),
+                        DVec3::new(m[2], m[6], m[10]),
+                    ),
                     DVec3::new(m[3], m[7], m[11]),
                 )
             }
@@ -763,29 +916,48 @@ fn build_transform(steps: &[TransformStep]) -> Option<Transform> {
 }
 
 impl PigmentEntry {
-    fn into_texture(self, span: std::ops::Range<usize>, context: &Context) -> Result<Texture, SceneError> {
+    fn into_texture(
+        self,
+        span: std::ops::Range<usize>,
+        context: &Context,
+    ) -> Result<Texture, SceneError> {
         let filter = self.filter.map_or(0.0, |f| f.0);
         let transmit = self.transmit.map_or(0.0, |t| t.0);
         if filter + transmit > 1.0 {
-            return context.error(span, format!("filter + transmit must not exceed 1, found {}", filter + transmit));
+            return context.error(
+                span,
+                format!(
+                    "filter + transmit must not exceed 1, found {}",
+                    filter + transmit
+                ),
+            );
         }
-        let surface = |c: Color| SurfaceColor { rgb: c.rgb(), filter, transmit };
+        let surface = |c: Color| SurfaceColor {
+            rgb: c.rgb(),
+            filter,
+            transmit,
+        };
         match (self.color, self.checker) {
             (Some(color), None) => Ok(Texture::Solid(surface(color))),
             (None, Some(checker)) => {
-                let pattern = build_transform(&checker.transform)
-                    .map_or_else(|| context.error(span.clone(), "checker transform is singular"), Ok)?;
+                let pattern = build_transform(&checker.transform).map_or_else(
+                    || context.error(span.clone(), "checker transform is singular"),
+                    Ok,
+                )?;
                 Ok(Texture::Checker {
                     even: surface(checker.even),
                     odd: surface(checker.odd),
-                    pattern_from_object: Transform {
+                    pattern_from_object: Box::new(Transform {
                         world_from_object: pattern.object_from_world,
                         object_from_world: pattern.world_from_object,
-                    },
+                    }),
                 })
             }
             (Some(_), Some(_)) => context.error(span, "give either color or checker, not both"),
-            (None, None) => context.error(span, "expected color = [r, g, b] or checker = { even, odd }"),
+            (None, None) => context.error(
+                span,
+                "expected color = [r, g, b] or checker = { even, odd }",
+            ),
         }
     }
 }
@@ -838,18 +1010,27 @@ impl MaterialEntry {
             }
             Self::Lambertian(l) => {
                 let span = l.albedo.span();
-                Material::Lambertian(Lambertian { albedo: l.albedo.into_inner().into_texture(span, context)? })
+                Material::Lambertian(Lambertian {
+                    albedo: l.albedo.into_inner().into_texture(span, context)?,
+                })
             }
             Self::Mirror(m) => Material::Conductor(Conductor {
                 fresnel: ConductorFresnel::Constant(m.reflectance.map_or(Rgb::WHITE, Color::rgb)),
             }),
-            Self::Conductor(c) => Material::Conductor(Conductor { fresnel: ConductorFresnel::Complex { eta: c.eta.rgb(), k: c.k.rgb() } }),
+            Self::Conductor(c) => Material::Conductor(Conductor {
+                fresnel: ConductorFresnel::Complex {
+                    eta: c.eta.rgb(),
+                    k: c.k.rgb(),
+                },
+            }),
             Self::Dielectric(d) => Material::Dielectric(Dielectric {
                 interior: Interior {
                     ior: d.ior.0,
                     attenuation: match d.absorption {
                         None => InteriorAttenuation::None,
-                        Some(a) => InteriorAttenuation::Exponential { coefficient: a.rgb() },
+                        Some(a) => InteriorAttenuation::Exponential {
+                            coefficient: a.rgb(),
+                        },
                     },
                 },
             }),
@@ -881,7 +1062,12 @@ intensity = 10
 
     fn error_of(text: &str) -> (usize, usize, String) {
         match parse(text, Path::new("scene.toml")) {
-            Err(SceneError::Invalid { line, column, message, .. }) => (line, column, message),
+            Err(SceneError::Invalid {
+                line,
+                column,
+                message,
+                ..
+            }) => (line, column, message),
             other => panic!("expected a located error, got {other:?}"),
         }
     }
@@ -898,7 +1084,9 @@ intensity = 10
         assert_eq!(scene.objects.len(), 1);
         assert_eq!(scene.settings.width, 640);
         assert_eq!(scene.materials[0].0, "white");
-        let Light::Point(light) = &scene.lights[0] else { panic!("point light expected") };
+        let Light::Point(light) = &scene.lights[0] else {
+            panic!("point light expected")
+        };
         assert_eq!(light.attenuation, Attenuation::INVERSE_SQUARE);
         assert_eq!(light.intensity, Rgb::new(10.0, 10.0, 10.0));
     }
@@ -927,14 +1115,23 @@ intensity = 10
         let (line, _, message) = error_of(&variant("look_at = [0, 0, 0]", "look_at = [0, 0, 5]"));
         assert_eq!(line, 4);
         assert!(message.contains("look_at"), "{message}");
-        let (_, _, message) = error_of(&variant("look_at = [0, 0, 0]", "look_at = [0, 0, 0]\nup = [0, 0, 0]"));
+        let (_, _, message) = error_of(&variant(
+            "look_at = [0, 0, 0]",
+            "look_at = [0, 0, 0]\nup = [0, 0, 0]",
+        ));
         assert!(message.contains("non-zero"), "{message}");
         let (_, _, message) = error_of(&variant("center = [0, 0, 0]", "center = [0, 0]"));
         assert!(message.contains("3 numbers"), "{message}");
         let (line, _, message) = error_of(&variant("material = \"white\"", "material = \"black\""));
         assert_eq!(line, 12);
-        assert!(message.contains("unknown material 'black'") && message.contains("white"), "{message}");
-        let (_, _, message) = error_of(&variant("intensity = 10", "intensity = 10\nattenuation = [0, 0, 0]"));
+        assert!(
+            message.contains("unknown material 'black'") && message.contains("white"),
+            "{message}"
+        );
+        let (_, _, message) = error_of(&variant(
+            "intensity = 10",
+            "intensity = 10\nattenuation = [0, 0, 0]",
+        ));
         assert!(message.contains("attenuation"), "{message}");
     }
 
@@ -946,7 +1143,10 @@ intensity = 10
 
     #[test]
     fn transforms_apply_in_the_listed_order() {
-        let steps = [TransformStep::Scale(ScaleValue([2.0; 3])), TransformStep::Translate(Vector([1.0, 0.0, 0.0]))];
+        let steps = [
+            TransformStep::Scale(ScaleValue([2.0; 3])),
+            TransformStep::Translate(Vector([1.0, 0.0, 0.0])),
+        ];
         let t = build_transform(&steps).expect("invertible");
         // Scale first, then translate: (1, 0, 0) → (2, 0, 0) → (3, 0, 0).
         assert_eq!(t.point_to_world(DVec3::X), DVec3::new(3.0, 0.0, 0.0));

@@ -21,7 +21,11 @@ impl Cuboid {
     /// A box between two object-space corners (in any order) under `transform`.
     #[must_use]
     pub fn new(corner_a: DVec3, corner_b: DVec3, transform: &Transform) -> Self {
-        Self { min: corner_a.min(corner_b), max: corner_a.max(corner_b), transform: Box::new(*transform) }
+        Self {
+            min: corner_a.min(corner_b),
+            max: corner_a.max(corner_b),
+            transform: Box::new(*transform),
+        }
     }
 
     /// World-space bounds of the transformed box.
@@ -30,9 +34,21 @@ impl Cuboid {
         let mut bounds = Bounds3::EMPTY;
         for corner in 0..8 {
             let p = DVec3::new(
-                if corner & 1 != 0 { self.max.x } else { self.min.x },
-                if corner & 2 != 0 { self.max.y } else { self.min.y },
-                if corner & 4 != 0 { self.max.z } else { self.min.z },
+                if corner & 1 != 0 {
+                    self.max.x
+                } else {
+                    self.min.x
+                },
+                if corner & 2 != 0 {
+                    self.max.y
+                } else {
+                    self.min.y
+                },
+                if corner & 4 != 0 {
+                    self.max.z
+                } else {
+                    self.min.z
+                },
             );
             bounds = bounds.with_point(self.transform.point_to_world(p).as_vec3());
         }
@@ -76,12 +92,20 @@ impl Cuboid {
         if t_enter > t_exit {
             return None;
         }
-        let (t, face) = if t_enter > 0.0 { (t_enter, enter_face) } else { (t_exit, exit_face) };
+        let (t, face) = if t_enter > 0.0 {
+            (t_enter, enter_face)
+        } else {
+            (t_exit, exit_face)
+        };
         let t_rounded = t as f32;
         if !(t > 0.0 && t < f64::from(t_max)) || t_rounded <= 0.0 {
             return None;
         }
-        Some(Candidate { t: t_rounded, t_precise: t, payload: [face.0 as f32, face.1 as f32] })
+        Some(Candidate {
+            t: t_rounded,
+            t_precise: t,
+            payload: [face.0 as f32, face.1 as f32],
+        })
     }
 
     /// Surface geometry; the hit coordinate on the face's axis is snapped onto the face.
@@ -92,11 +116,19 @@ impl Cuboid {
         let axis = candidate.payload[0] as usize;
         let max_side = candidate.payload[1] > 0.5;
         let mut local = (origin + candidate.t_precise * direction).clamp(self.min, self.max);
-        local[axis] = if max_side { self.max[axis] } else { self.min[axis] };
+        local[axis] = if max_side {
+            self.max[axis]
+        } else {
+            self.min[axis]
+        };
         let mut object_normal = DVec3::ZERO;
         object_normal[axis] = if max_side { 1.0 } else { -1.0 };
         let point = self.transform.point_to_world(local).as_vec3();
-        let normal = self.transform.normal_to_world(object_normal).as_vec3().normalize_or(Vec3::Z);
+        let normal = self
+            .transform
+            .normal_to_world(object_normal)
+            .as_vec3()
+            .normalize_or(Vec3::Z);
         let extent = (self.max - self.min).max(DVec3::splat(f64::MIN_POSITIVE));
         let relative = (local - self.min) / extent;
         let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
@@ -125,7 +157,9 @@ mod tests {
         assert_eq!(hit.geometric_normal, -Vec3::Z);
         assert_eq!(hit.point.z, -1.0);
         let inside = Ray::new(Vec3::ZERO, Vec3::X);
-        let c = cuboid.intersect(&inside, f32::INFINITY).expect("hit from inside");
+        let c = cuboid
+            .intersect(&inside, f32::INFINITY)
+            .expect("hit from inside");
         assert_eq!(cuboid.surface(&inside, &c).geometric_normal, Vec3::X);
         let miss = Ray::new(Vec3::new(2.0, 0.0, -5.0), Vec3::Z);
         assert!(cuboid.intersect(&miss, f32::INFINITY).is_none());
@@ -135,7 +169,9 @@ mod tests {
     fn axis_parallel_ray_on_a_face_plane_is_not_nan() {
         let cuboid = Cuboid::new(DVec3::ZERO, DVec3::ONE, &Transform::IDENTITY);
         let ray = Ray::new(Vec3::new(0.0, 0.5, -1.0), Vec3::Z);
-        let c = cuboid.intersect(&ray, f32::INFINITY).expect("grazes the face");
+        let c = cuboid
+            .intersect(&ray, f32::INFINITY)
+            .expect("grazes the face");
         assert!(c.t.is_finite());
     }
 }

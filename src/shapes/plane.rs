@@ -27,7 +27,11 @@ impl Plane {
         let point = transform.point_to_world(normal_object * offset);
         let normal = transform.normal_to_world(normal_object);
         let (t0, t1) = normal.any_orthonormal_pair();
-        Self { normal, offset: point.dot(normal), tangents: [t0, t1] }
+        Self {
+            normal,
+            offset: point.dot(normal),
+            tangents: [t0, t1],
+        }
     }
 
     /// Nearest hit with `0 < t < t_max`.
@@ -43,7 +47,11 @@ impl Plane {
         if !(t > 0.0 && t < f64::from(t_max)) || t_rounded <= 0.0 {
             return None;
         }
-        Some(Candidate { t: t_rounded, t_precise: t, payload: [0.0; 2] })
+        Some(Candidate {
+            t: t_rounded,
+            t_precise: t,
+            payload: [0.0; 2],
+        })
     }
 
     /// Surface geometry; the point is projected back onto the plane.
@@ -59,7 +67,10 @@ impl Plane {
             point_error: rounding_error(point_f32),
             geometric_normal: normal,
             shading_normal: normal,
-            uv: Vec2::new(point.dot(self.tangents[0]) as f32, point.dot(self.tangents[1]) as f32),
+            uv: Vec2::new(
+                point.dot(self.tangents[0]) as f32,
+                point.dot(self.tangents[1]) as f32,
+            ),
         }
     }
 }
@@ -77,7 +88,11 @@ mod tests {
         assert_eq!(c.t, 2.0);
         let hit = plane.surface(&ray, &c);
         assert_eq!(hit.point.y, 0.0);
-        assert!(plane.intersect(&Ray::new(Vec3::new(0.0, 2.0, 0.0), Vec3::X), f32::INFINITY).is_none());
+        assert!(
+            plane
+                .intersect(&Ray::new(Vec3::new(0.0, 2.0, 0.0), Vec3::X), f32::INFINITY)
+                .is_none()
+        );
     }
 
     #[test]
@@ -85,7 +100,10 @@ mod tests {
         let plane = Plane::new(DVec3::Y, 0.0, &Transform::IDENTITY);
         for k in 0..200 {
             let x = 1000.0 * k as f32;
-            let ray = Ray::new(Vec3::new(x, 10.0, 3.0), Vec3::new(0.3, -1.0, 0.2).normalize());
+            let ray = Ray::new(
+                Vec3::new(x, 10.0, 3.0),
+                Vec3::new(0.3, -1.0, 0.2).normalize(),
+            );
             let c = plane.intersect(&ray, f32::INFINITY).expect("hit");
             let hit = plane.surface(&ray, &c);
             let grazing = Vec3::new(1.0, 1e-4, 0.0).normalize();

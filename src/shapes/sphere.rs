@@ -23,9 +23,17 @@ impl Sphere {
     #[must_use]
     pub fn new(center: DVec3, radius: f64, transform: &Transform) -> Self {
         if let Some(scale) = transform.uniform_scale() {
-            Self { center: transform.point_to_world(center), radius: radius * scale, transform: None }
+            Self {
+                center: transform.point_to_world(center),
+                radius: radius * scale,
+                transform: None,
+            }
         } else {
-            Self { center, radius, transform: Some(Box::new(*transform)) }
+            Self {
+                center,
+                radius,
+                transform: Some(Box::new(*transform)),
+            }
         }
     }
 
@@ -34,11 +42,13 @@ impl Sphere {
     pub fn bounds(&self) -> Bounds3 {
         let r = DVec3::splat(self.radius);
         match &self.transform {
-            None => Bounds3::from_corners((self.center - r).as_vec3(), (self.center + r).as_vec3()).padded(),
+            None => Bounds3::from_corners((self.center - r).as_vec3(), (self.center + r).as_vec3())
+                .padded(),
             Some(transform) => {
                 let mut bounds = Bounds3::EMPTY;
                 for corner in 0..8 {
-                    let pick = |bit: i32, axis: usize| if corner & bit != 0 { r[axis] } else { -r[axis] };
+                    let pick =
+                        |bit: i32, axis: usize| if corner & bit != 0 { r[axis] } else { -r[axis] };
                     let p = self.center + DVec3::new(pick(1, 0), pick(2, 1), pick(4, 2));
                     bounds = bounds.with_point(transform.point_to_world(p).as_vec3());
                 }
@@ -54,7 +64,10 @@ impl Sphere {
         let direction = ray.direction.as_dvec3();
         match &self.transform {
             None => (origin - self.center, direction),
-            Some(t) => (t.point_to_object(origin) - self.center, t.vector_to_object(direction)),
+            Some(t) => (
+                t.point_to_object(origin) - self.center,
+                t.vector_to_object(direction),
+            ),
         }
     }
 
@@ -78,7 +91,11 @@ impl Sphere {
             return None;
         }
         let root = discriminant.sqrt();
-        let q = if half_b < 0.0 { root - half_b } else { -root - half_b };
+        let q = if half_b < 0.0 {
+            root - half_b
+        } else {
+            -root - half_b
+        };
         if q == 0.0 {
             return None;
         }
@@ -92,7 +109,11 @@ impl Sphere {
         if t <= 0.0 || t >= t_max || t_rounded <= 0.0 {
             return None;
         }
-        Some(Candidate { t: t_rounded, t_precise: t, payload: [0.0; 2] })
+        Some(Candidate {
+            t: t_rounded,
+            t_precise: t,
+            payload: [0.0; 2],
+        })
     }
 
     /// Surface geometry at an accepted candidate; the point is re-projected onto the sphere.
@@ -107,13 +128,20 @@ impl Sphere {
         let object_normal = local / self.radius;
         let (point, normal) = match &self.transform {
             None => (self.center + local, object_normal),
-            Some(t) => (t.point_to_world(self.center + local), t.normal_to_world(object_normal)),
+            Some(t) => (
+                t.point_to_world(self.center + local),
+                t.normal_to_world(object_normal),
+            ),
         };
         let point = point.as_vec3();
         let normal = normal.as_vec3().normalize_or(Vec3::Z);
         // Spherical coordinates about +y: u = φ/2π, v = θ/π.
         let phi = (-object_normal.z).atan2(object_normal.x);
-        let phi = if phi < 0.0 { phi + std::f64::consts::TAU } else { phi };
+        let phi = if phi < 0.0 {
+            phi + std::f64::consts::TAU
+        } else {
+            phi
+        };
         let theta = object_normal.y.clamp(-1.0, 1.0).acos();
         SurfaceHit {
             t: candidate.t,
@@ -121,7 +149,10 @@ impl Sphere {
             point_error: rounding_error(point),
             geometric_normal: normal,
             shading_normal: normal,
-            uv: Vec2::new((phi / std::f64::consts::TAU) as f32, (theta / std::f64::consts::PI) as f32),
+            uv: Vec2::new(
+                (phi / std::f64::consts::TAU) as f32,
+                (theta / std::f64::consts::PI) as f32,
+            ),
         }
     }
 }
@@ -160,7 +191,9 @@ mod tests {
         let sphere = unit_sphere();
         // Inside: hits the far side at distance 1.
         let inside = Ray::new(Vec3::ZERO, Vec3::X);
-        let c = sphere.intersect(&inside, f32::INFINITY).expect("inside ray hits");
+        let c = sphere
+            .intersect(&inside, f32::INFINITY)
+            .expect("inside ray hits");
         assert!((c.t - 1.0).abs() < 1e-6);
         // Tangent at the rim: touches at t = 10 or misses, never NaN.
         let tangent = Ray::new(Vec3::new(1.0, 0.0, -10.0), Vec3::Z);
@@ -179,14 +212,20 @@ mod tests {
     #[test]
     fn tiny_distant_sphere_hit_point_lies_on_surface() {
         let sphere = Sphere::new(DVec3::new(0.0, 0.0, 1e4), 1e-3, &Transform::IDENTITY);
-        let ray = Ray::new(Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.5e-7, 0.0, 1.0).normalize());
+        let ray = Ray::new(
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(0.5e-7, 0.0, 1.0).normalize(),
+        );
         let candidate = sphere.intersect(&ray, f32::INFINITY).expect("hit");
         let hit = sphere.surface(&ray, &candidate);
         // At distance 1e4 an f32 coordinate cannot resolve better than ulp(1e4) ≈ 1e-3: the hit point must lie
         // on the sphere within its own error bound, and the bound must be that tight.
         let radial = (hit.point.as_dvec3() - sphere.center).length();
         let bound = f64::from(hit.point_error.length());
-        assert!((radial - 1e-3).abs() <= bound, "radial distance {radial}, bound {bound}");
+        assert!(
+            (radial - 1e-3).abs() <= bound,
+            "radial distance {radial}, bound {bound}"
+        );
         assert!(bound < 5e-3);
     }
 
@@ -196,25 +235,38 @@ mod tests {
         let mut rng = Pcg32::new(1, 2);
         for exponent in [-4i32, -2, 0, 2, 4] {
             let scale = 10f64.powi(exponent);
-            let sphere = Sphere::new(DVec3::new(3.0, -2.0, 5.0) * scale, scale, &Transform::IDENTITY);
+            let sphere = Sphere::new(
+                DVec3::new(3.0, -2.0, 5.0) * scale,
+                scale,
+                &Transform::IDENTITY,
+            );
             for _ in 0..300 {
                 let target = sphere.center.as_vec3()
-                    + (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) - 0.5) * scale as f32;
+                    + (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) - 0.5)
+                        * scale as f32;
                 let origin = Vec3::new(0.0, 0.0, -10.0) * scale as f32;
                 let ray = Ray::new(origin, (target - origin).normalize());
-                let Some(c) = sphere.intersect(&ray, f32::INFINITY) else { continue };
+                let Some(c) = sphere.intersect(&ray, f32::INFINITY) else {
+                    continue;
+                };
                 let hit = sphere.surface(&ray, &c);
-                let reflected = ray.direction - 2.0 * ray.direction.dot(hit.geometric_normal) * hit.geometric_normal;
-                let spawned = Ray::spawn(hit.point, hit.point_error, hit.geometric_normal, reflected);
-                assert!(sphere.intersect(&spawned, f32::INFINITY).is_none(), "re-hit at scale {scale}");
+                let reflected = ray.direction
+                    - 2.0 * ray.direction.dot(hit.geometric_normal) * hit.geometric_normal;
+                let spawned =
+                    Ray::spawn(hit.point, hit.point_error, hit.geometric_normal, reflected);
+                assert!(
+                    sphere.intersect(&spawned, f32::INFINITY).is_none(),
+                    "re-hit at scale {scale}"
+                );
             }
         }
     }
 
     #[test]
     fn ellipsoid_under_non_uniform_scale() {
-        let transform = Transform::from_world_from_object(DAffine3::from_scale(DVec3::new(2.0, 1.0, 1.0)))
-            .expect("invertible");
+        let transform =
+            Transform::from_world_from_object(DAffine3::from_scale(DVec3::new(2.0, 1.0, 1.0)))
+                .expect("invertible");
         let ellipsoid = Sphere::new(DVec3::ZERO, 1.0, &transform);
         let ray = Ray::new(Vec3::new(-10.0, 0.0, 0.0), Vec3::X);
         let c = ellipsoid.intersect(&ray, f32::INFINITY).expect("hit");

@@ -45,7 +45,13 @@ impl Triangle {
         let mut p2t = p2 - ray.origin;
         // Permute so that the ray's dominant axis becomes z.
         let d_abs = ray.direction.abs();
-        let kz = if d_abs.x > d_abs.y { if d_abs.x > d_abs.z { 0 } else { 2 } } else if d_abs.y > d_abs.z { 1 } else { 2 };
+        let kz = if d_abs.x > d_abs.y {
+            if d_abs.x > d_abs.z { 0 } else { 2 }
+        } else if d_abs.y > d_abs.z {
+            1
+        } else {
+            2
+        };
         let kx = if kz == 2 { 0 } else { kz + 1 };
         let ky = if kx == 2 { 0 } else { kx + 1 };
         let permute = |v: Vec3| Vec3::new(v[kx], v[ky], v[kz]);
@@ -68,7 +74,9 @@ impl Triangle {
         let mut e1 = difference_of_products(p2t.x, p0t.y, p2t.y, p0t.x);
         let mut e2 = difference_of_products(p0t.x, p1t.y, p0t.y, p1t.x);
         if e0 == 0.0 || e1 == 0.0 || e2 == 0.0 {
-            let wide = |a: f32, b: f32, c: f32, d: f32| (f64::from(a) * f64::from(b) - f64::from(c) * f64::from(d)) as f32;
+            let wide = |a: f32, b: f32, c: f32, d: f32| {
+                (f64::from(a) * f64::from(b) - f64::from(c) * f64::from(d)) as f32
+            };
             e0 = wide(p1t.x, p2t.y, p1t.y, p2t.x);
             e1 = wide(p2t.x, p0t.y, p2t.y, p0t.x);
             e2 = wide(p0t.x, p1t.y, p0t.y, p1t.x);
@@ -104,12 +112,17 @@ impl Triangle {
         let delta_y = gamma(5) * (max_y + max_z);
         let delta_e = 2.0 * (gamma(2) * max_x * max_y + delta_y * max_x + delta_x * max_y);
         let max_e = Vec3::new(e0, e1, e2).abs().max_element();
-        let delta_t =
-            3.0 * (gamma(3) * max_e * max_z + delta_e * max_z + delta_z * max_e) * inverse_determinant.abs();
+        let delta_t = 3.0
+            * (gamma(3) * max_e * max_z + delta_e * max_z + delta_z * max_e)
+            * inverse_determinant.abs();
         if t <= delta_t || !t.is_finite() {
             return None;
         }
-        Some(Candidate { t, t_precise: f64::from(t), payload: [b1, b2] })
+        Some(Candidate {
+            t,
+            t_precise: f64::from(t),
+            payload: [b1, b2],
+        })
     }
 
     /// Surface geometry: the point from barycentrics, with pbrt's γ₇ error bound.
@@ -135,7 +148,14 @@ impl Triangle {
             Some([t0, t1, t2]) => b0 * t0 + b1 * t1 + b2 * t2,
             None => Vec2::new(b1, b2),
         };
-        SurfaceHit { t: candidate.t, point, point_error, geometric_normal, shading_normal, uv }
+        SurfaceHit {
+            t: candidate.t,
+            point,
+            point_error,
+            geometric_normal,
+            shading_normal,
+            uv,
+        }
     }
 }
 
@@ -154,12 +174,20 @@ mod tests {
     use super::*;
 
     fn triangle(a: Vec3, b: Vec3, c: Vec3) -> Triangle {
-        Triangle { vertices: [a, b, c], normals: None, uvs: None }
+        Triangle {
+            vertices: [a, b, c],
+            normals: None,
+            uvs: None,
+        }
     }
 
     #[test]
     fn hit_inside_and_miss_outside() {
-        let tri = triangle(Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.0));
+        let tri = triangle(
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+        );
         let ray = Ray::new(Vec3::new(0.0, 0.0, -2.0), Vec3::Z);
         let c = tri.intersect(&ray, f32::INFINITY).expect("hit");
         assert!((c.t - 2.0).abs() < 1e-6);
@@ -173,20 +201,30 @@ mod tests {
     #[test]
     fn shared_edge_is_watertight() {
         // Two triangles sharing the diagonal of a unit square; rays aimed exactly at the diagonal must hit one.
-        let a = triangle(Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 0.0));
-        let b = triangle(Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(0.0, 1.0, 0.0));
+        let a = triangle(
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+        );
+        let b = triangle(
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+        );
         // Interior points of the diagonal only: its end points are on the open boundary of the square.
         for k in 1..64 {
             let s = k as f32 / 64.0;
             let origin = Vec3::new(0.3, -0.2, -1.5);
             let target = Vec3::new(s, s, 0.0);
             let ray = Ray::new(origin, (target - origin).normalize());
-            let hits = a.intersect(&ray, f32::INFINITY).is_some() as u32 + b.intersect(&ray, f32::INFINITY).is_some() as u32;
+            let hits = a.intersect(&ray, f32::INFINITY).is_some() as u32
+                + b.intersect(&ray, f32::INFINITY).is_some() as u32;
             assert!(hits >= 1, "ray at the shared edge point {s} passed through");
         }
     }
 
     #[test]
+    #[allow(clippy::excessive_precision)] // pbrt-v4's Triangle.BadCases values, verbatim
     fn degenerate_triangle_never_hits_or_produces_nan() {
         let tri = triangle(
             Vec3::new(-1113.45459, -79.049614, -56.2431908),
@@ -194,7 +232,10 @@ mod tests {
             Vec3::new(-1113.45459, -29.3315144, -56.2431908),
         );
         assert!(tri.is_degenerate());
-        let ray = Ray::new(Vec3::new(-1081.47925, 99.9999542, 87.7701111), Vec3::new(-0.21, -0.7, -0.68).normalize());
+        let ray = Ray::new(
+            Vec3::new(-1081.47925, 99.9999542, 87.7701111),
+            Vec3::new(-0.21, -0.7, -0.68).normalize(),
+        );
         assert!(tri.intersect(&ray, f32::INFINITY).is_none());
     }
 
@@ -204,18 +245,29 @@ mod tests {
         let mut rng = Pcg32::new(3, 4);
         for exponent in [-4i32, 0, 4] {
             let s = 10f32.powi(exponent);
-            let tri = triangle(Vec3::new(1.0, 0.2, 3.0) * s, Vec3::new(2.0, 0.5, 3.5) * s, Vec3::new(1.2, 1.9, 2.8) * s);
+            let tri = triangle(
+                Vec3::new(1.0, 0.2, 3.0) * s,
+                Vec3::new(2.0, 0.5, 3.5) * s,
+                Vec3::new(1.2, 1.9, 2.8) * s,
+            );
             let origin = Vec3::new(-3.0, -2.0, -4.0) * s;
             for _ in 0..200 {
                 let (b1, b2) = (rng.next_f32() * 0.5, rng.next_f32() * 0.5);
-                let target = (1.0 - b1 - b2) * tri.vertices[0] + b1 * tri.vertices[1] + b2 * tri.vertices[2];
+                let target =
+                    (1.0 - b1 - b2) * tri.vertices[0] + b1 * tri.vertices[1] + b2 * tri.vertices[2];
                 let ray = Ray::new(origin, (target - origin).normalize());
-                let Some(c) = tri.intersect(&ray, f32::INFINITY) else { continue };
+                let Some(c) = tri.intersect(&ray, f32::INFINITY) else {
+                    continue;
+                };
                 let hit = tri.surface(&ray, &c);
                 for _ in 0..10 {
-                    let w = (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) - 0.5).normalize_or(Vec3::Z);
+                    let w = (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) - 0.5)
+                        .normalize_or(Vec3::Z);
                     let spawned = Ray::spawn(hit.point, hit.point_error, hit.geometric_normal, w);
-                    assert!(tri.intersect(&spawned, f32::INFINITY).is_none(), "re-hit at scale {s}");
+                    assert!(
+                        tri.intersect(&spawned, f32::INFINITY).is_none(),
+                        "re-hit at scale {s}"
+                    );
                 }
             }
         }

@@ -338,7 +338,11 @@ pub fn tonemap(image: &LinearImage, options: &TonemapOptions) -> TonemapResult {
         opaque = LinearImage {
             width: image.width,
             height: image.height,
-            pixels: image.pixels.iter().map(|p| [p[0], p[1], p[2], 1.0]).collect(),
+            pixels: image
+                .pixels
+                .iter()
+                .map(|p| [p[0], p[1], p[2], 1.0])
+                .collect(),
         };
         &opaque
     };
