@@ -13,7 +13,7 @@ use thiserror::Error;
 
 use crate::film::{FilmSample, FrameBuffer, PixelSums};
 use crate::integrators::{Integrator, NoRecord, Recorder, TraceTree};
-use crate::math::sampling::{correlated_multi_jitter, pixel_pattern, sample_rng};
+use crate::math::sampling::{pixel_pattern, sample_rng, stratified_sample};
 use crate::radiance::{Radiance, Rgb};
 use crate::scene::Scene;
 
@@ -111,7 +111,7 @@ pub fn sample_pixel<R: Radiance, T: Recorder>(
     recorder: &mut T,
 ) -> FilmSample {
     let seed = scene.settings.seed;
-    let offset = correlated_multi_jitter(index, count, pixel_pattern(seed, x, y));
+    let offset = stratified_sample(index, count, pixel_pattern(seed, x, y));
     let mut rng = sample_rng(seed, x, y, index);
     let wavelengths = R::sample_wavelengths(rng.next_f32());
     let ray = scene

@@ -426,8 +426,10 @@ impl RayTree {
         }
         let mut transmittance = R::splat(1.0);
         let mut remaining = distance;
-        // Entry distance into each classic interior the shadow ray is inside.
-        let mut inside: Vec<(u32, f32)> = Vec::new();
+        // Entry distance into each classic interior the shadow ray is inside (a fixed stack: no allocation
+        // per shadow ray; deeper nesting than this loses only the fade of the outermost objects).
+        let mut inside = [(u32::MAX, 0.0f32); 8];
+        let mut inside_count = 0usize;
         let mut travelled = 0.0f32;
         for _ in 0..1024 {
             let Some((primitive, candidate)) = scene.aggregate.closest_hit(&ray, remaining, casts)
@@ -456,16 +458,20 @@ impl RayTree {
             let exiting = ray.direction.dot(surface.geometric_normal) > 0.0;
             travelled += surface.t;
             if exiting {
-                if let Some(position) = inside.iter().position(|(o, _)| *o == object_index) {
-                    let (_, entered) = inside.swap_remove(position);
+                let open = &inside[..inside_count];
+                if let Some(position) = open.iter().position(|(o, _)| *o == object_index) {
+                    let (_, entered) = inside[position];
+                    inside_count -= 1;
+                    inside[position] = inside[inside_count];
                     if classic.interior.attenuates() {
                         transmittance *= classic
                             .interior
                             .transmittance::<R>(travelled - entered, wavelengths);
                     }
                 }
-            } else {
-                inside.push((object_index, travelled));
+            } else if inside_count < inside.len() {
+                inside[inside_count] = (object_index, travelled);
+                inside_count += 1;
             }
             if describe {
                 *blocker = format!("filtered by {}", object.name);

@@ -29,9 +29,9 @@ pub fn offset_ray_origin(point: Vec3, point_error: Vec3, normal: Vec3, direction
     // Round away from the surface so the addition above cannot round back onto it.
     let away = |value: f32, step: f32| {
         if step > 0.0 {
-            value.next_up()
+            next_float_up(value)
         } else if step < 0.0 {
-            value.next_down()
+            -next_float_up(-value)
         } else {
             value
         }
@@ -41,6 +41,19 @@ pub fn offset_ray_origin(point: Vec3, point_error: Vec3, normal: Vec3, direction
         away(moved.y, offset.y),
         away(moved.z, offset.z),
     )
+}
+
+/// The next representable float above a finite `value` (pbrt-v4 `NextFloatUp`, by bit manipulation).
+#[inline]
+#[must_use]
+pub fn next_float_up(value: f32) -> f32 {
+    if value.is_infinite() && value > 0.0 {
+        return value;
+    }
+    // −0 and +0 both step to the smallest positive subnormal.
+    let value = if value == -0.0 { 0.0 } else { value };
+    let bits = value.to_bits();
+    f32::from_bits(if value >= 0.0 { bits + 1 } else { bits - 1 })
 }
 
 /// The conservative error of a point obtained by rounding an exactly (double-precision) computed position to
@@ -72,6 +85,28 @@ mod tests {
         assert!(above.y > p.y + 1e-6);
         assert!(below.y < p.y - 1e-6);
         assert_eq!(above.x, p.x);
+    }
+
+    #[test]
+    fn next_float_up_matches_the_standard_library() {
+        for v in [
+            0.0f32,
+            -0.0,
+            1.0,
+            -1.0,
+            1e-38,
+            -1e-38,
+            3.4e38,
+            f32::MIN_POSITIVE,
+            -f32::MIN_POSITIVE,
+        ] {
+            assert_eq!(next_float_up(v).to_bits(), v.next_up().to_bits(), "{v}");
+            assert_eq!(
+                (-next_float_up(-v)).to_bits(),
+                v.next_down().to_bits(),
+                "{v}"
+            );
+        }
     }
 
     #[test]

@@ -138,6 +138,27 @@ pub fn correlated_multi_jitter(index: u32, count: u32, pattern: u32) -> Vec2 {
     )
 }
 
+/// Sample `index` of `count` stratified points in `[0, 1)²`: a jittered `n × n` grid when `count = n²` (one
+/// point per cell, the cheapest stratification), correlated multi-jitter otherwise. Deterministic in
+/// `(index, count, pattern)`.
+#[inline]
+#[must_use]
+pub fn stratified_sample(index: u32, count: u32, pattern: u32) -> Vec2 {
+    let side = (count as f32).sqrt().round() as u32;
+    if side * side != count || side == 0 {
+        return correlated_multi_jitter(index, count, pattern);
+    }
+    let (cell_x, cell_y) = (index % side, (index / side) % side);
+    let jitter = hash_words(&[u64::from(pattern), u64::from(index)]);
+    let jx = (jitter >> 40) as f32 * (1.0 / 16_777_216.0);
+    let jy = ((jitter >> 16) & 0xFF_FFFF) as f32 * (1.0 / 16_777_216.0);
+    let inverse = 1.0 / side as f32;
+    Vec2::new(
+        ((cell_x as f32 + jx) * inverse).min(1.0 - f32::EPSILON),
+        ((cell_y as f32 + jy) * inverse).min(1.0 - f32::EPSILON),
+    )
+}
+
 /// The random stream of one pixel sample.
 #[must_use]
 pub fn sample_rng(seed: u64, pixel_x: u32, pixel_y: u32, sample_index: u32) -> Pcg32 {
@@ -183,6 +204,21 @@ mod tests {
                 let row = (p.y * count as f32) as usize;
                 assert!(!rows_seen[row], "two samples in one of {count} y strata");
                 rows_seen[row] = true;
+            }
+        }
+    }
+
+    #[test]
+    fn square_counts_fill_every_grid_cell_once() {
+        for side in [1u32, 3, 4] {
+            let count = side * side;
+            let mut seen = vec![false; count as usize];
+            for i in 0..count {
+                let p = stratified_sample(i, count, 77);
+                let cell =
+                    (p.y * side as f32) as usize * side as usize + (p.x * side as f32) as usize;
+                assert!(!seen[cell]);
+                seen[cell] = true;
             }
         }
     }

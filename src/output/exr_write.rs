@@ -183,11 +183,7 @@ pub fn write_exr(
     });
     let clamped = report.clamped_to_half;
     write_atomically(path, |writer| {
-        image
-            .write()
-            .non_parallel()
-            .to_buffered(writer)
-            .map_err(WriteFailure::Exr)
+        image.write().to_buffered(writer).map_err(WriteFailure::Exr)
     })
     .map_err(|failure| ExrWriteError::Exr {
         path: path.to_owned(),

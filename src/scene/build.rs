@@ -78,6 +78,7 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
             material: object.material as u32,
             casts_shadows: object.casts_shadows,
             transform: *transform,
+            transform_is_identity: transform.is_identity(),
         });
     }
     let materials: Vec<Material> = description

@@ -31,6 +31,8 @@ pub struct ObjectInstance {
     pub casts_shadows: bool,
     /// The object's transform; textures are evaluated in its object space.
     pub transform: Transform,
+    /// Whether `transform` is the identity (checked once, at build time).
+    pub transform_is_identity: bool,
 }
 
 impl ObjectInstance {
@@ -38,7 +40,7 @@ impl ObjectInstance {
     #[inline]
     #[must_use]
     pub fn texture_point(&self, world_point: Vec3) -> Vec3 {
-        if self.transform.is_identity() {
+        if self.transform_is_identity {
             world_point
         } else {
             self.transform.point_to_object_f32(world_point)

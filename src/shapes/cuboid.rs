@@ -1,6 +1,6 @@
 //! Boxes, axis-aligned in object space, intersected in double precision.
 
-use glam::{DVec3, Vec2, Vec3};
+use glam::{DVec3, Vec3};
 
 use super::{Candidate, SurfaceHit};
 use crate::math::error_bounds::rounding_error;
@@ -129,16 +129,12 @@ impl Cuboid {
             .normal_to_world(object_normal)
             .as_vec3()
             .normalize_or(Vec3::Z);
-        let extent = (self.max - self.min).max(DVec3::splat(f64::MIN_POSITIVE));
-        let relative = (local - self.min) / extent;
-        let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
         SurfaceHit {
             t: candidate.t,
             point,
             point_error: rounding_error(point),
             geometric_normal: normal,
             shading_normal: normal,
-            uv: Vec2::new(relative[u] as f32, relative[v] as f32),
         }
     }
 }

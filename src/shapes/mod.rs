@@ -11,7 +11,7 @@ pub mod plane;
 pub mod sphere;
 pub mod triangle;
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 use crate::math::{Bounds3, Ray};
 
@@ -44,8 +44,6 @@ pub struct SurfaceHit {
     pub geometric_normal: Vec3,
     /// Unit shading normal (interpolated for smooth triangles), same hemisphere as `geometric_normal`.
     pub shading_normal: Vec3,
-    /// Surface parameterisation.
-    pub uv: Vec2,
 }
 
 /// Every kind of primitive prism intersects.

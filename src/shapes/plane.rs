@@ -1,6 +1,6 @@
 //! Infinite planes, intersected in double precision.
 
-use glam::{DVec3, Vec2};
+use glam::DVec3;
 
 use super::{Candidate, SurfaceHit};
 use crate::math::error_bounds::rounding_error;
@@ -13,8 +13,6 @@ pub struct Plane {
     pub normal: DVec3,
     /// Signed distance of the plane from the origin along `normal`.
     pub offset: f64,
-    /// Two unit tangents spanning the plane, for surface coordinates.
-    tangents: [DVec3; 2],
 }
 
 impl Plane {
@@ -26,11 +24,9 @@ impl Plane {
         let normal_object = normal.normalize();
         let point = transform.point_to_world(normal_object * offset);
         let normal = transform.normal_to_world(normal_object);
-        let (t0, t1) = normal.any_orthonormal_pair();
         Self {
             normal,
             offset: point.dot(normal),
-            tangents: [t0, t1],
         }
     }
 
@@ -39,12 +35,17 @@ impl Plane {
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Candidate> {
         let denominator = ray.direction.as_dvec3().dot(self.normal);
-        if denominator == 0.0 {
+        let numerator = self.offset - ray.origin.as_dvec3().dot(self.normal);
+        // t = numerator/denominator must lie in (0, t_max): decide by signs and magnitudes before dividing.
+        if denominator == 0.0 || numerator == 0.0 || (numerator > 0.0) != (denominator > 0.0) {
             return None;
         }
-        let t = (self.offset - ray.origin.as_dvec3().dot(self.normal)) / denominator;
+        if numerator.abs() >= f64::from(t_max) * denominator.abs() {
+            return None;
+        }
+        let t = numerator / denominator;
         let t_rounded = t as f32;
-        if !(t > 0.0 && t < f64::from(t_max)) || t_rounded <= 0.0 {
+        if !(t > 0.0) || t_rounded <= 0.0 {
             return None;
         }
         Some(Candidate {
@@ -67,10 +68,6 @@ impl Plane {
             point_error: rounding_error(point_f32),
             geometric_normal: normal,
             shading_normal: normal,
-            uv: Vec2::new(
-                point.dot(self.tangents[0]) as f32,
-                point.dot(self.tangents[1]) as f32,
-            ),
         }
     }
 }

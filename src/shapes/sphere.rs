@@ -1,6 +1,6 @@
 //! Spheres (and ellipsoids under non-uniform transforms), intersected in double precision.
 
-use glam::{DVec3, Vec2, Vec3};
+use glam::{DVec3, Vec3};
 
 use super::{Candidate, SurfaceHit};
 use crate::math::error_bounds::rounding_error;
@@ -82,31 +82,34 @@ impl Sphere {
         let (origin, direction) = self.local_ray(ray);
         let r = self.radius;
         let a = direction.length_squared();
+        let inverse_a = 1.0 / a;
         let half_b = origin.dot(direction);
         let c = origin.length_squared() - r * r;
-        let closest = origin - (half_b / a) * direction;
+        // Outside the sphere (c > 0) and moving away (half_b ≥ 0): both roots are negative.
+        if c > 0.0 && half_b >= 0.0 {
+            return None;
+        }
+        let closest = origin - (half_b * inverse_a) * direction;
         let distance = closest.length();
         let discriminant = a * (r + distance) * (r - distance);
         if discriminant < 0.0 || !discriminant.is_finite() {
             return None;
         }
         let root = discriminant.sqrt();
-        let q = if half_b < 0.0 {
-            root - half_b
+        // Roots are q/a and c/q with q = −(b′ + sign(b′)·√Δ). With b′ < 0, q > 0: c/q is the near root and
+        // q/a the far one. With b′ ≥ 0 (so c ≤ 0 here), c/q is the only non-negative root.
+        let t = if half_b < 0.0 {
+            let q = root - half_b;
+            if c > 0.0 { c / q } else { q * inverse_a }
         } else {
-            -root - half_b
+            let q = -root - half_b;
+            if q == 0.0 {
+                return None;
+            }
+            c / q
         };
-        if q == 0.0 {
-            return None;
-        }
-        let (mut t0, mut t1) = (q / a, c / q);
-        if t0 > t1 {
-            std::mem::swap(&mut t0, &mut t1);
-        }
-        let t_max = f64::from(t_max);
-        let t = if t0 > 0.0 { t0 } else { t1 };
         let t_rounded = t as f32;
-        if t <= 0.0 || t >= t_max || t_rounded <= 0.0 {
+        if !(t > 0.0) || t >= f64::from(t_max) || t_rounded <= 0.0 {
             return None;
         }
         Some(Candidate {
@@ -135,24 +138,12 @@ impl Sphere {
         };
         let point = point.as_vec3();
         let normal = normal.as_vec3().normalize_or(Vec3::Z);
-        // Spherical coordinates about +y: u = φ/2π, v = θ/π.
-        let phi = (-object_normal.z).atan2(object_normal.x);
-        let phi = if phi < 0.0 {
-            phi + std::f64::consts::TAU
-        } else {
-            phi
-        };
-        let theta = object_normal.y.clamp(-1.0, 1.0).acos();
         SurfaceHit {
             t: candidate.t,
             point,
             point_error: rounding_error(point),
             geometric_normal: normal,
             shading_normal: normal,
-            uv: Vec2::new(
-                (phi / std::f64::consts::TAU) as f32,
-                (theta / std::f64::consts::PI) as f32,
-            ),
         }
     }
 }

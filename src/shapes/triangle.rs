@@ -14,7 +14,7 @@ pub struct Triangle {
     pub vertices: [Vec3; 3],
     /// Per-vertex unit shading normals (smooth triangles).
     pub normals: Option<[Vec3; 3]>,
-    /// Per-vertex texture coordinates.
+    /// Per-vertex texture coordinates (kept for textured materials).
     pub uvs: Option<[Vec2; 3]>,
 }
 
@@ -144,17 +144,12 @@ impl Triangle {
             }
             None => geometric_normal,
         };
-        let uv = match self.uvs {
-            Some([t0, t1, t2]) => b0 * t0 + b1 * t1 + b2 * t2,
-            None => Vec2::new(b1, b2),
-        };
         SurfaceHit {
             t: candidate.t,
             point,
             point_error,
             geometric_normal,
             shading_normal,
-            uv,
         }
     }
 }
