@@ -155,3 +155,12 @@ fn depth_limit_truncates_the_mirror_corridor() {
         "{sums:?}"
     );
 }
+
+#[test]
+#[ignore = "slow tier: full-resolution default scene, run with `cargo test --release -- --ignored`"]
+fn full_resolution_default_scene_bvh_matches_brute_force() {
+    let description = load("whitted.toml", 640, 480, 1);
+    let with_bvh = render_description(&description, Traversal::Bvh, 2);
+    let brute = render_description(&description, Traversal::BruteForce, 2);
+    assert_eq!(with_bvh, brute);
+}
