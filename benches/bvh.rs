@@ -2,11 +2,11 @@
 
 use std::hint::black_box;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use prism::accel::{Aggregate, Traversal};
-use prism::math::sampling::Pcg32;
 use prism::math::Ray;
+use prism::math::sampling::Pcg32;
 use prism::shapes::{Shape, Triangle};
 
 /// A UV sphere of `rings × segments × 2` triangles.
@@ -14,14 +14,27 @@ fn sphere_triangles(rings: usize, segments: usize) -> Vec<Shape> {
     let point = |ring: usize, segment: usize| {
         let theta = std::f32::consts::PI * ring as f32 / rings as f32;
         let phi = std::f32::consts::TAU * segment as f32 / segments as f32;
-        Vec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin())
+        Vec3::new(
+            theta.sin() * phi.cos(),
+            theta.cos(),
+            theta.sin() * phi.sin(),
+        )
     };
     let mut shapes = Vec::new();
     for ring in 0..rings {
         for segment in 0..segments {
-            let (a, b, c, d) = (point(ring, segment), point(ring + 1, segment), point(ring + 1, segment + 1), point(ring, segment + 1));
+            let (a, b, c, d) = (
+                point(ring, segment),
+                point(ring + 1, segment),
+                point(ring + 1, segment + 1),
+                point(ring, segment + 1),
+            );
             for vertices in [[a, b, c], [a, c, d]] {
-                let t = Triangle { vertices, normals: None, uvs: None };
+                let t = Triangle {
+                    vertices,
+                    normals: None,
+                    uvs: None,
+                };
                 if !t.is_degenerate() {
                     shapes.push(Shape::Triangle(t));
                 }
@@ -41,17 +54,37 @@ fn bvh(c: &mut Criterion) {
     let mut rng = Pcg32::new(3, 9);
     let rays: Vec<Ray> = (0..4096)
         .map(|_| {
-            let origin = (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) - 0.5).normalize_or(Vec3::X) * 4.0;
+            let origin = (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) - 0.5)
+                .normalize_or(Vec3::X)
+                * 4.0;
             let target = (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) - 0.5) * 1.5;
             Ray::new(origin, (target - origin).normalize())
         })
         .collect();
-    c.bench_function(&format!("BVH closest hit (4096 rays, {count} triangles)"), |b| {
-        b.iter(|| rays.iter().filter(|r| aggregate.closest_hit(black_box(r), f32::INFINITY, |_| true).is_some()).count())
-    });
-    c.bench_function(&format!("BVH any hit (4096 rays, {count} triangles)"), |b| {
-        b.iter(|| rays.iter().filter(|r| aggregate.any_hit(black_box(r), f32::INFINITY, |_| true)).count())
-    });
+    c.bench_function(
+        &format!("BVH closest hit (4096 rays, {count} triangles)"),
+        |b| {
+            b.iter(|| {
+                rays.iter()
+                    .filter(|r| {
+                        aggregate
+                            .closest_hit(black_box(r), f32::INFINITY, |_| true)
+                            .is_some()
+                    })
+                    .count()
+            })
+        },
+    );
+    c.bench_function(
+        &format!("BVH any hit (4096 rays, {count} triangles)"),
+        |b| {
+            b.iter(|| {
+                rays.iter()
+                    .filter(|r| aggregate.any_hit(black_box(r), f32::INFINITY, |_| true))
+                    .count()
+            })
+        },
+    );
 }
 
 criterion_group!(benches, bvh);

@@ -2,7 +2,7 @@
 
 use std::hint::black_box;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{Criterion, criterion_group, criterion_main};
 use glam::{DVec3, Vec3};
 use prism::math::sampling::Pcg32;
 use prism::math::{Ray, Transform};
@@ -23,19 +23,35 @@ fn intersection(c: &mut Criterion) {
     let rays = rays(1024);
     let sphere = Sphere::new(DVec3::ZERO, 1.0, &Transform::IDENTITY);
     c.bench_function("ray-sphere (1024 rays, ~35% hit)", |b| {
-        b.iter(|| rays.iter().filter(|r| sphere.intersect(black_box(r), f32::INFINITY).is_some()).count())
+        b.iter(|| {
+            rays.iter()
+                .filter(|r| sphere.intersect(black_box(r), f32::INFINITY).is_some())
+                .count()
+        })
     });
     let triangle = Triangle {
-        vertices: [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.0)],
+        vertices: [
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+        ],
         normals: None,
         uvs: None,
     };
     c.bench_function("ray-triangle watertight (1024 rays)", |b| {
-        b.iter(|| rays.iter().filter(|r| triangle.intersect(black_box(r), f32::INFINITY).is_some()).count())
+        b.iter(|| {
+            rays.iter()
+                .filter(|r| triangle.intersect(black_box(r), f32::INFINITY).is_some())
+                .count()
+        })
     });
     let plane = Plane::new(DVec3::Z, 0.0, &Transform::IDENTITY);
     c.bench_function("ray-plane (1024 rays)", |b| {
-        b.iter(|| rays.iter().filter(|r| plane.intersect(black_box(r), f32::INFINITY).is_some()).count())
+        b.iter(|| {
+            rays.iter()
+                .filter(|r| plane.intersect(black_box(r), f32::INFINITY).is_some())
+                .count()
+        })
     });
 }
 

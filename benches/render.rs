@@ -2,11 +2,11 @@
 
 use std::path::Path;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{Criterion, criterion_group, criterion_main};
 use prism::accel::Traversal;
 use prism::integrators::Integrator;
 use prism::radiance::Rgb;
-use prism::render::{render, RenderOptions};
+use prism::render::{RenderOptions, render};
 use prism::scene::{build::build, load_description};
 
 fn small_render(c: &mut Criterion) {
@@ -20,7 +20,9 @@ fn small_render(c: &mut Criterion) {
     let options = RenderOptions::default();
     let mut group = c.benchmark_group("render");
     group.sample_size(20);
-    group.bench_function("whitted 160x120, 4 spp", |b| b.iter(|| render::<Rgb>(&scene, &integrator, &options).expect("renders")));
+    group.bench_function("whitted 160x120, 4 spp", |b| {
+        b.iter(|| render::<Rgb>(&scene, &integrator, &options).expect("renders"))
+    });
     group.finish();
 }
 
