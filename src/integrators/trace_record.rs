@@ -165,11 +165,15 @@ impl TraceTree {
         } else {
             "inf".to_owned()
         };
+        let depth = if n.kind == NodeKind::Shadow {
+            String::new()
+        } else {
+            format!(" depth {}", n.depth)
+        };
         let _ = writeln!(
             out,
-            "{pad}[{index}] {} depth {} → {} at distance {distance}",
+            "{pad}[{index}] {}{depth} → {} at distance {distance}",
             n.kind.label(),
-            n.depth,
             n.hit
         );
         let _ = writeln!(

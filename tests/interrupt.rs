@@ -1,0 +1,87 @@
+//! Interrupting a render keeps what it computed: after SIGINT, `prism render` finishes the tiles in flight,
+//! writes them to the EXR (marked incomplete) and exits with status 130.
+
+#[cfg(unix)]
+#[test]
+fn sigint_writes_the_finished_tiles_and_exits_130() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+
+    use exr::meta::attribute::{AttributeValue, Text};
+    use exr::prelude::*;
+
+    let dir = std::env::temp_dir().join(format!("prism-interrupt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let output = dir.join("partial.exr");
+    let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/whitted.toml");
+    // Far more samples than can finish before the interrupt.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_prism"))
+        .args([
+            "render",
+            scene.to_str().expect("utf-8"),
+            "-o",
+            output.to_str().expect("utf-8"),
+        ])
+        .args([
+            "--width",
+            "320",
+            "--height",
+            "240",
+            "--spp",
+            "5000",
+            "--threads",
+            "2",
+            "--quiet",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("prism starts");
+    std::thread::sleep(Duration::from_millis(1500));
+    let interrupted_at = Instant::now();
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(status.success());
+    let result = child.wait_with_output().expect("prism exits");
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(130), "{stderr}");
+    assert!(
+        interrupted_at.elapsed() < Duration::from_secs(60),
+        "the render did not stop promptly"
+    );
+    assert!(stderr.contains("interrupted"), "{stderr}");
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .all_layers()
+        .all_attributes()
+        .from_file(&output)
+        .expect("the partial EXR is complete and readable");
+    let layer = &image.layer_data[0];
+    assert_eq!(
+        layer.attributes.other.get(&Text::from("prismComplete")),
+        Some(&AttributeValue::I32(0))
+    );
+    // The tiles that were in flight when the signal came finished and were kept.
+    let red = layer
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == "R")
+        .expect("R channel");
+    let FlatSamples::F32(values) = &red.sample_data else {
+        panic!("float R expected")
+    };
+    assert!(
+        values.iter().any(|&v| v > 0.0),
+        "no finished tile was written"
+    );
+    assert!(
+        values.contains(&0.0),
+        "the whole image finished; the interrupt came too late to test anything"
+    );
+    std::fs::remove_dir_all(&dir).expect("cleanup");
+}
