@@ -15,7 +15,7 @@ fn sigint_writes_the_finished_tiles_and_exits_130() {
     let output = dir.join("partial.exr");
     let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/whitted.toml");
     // Far more samples than can finish before the interrupt.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_prism"))
+    let child = Command::new(env!("CARGO_BIN_EXE_prism"))
         .args([
             "render",
             scene.to_str().expect("utf-8"),

@@ -4,6 +4,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use super::LdrImage;
+use crate::output::atomic_file::write_atomically;
 
 /// An error while writing a PNG file with [`write_png`].
 #[derive(Debug, thiserror::Error)]
@@ -19,20 +20,12 @@ pub enum PngWriteError {
         source: png::EncodingError,
     },
 
-    /// A file-system operation failed; no file was left at `path` or at the
-    /// temporary path.
-    #[error(
-        "could not write PNG file {}: {step} {} failed: {source}",
-        .path.display(),
-        .temporary.display()
-    )]
+    /// A file-system operation failed; nothing was left at `path`'s temporary sibling, and a previous
+    /// file at `path` is untouched.
+    #[error("could not write PNG file {}: {source}", .path.display())]
     Io {
         /// The file that was to be written.
         path: PathBuf,
-        /// The temporary file written first and renamed to `path`.
-        temporary: PathBuf,
-        /// What was being done with the temporary file.
-        step: &'static str,
         /// The I/O error.
         #[source]
         source: std::io::Error,
@@ -50,50 +43,25 @@ pub enum PngWriteError {
 /// an `sRGB` chunk (perceptual intent) plus the matching fallback `gAMA` and
 /// `cHRM` chunks.
 ///
-/// The file is written atomically: the PNG is encoded in memory, written to
-/// `.NAME.tmp-PID` in the same directory, synced, and renamed to `path`, so
-/// `path` is either left untouched or replaced by the complete file. On any
-/// error the temporary file is removed.
+/// The file is written atomically (see [`crate::output::atomic_file`]): the
+/// PNG is encoded in memory, written to a temporary sibling, synced and
+/// renamed to `path`, so `path` is either left untouched or replaced by the
+/// complete file.
 pub fn write_png(path: &Path, image: &LdrImage) -> Result<(), PngWriteError> {
-    let Some(file_name) = path.file_name() else {
+    if path.file_name().is_none() {
         return Err(PngWriteError::NoFileName {
             path: path.to_path_buf(),
         });
-    };
+    }
     let bytes = encode(image).map_err(|source| PngWriteError::Encode {
         path: path.to_path_buf(),
         source,
     })?;
 
-    let mut temporary_name = std::ffi::OsString::from(".");
-    temporary_name.push(file_name);
-    temporary_name.push(format!(".tmp-{}", std::process::id()));
-    let temporary = path.with_file_name(temporary_name);
-
-    let io_error = |step: &'static str, source: std::io::Error| PngWriteError::Io {
+    write_atomically(path, |writer| writer.write_all(&bytes)).map_err(|source| PngWriteError::Io {
         path: path.to_path_buf(),
-        temporary: temporary.clone(),
-        step,
         source,
-    };
-    let written = write_file(&temporary, &bytes).map_err(|(step, source)| io_error(step, source));
-    let result = written.and_then(|()| {
-        std::fs::rename(&temporary, path).map_err(|source| io_error("renaming", source))
-    });
-    if result.is_err() {
-        // Best effort: the temporary may not exist (creation failed).
-        let _ = std::fs::remove_file(&temporary);
-    }
-    result
-}
-
-/// Creates (or truncates) `path`, writes `bytes` and syncs the file to disk.
-fn write_file(path: &Path, bytes: &[u8]) -> Result<(), (&'static str, std::io::Error)> {
-    let mut file = std::fs::File::create(path).map_err(|error| ("creating", error))?;
-    file.write_all(bytes).map_err(|error| ("writing", error))?;
-    file.flush().map_err(|error| ("flushing", error))?;
-    file.sync_all().map_err(|error| ("syncing", error))?;
-    Ok(())
+    })
 }
 
 /// Encodes the image as a complete PNG file in memory.
@@ -314,16 +282,7 @@ mod tests {
         let blocked = directory.join("blocked.png");
         std::fs::create_dir_all(blocked.join("inside")).expect("create blocking directory");
         let error = write_png(&blocked, &image).expect_err("rename over directory");
-        assert!(
-            matches!(
-                error,
-                PngWriteError::Io {
-                    step: "renaming",
-                    ..
-                }
-            ),
-            "{error}"
-        );
+        assert!(matches!(error, PngWriteError::Io { .. }), "{error}");
 
         // An image PNG cannot hold: encoding fails before any file exists.
         let empty = directory.join("empty.png");
