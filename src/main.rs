@@ -198,6 +198,11 @@ fn load_scene(path: &Path, overrides: &Overrides) -> Result<SceneDescription> {
     settings.height = overrides.height.unwrap_or(settings.height);
     settings.max_depth = overrides.max_depth.unwrap_or(settings.max_depth);
     settings.seed = overrides.seed.unwrap_or(settings.seed);
+    if let Some(problem) =
+        prism::scene::RenderSettings::resolution_problem(settings.width, settings.height)
+    {
+        bail!("{}: {problem}", path.display());
+    }
     Ok(description)
 }
 
@@ -227,6 +232,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         // A second interrupt ends the process at once.
         let result = ctrlc::set_handler(move || {
             if cancel.swap(true, Ordering::SeqCst) {
+                prism::output::atomic_file::remove_pending_temporaries();
                 std::process::exit(130);
             }
             eprintln!(

@@ -13,6 +13,11 @@ const MAX_LEAF_SIZE: usize = 4;
 const TRAVERSAL_COST: f32 = 1.0;
 /// Subtrees with more primitives than this are built in parallel.
 const PARALLEL_THRESHOLD: usize = 4096;
+/// Below this depth, splits halve the primitive list (median split) instead of following the SAH, so that
+/// the tree is never deeper than this plus log₂(count) ≤ 32 levels and the traversal stack cannot overflow.
+const SAH_DEPTH_LIMIT: usize = 28;
+/// Traversal stack size: at least `SAH_DEPTH_LIMIT + 32 + 1`.
+const STACK_SIZE: usize = 64;
 
 /// A flattened BVH node: a leaf when `primitive_count > 0`.
 #[derive(Clone, Copy, Debug)]
@@ -66,7 +71,7 @@ impl Bvh {
                 centroid: bounds.centroid(),
             })
             .collect();
-        let root = build_recursive(&mut items);
+        let root = build_recursive(&mut items, 0);
         let mut bvh = Self {
             nodes: Vec::with_capacity(2 * primitives.len()),
             primitives: Vec::with_capacity(primitives.len()),
@@ -136,7 +141,7 @@ impl Bvh {
             inverse_direction.y < 0.0,
             inverse_direction.z < 0.0,
         ];
-        let mut stack = [0u32; 64];
+        let mut stack = [0u32; STACK_SIZE];
         let mut stack_size = 0usize;
         let mut current = 0u32;
         loop {
@@ -192,7 +197,7 @@ fn leaf(items: &[Item], bounds: Bounds3) -> BuildNode {
     }
 }
 
-fn build_recursive(items: &mut [Item]) -> BuildNode {
+fn build_recursive(items: &mut [Item], depth: usize) -> BuildNode {
     let bounds = items.iter().fold(Bounds3::EMPTY, |b, i| b.union(i.bounds));
     if items.len() <= 1 {
         return leaf(items, bounds);
@@ -202,13 +207,15 @@ fn build_recursive(items: &mut [Item]) -> BuildNode {
         .fold(Bounds3::EMPTY, |b, i| b.with_point(i.centroid));
     let axis = centroid_bounds.longest_axis();
     let (low, high) = (centroid_bounds.min[axis], centroid_bounds.max[axis]);
-    if !(high > low) {
-        // All centroids coincide: split in the middle of the list if the leaf would be too big.
+    if !(high > low) || depth >= SAH_DEPTH_LIMIT {
+        // All centroids coincide, or the SAH has gone deep (geometrically spaced primitives): split the list
+        // in half along the longest axis if the leaf would be too big.
         if items.len() <= MAX_LEAF_SIZE {
             return leaf(items, bounds);
         }
         let middle = items.len() / 2;
-        return interior(items, middle, bounds, axis);
+        items.select_nth_unstable_by(middle, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
+        return interior(items, middle, bounds, axis, depth);
     }
     // Bin the centroids and sweep for the cheapest split (surface area heuristic).
     let bin_of =
@@ -260,19 +267,28 @@ fn build_recursive(items: &mut [Item]) -> BuildNode {
     if middle == 0 || middle == items.len() {
         middle = items.len() / 2;
     }
-    interior(items, middle, bounds, axis)
+    interior(items, middle, bounds, axis, depth)
 }
 
-fn interior(items: &mut [Item], middle: usize, bounds: Bounds3, axis: usize) -> BuildNode {
+fn interior(
+    items: &mut [Item],
+    middle: usize,
+    bounds: Bounds3,
+    axis: usize,
+    depth: usize,
+) -> BuildNode {
     let parallel = items.len() > PARALLEL_THRESHOLD;
     let (left_items, right_items) = items.split_at_mut(middle);
     let (left, right) = if parallel {
         rayon::join(
-            || build_recursive(left_items),
-            || build_recursive(right_items),
+            || build_recursive(left_items, depth + 1),
+            || build_recursive(right_items, depth + 1),
         )
     } else {
-        (build_recursive(left_items), build_recursive(right_items))
+        (
+            build_recursive(left_items, depth + 1),
+            build_recursive(right_items, depth + 1),
+        )
     };
     BuildNode::Interior {
         bounds,
@@ -284,7 +300,43 @@ fn interior(items: &mut [Item], middle: usize, bounds: Bounds3, axis: usize) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::Ray;
     use crate::math::sampling::Pcg32;
+
+    fn depth(bvh: &Bvh, node: usize) -> usize {
+        let n = &bvh.nodes[node];
+        if n.primitive_count > 0 {
+            1
+        } else {
+            1 + depth(bvh, node + 1).max(depth(bvh, n.offset as usize))
+        }
+    }
+
+    #[test]
+    fn geometrically_spaced_primitives_stay_within_the_traversal_stack() {
+        // Boxes at ±1.5^k on each axis: every SAH split peels off a few, which would make a tree hundreds
+        // of levels deep without the depth limit.
+        let mut prims = Vec::new();
+        for k in 0..340 {
+            let distance = 1.5f32.powi(k - 170);
+            for axis in [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z] {
+                let c = axis * distance;
+                prims.push((
+                    prims.len() as u32,
+                    Bounds3::from_corners(c - 0.01 * distance, c + 0.01 * distance),
+                ));
+            }
+        }
+        let bvh = Bvh::build(&prims);
+        assert!(depth(&bvh, 0) < STACK_SIZE, "depth {}", depth(&bvh, 0));
+        // Traversal from the middle visits everything along an axis without overflowing.
+        let mut visited = 0;
+        bvh.traverse_closest(&Ray::new(Vec3::ZERO, Vec3::X), f32::INFINITY, |_, t| {
+            visited += 1;
+            t
+        });
+        assert!(visited >= 340);
+    }
 
     #[test]
     fn every_primitive_lands_in_exactly_one_leaf() {

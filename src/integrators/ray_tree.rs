@@ -463,7 +463,7 @@ impl RayTree {
                     let (_, entered) = inside[position];
                     inside_count -= 1;
                     inside[position] = inside[inside_count];
-                    if classic.interior.attenuates() {
+                    if classic.interior.attenuates_shadows() {
                         transmittance *= classic
                             .interior
                             .transmittance::<R>(travelled - entered, wavelengths);
@@ -475,9 +475,6 @@ impl RayTree {
             }
             if describe {
                 *blocker = format!("filtered by {}", object.name);
-            }
-            if transmittance.max_component() < self.cutoff {
-                return R::default();
             }
             remaining -= surface.t;
             if !(remaining > 0.0) {
@@ -642,7 +639,10 @@ impl RayTree {
             let child = if material.reflection.exponent == 1.0 {
                 child
             } else {
-                child.powf(1.0 / material.reflection.exponent)
+                // Radiance is non-negative; clamp so a fractional power can never make NaN.
+                child
+                    .clamp_non_negative()
+                    .powf(1.0 / material.reflection.exponent)
             };
             radiance += R::from_rgb(reflectivity, wavelengths) * child;
         }

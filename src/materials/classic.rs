@@ -263,7 +263,7 @@ impl ClassicMaterial {
     pub fn transmission_filter(&self, surface: &SurfaceColor, reflectivity: Rgb) -> Rgb {
         let filter = surface.transmitted();
         if self.conserve_energy {
-            filter * reflectivity.map(|r| (1.0 - r).min(1.0))
+            filter * reflectivity.map(|r| (1.0 - r).clamp(0.0, 1.0))
         } else {
             filter
         }

@@ -83,6 +83,17 @@ impl Interior {
     pub fn attenuates(&self) -> bool {
         !matches!(self.attenuation, InteriorAttenuation::None)
     }
+
+    /// Whether shadow rays fade inside: POV-Ray skips the fade of a `fade_power 0` interior on shadow rays
+    /// (`ComputeShadowTexture` requires a positive power), though camera rays see it.
+    #[must_use]
+    pub fn attenuates_shadows(&self) -> bool {
+        match self.attenuation {
+            InteriorAttenuation::None => false,
+            InteriorAttenuation::Fade { power, .. } => power > 0.0,
+            InteriorAttenuation::Exponential { .. } => true,
+        }
+    }
 }
 
 #[cfg(test)]

@@ -61,7 +61,7 @@ pub enum Texture {
 
 /// Tolerance added before flooring, so surfaces lying exactly on cell boundaries (a plane through the origin)
 /// fall consistently into one cell despite rounding (POV-Ray's checker uses the same idea).
-const CELL_EPSILON: f64 = 1e-6;
+const CELL_EPSILON: f64 = 1e-10;
 
 impl Texture {
     /// The colour at an object-space point.
@@ -114,7 +114,9 @@ mod tests {
         assert_eq!(checker.evaluate(Vec3::new(0.5, 0.0, 0.5)), white);
         assert_eq!(checker.evaluate(Vec3::new(1.5, 0.0, 0.5)), black);
         assert_eq!(checker.evaluate(Vec3::new(-0.5, 0.0, 0.5)), black);
-        assert_eq!(checker.evaluate(Vec3::new(-0.5, -1e-9, -0.5)), white);
+        // Within POV-Ray's 1e-10 of a boundary, points fall into the upper cell.
+        assert_eq!(checker.evaluate(Vec3::new(-0.5, -1e-11, -0.5)), white);
+        assert_eq!(checker.evaluate(Vec3::new(-0.5, -1e-9, -0.5)), black);
     }
 
     #[test]

@@ -138,12 +138,17 @@ pub fn correlated_multi_jitter(index: u32, count: u32, pattern: u32) -> Vec2 {
     )
 }
 
-/// Sample `index` of `count` stratified points in `[0, 1)²`: a jittered `n × n` grid when `count = n²` (one
-/// point per cell, the cheapest stratification), correlated multi-jitter otherwise. Deterministic in
+/// Sample `index` of `count` stratified points in `[0, 1)²`: the centre for one sample, a jittered `n × n`
+/// grid when `count = n²` (one point per cell, the cheapest stratification), correlated multi-jitter
+/// otherwise. Deterministic in
 /// `(index, count, pattern)`.
 #[inline]
 #[must_use]
 pub fn stratified_sample(index: u32, count: u32, pattern: u32) -> Vec2 {
+    // A single sample goes through the pixel centre, as POV-Ray's non-antialiased render does.
+    if count <= 1 {
+        return Vec2::splat(0.5);
+    }
     let side = (count as f32).sqrt().round() as u32;
     if side * side != count || side == 0 {
         return correlated_multi_jitter(index, count, pattern);

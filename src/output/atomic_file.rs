@@ -4,6 +4,49 @@
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// Temporary files being written now, so that an abort (a second Ctrl-C) can remove them.
+static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Removes every temporary file a write in progress has created (for a process about to exit abruptly).
+pub fn remove_pending_temporaries() {
+    if let Ok(pending) = PENDING.lock() {
+        for path in pending.iter() {
+            let _ = std::fs::remove_file(path);
+        }
+    }
+}
+
+/// Registers a temporary while it exists and removes it on drop unless it was renamed into place, so an
+/// error or a panic (unwinding) in the middle of a write leaves nothing behind.
+struct TemporaryGuard {
+    path: PathBuf,
+    renamed: bool,
+}
+
+impl TemporaryGuard {
+    fn new(path: PathBuf) -> Self {
+        if let Ok(mut pending) = PENDING.lock() {
+            pending.push(path.clone());
+        }
+        Self {
+            path,
+            renamed: false,
+        }
+    }
+}
+
+impl Drop for TemporaryGuard {
+    fn drop(&mut self) {
+        if !self.renamed {
+            let _ = std::fs::remove_file(&self.path);
+        }
+        if let Ok(mut pending) = PENDING.lock() {
+            pending.retain(|p| p != &self.path);
+        }
+    }
+}
 
 /// The temporary path used while writing `target`: a hidden sibling in the same directory (so the final
 /// rename stays on one file system).
@@ -26,22 +69,17 @@ pub fn write_atomically<E: From<io::Error>>(
     target: &Path,
     write: impl FnOnce(&mut BufWriter<File>) -> Result<(), E>,
 ) -> Result<(), E> {
-    let temporary = temporary_path(target);
-    let result = (|| {
-        let file = File::create(&temporary)?;
-        let mut writer = BufWriter::new(file);
-        write(&mut writer)?;
-        writer.flush()?;
-        let file = writer.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
-        drop(file);
-        std::fs::rename(&temporary, target)?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temporary);
-    }
-    result
+    let mut guard = TemporaryGuard::new(temporary_path(target));
+    let file = File::create(&guard.path)?;
+    let mut writer = BufWriter::new(file);
+    write(&mut writer)?;
+    writer.flush()?;
+    let file = writer.into_inner().map_err(|e| e.into_error())?;
+    file.sync_all()?;
+    drop(file);
+    std::fs::rename(&guard.path, target)?;
+    guard.renamed = true;
+    Ok(())
 }
 
 #[cfg(test)]
@@ -63,6 +101,16 @@ mod tests {
         assert!(!temporary_path(&target).exists());
         write_atomically::<io::Error>(&target, |w| w.write_all(b"new")).expect("write");
         assert_eq!(std::fs::read(&target).expect("replaced"), b"new");
+        // A panic in the middle of a write (unwinding) removes the temporary too.
+        let panicked = std::panic::catch_unwind(|| {
+            let _ = write_atomically::<io::Error>(&target, |w| {
+                w.write_all(b"half")?;
+                panic!("encoder failure");
+            });
+        });
+        assert!(panicked.is_err());
+        assert!(!temporary_path(&target).exists());
+        assert_eq!(std::fs::read(&target).expect("kept"), b"new");
         std::fs::remove_dir_all(&directory).expect("cleanup");
     }
 }

@@ -51,4 +51,7 @@ pub trait Radiance:
 
     /// Component-wise power.
     fn powf(self, exponent: f32) -> Self;
+
+    /// Negative components replaced by 0.
+    fn clamp_non_negative(self) -> Self;
 }

@@ -183,4 +183,9 @@ impl Radiance for Rgb {
     fn powf(self, exponent: f32) -> Self {
         self.map(|c| c.powf(exponent))
     }
+
+    #[inline]
+    fn clamp_non_negative(self) -> Self {
+        self.map(|c| c.max(0.0))
+    }
 }

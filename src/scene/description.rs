@@ -30,6 +30,36 @@ pub struct RenderSettings {
     pub seed: u64,
 }
 
+impl RenderSettings {
+    /// Largest width or height accepted.
+    pub const MAX_SIDE: u32 = 32_768;
+    /// Largest pixel count accepted (the film keeps ~100 bytes of double-precision sums per pixel).
+    pub const MAX_PIXELS: u64 = 1 << 26;
+
+    /// Why a resolution cannot be rendered, if it cannot.
+    #[must_use]
+    pub fn resolution_problem(width: u32, height: u32) -> Option<String> {
+        if width == 0 || height == 0 {
+            return Some(format!(
+                "the image must be at least 1×1 pixel, found {width}×{height}"
+            ));
+        }
+        if width > Self::MAX_SIDE || height > Self::MAX_SIDE {
+            return Some(format!(
+                "{width}×{height} exceeds the largest side of {} pixels",
+                Self::MAX_SIDE
+            ));
+        }
+        if u64::from(width) * u64::from(height) > Self::MAX_PIXELS {
+            return Some(format!(
+                "{width}×{height} exceeds the largest image of {} pixels",
+                Self::MAX_PIXELS
+            ));
+        }
+        None
+    }
+}
+
 impl Default for RenderSettings {
     fn default() -> Self {
         Self {

@@ -437,9 +437,9 @@ struct InteriorEntry {
     #[serde(default)]
     fade_distance: Option<Positive>,
     #[serde(default)]
-    fade_power: Option<Positive>,
+    fade_power: Option<NonNegative>,
     #[serde(default)]
-    fade_color: Option<Color>,
+    fade_color: Option<Spanned<Color>>,
 }
 
 #[derive(Deserialize)]
@@ -572,7 +572,7 @@ struct PointLightEntry {
     #[serde(default = "white")]
     color: Color,
     #[serde(default = "one")]
-    intensity: NonNegative,
+    intensity: Spanned<NonNegative>,
     #[serde(default)]
     attenuation: Option<Spanned<[NonNegative; 3]>>,
     #[serde(default = "yes")]
@@ -586,7 +586,7 @@ struct DirectionalLightEntry {
     #[serde(default = "white")]
     color: Color,
     #[serde(default = "one")]
-    intensity: NonNegative,
+    intensity: Spanned<NonNegative>,
     #[serde(default = "yes")]
     shadows: bool,
 }
@@ -600,8 +600,25 @@ fn yes() -> bool {
 fn white() -> Color {
     Color([1.0; 3])
 }
-fn one() -> NonNegative {
-    NonNegative(1.0)
+fn one() -> Spanned<NonNegative> {
+    Spanned::new(0..0, NonNegative(1.0))
+}
+
+/// `color × intensity`, which must stay finite.
+fn scaled_color(
+    color: Color,
+    intensity: &Spanned<NonNegative>,
+    context: &Context,
+) -> Result<Rgb, SceneError> {
+    let value = color.rgb() * intensity.get_ref().0;
+    if value.r.is_finite() && value.g.is_finite() && value.b.is_finite() {
+        Ok(value)
+    } else {
+        context.error(
+            intensity.span(),
+            "color × intensity overflows: use smaller values",
+        )
+    }
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -623,6 +640,14 @@ impl SceneFile {
                 );
             }
             *target = *value.get_ref();
+        }
+        if let Some(problem) = RenderSettings::resolution_problem(settings.width, settings.height) {
+            let span = if camera.width.span().is_empty() {
+                camera_span.clone()
+            } else {
+                camera.width.span()
+            };
+            return context.error(span, problem);
         }
         if let Some(spp) = &self.render.spp {
             if *spp.get_ref() == 0 {
@@ -848,7 +873,7 @@ impl SceneFile {
             };
             lights.push(Light::Point(PointLight {
                 position: light.position.vec3(),
-                intensity: light.color.rgb() * light.intensity.0,
+                intensity: scaled_color(light.color, &light.intensity, context)?,
                 attenuation,
                 casts_shadows: light.shadows,
             }));
@@ -856,7 +881,7 @@ impl SceneFile {
         for light in self.directional_light {
             lights.push(Light::Directional(DirectionalLight {
                 direction: light.direction.vec3().normalize(),
-                irradiance: light.color.rgb() * light.intensity.0,
+                irradiance: scaled_color(light.color, &light.intensity, context)?,
                 casts_shadows: light.shadows,
             }));
         }
@@ -977,7 +1002,16 @@ impl MaterialEntry {
                             Some(distance) => ClassicMaterial::fade_attenuation(
                                 distance.0,
                                 i.fade_power.map_or(2.0, |p| p.0),
-                                i.fade_color.map_or(Rgb::BLACK, Color::rgb),
+                                match &i.fade_color {
+                                    None => Rgb::BLACK,
+                                    Some(c) if c.get_ref().0.iter().any(|&v| v > 1.0) => {
+                                        return context.error(
+                                            c.span(),
+                                            "fade_color components must lie in [0, 1]",
+                                        );
+                                    }
+                                    Some(c) => c.get_ref().rgb(),
+                                },
                             ),
                         },
                     },
@@ -996,7 +1030,12 @@ impl MaterialEntry {
                     reflection: match c.reflection {
                         None => defaults.reflection,
                         Some(r) => Reflection {
-                            min: r.min.map_or(r.max.rgb(), Color::rgb),
+                            // POV-Ray: with `fresnel` and one colour, that colour is the maximum and the
+                            // minimum is 0; without `fresnel`, one colour is both.
+                            min: r.min.map_or(
+                                if r.fresnel { Rgb::BLACK } else { r.max.rgb() },
+                                Color::rgb,
+                            ),
                             max: r.max.rgb(),
                             fresnel: r.fresnel,
                             falloff: r.falloff.map_or(1.0, |v| v.0),
@@ -1133,6 +1172,28 @@ intensity = 10
             "intensity = 10\nattenuation = [0, 0, 0]",
         ));
         assert!(message.contains("attenuation"), "{message}");
+    }
+
+    #[test]
+    fn values_that_would_overflow_later_are_rejected() {
+        let (line, _, message) = error_of(&variant(
+            "look_at = [0, 0, 0]",
+            "look_at = [0, 0, 0]\nwidth = 100000",
+        ));
+        assert_eq!(line, 5);
+        assert!(message.contains("exceeds"), "{message}");
+        let (_, _, message) = error_of(&variant(
+            "look_at = [0, 0, 0]",
+            "look_at = [0, 0, 0]\nwidth = 30000\nheight = 30000",
+        ));
+        assert!(message.contains("exceeds the largest image"), "{message}");
+        let (line, _, message) =
+            error_of(&variant("intensity = 10", "intensity = 1e30\ncolor = 1e30"));
+        assert_eq!(line, 16);
+        assert!(message.contains("overflows"), "{message}");
+        let glass = "[material.glass.classic]\npigment = { color = 1, filter = 1 }\ninterior = { fade_distance = 1, fade_color = [2, 0, 0] }\n";
+        let (_, _, message) = error_of(&format!("{glass}{MINIMAL}"));
+        assert!(message.contains("fade_color"), "{message}");
     }
 
     #[test]

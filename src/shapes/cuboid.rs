@@ -168,6 +168,10 @@ mod tests {
         let c = cuboid
             .intersect(&ray, f32::INFINITY)
             .expect("grazes the face");
-        assert!(c.t.is_finite());
+        // Inside the x slab (on its boundary), it enters through the z = 0 face.
+        assert_eq!(c.t, 1.0);
+        let hit = cuboid.surface(&ray, &c);
+        assert_eq!(hit.geometric_normal, -Vec3::Z);
+        assert_eq!(hit.point, Vec3::new(0.0, 0.5, 0.0));
     }
 }
