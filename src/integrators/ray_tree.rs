@@ -413,7 +413,7 @@ impl RayTree {
         blocker: &mut String,
         describe: bool,
     ) -> R {
-        let casts = |primitive: u32| scene.object_of(primitive).casts_shadows;
+        let casts = |primitive: u32| scene.primitive_casts_shadows[primitive as usize];
         if !scene.has_transmitting_shadow_casters {
             return if scene.aggregate.any_hit(&ray, distance, casts) {
                 if describe {

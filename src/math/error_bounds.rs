@@ -16,7 +16,7 @@ pub const fn gamma(n: i32) -> f32 {
 
 /// Move `point` off its surface along ±`normal` far enough that the rounding error `point_error` cannot put it
 /// on the wrong side, on the side `direction` leaves towards, then one ulp further away from the surface.
-#[inline]
+#[inline(always)]
 #[must_use]
 pub fn offset_ray_origin(point: Vec3, point_error: Vec3, normal: Vec3, direction: Vec3) -> Vec3 {
     // Distance along the normal that covers the error box: the box's support in direction |n|.
@@ -44,7 +44,7 @@ pub fn offset_ray_origin(point: Vec3, point_error: Vec3, normal: Vec3, direction
 }
 
 /// The next representable float above a finite `value` (pbrt-v4 `NextFloatUp`, by bit manipulation).
-#[inline]
+#[inline(always)]
 #[must_use]
 pub fn next_float_up(value: f32) -> f32 {
     if value.is_infinite() && value > 0.0 {

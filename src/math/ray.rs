@@ -30,7 +30,7 @@ impl Ray {
 
     /// A ray leaving a surface point along `direction`, its origin moved off the surface by the point's rounding
     /// error bound so that it cannot re-intersect the surface it starts on (pbrt-v4's `SpawnRay`).
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn spawn(point: Vec3, point_error: Vec3, normal: Vec3, direction: Vec3) -> Self {
         Self::new(

@@ -94,9 +94,14 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
     let has_transmitting_shadow_casters = objects
         .iter()
         .any(|o| o.casts_shadows && materials[o.material as usize].may_transmit_shadows());
+    let primitive_casts_shadows = primitive_objects
+        .iter()
+        .map(|&o| objects[o as usize].casts_shadows)
+        .collect();
     Ok(Scene {
         aggregate: Aggregate::new(shapes, traversal),
         primitive_objects,
+        primitive_casts_shadows,
         objects,
         materials,
         material_names,

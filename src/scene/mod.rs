@@ -55,6 +55,9 @@ pub struct Scene {
     pub aggregate: Aggregate,
     /// For each primitive, its index into `objects`.
     pub primitive_objects: Vec<u32>,
+    /// For each primitive, whether it blocks shadow rays (a compact copy of its object's flag, read by
+    /// every shadow ray).
+    pub primitive_casts_shadows: Vec<bool>,
     /// Objects.
     pub objects: Vec<ObjectInstance>,
     /// Materials.

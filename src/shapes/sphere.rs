@@ -123,21 +123,25 @@ impl Sphere {
     #[must_use]
     pub fn surface(&self, ray: &Ray, candidate: &Candidate) -> SurfaceHit {
         let (origin, direction) = self.local_ray(ray);
-        let mut local = origin + candidate.t_precise * direction;
+        let local = origin + candidate.t_precise * direction;
         let length = local.length();
-        if length > 0.0 {
-            local *= self.radius / length;
-        }
-        let object_normal = local / self.radius;
+        // Re-project onto the sphere; the unit normal comes with it.
+        let object_normal = if length > 0.0 {
+            local / length
+        } else {
+            DVec3::Z
+        };
+        let local = object_normal * self.radius;
         let (point, normal) = match &self.transform {
-            None => (self.center + local, object_normal),
+            None => (self.center + local, object_normal.as_vec3()),
             Some(t) => (
                 t.point_to_world(self.center + local),
-                t.normal_to_world(object_normal),
+                t.normal_to_world(object_normal)
+                    .as_vec3()
+                    .normalize_or(Vec3::Z),
             ),
         };
         let point = point.as_vec3();
-        let normal = normal.as_vec3().normalize_or(Vec3::Z);
         SurfaceHit {
             t: candidate.t,
             point,
