@@ -49,6 +49,19 @@ struct Branch {
     coefficient: Rgb,
 }
 
+/// A child ray about to be traced.
+#[derive(Clone, Copy, Debug)]
+struct Spawn {
+    ray: Ray,
+    kind: NodeKind,
+    /// The child's branch weight (compared with the cutoff).
+    weight: f32,
+    /// The object whose interior the child travels through.
+    inside: Option<u32>,
+    /// Factor of the child's radiance in the parent's sum (recorded trees only).
+    coefficient: Rgb,
+}
+
 /// The local frame at a hit, oriented toward the viewer.
 struct HitFrame {
     surface: SurfaceHit,
@@ -90,20 +103,22 @@ impl RayTree {
     }
 
     /// Traces a child branch if the depth limit and cutoff allow it; black otherwise.
-    #[allow(clippy::too_many_arguments)]
     fn child<R: Radiance, T: Recorder>(
         &self,
         scene: &Scene,
-        ray: &Ray,
         parent: &Branch,
         node: usize,
-        kind: NodeKind,
-        weight: f32,
-        inside: Option<u32>,
-        coefficient: Rgb,
+        spawn: Spawn,
         wavelengths: &R::Wavelengths,
         recorder: &mut T,
     ) -> R {
+        let Spawn {
+            ray,
+            kind,
+            weight,
+            inside,
+            coefficient,
+        } = spawn;
         // `parent.depth` is the level of the parent's hit; the child's own hit adds one unless it is a
         // continued ray. The limit is checked at the parent's level either way (POV-Ray's `TraceRay`).
         let branch = Branch {
@@ -121,12 +136,12 @@ impl RayTree {
                 } else {
                     "depth limit"
                 };
-                let index = recorder.push(empty_node(&branch, ray, reason));
+                let index = recorder.push(empty_node(&branch, &ray, reason));
                 recorder.finish(index, Rgb::BLACK);
             }
             return R::default();
         }
-        self.trace::<R, T>(scene, ray, branch, wavelengths, recorder, &mut None)
+        self.trace::<R, T>(scene, &ray, branch, wavelengths, recorder, &mut None)
     }
 
     fn trace<R: Radiance, T: Recorder>(
@@ -263,13 +278,15 @@ impl RayTree {
                 let weight = branch.weight * reflectance.max_value();
                 let child = self.child::<R, T>(
                     scene,
-                    &reflected,
                     &branch,
                     node,
-                    NodeKind::Reflected,
-                    weight,
-                    branch.inside,
-                    reflectance,
+                    Spawn {
+                        ray: reflected,
+                        kind: NodeKind::Reflected,
+                        weight,
+                        inside: branch.inside,
+                        coefficient: reflectance,
+                    },
                     wavelengths,
                     recorder,
                 );
@@ -588,13 +605,15 @@ impl RayTree {
                     let coefficient = fade.to_rgb(wavelengths) * filter;
                     let child = self.child::<R, T>(
                         scene,
-                        &refracted,
                         branch,
                         node,
-                        kind,
-                        weight,
-                        inside_after,
-                        coefficient,
+                        Spawn {
+                            ray: refracted,
+                            kind: kind,
+                            weight,
+                            inside: inside_after,
+                            coefficient,
+                        },
                         wavelengths,
                         recorder,
                     );
@@ -607,13 +626,15 @@ impl RayTree {
                     let coefficient = fade.to_rgb(wavelengths);
                     let child = self.child::<R, T>(
                         scene,
-                        &reflected,
                         branch,
                         node,
-                        NodeKind::Reflected,
-                        weight,
-                        branch.inside,
-                        coefficient,
+                        Spawn {
+                            ray: reflected,
+                            kind: NodeKind::Reflected,
+                            weight,
+                            inside: branch.inside,
+                            coefficient,
+                        },
                         wavelengths,
                         recorder,
                     );
@@ -626,13 +647,15 @@ impl RayTree {
             let weight = branch.weight * reflection_weight;
             let child = self.child::<R, T>(
                 scene,
-                &reflected,
                 branch,
                 node,
-                NodeKind::Reflected,
-                weight,
-                branch.inside,
-                reflectivity,
+                Spawn {
+                    ray: reflected,
+                    kind: NodeKind::Reflected,
+                    weight,
+                    inside: branch.inside,
+                    coefficient: reflectivity,
+                },
                 wavelengths,
                 recorder,
             );
@@ -698,13 +721,15 @@ impl RayTree {
                 let coefficient = Rgb::new(share, share, share);
                 let child = self.child::<R, T>(
                     scene,
-                    &refracted,
                     branch,
                     node,
-                    kind,
-                    branch.weight * share,
-                    inside_after,
-                    coefficient,
+                    Spawn {
+                        ray: refracted,
+                        kind: kind,
+                        weight: branch.weight * share,
+                        inside: inside_after,
+                        coefficient,
+                    },
                     wavelengths,
                     recorder,
                 );
@@ -717,13 +742,15 @@ impl RayTree {
             let coefficient = Rgb::new(share, share, share);
             let child = self.child::<R, T>(
                 scene,
-                &reflected,
                 branch,
                 node,
-                NodeKind::Reflected,
-                branch.weight * share,
-                branch.inside,
-                coefficient,
+                Spawn {
+                    ray: reflected,
+                    kind: NodeKind::Reflected,
+                    weight: branch.weight * share,
+                    inside: branch.inside,
+                    coefficient,
+                },
                 wavelengths,
                 recorder,
             );
