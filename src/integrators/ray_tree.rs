@@ -609,7 +609,7 @@ impl RayTree {
                         node,
                         Spawn {
                             ray: refracted,
-                            kind: kind,
+                            kind,
                             weight,
                             inside: inside_after,
                             coefficient,
@@ -725,7 +725,7 @@ impl RayTree {
                     node,
                     Spawn {
                         ray: refracted,
-                        kind: kind,
+                        kind,
                         weight: branch.weight * share,
                         inside: inside_after,
                         coefficient,
