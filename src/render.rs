@@ -112,8 +112,8 @@ pub fn sample_pixel<R: Radiance, T: Recorder>(
 ) -> FilmSample {
     let seed = scene.settings.seed;
     let offset = stratified_sample(index, count, pixel_pattern(seed, x, y));
-    let mut rng = sample_rng(seed, x, y, index);
-    let wavelengths = R::sample_wavelengths(rng.next_f32());
+    let u = if R::SAMPLES_WAVELENGTHS { sample_rng(seed, x, y, index).next_f32() } else { 0.0 };
+    let wavelengths = R::sample_wavelengths(u);
     let ray = scene
         .camera
         .generate_ray(x as f32 + offset.x, y as f32 + offset.y);

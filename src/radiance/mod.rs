@@ -25,6 +25,10 @@ pub trait Radiance:
     /// The wavelengths a sample carries; `()` for RGB.
     type Wavelengths: Copy + Send + Sync + Debug;
 
+    /// Whether [`Radiance::sample_wavelengths`] uses its random number (the render loop skips drawing one
+    /// for variants that do not).
+    const SAMPLES_WAVELENGTHS: bool;
+
     /// Wavelengths for one camera sample, from a uniform number.
     fn sample_wavelengths(u: f32) -> Self::Wavelengths;
 

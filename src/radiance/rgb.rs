@@ -140,6 +140,7 @@ impl Div<f32> for Rgb {
 
 impl Radiance for Rgb {
     type Wavelengths = ();
+    const SAMPLES_WAVELENGTHS: bool = false;
 
     #[inline]
     fn sample_wavelengths(_u: f32) {}
