@@ -112,7 +112,11 @@ pub fn sample_pixel<R: Radiance, T: Recorder>(
 ) -> FilmSample {
     let seed = scene.settings.seed;
     let offset = stratified_sample(index, count, pixel_pattern(seed, x, y));
-    let u = if R::SAMPLES_WAVELENGTHS { sample_rng(seed, x, y, index).next_f32() } else { 0.0 };
+    let u = if R::SAMPLES_WAVELENGTHS {
+        sample_rng(seed, x, y, index).next_f32()
+    } else {
+        0.0
+    };
     let wavelengths = R::sample_wavelengths(u);
     let ray = scene
         .camera

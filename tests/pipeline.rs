@@ -164,3 +164,37 @@ fn full_resolution_default_scene_bvh_matches_brute_force() {
     let brute = render_description(&description, Traversal::BruteForce, 2);
     assert_eq!(with_bvh, brute);
 }
+
+#[test]
+fn bundled_icosphere_is_closed_and_faces_outward() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/meshes/icosphere.obj");
+    let triangles = prism::scene::obj::load_file(&path).expect("mesh loads");
+    assert_eq!(triangles.len(), 320);
+    for t in &triangles {
+        let [a, b, c] = t.vertices;
+        let geometric = (b - a).cross(c - a);
+        let normals = t.normals.expect("the file has vertex normals");
+        assert!(
+            normals.iter().all(|n| n.dot(geometric) > 0.0),
+            "a face winds inward"
+        );
+    }
+    // Watertight: rays from the centre toward every vertex (exactly at shared corners) all hit.
+    let shapes: Vec<prism::shapes::Shape> = triangles
+        .iter()
+        .cloned()
+        .map(prism::shapes::Shape::Triangle)
+        .collect();
+    let aggregate = prism::accel::Aggregate::new(shapes, Traversal::Bvh);
+    for t in &triangles {
+        for v in t.vertices {
+            let ray = prism::math::Ray::new(glam::Vec3::ZERO, v.normalize());
+            assert!(
+                aggregate
+                    .closest_hit(&ray, f32::INFINITY, |_| true)
+                    .is_some(),
+                "ray through vertex {v} escaped"
+            );
+        }
+    }
+}
