@@ -66,16 +66,6 @@ pub enum Material {
 }
 
 impl Material {
-    /// The interior medium a refracted ray enters, if the material transmits.
-    #[must_use]
-    pub fn interior(&self) -> Option<&Interior> {
-        match self {
-            Self::Classic(c) => c.pigment.may_be_transparent().then_some(&c.interior),
-            Self::Dielectric(d) => Some(&d.interior),
-            Self::Lambertian(_) | Self::Conductor(_) => None,
-        }
-    }
-
     /// Whether a shadow ray may pass through this material (filtered classic surfaces).
     #[must_use]
     pub fn may_transmit_shadows(&self) -> bool {

@@ -54,25 +54,11 @@ impl Rgb {
         [self.r, self.g, self.b]
     }
 
-    /// Rec.709 luminance Y.
-    #[inline]
-    #[must_use]
-    pub fn luminance(self) -> f32 {
-        0.2126 * self.r + 0.7152 * self.g + 0.0722 * self.b
-    }
-
     /// Component-wise map.
     #[inline]
     #[must_use]
     pub fn map(self, f: impl Fn(f32) -> f32) -> Self {
         Self::new(f(self.r), f(self.g), f(self.b))
-    }
-
-    /// Mean of the components.
-    #[inline]
-    #[must_use]
-    pub fn average(self) -> f32 {
-        (self.r + self.g + self.b) / 3.0
     }
 }
 

@@ -87,13 +87,6 @@ impl Scene {
     pub fn object_of(&self, primitive: u32) -> &ObjectInstance {
         &self.objects[self.primitive_objects[primitive as usize] as usize]
     }
-
-    /// The material of a primitive.
-    #[inline]
-    #[must_use]
-    pub fn material_of(&self, primitive: u32) -> &Material {
-        &self.materials[self.object_of(primitive).material as usize]
-    }
 }
 
 /// Reads a scene file of any supported format, chosen by its extension.
