@@ -74,6 +74,72 @@ struct HitFrame {
     object: u32,
 }
 
+impl HitFrame {
+    /// Whether the ray arrived from the object's inside, so a transmitted child leaves it.
+    fn inside_after_transmission(&self) -> Option<u32> {
+        if self.exiting {
+            None
+        } else {
+            Some(self.object)
+        }
+    }
+
+    /// The mirror-reflected child, leaving on the viewer's side and staying in the current medium.
+    fn reflected(&self, ray: &Ray, branch: &Branch, weight: f32, coefficient: Rgb) -> Spawn {
+        let mut direction = reflect(ray.direction, self.shading_normal);
+        // A shading normal can send the mirror direction below the geometric surface: reflect it back.
+        if direction.dot(self.geometric_normal) < 0.0 {
+            direction = reflect(direction, self.geometric_normal);
+        }
+        let direction = direction.normalize_or(self.geometric_normal);
+        Spawn {
+            ray: Ray::spawn(
+                self.surface.point,
+                self.surface.point_error,
+                self.geometric_normal,
+                direction,
+            ),
+            kind: NodeKind::Reflected,
+            weight,
+            inside: branch.inside,
+            coefficient,
+        }
+    }
+
+    /// The transmitted child through an interface with `eta_ti = η_i/η_t`: straight on (a continued ray,
+    /// using up no depth) when the interface is index-matched, refracted otherwise; `None` under total
+    /// internal reflection.
+    fn transmitted(
+        &self,
+        ray: &Ray,
+        eta_ti: f32,
+        index_matched: bool,
+        weight: f32,
+        coefficient: Rgb,
+    ) -> Option<Spawn> {
+        let (kind, direction) = if index_matched {
+            (NodeKind::Continued, ray.direction)
+        } else {
+            (
+                NodeKind::Refracted,
+                refract(ray.direction, self.shading_normal, eta_ti)?,
+            )
+        };
+        Some(Spawn {
+            ray: Ray::spawn(
+                self.surface.point,
+                self.surface.point_error,
+                -self.geometric_normal,
+                direction,
+            ),
+            kind,
+            weight,
+            inside: self.inside_after_transmission(),
+            coefficient,
+        })
+    }
+}
+
 impl RayTree {
     /// Radiance along a camera ray and its first-hit AOVs.
     pub fn sample<R: Radiance, T: Recorder>(
@@ -274,22 +340,9 @@ impl RayTree {
                         depth: frame.surface.t,
                     });
                 }
-                let reflected = self.spawn_reflection(ray, &frame);
                 let weight = branch.weight * reflectance.max_value();
-                let child = self.child::<R, T>(
-                    scene,
-                    &branch,
-                    node,
-                    Spawn {
-                        ray: reflected,
-                        kind: NodeKind::Reflected,
-                        weight,
-                        inside: branch.inside,
-                        coefficient: reflectance,
-                    },
-                    wavelengths,
-                    recorder,
-                );
+                let spawn = frame.reflected(ray, &branch, weight, reflectance);
+                let child = self.child::<R, T>(scene, &branch, node, spawn, wavelengths, recorder);
                 R::from_rgb(reflectance, wavelengths) * child
             }
             Material::Dielectric(dielectric) => {
@@ -330,21 +383,6 @@ impl RayTree {
         };
         recorder.finish(node, radiance.to_rgb(wavelengths));
         radiance
-    }
-
-    /// The mirror-reflected ray, leaving on the viewer's side.
-    fn spawn_reflection(&self, ray: &Ray, frame: &HitFrame) -> Ray {
-        let mut direction = reflect(ray.direction, frame.shading_normal);
-        // A shading normal can send the mirror direction below the geometric surface: reflect it back.
-        if direction.dot(frame.geometric_normal) < 0.0 {
-            direction = reflect(direction, frame.geometric_normal);
-        }
-        Ray::spawn(
-            frame.surface.point,
-            frame.surface.point_error,
-            frame.geometric_normal,
-            direction.normalize_or(frame.geometric_normal),
-        )
     }
 
     /// A light's colour arriving at the hit, after radial attenuation and shadow filtering, with the
@@ -581,84 +619,28 @@ impl RayTree {
                 R::splat(1.0)
             };
             let eta_ti = 1.0 / relative_ior;
-            let inside_after = if frame.exiting {
-                None
-            } else {
-                Some(frame.object)
-            };
-            let (kind, direction) = if (eta_ti - 1.0).abs() < 1e-10 {
-                (NodeKind::Continued, Some(ray.direction))
-            } else {
-                (
-                    NodeKind::Refracted,
-                    refract(ray.direction, frame.shading_normal, eta_ti),
-                )
-            };
-            match direction {
-                Some(direction) => {
-                    let refracted = Ray::spawn(
-                        frame.surface.point,
-                        frame.surface.point_error,
-                        -frame.geometric_normal,
-                        direction,
-                    );
-                    let coefficient = fade.to_rgb(wavelengths) * filter;
-                    let child = self.child::<R, T>(
-                        scene,
-                        branch,
-                        node,
-                        Spawn {
-                            ray: refracted,
-                            kind,
-                            weight,
-                            inside: inside_after,
-                            coefficient,
-                        },
-                        wavelengths,
-                        recorder,
-                    );
+            let index_matched = (eta_ti - 1.0).abs() < 1e-10;
+            let coefficient = fade.to_rgb(wavelengths) * filter;
+            match frame.transmitted(ray, eta_ti, index_matched, weight, coefficient) {
+                Some(spawn) => {
+                    let child =
+                        self.child::<R, T>(scene, branch, node, spawn, wavelengths, recorder);
                     radiance += fade * child * R::from_rgb(filter, wavelengths);
                 }
                 None => {
                     // Total internal reflection: the reflected light is added unfiltered.
                     total_internal_reflection = true;
-                    let reflected = self.spawn_reflection(ray, frame);
-                    let coefficient = fade.to_rgb(wavelengths);
-                    let child = self.child::<R, T>(
-                        scene,
-                        branch,
-                        node,
-                        Spawn {
-                            ray: reflected,
-                            kind: NodeKind::Reflected,
-                            weight,
-                            inside: branch.inside,
-                            coefficient,
-                        },
-                        wavelengths,
-                        recorder,
-                    );
+                    let spawn = frame.reflected(ray, branch, weight, fade.to_rgb(wavelengths));
+                    let child =
+                        self.child::<R, T>(scene, branch, node, spawn, wavelengths, recorder);
                     radiance += fade * child;
                 }
             }
         }
         if material.reflection.is_reflective() && !total_internal_reflection {
-            let reflected = self.spawn_reflection(ray, frame);
             let weight = branch.weight * reflection_weight;
-            let child = self.child::<R, T>(
-                scene,
-                branch,
-                node,
-                Spawn {
-                    ray: reflected,
-                    kind: NodeKind::Reflected,
-                    weight,
-                    inside: branch.inside,
-                    coefficient: reflectivity,
-                },
-                wavelengths,
-                recorder,
-            );
+            let spawn = frame.reflected(ray, branch, weight, reflectivity);
+            let child = self.child::<R, T>(scene, branch, node, spawn, wavelengths, recorder);
             let child = if material.reflection.exponent == 1.0 {
                 child
             } else {
@@ -696,64 +678,30 @@ impl RayTree {
             interior.ior,
         );
         let mut radiance = R::default();
-        let inside_after = if frame.exiting {
-            None
-        } else {
-            Some(frame.object)
-        };
         if fresnel.reflectance < 1.0 {
-            let (kind, direction) = if interior.ior == 1.0 {
-                (NodeKind::Continued, Some(ray.direction))
-            } else {
-                (
-                    NodeKind::Refracted,
-                    refract(ray.direction, frame.shading_normal, fresnel.eta_ti),
-                )
-            };
-            if let Some(direction) = direction {
-                let share = (1.0 - fresnel.reflectance) * fresnel.eta_ti * fresnel.eta_ti;
-                let refracted = Ray::spawn(
-                    frame.surface.point,
-                    frame.surface.point_error,
-                    -frame.geometric_normal,
-                    direction,
-                );
-                let coefficient = Rgb::new(share, share, share);
-                let child = self.child::<R, T>(
-                    scene,
-                    branch,
-                    node,
-                    Spawn {
-                        ray: refracted,
-                        kind,
-                        weight: branch.weight * share,
-                        inside: inside_after,
-                        coefficient,
-                    },
-                    wavelengths,
-                    recorder,
-                );
+            let share = (1.0 - fresnel.reflectance) * fresnel.eta_ti * fresnel.eta_ti;
+            let coefficient = Rgb::new(share, share, share);
+            let index_matched = interior.ior == 1.0;
+            if let Some(spawn) = frame.transmitted(
+                ray,
+                fresnel.eta_ti,
+                index_matched,
+                branch.weight * share,
+                coefficient,
+            ) {
+                let child = self.child::<R, T>(scene, branch, node, spawn, wavelengths, recorder);
                 radiance += child * share;
             }
         }
         if fresnel.reflectance > 0.0 {
-            let reflected = self.spawn_reflection(ray, frame);
             let share = fresnel.reflectance;
-            let coefficient = Rgb::new(share, share, share);
-            let child = self.child::<R, T>(
-                scene,
+            let spawn = frame.reflected(
+                ray,
                 branch,
-                node,
-                Spawn {
-                    ray: reflected,
-                    kind: NodeKind::Reflected,
-                    weight: branch.weight * share,
-                    inside: branch.inside,
-                    coefficient,
-                },
-                wavelengths,
-                recorder,
+                branch.weight * share,
+                Rgb::new(share, share, share),
             );
+            let child = self.child::<R, T>(scene, branch, node, spawn, wavelengths, recorder);
             radiance += child * share;
         }
         radiance
