@@ -116,6 +116,15 @@ impl Light {
         }
     }
 
+    /// Whether shadow rays are traced toward it (a shadowless light also gives no highlights).
+    #[must_use]
+    pub fn casts_shadows(&self) -> bool {
+        match self {
+            Self::Point(light) => light.casts_shadows,
+            Self::Directional(light) => light.casts_shadows,
+        }
+    }
+
     /// Short kind name for diagnostics.
     #[must_use]
     pub fn kind_name(&self) -> &'static str {

@@ -577,10 +577,7 @@ impl RayTree {
             ) {
                 // Highlights need the light's colour; in the RGB variant this is exact, spectral variants
                 // evaluate the same expression per wavelength through `from_rgb`.
-                let highlights = match light {
-                    Light::Point(p) => p.casts_shadows,
-                    Light::Directional(d) => d.casts_shadows,
-                };
+                let highlights = light.casts_shadows();
                 if let Some(c) = material.direct(
                     color,
                     &shading,

@@ -48,14 +48,15 @@ pub enum Texture {
     /// One colour everywhere.
     Solid(SurfaceColor),
     /// Unit cubes alternating between two colours: `even` where `⌊x⌋ + ⌊y⌋ + ⌊z⌋` is even, in the pattern's
-    /// space (`pattern_from_object` applied to the object-space point).
+    /// space (`pattern_from_object` applied to the object-space point; `None` when the pattern is not
+    /// transformed, so the hot path does no matrix product).
     Checker {
         /// Colour of the cells with an even coordinate sum (the one containing the origin's positive octant).
         even: SurfaceColor,
         /// Colour of the other cells.
         odd: SurfaceColor,
         /// Map from object space to pattern space (the inverse of the pattern's own transforms).
-        pattern_from_object: Box<Transform>,
+        pattern_from_object: Option<Box<Transform>>,
     },
 }
 
@@ -75,7 +76,10 @@ impl Texture {
                 odd,
                 pattern_from_object,
             } => {
-                let p = pattern_from_object.point_to_world(object_point.as_dvec3());
+                let p = object_point.as_dvec3();
+                let p = pattern_from_object
+                    .as_ref()
+                    .map_or(p, |t| t.point_to_world(p));
                 let sum = (p.x + CELL_EPSILON).floor()
                     + (p.y + CELL_EPSILON).floor()
                     + (p.z + CELL_EPSILON).floor();
@@ -109,7 +113,7 @@ mod tests {
         let checker = Texture::Checker {
             even: white,
             odd: black,
-            pattern_from_object: Box::new(Transform::IDENTITY),
+            pattern_from_object: None,
         };
         assert_eq!(checker.evaluate(Vec3::new(0.5, 0.0, 0.5)), white);
         assert_eq!(checker.evaluate(Vec3::new(1.5, 0.0, 0.5)), black);

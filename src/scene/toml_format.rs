@@ -972,9 +972,11 @@ impl PigmentEntry {
                 Ok(Texture::Checker {
                     even: surface(checker.even),
                     odd: surface(checker.odd),
-                    pattern_from_object: Box::new(Transform {
-                        world_from_object: pattern.object_from_world,
-                        object_from_world: pattern.world_from_object,
+                    pattern_from_object: (!pattern.is_identity()).then(|| {
+                        Box::new(Transform {
+                            world_from_object: pattern.object_from_world,
+                            object_from_world: pattern.world_from_object,
+                        })
                     }),
                 })
             }
