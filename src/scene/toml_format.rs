@@ -147,42 +147,35 @@ impl<'de> Deserialize<'de> for Finite {
     }
 }
 
+/// Reads a number and keeps it only if `valid` holds; otherwise the error says what was `expected`.
+fn checked_number<'de, D: Deserializer<'de>>(
+    d: D,
+    valid: fn(f32) -> bool,
+    expected: &str,
+) -> Result<f32, D::Error> {
+    let v = d.deserialize_any(NumberVisitor)?;
+    if valid(v) {
+        Ok(v)
+    } else {
+        Err(de::Error::custom(format!("expected {expected}, found {v}")))
+    }
+}
+
 impl<'de> Deserialize<'de> for Positive {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let v = d.deserialize_any(NumberVisitor)?;
-        if v > 0.0 {
-            Ok(Self(v))
-        } else {
-            Err(de::Error::custom(format!(
-                "expected a positive number, found {v}"
-            )))
-        }
+        checked_number(d, |v| v > 0.0, "a positive number").map(Self)
     }
 }
 
 impl<'de> Deserialize<'de> for NonNegative {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let v = d.deserialize_any(NumberVisitor)?;
-        if v >= 0.0 {
-            Ok(Self(v))
-        } else {
-            Err(de::Error::custom(format!(
-                "expected a number ≥ 0, found {v}"
-            )))
-        }
+        checked_number(d, |v| v >= 0.0, "a number ≥ 0").map(Self)
     }
 }
 
 impl<'de> Deserialize<'de> for UnitInterval {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let v = d.deserialize_any(NumberVisitor)?;
-        if (0.0..=1.0).contains(&v) {
-            Ok(Self(v))
-        } else {
-            Err(de::Error::custom(format!(
-                "expected a number between 0 and 1, found {v}"
-            )))
-        }
+        checked_number(d, |v| (0.0..=1.0).contains(&v), "a number between 0 and 1").map(Self)
     }
 }
 
