@@ -72,6 +72,16 @@ impl Camera {
         })
     }
 
+    /// Overrides the width/height ratio of the image plane (normally the pixel grid's), keeping the extent
+    /// along `fov_axis`: POV-Ray maps the image onto its `right` and `up` vectors whatever the pixel
+    /// dimensions, so a scene with `right 1.33` rendered at 640×480 has slightly non-square pixels.
+    pub fn set_image_plane_aspect(&mut self, aspect: f32, fov_axis: FovAxis) {
+        match fov_axis {
+            FovAxis::Vertical => self.tan_half_width = self.tan_half_height * aspect,
+            FovAxis::Horizontal => self.tan_half_height = self.tan_half_width / aspect,
+        }
+    }
+
     /// The primary ray through film position `(x, y)` in pixels, `(0, 0)` the top-left corner of the image.
     #[inline]
     #[must_use]

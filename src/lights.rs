@@ -1,27 +1,44 @@
 //! Delta lights of the classic model: point and directional, with the radial attenuation
-//! `1/(a0 + a1·d + a2·d²)` (`a2 = 1`, others 0, is physical inverse-square falloff).
+//! `1/(a0 + a1·d + a2·d²)` (`a2 = 1`, others 0, is physical inverse-square falloff) or POV-Ray's distance
+//! fade `2/(1 + (d/fade_distance)^fade_power)` (POV-Ray 3.7 `Attenuate_Light`, `source/backend/lighting/point.cpp`).
 
 use glam::Vec3;
 
 use crate::radiance::Rgb;
 
-/// Radial attenuation coefficients `[a0, a1, a2]` of `1/(a0 + a1·d + a2·d²)`.
+/// How a light's contribution falls off with the distance `d` to the receiver.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Attenuation(pub [f32; 3]);
+pub enum Attenuation {
+    /// `1/(a0 + a1·d + a2·d²)` with coefficients `[a0, a1, a2]`.
+    Polynomial([f32; 3]),
+    /// POV-Ray's `fade_distance`/`fade_power`: `2/(1 + (d/distance)^power)`, 1 at `d = distance` and 2 at
+    /// the light.
+    Fade {
+        /// `fade_distance` (> 0).
+        distance: f32,
+        /// `fade_power` (> 0).
+        power: f32,
+    },
+}
 
 impl Attenuation {
     /// Physical inverse-square falloff.
-    pub const INVERSE_SQUARE: Self = Self([0.0, 0.0, 1.0]);
+    pub const INVERSE_SQUARE: Self = Self::Polynomial([0.0, 0.0, 1.0]);
     /// No falloff with distance.
-    pub const NONE: Self = Self([1.0, 0.0, 0.0]);
+    pub const NONE: Self = Self::Polynomial([1.0, 0.0, 0.0]);
 
     /// The factor at distance `d`; an infinite factor (a light on the surface with `a0 = 0`) is returned as
     /// such and handled by the caller.
     #[inline]
     #[must_use]
     pub fn factor(&self, distance: f32) -> f32 {
-        let [a0, a1, a2] = self.0;
-        1.0 / (a0 + distance * (a1 + distance * a2))
+        match *self {
+            Self::Polynomial([a0, a1, a2]) => 1.0 / (a0 + distance * (a1 + distance * a2)),
+            Self::Fade {
+                distance: scale,
+                power,
+            } => 2.0 / (1.0 + (distance / scale).powf(power)),
+        }
     }
 }
 
@@ -47,6 +64,11 @@ pub struct DirectionalLight {
     pub irradiance: Rgb,
     /// Whether shadow rays are traced toward it.
     pub casts_shadows: bool,
+    /// A point of the plane the light leaves from (POV-Ray's `parallel` light at its `location`): shadow
+    /// rays stop there and `attenuation` is evaluated at the distance to it. `None`: light from infinity.
+    pub emitting_plane_point: Option<Vec3>,
+    /// Falloff with the distance to the emitting plane (only with `emitting_plane_point`).
+    pub attenuation: Attenuation,
 }
 
 /// Every kind of light, dispatched by `match`.
@@ -106,13 +128,27 @@ impl Light {
                     casts_shadows: light.casts_shadows,
                 })
             }
-            Self::Directional(light) => Some(LightSample {
-                wi: -light.direction,
-                distance: f32::INFINITY,
-                emitted: light.irradiance,
-                attenuation: 1.0,
-                casts_shadows: light.casts_shadows,
-            }),
+            Self::Directional(light) => {
+                let (distance, attenuation) = match light.emitting_plane_point {
+                    None => (f32::INFINITY, 1.0),
+                    Some(plane_point) => {
+                        // POV-Ray's parallel lights: the depth is the projection of (location − p) onto the
+                        // light's direction; points beyond the plane see no blockers.
+                        let distance = (plane_point - point).dot(-light.direction).max(0.0);
+                        (distance, light.attenuation.factor(distance))
+                    }
+                };
+                if !attenuation.is_finite() {
+                    return None;
+                }
+                Some(LightSample {
+                    wi: -light.direction,
+                    distance,
+                    emitted: light.irradiance,
+                    attenuation,
+                    casts_shadows: light.casts_shadows,
+                })
+            }
         }
     }
 
@@ -143,7 +179,14 @@ mod tests {
     fn inverse_square_and_classic_falloff() {
         assert_eq!(Attenuation::INVERSE_SQUARE.factor(2.0), 0.25);
         assert_eq!(Attenuation::NONE.factor(123.0), 1.0);
-        assert_eq!(Attenuation([0.5, 0.5, 0.0]).factor(1.0), 1.0);
+        assert_eq!(Attenuation::Polynomial([0.5, 0.5, 0.0]).factor(1.0), 1.0);
+        // POV-Ray: d 10, fade_distance 5, fade_power 2 → 2/(1 + 4) = 0.4.
+        let fade = Attenuation::Fade {
+            distance: 5.0,
+            power: 2.0,
+        };
+        assert!((fade.factor(10.0) - 0.4).abs() < 1e-6);
+        assert_eq!(fade.factor(5.0), 1.0);
         let light = Light::Point(PointLight {
             position: Vec3::new(0.0, 2.0, 0.0),
             intensity: Rgb::WHITE,
@@ -154,5 +197,26 @@ mod tests {
         assert_eq!(s.wi, Vec3::Y);
         assert_eq!(s.arriving(), Rgb::new(0.25, 0.25, 0.25));
         assert!(light.sample(Vec3::new(0.0, 2.0, 0.0)).is_none());
+    }
+
+    #[test]
+    fn parallel_light_measures_distance_to_its_plane() {
+        // POV-Ray's check: a parallel light 10 units up and 10 across, fade 5/2: the projected depth onto
+        // the 45° direction is 14.142 → 2/(1 + 8) = 0.2222.
+        let direction = Vec3::new(-1.0, -1.0, 0.0).normalize();
+        let light = Light::Directional(DirectionalLight {
+            direction,
+            irradiance: Rgb::WHITE,
+            casts_shadows: true,
+            emitting_plane_point: Some(Vec3::new(10.0, 10.0, 0.0)),
+            attenuation: Attenuation::Fade {
+                distance: 5.0,
+                power: 2.0,
+            },
+        });
+        let s = light.sample(Vec3::ZERO).expect("lit");
+        assert!((s.distance - 200f32.sqrt()).abs() < 1e-4);
+        assert!((s.attenuation - 2.0 / 9.0).abs() < 1e-5);
+        assert_eq!(s.wi, -direction);
     }
 }

@@ -190,6 +190,9 @@ fn describe(error: &anyhow::Error) -> String {
 
 fn load_scene(path: &Path, overrides: &Overrides) -> Result<SceneDescription> {
     let mut description = load_description(path)?;
+    for warning in &description.warnings {
+        eprintln!("warning: {warning}");
+    }
     let settings = &mut description.settings;
     let check = |value: Option<u32>, name: &str| -> Result<()> {
         if value == Some(0) {

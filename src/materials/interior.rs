@@ -32,6 +32,11 @@ pub struct Interior {
     pub ior: f32,
     /// Fading with distance.
     pub attenuation: InteriorAttenuation,
+    /// POV-Ray's `dispersion`: the ratio of the ior at violet to the ior at red (1: none). Stored for
+    /// spectral transport; the RGB ray tree refracts every channel with `ior`.
+    pub dispersion: f32,
+    /// POV-Ray's `dispersion_samples`: how many wavelengths a dispersive refraction splits into.
+    pub dispersion_samples: u32,
 }
 
 impl Default for Interior {
@@ -39,6 +44,8 @@ impl Default for Interior {
         Self {
             ior: 1.0,
             attenuation: InteriorAttenuation::None,
+            dispersion: 1.0,
+            dispersion_samples: 7,
         }
     }
 }
@@ -107,6 +114,7 @@ mod tests {
             attenuation: InteriorAttenuation::Exponential {
                 coefficient: Rgb::new(0.0, 1.0, 2.0),
             },
+            ..Interior::default()
         };
         let t: Rgb = clear.transmittance(f32::INFINITY, &());
         assert_eq!(t, Rgb::new(1.0, 0.0, 0.0));
@@ -119,6 +127,7 @@ mod tests {
                 power: 2.0,
                 color: Rgb::new(0.5, 0.0, 1.0),
             },
+            ..Interior::default()
         };
         let t: Rgb = fade.transmittance(2.0, &());
         assert_eq!(t, Rgb::new(0.75, 0.5, 1.0));

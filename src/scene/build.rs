@@ -13,11 +13,14 @@ use crate::shapes::{Cuboid, Plane, Shape, Sphere, Triangle};
 pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Scene, SceneError> {
     let settings = description.settings.clone();
     let c = &description.camera;
-    let camera = Camera::look_at(c.position, c.look_at, c.up, c.fov_degrees, c.fov_axis, settings.width, settings.height)
+    let mut camera = Camera::look_at(c.position, c.look_at, c.up, c.fov_degrees, c.fov_axis, settings.width, settings.height)
         .ok_or_else(|| SceneError::Scene {
             path: description.source.clone(),
             message: "the camera is degenerate (look_at equals position, up parallel to the view, or fov not in (0, 180))".to_owned(),
         })?;
+    if let Some(aspect) = c.image_plane_aspect {
+        camera.set_image_plane_aspect(aspect, c.fov_axis);
+    }
     let mut shapes = Vec::new();
     let mut primitive_objects = Vec::new();
     let mut objects = Vec::new();

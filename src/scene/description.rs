@@ -86,6 +86,9 @@ pub struct CameraDescription {
     pub fov_degrees: f32,
     /// Which image axis the field of view spans.
     pub fov_axis: FovAxis,
+    /// Width/height ratio of the image plane when it is not the pixel grid's (POV-Ray's `right`/`up`
+    /// lengths); `None`: square pixels.
+    pub image_plane_aspect: Option<f32>,
 }
 
 /// Geometry of one object, in object space.
@@ -153,4 +156,7 @@ pub struct SceneDescription {
     pub objects: Vec<ObjectDescription>,
     /// Lights.
     pub lights: Vec<Light>,
+    /// Non-fatal remarks from the front-end (statements accepted although they change nothing), printed by
+    /// the binary.
+    pub warnings: Vec<String>,
 }

@@ -672,6 +672,7 @@ impl SceneFile {
                 FovAxisName::Vertical => FovAxis::Vertical,
                 FovAxisName::Horizontal => FovAxis::Horizontal,
             },
+            image_plane_aspect: None,
         };
         if camera_description.position == camera_description.look_at {
             return context.error(
@@ -860,7 +861,7 @@ impl SceneFile {
                     if values.iter().all(|&v| v == 0.0) {
                         return context.error(a.span(), "attenuation [0, 0, 0] divides by zero: at least one coefficient must be positive");
                     }
-                    Attenuation(values)
+                    Attenuation::Polynomial(values)
                 }
                 None => Attenuation::INVERSE_SQUARE,
             };
@@ -876,6 +877,8 @@ impl SceneFile {
                 direction: light.direction.vec3().normalize(),
                 irradiance: scaled_color(light.color, &light.intensity, context)?,
                 casts_shadows: light.shadows,
+                emitting_plane_point: None,
+                attenuation: Attenuation::NONE,
             }));
         }
         Ok(SceneDescription {
@@ -887,6 +890,7 @@ impl SceneFile {
             materials,
             objects,
             lights,
+            warnings: Vec::new(),
         })
     }
 }
@@ -1009,6 +1013,7 @@ impl MaterialEntry {
                                 },
                             ),
                         },
+                        ..Interior::default()
                     },
                 };
                 Material::Classic(ClassicMaterial {
@@ -1066,6 +1071,7 @@ impl MaterialEntry {
                             coefficient: a.rgb(),
                         },
                     },
+                    ..Interior::default()
                 },
             }),
         })
