@@ -56,6 +56,15 @@ impl Transform {
         }
     }
 
+    /// The inverse map.
+    #[must_use]
+    pub fn inverse(&self) -> Self {
+        Self {
+            world_from_object: self.object_from_world,
+            object_from_world: self.world_from_object,
+        }
+    }
+
     /// Whether this is the identity map exactly.
     #[must_use]
     pub fn is_identity(&self) -> bool {

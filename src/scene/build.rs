@@ -44,6 +44,14 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
                 primitive_objects.push(object_index);
                 "box"
             }
+            ShapeDescription::Disc { .. }
+            | ShapeDescription::Cylinder { .. }
+            | ShapeDescription::Cone { .. } => {
+                return Err(SceneError::Scene {
+                    path: description.source.clone(),
+                    message: "discs, cylinders and cones are not renderable yet".to_owned(),
+                });
+            }
             ShapeDescription::Mesh { triangles } => {
                 for triangle in triangles {
                     let world = if transform.is_identity() {

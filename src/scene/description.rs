@@ -115,6 +115,43 @@ pub enum ShapeDescription {
         /// The opposite corner.
         corner_b: DVec3,
     },
+    /// A flat disc (POV-Ray `disc { center, normal, radius [, hole_radius] }`), two-sided.
+    Disc {
+        /// Centre.
+        center: DVec3,
+        /// Unit normal.
+        normal: DVec3,
+        /// Outer radius.
+        radius: f64,
+        /// Radius of the hole in the middle (0: none).
+        hole_radius: f64,
+    },
+    /// A cylinder between two end points (POV-Ray `cylinder { base, cap, radius [open] }`); closed by end
+    /// caps unless `open`.
+    Cylinder {
+        /// Centre of the base.
+        base: DVec3,
+        /// Centre of the cap.
+        cap: DVec3,
+        /// Radius.
+        radius: f64,
+        /// Whether the end caps are left out.
+        open: bool,
+    },
+    /// A truncated cone (POV-Ray `cone { base, base_radius, cap, cap_radius [open] }`); closed by end caps
+    /// unless `open`. One radius may be 0.
+    Cone {
+        /// Centre of the base.
+        base: DVec3,
+        /// Radius at the base.
+        base_radius: f64,
+        /// Centre of the cap.
+        cap: DVec3,
+        /// Radius at the cap.
+        cap_radius: f64,
+        /// Whether the end caps are left out.
+        open: bool,
+    },
     /// Triangles (a single triangle or a mesh), in object space.
     Mesh {
         /// The triangles.

@@ -6,6 +6,7 @@ pub mod build;
 pub mod description;
 pub mod error;
 pub mod obj;
+pub mod povray;
 pub mod toml_format;
 
 use glam::Vec3;
@@ -98,10 +99,11 @@ pub fn load_description(path: &std::path::Path) -> Result<SceneDescription, Scen
         .as_deref()
     {
         Some("toml") => toml_format::load_file(path),
+        Some("pov") => povray::load_file(path),
         other => Err(SceneError::Scene {
             path: path.to_owned(),
             message: format!(
-                "unsupported scene format {}: expected a .toml scene",
+                "unsupported scene format {}: expected a .toml or .pov scene",
                 other.map_or_else(|| "(no extension)".to_owned(), |e| format!("'.{e}'"))
             ),
         }),
