@@ -41,3 +41,6 @@ pub fn parse(text: &str, path: &Path) -> Result<SceneDescription, SceneError> {
     let scene = parser.scene()?;
     parser.convert(scene, path, text)
 }
+
+#[cfg(test)]
+mod tests;

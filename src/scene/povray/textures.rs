@@ -43,6 +43,7 @@ impl Parser<'_> {
         if let Some(Value::Pigment(p)) = self.declared(|v| matches!(v, Value::Pigment(_))) {
             pigment = *p;
         }
+        let mut checker_in_block = false;
         self.enter()?;
         loop {
             let token = self.peek().clone();
@@ -65,6 +66,7 @@ impl Parser<'_> {
                         green()
                     };
                     pigment.pattern = PatternSpec::Checker(even, odd);
+                    checker_in_block = true;
                 }
                 TokenKind::Word(w) if TransformKeyword::from_word(w).is_some() => {
                     self.advance();
@@ -80,6 +82,9 @@ impl Parser<'_> {
                     );
                 }
                 _ if self.starts_color() => {
+                    if checker_in_block {
+                        return self.expected("'}' or a transform after the checker colours");
+                    }
                     pigment.pattern = PatternSpec::Solid(self.color()?);
                 }
                 TokenKind::Word(w) => {
