@@ -3,6 +3,7 @@
 
 pub mod accel;
 pub mod camera;
+pub mod compare;
 pub mod film;
 pub mod integrators;
 pub mod lights;

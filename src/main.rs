@@ -1,4 +1,4 @@
-//! The `prism` command line: `render`, `tonemap` and `trace`.
+//! The `prism` command line: `render`, `tonemap`, `trace` and `compare`.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -9,6 +9,8 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use prism::accel::Traversal;
+use prism::compare::report::significant;
+use prism::compare::{CompareOptions, compare, heatmap, json_report, text_report};
 use prism::integrators::Integrator;
 use prism::output::exr_read::read_rgba;
 use prism::output::exr_write::{ExrMetadata, Precision, write_exr};
@@ -16,7 +18,7 @@ use prism::radiance::Rgb;
 use prism::render::{RenderOptions, render, trace_pixel};
 use prism::scene::{SceneDescription, build::build, load_description};
 use prism::tonemap::png_write::write_png;
-use prism::tonemap::{BitDepth, Operator, TonemapOptions, tonemap};
+use prism::tonemap::{BitDepth, LdrImage, Operator, TonemapOptions, tonemap};
 
 /// prism: an HDR ray tracer that renders linear radiance to OpenEXR, with a separate tonemapping stage.
 #[derive(Parser)]
@@ -34,7 +36,24 @@ enum Command {
     Tonemap(TonemapArgs),
     /// Print the ray tree of one camera ray.
     Trace(TraceArgs),
+    /// Compare an OpenEXR image with a reference: relMAE, RMSE, relMSE, channel ratios, largest error.
+    #[command(after_help = COMPARE_HELP)]
+    Compare(CompareArgs),
 }
+
+/// The metric definitions, shown after `prism compare --help`'s options.
+const COMPARE_HELP: &str = "\
+Metrics, with t the test and r the reference value of one channel of one pixel, over every compared pixel
+and its R, G and B channels:
+  relMAE       Σ|t − r| / Σ|r|  (mean|t − r| / mean|r|)
+  RMSE         sqrt(mean (t − r)²)
+  relMSE       mean (t − r)² / (r² + ε), with ε = 1e-2 (0.01, in linear radiance units squared)
+  mean ratio   mean t / mean r, per channel
+  max |t − r|  the largest absolute difference, with its pixel and channel
+  pixel error  max over R, G, B of |t − r| / (|r| + 0.01); --tolerance counts the pixels above it and
+               --heatmap paints it (viridis from 0 to the maximum, magenta where a pixel was left out)
+Alpha is ignored. Pixels with a non-finite R, G or B in either image are counted and left out of every
+metric. Exit status: 0, or 1 on an error or when relMAE exceeds --max-relmae.";
 
 /// Settings that override the scene file.
 #[derive(Args, Clone)]
@@ -146,6 +165,32 @@ struct TraceArgs {
     overrides: Overrides,
 }
 
+#[derive(Args)]
+struct CompareArgs {
+    /// The image under test (any RGB(A) OpenEXR: half or float, any compression).
+    test: PathBuf,
+    /// The reference image (the same size).
+    reference: PathBuf,
+    /// Box-filter both images over K×K blocks first (partial edge blocks average the pixels they have).
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    downsample: usize,
+    /// Pixel-error threshold for the reported fraction of pixels over it.
+    #[arg(long, value_name = "T", default_value_t = prism::compare::DEFAULT_TOLERANCE)]
+    tolerance: f64,
+    /// Exit with status 1 when relMAE exceeds X.
+    #[arg(long, value_name = "X")]
+    max_relmae: Option<f64>,
+    /// Write a false-colour PNG of the per-pixel error.
+    #[arg(long, value_name = "PNG")]
+    heatmap: Option<PathBuf>,
+    /// The pixel error at the top of the heatmap's scale (default: the largest pixel error).
+    #[arg(long, value_name = "E", requires = "heatmap")]
+    heatmap_max: Option<f32>,
+    /// Print the metrics as JSON instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
 fn parse_pixel(text: &str) -> std::result::Result<(u32, u32), String> {
     let (x, y) = text
         .split_once(',')
@@ -164,6 +209,7 @@ fn main() -> ExitCode {
         Command::Render(args) => run_render(args),
         Command::Tonemap(args) => run_tonemap(&args).map(|()| ExitCode::SUCCESS),
         Command::Trace(args) => run_trace(&args).map(|()| ExitCode::SUCCESS),
+        Command::Compare(args) => run_compare(&args),
     };
     match result {
         Ok(code) => code,
@@ -415,4 +461,73 @@ fn run_trace(args: &TraceArgs) -> Result<()> {
     let r = sample.radiance;
     println!("sample radiance ({:.6}, {:.6}, {:.6})", r.r, r.g, r.b);
     Ok(())
+}
+
+fn run_compare(args: &CompareArgs) -> Result<ExitCode> {
+    if args.downsample == 0 {
+        bail!("--downsample must be at least 1");
+    }
+    if !(args.tolerance >= 0.0 && args.tolerance.is_finite()) {
+        bail!(
+            "--tolerance must be a finite number ≥ 0, found {}",
+            args.tolerance
+        );
+    }
+    if let Some(limit) = args.max_relmae
+        && !(limit >= 0.0 && limit.is_finite())
+    {
+        bail!("--max-relmae must be a finite number ≥ 0, found {limit}");
+    }
+    if let Some(maximum) = args.heatmap_max
+        && !(maximum > 0.0 && maximum.is_finite())
+    {
+        bail!("--heatmap-max must be a positive number, found {maximum}");
+    }
+    let test = read_rgba(&args.test)?;
+    let reference = read_rgba(&args.reference)?;
+    let (test_name, reference_name) = (
+        args.test.display().to_string(),
+        args.reference.display().to_string(),
+    );
+    let options = CompareOptions {
+        downsample: args.downsample,
+        tolerance: args.tolerance,
+    };
+    let comparison = compare(&test, &reference, &options)
+        .with_context(|| format!("cannot compare {test_name} with {reference_name}"))?;
+    if args.json {
+        print!("{}", json_report(&comparison, &test_name, &reference_name));
+    } else {
+        print!("{}", text_report(&comparison, &test_name, &reference_name));
+    }
+
+    if let Some(path) = &args.heatmap {
+        let scale = args
+            .heatmap_max
+            .unwrap_or_else(|| comparison.pixel_errors.maximum());
+        let picture = heatmap(&comparison.pixel_errors, scale)?;
+        write_png(path, &LdrImage::Rgb8(picture))?;
+        let note = format!(
+            "wrote heatmap {}: pixel error 0 (dark purple) to {} (yellow) and above, viridis; \
+             magenta = left out",
+            path.display(),
+            significant(f64::from(scale))
+        );
+        if args.json {
+            eprintln!("{note}");
+        } else {
+            println!("{note}");
+        }
+    }
+
+    if let Some(limit) = args.max_relmae
+        && !(comparison.relative_mean_absolute_error <= limit)
+    {
+        eprintln!(
+            "relMAE {} exceeds --max-relmae {limit}",
+            significant(comparison.relative_mean_absolute_error)
+        );
+        return Ok(ExitCode::FAILURE);
+    }
+    Ok(ExitCode::SUCCESS)
 }

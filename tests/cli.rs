@@ -1,5 +1,6 @@
 //! The `prism` binary: scene-file errors name file, line and column and exit non-zero without a panic or a
-//! left-over output file; render → EXR → tonemap → PNG works end to end; `trace` prints the tree.
+//! left-over output file; render → EXR → tonemap → PNG works end to end; `trace` prints the tree; `compare`
+//! measures rendered EXRs against each other, with its exit codes, errors and heatmap.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -203,4 +204,160 @@ fn render_then_tonemap_then_trace() {
     ]);
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("missing.exr"));
+}
+
+/// Renders `scene` (TOML text) at `width`×`height` with 2 samples per pixel into `exr`, with extra flags.
+fn render_exr(dir: &Path, name: &str, scene: &str, size: (u32, u32), extra: &[&str]) -> PathBuf {
+    let scene_path = dir.join(format!("{name}.toml"));
+    std::fs::write(&scene_path, scene).expect("scene");
+    let exr = dir.join(format!("{name}.exr"));
+    let (width, height) = (size.0.to_string(), size.1.to_string());
+    let mut args = vec![
+        "render",
+        scene_path.to_str().expect("utf-8"),
+        "-o",
+        exr.to_str().expect("utf-8"),
+        "--width",
+        &width,
+        "--height",
+        &height,
+        "--spp",
+        "2",
+        "--threads",
+        "2",
+        "--quiet",
+    ];
+    args.extend_from_slice(extra);
+    let out = prism(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    exr
+}
+
+/// The number after `"key": ` in `json`.
+fn json_value(json: &str, key: &str) -> f64 {
+    let needle = format!("\"{key}\": ");
+    let start = json
+        .find(&needle)
+        .unwrap_or_else(|| panic!("no {key} in {json}"))
+        + needle.len();
+    let text: String = json[start..]
+        .chars()
+        .take_while(|c| c.is_ascii_digit() || matches!(c, '.' | '-' | 'e' | 'E' | '+'))
+        .collect();
+    text.parse()
+        .unwrap_or_else(|_| panic!("{key} is not a number in {json}"))
+}
+
+#[test]
+fn compare_rendered_images() {
+    let dir = scratch("compare");
+    let reference = render_exr(&dir, "reference", GOOD, (16, 12), &[]);
+    // Ten percent more light: every pixel (black background, one light) scales by 1.1.
+    let brighter = GOOD.replacen("intensity = 10", "intensity = 11", 1);
+    let test = render_exr(&dir, "brighter", &brighter, (16, 12), &[]);
+    let half = render_exr(&dir, "half", GOOD, (16, 12), &["--half"]);
+    let small = render_exr(&dir, "small", GOOD, (8, 6), &[]);
+    let path = |p: &PathBuf| p.to_str().expect("utf-8").to_owned();
+    let (reference, test, half, small) = (path(&reference), path(&test), path(&half), path(&small));
+
+    // An image against itself: all zero, exit 0 even with --max-relmae 0.
+    let out = prism(&["compare", &reference, &reference, "--max-relmae", "0"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    assert!(stdout.contains("relMAE       0 "), "{stdout}");
+    assert!(stdout.contains("ε = 1e-2"), "{stdout}");
+
+    // The brighter render: relMAE 0.1 and channel ratios 1.1, as JSON.
+    let out = prism(&["compare", &test, &reference, "--json"]);
+    let json = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{json}");
+    assert!((json_value(&json, "relmae") - 0.1).abs() < 1e-5, "{json}");
+    for channel in ["R", "G", "B"] {
+        assert!((json_value(&json, channel) - 1.1).abs() < 1e-5, "{json}");
+    }
+    assert_eq!(json_value(&json, "compared_pixels"), 192.0);
+    assert_eq!(json_value(&json, "relmse_epsilon"), 0.01);
+
+    // --max-relmae: over the limit exits 1 with a message, under it exits 0.
+    let out = prism(&["compare", &test, &reference, "--max-relmae", "0.05"]);
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("exceeds --max-relmae 0.05"), "{stderr}");
+    assert!(String::from_utf8_lossy(&out.stdout).contains("relMAE"));
+    let out = prism(&["compare", &test, &reference, "--max-relmae", "0.2"]);
+    assert_eq!(out.status.code(), Some(0));
+
+    // A half-float file reads and compares against the float one (half rounding only).
+    let out = prism(&[
+        "compare",
+        &half,
+        &reference,
+        "--json",
+        "--max-relmae",
+        "1e-3",
+    ]);
+    let json = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{json}");
+    assert!(json_value(&json, "relmae") > 0.0, "{json}");
+
+    // Different sizes: both sizes named, non-zero exit, no panic.
+    let out = prism(&["compare", &small, &reference]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        stderr.contains("8×6") && stderr.contains("16×12") && !stderr.contains("panicked"),
+        "{stderr}"
+    );
+
+    // A missing file is named.
+    let missing = dir.join("missing.exr");
+    let out = prism(&["compare", &reference, missing.to_str().expect("utf-8")]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("missing.exr"));
+
+    // --heatmap writes a PNG at the compared resolution and prints its scale.
+    let heatmap = dir.join("heatmap.png");
+    let out = prism(&[
+        "compare",
+        &test,
+        &reference,
+        "--downsample",
+        "2",
+        "--heatmap",
+        heatmap.to_str().expect("utf-8"),
+        "--heatmap-max",
+        "0.2",
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    assert!(
+        stdout.contains("8×6 pixels, 2×2 box-filtered from 16×12"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("to 0.2 (yellow)"), "{stdout}");
+    let picture = image::open(&heatmap).expect("heatmap is a PNG");
+    assert_eq!((picture.width(), picture.height()), (8, 6));
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .expect("dir")
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+
+    // Bad flags are errors, and --help states the relMSE ε.
+    let out = prism(&["compare", &test, &reference, "--downsample", "0"]);
+    assert!(!out.status.success());
+    let out = prism(&["compare", &test, &reference, "--tolerance=-1"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--tolerance must be"));
+    let out = prism(&["compare", "--help"]);
+    let help = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        help.contains("ε = 1e-2") && help.contains("--max-relmae"),
+        "{help}"
+    );
 }
