@@ -39,6 +39,27 @@ enum Command {
     /// Compare an OpenEXR image with a reference: relMAE, RMSE, relMSE, channel ratios, largest error.
     #[command(after_help = COMPARE_HELP)]
     Compare(CompareArgs),
+    /// Write a scene in another scene format (POV-Ray SDL).
+    Export(ExportArgs),
+}
+
+/// Formats `prism export` writes.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum ExportFormat {
+    /// POV-Ray 3.7 scene language.
+    Pov,
+}
+
+#[derive(Args)]
+struct ExportArgs {
+    /// The scene file (.toml or .pov).
+    scene: PathBuf,
+    /// The format to write.
+    #[arg(long, value_enum)]
+    to: ExportFormat,
+    /// Output file (written atomically); standard output when absent.
+    #[arg(short, long, value_name = "FILE")]
+    output: Option<PathBuf>,
 }
 
 /// The metric definitions, shown after `prism compare --help`'s options.
@@ -210,6 +231,7 @@ fn main() -> ExitCode {
         Command::Tonemap(args) => run_tonemap(&args).map(|()| ExitCode::SUCCESS),
         Command::Trace(args) => run_trace(&args).map(|()| ExitCode::SUCCESS),
         Command::Compare(args) => run_compare(&args),
+        Command::Export(args) => run_export(&args).map(|()| ExitCode::SUCCESS),
     };
     match result {
         Ok(code) => code,
@@ -463,6 +485,25 @@ fn run_trace(args: &TraceArgs) -> Result<()> {
     print!("{}", tree.render_text());
     let r = sample.radiance;
     println!("sample radiance ({:.6}, {:.6}, {:.6})", r.r, r.g, r.b);
+    Ok(())
+}
+
+fn run_export(args: &ExportArgs) -> Result<()> {
+    let description = load_description(&args.scene)?;
+    let text = match args.to {
+        ExportFormat::Pov => prism::scene::povray::export::to_povray(&description)
+            .with_context(|| format!("{}", args.scene.display()))?,
+    };
+    match &args.output {
+        None => print!("{text}"),
+        Some(path) => {
+            prism::output::atomic_file::write_atomically::<std::io::Error>(path, |w| {
+                std::io::Write::write_all(w, text.as_bytes())
+            })
+            .with_context(|| format!("cannot write {}", path.display()))?;
+            eprintln!("wrote {}", path.display());
+        }
+    }
     Ok(())
 }
 

@@ -1,6 +1,7 @@
 //! From what a POV-Ray file states to prism's format-neutral [`SceneDescription`]: POV-Ray's left-handed
-//! world becomes prism's right-handed one by negating z (a reflection applied after every object, light
-//! and camera transform, so textures, which live in object space, are unaffected); the camera follows
+//! world becomes prism's right-handed one by negating z, in world and in object space alike (an object
+//! with POV-Ray transform `W` gets mirrored parameters and the transform `flip·W·flip`; its texture map
+//! follows); the camera follows
 //! POV-Ray's `Camera::Init` order (angle, then look_at keeping the vectors' lengths, then transforms);
 //! unions are flattened, their texture and interior inherited by children that have none; every object
 //! gets its own classic material (POV-Ray textures are per object).
@@ -41,6 +42,76 @@ fn right_handed_from_povray() -> Transform {
 /// A point or direction in prism's world.
 fn flip(v: DVec3) -> DVec3 {
     DVec3::new(v.x, v.y, -v.z)
+}
+
+/// The same shape in mirrored (z-negated) object coordinates. Objects keep a mirrored copy of POV-Ray's
+/// object space, so an object whose POV-Ray transform is `W` gets prism's transform `flip·W·flip`: the
+/// identity stays the identity (and its fast paths) and export followed by import is exact.
+#[must_use]
+pub fn mirror_shape(shape: &ShapeDescription) -> ShapeDescription {
+    let m = flip;
+    match shape {
+        ShapeDescription::Sphere { center, radius } => ShapeDescription::Sphere {
+            center: m(*center),
+            radius: *radius,
+        },
+        ShapeDescription::Plane { normal, offset } => ShapeDescription::Plane {
+            normal: m(*normal),
+            offset: *offset,
+        },
+        ShapeDescription::Box { corner_a, corner_b } => ShapeDescription::Box {
+            corner_a: m(*corner_a),
+            corner_b: m(*corner_b),
+        },
+        ShapeDescription::Disc {
+            center,
+            normal,
+            radius,
+            hole_radius,
+        } => ShapeDescription::Disc {
+            center: m(*center),
+            normal: m(*normal),
+            radius: *radius,
+            hole_radius: *hole_radius,
+        },
+        ShapeDescription::Cylinder {
+            base,
+            cap,
+            radius,
+            open,
+        } => ShapeDescription::Cylinder {
+            base: m(*base),
+            cap: m(*cap),
+            radius: *radius,
+            open: *open,
+        },
+        ShapeDescription::Cone {
+            base,
+            base_radius,
+            cap,
+            cap_radius,
+            open,
+        } => ShapeDescription::Cone {
+            base: m(*base),
+            base_radius: *base_radius,
+            cap: m(*cap),
+            cap_radius: *cap_radius,
+            open: *open,
+        },
+        ShapeDescription::Mesh { triangles } => {
+            let m32 = |v: glam::Vec3| glam::Vec3::new(v.x, v.y, -v.z);
+            ShapeDescription::Mesh {
+                triangles: triangles
+                    .iter()
+                    .map(|t| crate::shapes::Triangle {
+                        vertices: t.vertices.map(m32),
+                        normals: t.normals.map(|ns| ns.map(m32)),
+                        uvs: t.uvs,
+                    })
+                    .collect(),
+            }
+        }
+    }
 }
 
 /// Text positions for object names.
@@ -252,13 +323,20 @@ fn flatten(
         }
     };
     let name = naming.name(kind, object.offset);
-    let material = classic_material(texture, interior, &object.world_from_object);
+    let mirror = right_handed_from_povray();
+    // prism's object space is the mirror image of POV-Ray's (see `mirror_shape`).
+    let object_from_prism_object = &mirror;
+    let material = classic_material(
+        texture,
+        interior,
+        &object.world_from_object.after(object_from_prism_object),
+    );
     materials.push((name.clone(), Material::Classic(material)));
     objects.push(ObjectDescription {
         name: Some(name),
-        shape,
+        shape: mirror_shape(&shape),
         material: materials.len() - 1,
-        transform: right_handed_from_povray().after(&object.world_from_object),
+        transform: mirror.after(&object.world_from_object).after(&mirror),
         casts_shadows: !no_shadow,
     });
 }

@@ -4,6 +4,7 @@
 //! image are accepted with a warning.
 
 pub mod convert;
+pub mod export;
 pub mod lexer;
 pub mod objects;
 pub mod parser;

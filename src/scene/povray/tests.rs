@@ -36,10 +36,6 @@ fn classic(s: &SceneDescription, object: usize) -> &crate::materials::ClassicMat
     }
 }
 
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() < 1e-9
-}
-
 #[test]
 fn declares_expressions_and_promotion() {
     let s = scene(
@@ -55,16 +51,17 @@ fn declares_expressions_and_promotion() {
     let ShapeDescription::Sphere { center, radius } = &s.objects[0].shape else {
         panic!()
     };
-    assert_eq!((*center, *radius), (DVec3::new(3.0, 5.0, 7.0), 2.0));
+    // Object space is mirrored with the world (z negated), see `convert::mirror_shape`.
+    assert_eq!((*center, *radius), (DVec3::new(3.0, 5.0, -7.0), 2.0));
     let ShapeDescription::Sphere { center, radius } = &s.objects[1].shape else {
         panic!()
     };
-    assert!((*center - DVec3::new(-0.5, -2.5 + std::f64::consts::PI, -3.5)).length() < 1e-12);
+    assert!((*center - DVec3::new(-0.5, -2.5 + std::f64::consts::PI, 3.5)).length() < 1e-12);
     assert_eq!(*radius, 1.0);
     let ShapeDescription::Sphere { center, radius } = &s.objects[2].shape else {
         panic!()
     };
-    assert_eq!((*center, *radius), (DVec3::new(0.0, 0.0, 5.0), 1.0));
+    assert_eq!((*center, *radius), (DVec3::new(0.0, 0.0, -5.0), 1.0));
 }
 
 #[test]
@@ -204,12 +201,13 @@ fn every_object_kind_and_modifier() {
         panic!()
     };
     assert_eq!((*normal, *offset), (-DVec3::Y, -1.0));
-    // Transforms end with the z flip: box translated by +x.
+    // Transforms are conjugated by the z flip: a translation along x stays one.
     let t = &s.objects[2].transform;
     assert_eq!(
         t.point_to_world(DVec3::new(0.0, 0.0, 1.0)),
-        DVec3::new(1.0, 0.0, -1.0)
+        DVec3::new(1.0, 0.0, 1.0)
     );
+    assert!(s.objects[0].transform.is_identity());
     let ShapeDescription::Mesh { triangles } = &s.objects[4].shape else {
         panic!()
     };
@@ -221,7 +219,7 @@ fn every_object_kind_and_modifier() {
     let ShapeDescription::Mesh { triangles } = &s.objects[6].shape else {
         panic!()
     };
-    assert_eq!(triangles[0].normals, Some([Vec3::Z; 3]));
+    assert_eq!(triangles[0].normals, Some([-Vec3::Z; 3]));
     assert!(matches!(
         s.objects[7].shape,
         ShapeDescription::Disc {
@@ -292,7 +290,11 @@ fn textures_finishes_and_interiors() {
     };
     assert_eq!((even.rgb, odd.rgb), (Rgb::WHITE, Rgb::new(1.0, 0.0, 0.0)));
     let pattern = pattern_from_object.as_ref().expect("scaled pattern");
-    assert_eq!(pattern.point_to_world(DVec3::ONE), DVec3::splat(2.0));
+    // Object space is mirrored, pattern space is POV-Ray's: the map flips z back, then undoes scale 0.5.
+    assert_eq!(
+        pattern.point_to_world(DVec3::ONE),
+        DVec3::new(2.0, 2.0, -2.0)
+    );
     assert_eq!(a.interior.ior, 1.5);
     assert!(matches!(
         a.interior.attenuation,
@@ -356,7 +358,12 @@ fn textures_follow_the_transforms_after_them() {
     else {
         panic!()
     };
-    assert!(pattern_from_object.is_none());
+    // Object space is mirrored, pattern space is POV-Ray's: the map flips z back.
+    let p = pattern_from_object.as_ref().expect("mirror");
+    assert_eq!(
+        p.point_to_world(DVec3::new(0.0, 0.0, 1.0)),
+        DVec3::new(0.0, 0.0, -1.0)
+    );
     let Texture::Checker {
         pattern_from_object,
         ..
