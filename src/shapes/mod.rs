@@ -2,11 +2,15 @@
 //!
 //! Every shape answers two questions: [`Shape::intersect`] (is there a hit closer than `t_max`, cheaply) and
 //! [`Shape::surface`] (the full differential geometry of the accepted closest hit, with a bound on the rounding
-//! error of the hit point that secondary rays use to leave the surface robustly). Quadrics, planes and boxes
-//! solve in double precision; triangles use the watertight single-precision test of Woop et al. with a
-//! conservative bound on `t`.
+//! error of the hit point that secondary rays use to leave the surface robustly). Quadrics (spheres,
+//! cylinders, cones), discs, planes and boxes solve in double precision; triangles use the watertight
+//! single-precision test of Woop et al. with a conservative bound on `t`.
 
+mod axial;
+pub mod cone;
 pub mod cuboid;
+pub mod cylinder;
+pub mod disc;
 pub mod plane;
 pub mod sphere;
 pub mod triangle;
@@ -15,7 +19,10 @@ use glam::Vec3;
 
 use crate::math::{Bounds3, Ray};
 
+pub use cone::Cone;
 pub use cuboid::Cuboid;
+pub use cylinder::Cylinder;
+pub use disc::Disc;
 pub use plane::Plane;
 pub use sphere::Sphere;
 pub use triangle::Triangle;
@@ -27,7 +34,7 @@ pub struct Candidate {
     pub t: f32,
     /// The same parameter as computed (double precision for the analytic shapes).
     pub t_precise: f64,
-    /// Shape-specific payload (barycentrics for triangles, face for boxes).
+    /// Shape-specific payload (barycentrics for triangles, face for boxes, part for cylinders and cones).
     pub payload: [f32; 2],
 }
 
@@ -57,6 +64,12 @@ pub enum Shape {
     Cuboid(Cuboid),
     /// One triangle (of a mesh or on its own).
     Triangle(Triangle),
+    /// A flat disc, optionally with a hole; two-sided.
+    Disc(Disc),
+    /// A cylinder, open or closed by its end caps; elliptic under a non-uniform transform.
+    Cylinder(Cylinder),
+    /// A truncated or pointed cone, open or closed by its end caps.
+    Cone(Cone),
 }
 
 impl Shape {
@@ -68,6 +81,9 @@ impl Shape {
             Self::Plane(_) => None,
             Self::Cuboid(c) => Some(c.bounds()),
             Self::Triangle(t) => Some(t.bounds()),
+            Self::Disc(d) => Some(d.bounds()),
+            Self::Cylinder(c) => Some(c.bounds()),
+            Self::Cone(c) => Some(c.bounds()),
         }
     }
 
@@ -80,6 +96,9 @@ impl Shape {
             Self::Plane(p) => p.intersect(ray, t_max),
             Self::Cuboid(c) => c.intersect(ray, t_max),
             Self::Triangle(t) => t.intersect(ray, t_max),
+            Self::Disc(d) => d.intersect(ray, t_max),
+            Self::Cylinder(c) => c.intersect(ray, t_max),
+            Self::Cone(c) => c.intersect(ray, t_max),
         }
     }
 
@@ -91,6 +110,9 @@ impl Shape {
             Self::Plane(p) => p.surface(ray, candidate),
             Self::Cuboid(c) => c.surface(ray, candidate),
             Self::Triangle(t) => t.surface(ray, candidate),
+            Self::Disc(d) => d.surface(ray, candidate),
+            Self::Cylinder(c) => c.surface(ray, candidate),
+            Self::Cone(c) => c.surface(ray, candidate),
         }
     }
 
@@ -102,6 +124,9 @@ impl Shape {
             Self::Plane(_) => "plane",
             Self::Cuboid(_) => "box",
             Self::Triangle(_) => "triangle",
+            Self::Disc(_) => "disc",
+            Self::Cylinder(_) => "cylinder",
+            Self::Cone(_) => "cone",
         }
     }
 }
