@@ -7,7 +7,7 @@ use super::{ObjectInstance, Scene};
 use crate::accel::{Aggregate, Traversal};
 use crate::camera::Camera;
 use crate::materials::Material;
-use crate::shapes::{Cuboid, Plane, Shape, Sphere, Triangle};
+use crate::shapes::{Cone, Cuboid, Cylinder, Disc, Plane, Shape, Sphere, Triangle};
 
 /// Builds the scene with the given traversal mode.
 pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Scene, SceneError> {
@@ -25,6 +25,19 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
     for object in &description.objects {
         let object_index = objects.len() as u32;
         let transform = &object.transform;
+        // Front-ends validate as they read; this catches a description from anywhere else.
+        if let Some(problem) = object.shape.problem() {
+            return Err(SceneError::Scene {
+                path: description.source.clone(),
+                message: format!(
+                    "object {}{problem}",
+                    object.name.as_ref().map_or_else(
+                        || format!("#{}: ", object_index + 1),
+                        |n| format!("'{n}': ")
+                    )
+                ),
+            });
+        }
         let kind = match &object.shape {
             ShapeDescription::Sphere { center, radius } => {
                 shapes.push(Shape::Sphere(Sphere::new(*center, *radius, transform)));
@@ -40,6 +53,52 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
                 shapes.push(Shape::Cuboid(Cuboid::new(*corner_a, *corner_b, transform)));
                 primitive_objects.push(object_index);
                 "box"
+            }
+            ShapeDescription::Disc {
+                center,
+                normal,
+                radius,
+                hole_radius,
+            } => {
+                shapes.push(Shape::Disc(Disc::new(
+                    *center,
+                    *normal,
+                    *radius,
+                    *hole_radius,
+                    transform,
+                )));
+                primitive_objects.push(object_index);
+                "disc"
+            }
+            ShapeDescription::Cylinder {
+                base,
+                cap,
+                radius,
+                open,
+            } => {
+                shapes.push(Shape::Cylinder(Cylinder::new(
+                    *base, *cap, *radius, *open, transform,
+                )));
+                primitive_objects.push(object_index);
+                "cylinder"
+            }
+            ShapeDescription::Cone {
+                base,
+                base_radius,
+                cap,
+                cap_radius,
+                open,
+            } => {
+                shapes.push(Shape::Cone(Cone::new(
+                    *base,
+                    *base_radius,
+                    *cap,
+                    *cap_radius,
+                    *open,
+                    transform,
+                )));
+                primitive_objects.push(object_index);
+                "cone"
             }
             ShapeDescription::Mesh { triangles } => {
                 for triangle in triangles {
@@ -113,4 +172,132 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
         has_transmitting_shadow_casters,
         source: description.source.display().to_string(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use glam::DVec3;
+
+    use super::*;
+    use crate::scene::toml_format;
+
+    const SCENE: &str = r#"
+[camera]
+position = [0, 0, 5]
+look_at = [0, 0, 0]
+
+[material.white.lambertian]
+albedo = { color = 0.5 }
+
+[[disc]]
+center = [0, 0, 0]
+normal = [0, 0, 1]
+radius = 1
+material = "white"
+
+[[cylinder]]
+base = [0, 0, 0]
+cap = [0, 1, 0]
+radius = 0.5
+material = "white"
+
+[[cone]]
+base = [0, 0, 0]
+base_radius = 1
+cap = [0, 1, 0]
+cap_radius = 0
+material = "white"
+"#;
+
+    fn description() -> SceneDescription {
+        toml_format::parse(SCENE, Path::new("scene.toml")).expect("valid scene")
+    }
+
+    #[test]
+    fn quadrics_become_bounded_shapes() {
+        let scene = build(&description(), Traversal::BruteForce).expect("builds");
+        let names: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
+        assert_eq!(names, ["disc #1", "cylinder #1", "cone #1"]);
+        for shape in &scene.aggregate.shapes {
+            assert!(shape.bounds().is_some(), "{}", shape.kind_name());
+        }
+    }
+
+    #[test]
+    fn degenerate_descriptions_from_any_front_end_are_rejected() {
+        let bad = [
+            ShapeDescription::Disc {
+                center: DVec3::new(0.0, f64::NAN, 0.0),
+                normal: DVec3::Z,
+                radius: 1.0,
+                hole_radius: 0.0,
+            },
+            ShapeDescription::Disc {
+                center: DVec3::ZERO,
+                normal: DVec3::ZERO,
+                radius: 1.0,
+                hole_radius: 0.0,
+            },
+            ShapeDescription::Disc {
+                center: DVec3::ZERO,
+                normal: DVec3::Z,
+                radius: 1.0,
+                hole_radius: 2.0,
+            },
+            ShapeDescription::Cylinder {
+                base: DVec3::ONE,
+                cap: DVec3::ONE,
+                radius: 1.0,
+                open: false,
+            },
+            ShapeDescription::Cylinder {
+                base: DVec3::ZERO,
+                cap: DVec3::ONE,
+                radius: f64::NAN,
+                open: true,
+            },
+            ShapeDescription::Cylinder {
+                base: DVec3::ZERO,
+                cap: DVec3::splat(f64::INFINITY),
+                radius: 1.0,
+                open: false,
+            },
+            ShapeDescription::Cone {
+                base: DVec3::ZERO,
+                base_radius: 0.0,
+                cap: DVec3::Y,
+                cap_radius: 0.0,
+                open: false,
+            },
+            ShapeDescription::Cone {
+                base: DVec3::ZERO,
+                base_radius: -1.0,
+                cap: DVec3::Y,
+                cap_radius: 1.0,
+                open: false,
+            },
+        ];
+        for shape in bad {
+            let mut description = description();
+            description.objects[1].shape = shape.clone();
+            match build(&description, Traversal::BruteForce) {
+                Err(SceneError::Scene { message, .. }) => {
+                    assert!(message.starts_with("object #2: "), "{message}")
+                }
+                other => panic!("{shape:?} was accepted: {:?}", other.map(|_| ())),
+            }
+        }
+        // Equal cone radii are a cylinder, not an error.
+        let mut description = description();
+        description.objects[2].shape = ShapeDescription::Cone {
+            base: DVec3::ZERO,
+            base_radius: 0.5,
+            cap: DVec3::Y,
+            cap_radius: 0.5,
+            open: true,
+        };
+        assert!(build(&description, Traversal::BruteForce).is_ok());
+    }
 }

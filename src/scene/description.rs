@@ -117,6 +117,119 @@ pub enum ShapeDescription {
         /// The triangles.
         triangles: Vec<Triangle>,
     },
+    /// A flat disc (POV-Ray `disc { center, normal, radius [, hole_radius] }`), two-sided.
+    Disc {
+        /// Centre.
+        center: DVec3,
+        /// Non-zero normal, not necessarily unit: the disc's geometric normal (it is seen from both sides).
+        normal: DVec3,
+        /// Outer radius (> 0).
+        radius: f64,
+        /// Radius of the concentric hole: 0 for none, otherwise `0 ≤ hole_radius < radius`. Points at
+        /// `hole_radius ≤ |p − center| ≤ radius` belong to the disc, as in POV-Ray.
+        hole_radius: f64,
+    },
+    /// A cylinder between two end points (POV-Ray `cylinder { base, cap, radius [open] }`); closed by end caps unless `open`.
+    Cylinder {
+        /// Centre of the first end.
+        base: DVec3,
+        /// Centre of the other end (≠ `base`).
+        cap: DVec3,
+        /// Radius (> 0).
+        radius: f64,
+        /// Whether the end caps are left out (POV-Ray's `open`): a tube, seen from inside through its mouths.
+        open: bool,
+    },
+    /// A truncated cone (POV-Ray `cone { base, base_radius, cap, cap_radius [open] }`); closed by end caps unless `open`. One radius may be 0.
+    Cone {
+        /// Centre of the first end.
+        base: DVec3,
+        /// Radius at `base` (≥ 0; 0 makes `base` the apex).
+        base_radius: f64,
+        /// Centre of the other end (≠ `base`).
+        cap: DVec3,
+        /// Radius at `cap` (≥ 0, not 0 together with `base_radius`; equal radii give a cylinder).
+        cap_radius: f64,
+        /// Whether the end caps are left out (POV-Ray's `open`).
+        open: bool,
+    },
+}
+
+impl ShapeDescription {
+    /// Why a disc, cylinder or cone cannot be built, if it cannot: non-finite values, a zero-length axis or
+    /// normal, a radius ≤ 0 (cone radii < 0 or both 0), a hole at least as large as its disc. Front-ends call
+    /// it with the place of the object in their file; [`super::build`] calls it again for any description.
+    /// Spheres, planes, boxes and meshes are validated by the front-ends alone, as before (always `None`).
+    #[must_use]
+    pub fn problem(&self) -> Option<String> {
+        let finite =
+            |name: &str, v: DVec3| (!v.is_finite()).then(|| format!("{name} {v} is not finite"));
+        let axis = |base: DVec3, cap: DVec3| {
+            let length = (cap - base).length();
+            (!(length > 0.0 && length.is_finite())).then(|| {
+                format!(
+                    "base {base} and cap {cap} must be distinct points (the axis has no length)"
+                )
+            })
+        };
+        match self {
+            Self::Sphere { .. } | Self::Plane { .. } | Self::Box { .. } | Self::Mesh { .. } => None,
+            Self::Disc {
+                center,
+                normal,
+                radius,
+                hole_radius,
+            } => finite("center", *center)
+                .or_else(|| finite("normal", *normal))
+                .or_else(|| {
+                    let length = normal.length();
+                    (!(length > 0.0 && length.is_finite()))
+                        .then(|| format!("the disc normal {normal} must be non-zero"))
+                })
+                .or_else(|| positive_radius("radius", *radius))
+                .or_else(|| {
+                    (!(*hole_radius >= 0.0 && hole_radius.is_finite())).then(|| {
+                        format!("hole_radius must be a finite number ≥ 0, found {hole_radius}")
+                    })
+                })
+                .or_else(|| {
+                    (*hole_radius >= *radius).then(|| {
+                        format!("hole_radius {hole_radius} must be smaller than radius {radius}")
+                    })
+                }),
+            Self::Cylinder {
+                base, cap, radius, ..
+            } => finite("base", *base)
+                .or_else(|| finite("cap", *cap))
+                .or_else(|| axis(*base, *cap))
+                .or_else(|| positive_radius("radius", *radius)),
+            Self::Cone {
+                base,
+                base_radius,
+                cap,
+                cap_radius,
+                ..
+            } => finite("base", *base)
+                .or_else(|| finite("cap", *cap))
+                .or_else(|| axis(*base, *cap))
+                .or_else(|| {
+                    [("base_radius", base_radius), ("cap_radius", cap_radius)]
+                        .into_iter()
+                        .find(|(_, r)| !(**r >= 0.0 && r.is_finite()))
+                        .map(|(name, r)| format!("{name} must be a finite number ≥ 0, found {r}"))
+                })
+                .or_else(|| {
+                    (*base_radius == 0.0 && *cap_radius == 0.0).then(|| {
+                        "a cone needs a positive base_radius or cap_radius, found both 0".to_owned()
+                    })
+                }),
+        }
+    }
+}
+
+fn positive_radius(name: &str, radius: f64) -> Option<String> {
+    (!(radius > 0.0 && radius.is_finite()))
+        .then(|| format!("{name} must be a finite number > 0, found {radius}"))
 }
 
 /// One object: a shape, its material and transform.

@@ -320,6 +320,12 @@ struct SceneFile {
     #[serde(default, rename = "box")]
     boxes: Vec<Spanned<BoxEntry>>,
     #[serde(default)]
+    disc: Vec<Spanned<DiscEntry>>,
+    #[serde(default)]
+    cylinder: Vec<Spanned<CylinderEntry>>,
+    #[serde(default)]
+    cone: Vec<Spanned<ConeEntry>>,
+    #[serde(default)]
     triangle: Vec<Spanned<TriangleEntry>>,
     #[serde(default)]
     mesh: Vec<Spanned<MeshEntry>>,
@@ -523,6 +529,55 @@ struct PlaneEntry {
 struct BoxEntry {
     min: Vector,
     max: Vector,
+    material: Spanned<String>,
+    name: Option<String>,
+    #[serde(default = "no_transform")]
+    transform: Spanned<Vec<TransformStep>>,
+    #[serde(default = "yes")]
+    shadows: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DiscEntry {
+    center: Vector,
+    normal: Direction,
+    radius: Positive,
+    #[serde(default)]
+    hole_radius: Option<Spanned<NonNegative>>,
+    material: Spanned<String>,
+    name: Option<String>,
+    #[serde(default = "no_transform")]
+    transform: Spanned<Vec<TransformStep>>,
+    #[serde(default = "yes")]
+    shadows: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CylinderEntry {
+    base: Vector,
+    cap: Spanned<Vector>,
+    radius: Positive,
+    #[serde(default)]
+    open: bool,
+    material: Spanned<String>,
+    name: Option<String>,
+    #[serde(default = "no_transform")]
+    transform: Spanned<Vec<TransformStep>>,
+    #[serde(default = "yes")]
+    shadows: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ConeEntry {
+    base: Vector,
+    base_radius: NonNegative,
+    cap: Spanned<Vector>,
+    cap_radius: Spanned<NonNegative>,
+    #[serde(default)]
+    open: bool,
     material: Spanned<String>,
     name: Option<String>,
     #[serde(default = "no_transform")]
@@ -798,6 +853,54 @@ impl SceneFile {
                 &e.transform,
                 e.shadows,
             )?;
+        }
+        for entry in self.disc {
+            let span = entry.span();
+            let e = entry.into_inner();
+            let hole_span = e.hole_radius.as_ref().map_or(span.clone(), Spanned::span);
+            let shape = ShapeDescription::Disc {
+                center: e.center.dvec3(),
+                normal: e.normal.vec3().as_dvec3(),
+                radius: f64::from(e.radius.0),
+                hole_radius: e.hole_radius.map_or(0.0, |h| f64::from(h.into_inner().0)),
+            };
+            if let Some(problem) = shape.problem() {
+                return context.error(hole_span, problem);
+            }
+            push(e.name, shape, &e.material, &e.transform, e.shadows)?;
+        }
+        for entry in self.cylinder {
+            let e = entry.into_inner();
+            let shape = ShapeDescription::Cylinder {
+                base: e.base.dvec3(),
+                cap: e.cap.get_ref().dvec3(),
+                radius: f64::from(e.radius.0),
+                open: e.open,
+            };
+            if let Some(problem) = shape.problem() {
+                return context.error(e.cap.span(), problem);
+            }
+            push(e.name, shape, &e.material, &e.transform, e.shadows)?;
+        }
+        for entry in self.cone {
+            let e = entry.into_inner();
+            let shape = ShapeDescription::Cone {
+                base: e.base.dvec3(),
+                base_radius: f64::from(e.base_radius.0),
+                cap: e.cap.get_ref().dvec3(),
+                cap_radius: f64::from(e.cap_radius.get_ref().0),
+                open: e.open,
+            };
+            if let Some(problem) = shape.problem() {
+                // The only checks left after the values' own: the axis (at `cap`) and both radii 0.
+                let span = if e.base.0 == e.cap.get_ref().0 {
+                    e.cap.span()
+                } else {
+                    e.cap_radius.span()
+                };
+                return context.error(span, problem);
+            }
+            push(e.name, shape, &e.material, &e.transform, e.shadows)?;
         }
         for entry in self.triangle {
             let span = entry.span();
@@ -1210,5 +1313,177 @@ intensity = 10
         let t = build_transform(&steps).expect("invertible");
         // Right-handed rotation about +y takes +x to −z.
         assert!((t.point_to_world(DVec3::X) - DVec3::new(0.0, 0.0, -1.0)).length() < 1e-12);
+    }
+
+    const QUADRICS: &str = r#"
+[[disc]]
+center = [0, 1, 0]
+normal = [0, 0, 2]
+radius = 2
+material = "white"
+
+[[disc]]
+name = "ring"
+center = [0, 1, 0]
+normal = [0, 1, 0]
+radius = 2
+hole_radius = 0.5
+material = "white"
+shadows = false
+
+[[cylinder]]
+base = [0, 0, 0]
+cap = [0, 2, 0]
+radius = 0.5
+material = "white"
+
+[[cylinder]]
+base = [0, 0, 0]
+cap = [1, 0, 0]
+radius = 0.25
+open = true
+material = "white"
+transform = [{ scale = [1, 2, 1] }]
+
+[[cone]]
+base = [0, 0, 0]
+base_radius = 1
+cap = [0, 1, 0]
+cap_radius = 0
+material = "white"
+
+[[cone]]
+base = [0, 0, 0]
+base_radius = 0.5
+cap = [0, 1, 0]
+cap_radius = 0.5
+open = true
+material = "white"
+"#;
+
+    /// The minimal scene followed by `objects`, and the 1-based line where `objects` starts.
+    fn with_objects(objects: &str) -> (String, usize) {
+        (
+            format!("{MINIMAL}{objects}"),
+            MINIMAL.matches('\n').count() + 1,
+        )
+    }
+
+    #[test]
+    fn discs_cylinders_and_cones_load_with_defaults() {
+        let (text, _) = with_objects(QUADRICS);
+        let scene = parse(&text, Path::new("scene.toml")).expect("valid scene");
+        let shapes: Vec<&ShapeDescription> = scene.objects.iter().map(|o| &o.shape).collect();
+        assert_eq!(shapes.len(), 7);
+        assert_eq!(
+            *shapes[1],
+            ShapeDescription::Disc {
+                center: DVec3::new(0.0, 1.0, 0.0),
+                normal: DVec3::new(0.0, 0.0, 2.0),
+                radius: 2.0,
+                hole_radius: 0.0,
+            }
+        );
+        assert!(
+            matches!(shapes[2], ShapeDescription::Disc { hole_radius, .. } if *hole_radius == 0.5)
+        );
+        assert_eq!(scene.objects[2].name.as_deref(), Some("ring"));
+        assert!(!scene.objects[2].casts_shadows);
+        assert_eq!(
+            *shapes[3],
+            ShapeDescription::Cylinder {
+                base: DVec3::ZERO,
+                cap: DVec3::new(0.0, 2.0, 0.0),
+                radius: 0.5,
+                open: false,
+            }
+        );
+        assert!(matches!(
+            shapes[4],
+            ShapeDescription::Cylinder { open: true, .. }
+        ));
+        assert!(!scene.objects[4].transform.is_identity());
+        assert_eq!(
+            *shapes[5],
+            ShapeDescription::Cone {
+                base: DVec3::ZERO,
+                base_radius: 1.0,
+                cap: DVec3::new(0.0, 1.0, 0.0),
+                cap_radius: 0.0,
+                open: false,
+            }
+        );
+        assert!(matches!(
+            shapes[6],
+            ShapeDescription::Cone { open: true, .. }
+        ));
+    }
+
+    #[test]
+    fn impossible_quadrics_are_located() {
+        let cases = [
+            // (object text, line within it, expected words)
+            (
+                "[[disc]]\ncenter = [0, 0, 0]\nnormal = [0, 1, 0]\nradius = 1\nhole_radius = 1\nmaterial = \"white\"\n",
+                4,
+                "hole_radius 1 must be smaller than radius 1",
+            ),
+            (
+                "[[disc]]\ncenter = [0, 0, 0]\nnormal = [0, 0, 0]\nradius = 1\nmaterial = \"white\"\n",
+                2,
+                "non-zero",
+            ),
+            (
+                "[[disc]]\ncenter = [0, 0, 0]\nnormal = [0, 1, 0]\nradius = 1\nhole_radius = -0.5\nmaterial = \"white\"\n",
+                4,
+                "≥ 0",
+            ),
+            (
+                "[[cylinder]]\nbase = [1, 2, 3]\ncap = [1, 2, 3]\nradius = 1\nmaterial = \"white\"\n",
+                2,
+                "distinct",
+            ),
+            (
+                "[[cylinder]]\nbase = [0, 0, 0]\ncap = [0, 1, 0]\nradius = 0\nmaterial = \"white\"\n",
+                3,
+                "positive",
+            ),
+            (
+                "[[cylinder]]\nbase = [0, 0, 0]\ncap = [0, 1, 0]\nradius = 1\nheight = 2\nmaterial = \"white\"\n",
+                4,
+                "height",
+            ),
+            (
+                "[[cone]]\nbase = [0, 0, 0]\nbase_radius = 0\ncap = [0, 1, 0]\ncap_radius = 0\nmaterial = \"white\"\n",
+                4,
+                "both 0",
+            ),
+            (
+                "[[cone]]\nbase = [0, 0, 0]\nbase_radius = -1\ncap = [0, 1, 0]\ncap_radius = 1\nmaterial = \"white\"\n",
+                2,
+                "≥ 0",
+            ),
+            (
+                "[[cone]]\nbase = [0, 1, 0]\nbase_radius = 1\ncap = [0, 1, 0]\ncap_radius = 0.5\nmaterial = \"white\"\n",
+                3,
+                "distinct",
+            ),
+            (
+                "[[cone]]\nbase = [0, 0, 0]\nbase_radius = 1\ncap = [0, 1, 0]\ncap_radius = 0.5\nopen = \"yes\"\nmaterial = \"white\"\n",
+                5,
+                "bool",
+            ),
+            (
+                "[[cone]]\nbase = [0, 0, 0]\nbase_radius = 1\ncap = [0, 1, 0]\ncap_radius = 0.5\nmaterial = \"grey\"\n",
+                5,
+                "unknown material 'grey'",
+            ),
+        ];
+        for (objects, line_in_objects, words) in cases {
+            let (text, first_line) = with_objects(objects);
+            let (line, _, message) = error_of(&text);
+            assert!(message.contains(words), "{objects}: {message}");
+            assert_eq!(line, first_line + line_in_objects, "{objects}: {message}");
+        }
     }
 }
