@@ -6,7 +6,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use glam::{DVec3, Vec3};
 use prism::math::sampling::Pcg32;
 use prism::math::{Ray, Transform};
-use prism::shapes::{Plane, Sphere, Triangle};
+use prism::shapes::{Cone, Cylinder, Disc, Plane, Sphere, Triangle};
 
 fn rays(count: usize) -> Vec<Ray> {
     let mut rng = Pcg32::new(11, 12);
@@ -42,6 +42,50 @@ fn intersection(c: &mut Criterion) {
         b.iter(|| {
             rays.iter()
                 .filter(|r| triangle.intersect(black_box(r), f32::INFINITY).is_some())
+                .count()
+        })
+    });
+    // Axis across the rays' view, so that both the side and (for oblique rays) the caps are hit.
+    let cylinder = Cylinder::new(
+        DVec3::new(0.0, -1.0, 0.0),
+        DVec3::new(0.0, 1.0, 0.0),
+        0.8,
+        false,
+        &Transform::IDENTITY,
+    );
+    c.bench_function("ray-cylinder closed (1024 rays)", |b| {
+        b.iter(|| {
+            rays.iter()
+                .filter(|r| cylinder.intersect(black_box(r), f32::INFINITY).is_some())
+                .count()
+        })
+    });
+    let cone = Cone::new(
+        DVec3::new(0.0, -1.0, 0.0),
+        1.0,
+        DVec3::new(0.0, 1.0, 0.0),
+        0.3,
+        false,
+        &Transform::IDENTITY,
+    );
+    c.bench_function("ray-cone closed (1024 rays)", |b| {
+        b.iter(|| {
+            rays.iter()
+                .filter(|r| cone.intersect(black_box(r), f32::INFINITY).is_some())
+                .count()
+        })
+    });
+    let disc = Disc::new(
+        DVec3::ZERO,
+        DVec3::new(0.0, 0.3, -1.0),
+        1.0,
+        0.3,
+        &Transform::IDENTITY,
+    );
+    c.bench_function("ray-disc with hole (1024 rays)", |b| {
+        b.iter(|| {
+            rays.iter()
+                .filter(|r| disc.intersect(black_box(r), f32::INFINITY).is_some())
                 .count()
         })
     });

@@ -79,7 +79,12 @@ fn lambertian_sphere_centre_pixel_matches_closed_form() {
 
 #[test]
 fn bvh_and_brute_force_give_identical_images() {
-    for name in ["whitted.toml", "mesh.toml", "physical.toml"] {
+    for name in [
+        "whitted.toml",
+        "mesh.toml",
+        "physical.toml",
+        "quadrics.toml",
+    ] {
         let description = load(name, 96, 64, 2);
         let with_bvh = render_description(&description, Traversal::Bvh, 2);
         let brute = render_description(&description, Traversal::BruteForce, 2);
@@ -104,7 +109,7 @@ fn image_is_bit_identical_for_any_thread_count() {
 #[test]
 fn every_bundled_scene_renders_finite_images() {
     let directory = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    let mut count = 0;
+    let mut names = Vec::new();
     for entry in std::fs::read_dir(&directory).expect("scenes/ exists") {
         let path = entry.expect("entry").path();
         if path.extension().and_then(|e| e.to_str()) != Some("toml") {
@@ -134,9 +139,18 @@ fn every_bundled_scene_renders_finite_images() {
                 .any(|&v| v > 0.0),
             "{name}: image is black"
         );
-        count += 1;
+        names.push(name);
     }
-    assert!(count >= 5, "expected the bundled scenes, found {count}");
+    for expected in ["whitted.toml", "quadrics.toml", "mesh.toml"] {
+        assert!(
+            names.iter().any(|n| n == expected),
+            "{expected} not among {names:?}"
+        );
+    }
+    assert!(
+        names.len() >= 7,
+        "expected the bundled scenes, found {names:?}"
+    );
 }
 
 #[test]
