@@ -361,3 +361,113 @@ fn compare_rendered_images() {
         "{help}"
     );
 }
+
+#[test]
+fn povray_scenes_render_and_export() {
+    let dir = scratch("povray");
+    // A .pov scene renders directly.
+    let scene = dir.join("ball.pov");
+    std::fs::write(
+        &scene,
+        "#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\ncamera { location <0, 0, -5> look_at 0 }\n\
+         light_source { <2, 4, -5> color rgb 1 }\nsphere { 0, 1 pigment { color rgb <1, 0.5, 0.2> } }\n",
+    )
+    .expect("write scene");
+    let exr = dir.join("ball.exr");
+    let out = prism(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        exr.to_str().unwrap(),
+        "--width",
+        "32",
+        "--height",
+        "24",
+        "--spp",
+        "1",
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(exr.exists());
+    // Bad SDL: a located error, non-zero exit, no output, no panic.
+    let bad = dir.join("bad.pov");
+    std::fs::write(
+        &bad,
+        "sphere { 0, 1 }\nsphere { 0, 1 normal { bumps 0.5 } }\n",
+    )
+    .expect("write");
+    let bad_exr = dir.join("bad.exr");
+    let out = prism(&[
+        "render",
+        bad.to_str().unwrap(),
+        "-o",
+        bad_exr.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        stderr.contains("bad.pov:2:15") && stderr.contains("normal"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(!bad_exr.exists());
+    // Export a TOML scene to POV-Ray, then render the export.
+    let toml_scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/whitted.toml");
+    let exported = dir.join("whitted.pov");
+    let out = prism(&[
+        "export",
+        toml_scene.to_str().unwrap(),
+        "--to",
+        "pov",
+        "-o",
+        exported.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&exported).expect("exported");
+    assert!(
+        text.contains("#version 3.7;") && text.contains("camera {"),
+        "{text}"
+    );
+    let out = prism(&[
+        "render",
+        exported.to_str().unwrap(),
+        "-o",
+        exr.to_str().unwrap(),
+        "--width",
+        "32",
+        "--height",
+        "24",
+        "--spp",
+        "1",
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // A scene POV-Ray cannot express is refused and nothing is written.
+    let physical = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/physical.toml");
+    let refused = dir.join("physical.pov");
+    let out = prism(&[
+        "export",
+        physical.to_str().unwrap(),
+        "--to",
+        "pov",
+        "-o",
+        refused.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot export to POV-Ray"));
+    assert!(!refused.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

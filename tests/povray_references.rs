@@ -1,0 +1,108 @@
+//! The POV-Ray cross-check: every POV-Ray reference recorded in `reference/MANIFEST.toml` (rendered by
+//! POV-Ray 3.7 itself with `tools/make-references`) is rendered by prism from the same `.pov` file and
+//! compared after 2×2 box downsampling. The bar is relMAE ≤ 2 % per scene; docs/validation.md lists the
+//! measured figures.
+
+use std::path::{Path, PathBuf};
+
+use prism::accel::Traversal;
+use prism::compare::{CompareOptions, compare};
+use prism::integrators::Integrator;
+use prism::output::exr_read::{LinearImage, read_rgba};
+use prism::radiance::Rgb;
+use prism::render::{RenderOptions, render};
+use prism::scene::{build::build, load_description};
+
+/// Samples per pixel for prism's side: enough that sampling noise at the edges stays well below the bar.
+const SAMPLES_PER_PIXEL: u32 = 36;
+/// The issue's bar.
+const MAX_RELATIVE_MEAN_ABSOLUTE_ERROR: f64 = 0.02;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// `(scene, reference)` of every POV-Ray entry in the manifest.
+fn povray_references() -> Vec<(PathBuf, PathBuf)> {
+    let text = std::fs::read_to_string(root().join("reference/MANIFEST.toml")).expect("manifest");
+    let manifest: toml::Table = toml::from_str(&text).expect("manifest parses");
+    let entries = manifest
+        .get("reference")
+        .and_then(toml::Value::as_array)
+        .expect("[[reference]] entries");
+    entries
+        .iter()
+        .filter(|e| e.get("renderer").and_then(toml::Value::as_str) == Some("POV-Ray"))
+        .map(|e| {
+            let field = |name: &str| {
+                e.get(name)
+                    .and_then(toml::Value::as_str)
+                    .unwrap_or_else(|| panic!("{name} in {e}"))
+            };
+            (
+                root().join(field("scene")),
+                root().join("reference").join(field("file")),
+            )
+        })
+        .collect()
+}
+
+fn render_with_prism(scene: &Path, width: usize, height: usize) -> LinearImage {
+    let mut description = load_description(scene).unwrap_or_else(|e| panic!("{e}"));
+    description.settings.width = width as u32;
+    description.settings.height = height as u32;
+    description.settings.samples_per_pixel = SAMPLES_PER_PIXEL;
+    let scene = build(&description, Traversal::Bvh).expect("builds");
+    let integrator = Integrator::for_scene(&scene);
+    let options = RenderOptions {
+        threads: None,
+        progress: false,
+        cancel: None,
+    };
+    let result = render::<Rgb>(&scene, &integrator, &options).expect("renders");
+    assert_eq!(result.stats.non_finite_samples, 0);
+    let fb = result.framebuffer;
+    let pixels = (0..height)
+        .flat_map(|y| (0..width).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let c = fb.radiance(x, y);
+            [c.r, c.g, c.b, 1.0]
+        })
+        .collect();
+    LinearImage {
+        width,
+        height,
+        pixels,
+    }
+}
+
+#[test]
+fn every_povray_reference_scene_matches_povray() {
+    let references = povray_references();
+    assert!(
+        references.len() >= 12,
+        "the issue asks for at least 12 reference scenes, found {}",
+        references.len()
+    );
+    let mut failures = Vec::new();
+    for (scene, reference_path) in &references {
+        let reference = read_rgba(reference_path).unwrap_or_else(|e| panic!("{e}"));
+        let test = render_with_prism(scene, reference.width, reference.height);
+        let options = CompareOptions {
+            downsample: 2,
+            ..CompareOptions::default()
+        };
+        let comparison = compare(&test, &reference, &options).expect("comparable");
+        let relmae = comparison.relative_mean_absolute_error;
+        eprintln!(
+            "{:<24} relMAE {relmae:.5}",
+            scene
+                .file_name()
+                .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
+        );
+        if !(relmae <= MAX_RELATIVE_MEAN_ABSOLUTE_ERROR) {
+            failures.push(format!("{}: relMAE {relmae}", scene.display()));
+        }
+    }
+    assert!(failures.is_empty(), "over the 2 % bar: {failures:?}");
+}
