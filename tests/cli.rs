@@ -376,9 +376,9 @@ fn povray_scenes_render_and_export() {
     let exr = dir.join("ball.exr");
     let out = prism(&[
         "render",
-        scene.to_str().unwrap(),
+        scene.to_str().expect("utf-8 path"),
         "-o",
-        exr.to_str().unwrap(),
+        exr.to_str().expect("utf-8 path"),
         "--width",
         "32",
         "--height",
@@ -403,9 +403,9 @@ fn povray_scenes_render_and_export() {
     let bad_exr = dir.join("bad.exr");
     let out = prism(&[
         "render",
-        bad.to_str().unwrap(),
+        bad.to_str().expect("utf-8 path"),
         "-o",
-        bad_exr.to_str().unwrap(),
+        bad_exr.to_str().expect("utf-8 path"),
         "--quiet",
     ]);
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -421,11 +421,11 @@ fn povray_scenes_render_and_export() {
     let exported = dir.join("whitted.pov");
     let out = prism(&[
         "export",
-        toml_scene.to_str().unwrap(),
+        toml_scene.to_str().expect("utf-8 path"),
         "--to",
         "pov",
         "-o",
-        exported.to_str().unwrap(),
+        exported.to_str().expect("utf-8 path"),
     ]);
     assert!(
         out.status.success(),
@@ -439,9 +439,9 @@ fn povray_scenes_render_and_export() {
     );
     let out = prism(&[
         "render",
-        exported.to_str().unwrap(),
+        exported.to_str().expect("utf-8 path"),
         "-o",
-        exr.to_str().unwrap(),
+        exr.to_str().expect("utf-8 path"),
         "--width",
         "32",
         "--height",
@@ -460,11 +460,11 @@ fn povray_scenes_render_and_export() {
     let refused = dir.join("physical.pov");
     let out = prism(&[
         "export",
-        physical.to_str().unwrap(),
+        physical.to_str().expect("utf-8 path"),
         "--to",
         "pov",
         "-o",
-        refused.to_str().unwrap(),
+        refused.to_str().expect("utf-8 path"),
     ]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot export to POV-Ray"));
