@@ -523,6 +523,11 @@ impl RayTree {
                             .interior
                             .transmittance::<R>(travelled - entered, wavelengths);
                     }
+                } else if classic.interior.attenuates_shadows() {
+                    // Leaving an object never entered: the shadow ray started inside it (from the inner
+                    // side of a glass surface), so it fades over the whole way from its origin, as POV-Ray's
+                    // shadow rays, which inherit their parent ray's interiors.
+                    transmittance *= classic.interior.transmittance::<R>(travelled, wavelengths);
                 }
             } else if inside_count < inside.len() {
                 inside[inside_count] = (object_index, travelled);
