@@ -136,6 +136,22 @@ impl FrameBuffer {
         fb
     }
 
+    /// Replaces the radiance planes by filter-weighted means `Σ w·L / Σ w` (pixels with no weight keep 0).
+    pub fn replace_radiance(&mut self, weighted: &[([f64; 3], f64)]) {
+        for (i, (sum, weight)) in weighted.iter().enumerate().take(self.red.len()) {
+            let value = |c: f64| {
+                if *weight > 0.0 {
+                    (c / weight) as f32
+                } else {
+                    0.0
+                }
+            };
+            self.red[i] = value(sum[0]);
+            self.green[i] = value(sum[1]);
+            self.blue[i] = value(sum[2]);
+        }
+    }
+
     /// Mean radiance at `(x, y)`.
     #[must_use]
     pub fn radiance(&self, x: usize, y: usize) -> Rgb {

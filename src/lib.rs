@@ -11,6 +11,7 @@ pub mod materials;
 pub mod math;
 pub mod output;
 pub mod radiance;
+pub mod reconstruction_filter;
 pub mod render;
 pub mod scene;
 pub mod shapes;

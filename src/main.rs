@@ -15,6 +15,7 @@ use prism::integrators::Integrator;
 use prism::output::exr_read::read_rgba;
 use prism::output::exr_write::{ExrMetadata, Precision, write_exr};
 use prism::radiance::Rgb;
+use prism::reconstruction_filter::ReconstructionFilter;
 use prism::render::{RenderOptions, render, trace_pixel};
 use prism::scene::{SceneDescription, build::build, load_description};
 use prism::tonemap::png_write::write_png;
@@ -41,6 +42,27 @@ enum Command {
     Compare(CompareArgs),
     /// Write a scene in another scene format (POV-Ray SDL).
     Export(ExportArgs),
+}
+
+/// Reconstruction filters selectable on the command line.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum FilterName {
+    /// Per-pixel average.
+    Box,
+    /// Tent of radius 1 pixel.
+    Tent,
+    /// Truncated Gaussian, σ = 0.5 pixel, radius 2.
+    Gaussian,
+}
+
+impl FilterName {
+    fn filter(self) -> ReconstructionFilter {
+        match self {
+            Self::Box => ReconstructionFilter::Box,
+            Self::Tent => ReconstructionFilter::TENT,
+            Self::Gaussian => ReconstructionFilter::GAUSSIAN,
+        }
+    }
 }
 
 /// Formats `prism export` writes.
@@ -94,6 +116,9 @@ struct Overrides {
     /// Sampler seed.
     #[arg(long)]
     seed: Option<u64>,
+    /// Pixel reconstruction filter (Mitsuba's definitions: tent radius 1, gaussian σ 0.5).
+    #[arg(long, value_enum)]
+    filter: Option<FilterName>,
     /// Contribution cutoff (branches with a smaller weight are not traced).
     #[arg(long)]
     cutoff: Option<f32>,
@@ -283,6 +308,9 @@ fn load_scene(path: &Path, overrides: &Overrides) -> Result<SceneDescription> {
     settings.height = overrides.height.unwrap_or(settings.height);
     settings.max_depth = overrides.max_depth.unwrap_or(settings.max_depth);
     settings.seed = overrides.seed.unwrap_or(settings.seed);
+    if let Some(filter) = overrides.filter {
+        settings.filter = filter.filter();
+    }
     if let Some(problem) =
         prism::scene::RenderSettings::resolution_problem(settings.width, settings.height)
     {
@@ -355,6 +383,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         max_depth: settings.max_depth,
         cutoff: settings.cutoff,
         seed: settings.seed,
+        filter: settings.filter.name().to_owned(),
         integrator: integrator.name().to_owned(),
         render_time_seconds: stats.elapsed.as_secs_f64(),
         threads: stats.threads,

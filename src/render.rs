@@ -11,10 +11,13 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use rayon::prelude::*;
 use thiserror::Error;
 
+use glam::Vec2;
+
 use crate::film::{FilmSample, FrameBuffer, PixelSums};
 use crate::integrators::{Integrator, NoRecord, Recorder, TraceTree};
 use crate::math::sampling::{pixel_pattern, sample_rng, stratified_sample};
 use crate::radiance::{Radiance, Rgb};
+use crate::reconstruction_filter::ReconstructionFilter;
 use crate::scene::Scene;
 
 /// Edge length of a square tile, pixels.
@@ -110,6 +113,20 @@ pub fn sample_pixel<R: Radiance, T: Recorder>(
     count: u32,
     recorder: &mut T,
 ) -> FilmSample {
+    sample_pixel_at::<R, T>(scene, integrator, x, y, index, count, recorder).0
+}
+
+/// [`sample_pixel`] with the sample's offset inside the pixel (`[0, 1)²`), which reconstruction filters need.
+#[inline]
+fn sample_pixel_at<R: Radiance, T: Recorder>(
+    scene: &Scene,
+    integrator: &Integrator,
+    x: u32,
+    y: u32,
+    index: u32,
+    count: u32,
+    recorder: &mut T,
+) -> (FilmSample, Vec2) {
     let seed = scene.settings.seed;
     let offset = stratified_sample(index, count, pixel_pattern(seed, x, y));
     let u = if R::SAMPLES_WAVELENGTHS {
@@ -121,9 +138,72 @@ pub fn sample_pixel<R: Radiance, T: Recorder>(
     let ray = scene
         .camera
         .generate_ray(x as f32 + offset.x, y as f32 + offset.y);
-    integrator
+    let sample = integrator
         .sample::<R, T>(scene, &ray, &wavelengths, recorder)
-        .1
+        .1;
+    (sample, offset)
+}
+
+/// Weighted radiance sums of a tile and the border its filter reaches into (filters wider than a pixel).
+struct Splats {
+    /// First pixel column and row covered (may be negative at the image border; those are dropped).
+    x0: i64,
+    y0: i64,
+    /// Columns and rows covered.
+    width: usize,
+    height: usize,
+    /// `(Σ w·L, Σ w)` per covered pixel.
+    sums: Vec<([f64; 3], f64)>,
+}
+
+impl Splats {
+    fn new(tile: &Tile, radius: f32) -> Self {
+        let border = radius.ceil() as i64;
+        let (x0, y0) = (i64::from(tile.x0) - border, i64::from(tile.y0) - border);
+        let width = (tile.x1 - tile.x0) as usize + 2 * border as usize;
+        let height = (tile.y1 - tile.y0) as usize + 2 * border as usize;
+        Self {
+            x0,
+            y0,
+            width,
+            height,
+            sums: vec![([0.0; 3], 0.0); width * height],
+        }
+    }
+
+    /// Adds a sample at film position `(fx, fy)` to every pixel centre within the filter's radius.
+    fn add(
+        &mut self,
+        filter: &ReconstructionFilter,
+        fx: f32,
+        fy: f32,
+        radiance: Rgb,
+        image: (u32, u32),
+    ) {
+        let r = filter.radius();
+        let (first_x, last_x) = ((fx - 0.5 - r).ceil() as i64, (fx - 0.5 + r).floor() as i64);
+        let (first_y, last_y) = ((fy - 0.5 - r).ceil() as i64, (fy - 0.5 + r).floor() as i64);
+        for py in first_y.max(0)..=last_y.min(i64::from(image.1) - 1) {
+            let wy = filter.weight_1d(py as f32 + 0.5 - fy);
+            if wy == 0.0 {
+                continue;
+            }
+            for px in first_x.max(0)..=last_x.min(i64::from(image.0) - 1) {
+                let w = f64::from(wy * filter.weight_1d(px as f32 + 0.5 - fx));
+                if w == 0.0 {
+                    continue;
+                }
+                let (lx, ly) = ((px - self.x0) as usize, (py - self.y0) as usize);
+                if lx < self.width && ly < self.height {
+                    let entry = &mut self.sums[ly * self.width + lx];
+                    entry.0[0] += w * f64::from(radiance.r);
+                    entry.0[1] += w * f64::from(radiance.g);
+                    entry.0[2] += w * f64::from(radiance.b);
+                    entry.1 += w;
+                }
+            }
+        }
+    }
 }
 
 /// Renders the scene with radiance variant `R`.
@@ -170,7 +250,9 @@ pub fn render<R: Radiance>(
             .is_some_and(|c| c.load(Ordering::Relaxed))
     };
     let start = Instant::now();
-    let rendered: Vec<Option<Vec<PixelSums>>> = pool.install(|| {
+    let filter = scene.settings.filter;
+    type TileResult = (Vec<PixelSums>, Option<Splats>);
+    let rendered: Vec<Option<TileResult>> = pool.install(|| {
         tiles
             .par_iter()
             .map(|tile| {
@@ -179,12 +261,13 @@ pub fn render<R: Radiance>(
                 }
                 let mut sums =
                     Vec::with_capacity(((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize);
+                let mut splats = (!filter.is_box()).then(|| Splats::new(tile, filter.radius()));
                 let mut tile_non_finite = 0u64;
                 for y in tile.y0..tile.y1 {
                     for x in tile.x0..tile.x1 {
                         let mut pixel = PixelSums::default();
                         for index in 0..spp {
-                            let mut sample = sample_pixel::<R, NoRecord>(
+                            let (mut sample, offset) = sample_pixel_at::<R, NoRecord>(
                                 scene,
                                 integrator,
                                 x,
@@ -197,6 +280,15 @@ pub fn render<R: Radiance>(
                                 tile_non_finite += 1;
                                 sample.radiance = Rgb::BLACK;
                             }
+                            if let Some(splats) = &mut splats {
+                                splats.add(
+                                    &filter,
+                                    x as f32 + offset.x,
+                                    y as f32 + offset.y,
+                                    sample.radiance,
+                                    (width, height),
+                                );
+                            }
                             pixel.add(&sample);
                         }
                         sums.push(pixel);
@@ -204,16 +296,21 @@ pub fn render<R: Radiance>(
                 }
                 non_finite.fetch_add(tile_non_finite, Ordering::Relaxed);
                 progress.inc(sums.len() as u64);
-                Some(sums)
+                Some((sums, splats))
             })
             .collect()
     });
     let elapsed = start.elapsed();
     progress.finish_and_clear();
     let mut all = vec![PixelSums::default(); (width * height) as usize];
+    let mut filtered =
+        (!filter.is_box()).then(|| vec![([0.0f64; 3], 0.0f64); (width * height) as usize]);
     let mut tiles_completed = 0;
-    for (tile, sums) in tiles.iter().zip(rendered) {
-        let Some(sums) = sums else { continue };
+    // Tiles merge in a fixed order, so filtered images are as deterministic as box-filtered ones.
+    for (tile, result) in tiles.iter().zip(rendered) {
+        let Some((sums, splats)) = result else {
+            continue;
+        };
         tiles_completed += 1;
         let mut k = 0;
         for y in tile.y0..tile.y1 {
@@ -222,9 +319,29 @@ pub fn render<R: Radiance>(
                 k += 1;
             }
         }
+        if let (Some(filtered), Some(splats)) = (&mut filtered, splats) {
+            for ly in 0..splats.height {
+                for lx in 0..splats.width {
+                    let (px, py) = (splats.x0 + lx as i64, splats.y0 + ly as i64);
+                    if px < 0 || py < 0 || px >= i64::from(width) || py >= i64::from(height) {
+                        continue;
+                    }
+                    let (sum, weight) = splats.sums[ly * splats.width + lx];
+                    let entry = &mut filtered[(py * i64::from(width) + px) as usize];
+                    for (total, part) in entry.0.iter_mut().zip(sum) {
+                        *total += part;
+                    }
+                    entry.1 += weight;
+                }
+            }
+        }
+    }
+    let mut framebuffer = FrameBuffer::resolve(width as usize, height as usize, &all);
+    if let Some(filtered) = filtered {
+        framebuffer.replace_radiance(&filtered);
     }
     Ok(RenderResult {
-        framebuffer: FrameBuffer::resolve(width as usize, height as usize, &all),
+        framebuffer,
         stats: RenderStats {
             non_finite_samples: non_finite.into_inner(),
             elapsed,

@@ -32,6 +32,7 @@ fn metadata() -> ExrMetadata {
         max_depth: 8,
         cutoff: 1.0 / 255.0,
         seed: 42,
+        filter: "box".to_owned(),
         integrator: "ray_tree".to_owned(),
         render_time_seconds: 1.25,
         threads: 2,

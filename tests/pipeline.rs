@@ -212,3 +212,49 @@ fn bundled_icosphere_is_closed_and_faces_outward() {
         }
     }
 }
+
+#[test]
+fn wide_reconstruction_filters_normalise_and_stay_deterministic() {
+    use prism::reconstruction_filter::ReconstructionFilter;
+    // A scene that sees only its background: every filter must give exactly the background, borders
+    // included (weights are normalised per pixel).
+    let mut empty = load("whitted.toml", 37, 23, 4);
+    empty.objects.clear();
+    for filter in [ReconstructionFilter::TENT, ReconstructionFilter::GAUSSIAN] {
+        empty.settings.filter = filter;
+        let fb = render_description(&empty, Traversal::Bvh, 2);
+        let background = empty.background;
+        for y in 0..23 {
+            for x in 0..37 {
+                let c = fb.radiance(x, y);
+                for (value, expected) in [
+                    (c.r, background.r),
+                    (c.g, background.g),
+                    (c.b, background.b),
+                ] {
+                    assert!(
+                        (value - expected).abs() < 1e-6,
+                        "{filter:?} at ({x}, {y}): {c:?}"
+                    );
+                }
+            }
+        }
+    }
+    // Splatting across tile borders merges in a fixed order: thread counts give identical images, and the
+    // Gaussian visibly differs from the box filter at edges.
+    let mut scene = load("whitted.toml", 48, 36, 4);
+    scene.settings.filter = ReconstructionFilter::GAUSSIAN;
+    let one = render_description(&scene, Traversal::Bvh, 1);
+    let three = render_description(&scene, Traversal::Bvh, 3);
+    assert_eq!(one.red, three.red);
+    assert_eq!(one.blue, three.blue);
+    scene.settings.filter = ReconstructionFilter::Box;
+    let boxed = render_description(&scene, Traversal::Bvh, 2);
+    let differing = one
+        .red
+        .iter()
+        .zip(&boxed.red)
+        .filter(|(a, b)| (*a - *b).abs() > 1e-3)
+        .count();
+    assert!(differing > 100, "only {differing} pixels changed");
+}

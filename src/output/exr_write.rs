@@ -38,6 +38,8 @@ pub struct ExrMetadata {
     pub cutoff: f32,
     /// Sampler seed.
     pub seed: u64,
+    /// Pixel reconstruction filter name.
+    pub filter: String,
     /// Integrator name.
     pub integrator: String,
     /// Wall-clock render time.
@@ -140,6 +142,7 @@ pub fn write_exr(
         ),
         ("prismCutoff", AttributeValue::F32(metadata.cutoff)),
         ("prismSeed", text(&metadata.seed.to_string())),
+        ("prismFilter", text(&metadata.filter)),
         ("prismIntegrator", text(&metadata.integrator)),
         ("prismThreads", AttributeValue::I32(metadata.threads as i32)),
         (

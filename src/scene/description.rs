@@ -1,4 +1,4 @@
-//! The format-neutral scene description: what every front-end (TOML now; POV-Ray SDL and Mitsuba XML later)
+//! The format-neutral scene description: what every front-end (TOML, POV-Ray SDL; Mitsuba XML next)
 //! produces and what [`super::build`] turns into a renderable scene. Plain data, validated by the front-end.
 
 use std::path::PathBuf;
@@ -10,6 +10,7 @@ use crate::lights::Light;
 use crate::materials::Material;
 use crate::math::Transform;
 use crate::radiance::Rgb;
+use crate::reconstruction_filter::ReconstructionFilter;
 use crate::shapes::Triangle;
 
 /// Settings that control the render, overridable from the command line.
@@ -28,6 +29,8 @@ pub struct RenderSettings {
     pub cutoff: f32,
     /// Sampler seed.
     pub seed: u64,
+    /// Pixel reconstruction filter.
+    pub filter: ReconstructionFilter,
 }
 
 impl RenderSettings {
@@ -69,6 +72,7 @@ impl Default for RenderSettings {
             max_depth: 8,
             cutoff: 1.0 / 255.0,
             seed: 0,
+            filter: ReconstructionFilter::Box,
         }
     }
 }

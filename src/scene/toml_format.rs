@@ -24,6 +24,7 @@ use crate::materials::{
 };
 use crate::math::Transform;
 use crate::radiance::Rgb;
+use crate::reconstruction_filter::ReconstructionFilter;
 use crate::shapes::Triangle;
 
 /// Reads and validates a TOML scene file.
@@ -380,6 +381,16 @@ struct RenderSection {
     max_depth: Option<Spanned<u32>>,
     cutoff: Option<NonNegative>,
     seed: Option<u64>,
+    filter: Option<FilterEntry>,
+}
+
+/// `filter = "box" | "tent" | "gaussian"` (Mitsuba's definitions and default sizes).
+#[derive(Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum FilterEntry {
+    Box,
+    Tent,
+    Gaussian,
 }
 
 #[derive(Deserialize)]
@@ -717,6 +728,13 @@ impl SceneFile {
         }
         if let Some(seed) = self.render.seed {
             settings.seed = seed;
+        }
+        if let Some(filter) = self.render.filter {
+            settings.filter = match filter {
+                FilterEntry::Box => ReconstructionFilter::Box,
+                FilterEntry::Tent => ReconstructionFilter::TENT,
+                FilterEntry::Gaussian => ReconstructionFilter::GAUSSIAN,
+            };
         }
         let camera_description = CameraDescription {
             position: camera.position.vec3(),
