@@ -259,13 +259,21 @@ impl Parser<'_> {
             * (0.5 * right.length() / direction.length())
                 .atan()
                 .to_degrees();
+        let aspect = (right.length() / up.length()) as f32;
+        if !(fov_degrees as f32 > 0.0
+            && (fov_degrees as f32) < 180.0
+            && aspect.is_finite()
+            && aspect > 0.0)
+        {
+            return self.error_at(offset, "the camera's field of view must lie strictly between 0° and 180° (in single precision) with a finite aspect ratio");
+        }
         Ok(CameraDescription {
             position: location.as_vec3(),
             look_at: (location + d).as_vec3(),
             up: u.as_vec3(),
             fov_degrees: fov_degrees as f32,
             fov_axis: FovAxis::Horizontal,
-            image_plane_aspect: Some((right.length() / up.length()) as f32),
+            image_plane_aspect: Some(aspect),
         })
     }
 }

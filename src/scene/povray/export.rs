@@ -291,7 +291,8 @@ fn write_shape(out: &mut String, shape: &ShapeDescription) {
             for t in triangles {
                 let [a, b, c] = t.vertices;
                 match t.normals {
-                    Some([na, nb, nc]) => {
+                    // POV-Ray shades a smooth triangle with three equal normals flat; so does the importer.
+                    Some([na, nb, nc]) if na != nb || na != nc => {
                         let _ = writeln!(
                             out,
                             "  smooth_triangle {{ {}, {}, {}, {}, {}, {} }}",
@@ -303,7 +304,7 @@ fn write_shape(out: &mut String, shape: &ShapeDescription) {
                             vector32(nc)
                         );
                     }
-                    None => {
+                    _ => {
                         let _ = writeln!(
                             out,
                             "  triangle {{ {}, {}, {} }}",

@@ -1,4 +1,4 @@
-//! The POV-Ray 3.7 scene-language front-end: a subset of the language (see README.md) read with POV-Ray's
+//! The POV-Ray 3.7 scene-language front-end: a subset of the language (listed in the repository's README.md) read with POV-Ray's
 //! semantics into the same format-neutral [`SceneDescription`] as the TOML front-end. Anything outside the
 //! subset is an error naming the construct, the file, line and column; statements that cannot change the
 //! image are accepted with a warning.

@@ -92,10 +92,10 @@ impl Parser<'_> {
                         "the plane's normal must be a non-zero vector",
                     );
                 }
-                // POV-Ray normalizes the normal and divides the distance by the same length.
+                // POV-Ray normalizes the normal and keeps the distance as written (`Parse_Plane`).
                 object.shape = ObjectShape::Primitive(ShapeDescription::Plane {
                     normal: normal / length,
-                    offset: distance / length,
+                    offset: distance,
                 });
             }
             "box" => {
@@ -277,7 +277,7 @@ impl Parser<'_> {
                     object.transform(&transform);
                 }
                 "texture" => {
-                    if object.texture.is_some() && !matches!(object.shape, ObjectShape::Union(_)) {
+                    if object.texture.is_some() {
                         return self.unsupported(
                             offset,
                             "texture",
@@ -318,8 +318,8 @@ impl Parser<'_> {
                 }
                 "no_shadow" => object.no_shadow = true,
                 "hollow" => {
-                    // Only media and fog care whether an object is hollow; prism renders neither.
                     self.flag()?;
+                    self.warn_at(offset, "hollow only matters for media and fog, which prism does not render; ignored");
                 }
                 "inverse" => match &mut object.shape {
                     ObjectShape::Primitive(ShapeDescription::Plane { .. }) => {
@@ -336,11 +336,9 @@ impl Parser<'_> {
                 "open" if open_allowed => *open = true,
                 "sturm" | "split_union" => {
                     self.flag()?;
+                    self.warn_at(offset, format!("{word} only changes how POV-Ray solves or bounds the object, not the image; ignored"));
                 }
-                "double_illuminate" | "no_image" | "no_reflection" | "no_radiosity"
-                | "interior_texture" | "clipped_by" | "bounded_by" | "photons" | "radiosity" => {
-                    return self.unsupported(offset, &word, &context);
-                }
+                // double_illuminate, no_image, clipped_by, photons, …: outside the subset.
                 _ => return self.unsupported(offset, &word, &context),
             }
         }
@@ -400,7 +398,10 @@ impl Parser<'_> {
             self.advance();
             self.vector3()?;
         }
-        Ok(triangles)
+        if triangles.is_empty() {
+            return self.error_at(self.offset(), "a mesh needs at least one triangle");
+        }
+        Ok(flatten_uniform_normals(triangles))
     }
 
     /// `mesh2 { vertex_vectors { n, … } [normal_vectors { n, … }] face_indices { n, … } [normal_indices …] }`.
@@ -451,6 +452,13 @@ impl Parser<'_> {
                 );
             }
             Some(n) => Some(n),
+            // Without normal_indices POV-Ray indexes the normals like the vertices, and needs as many.
+            None if !normals.is_empty() && normals.len() != vertices.len() => {
+                return self.error_at(
+                    face_offset,
+                    "normal_vectors without normal_indices must list one normal per vertex",
+                );
+            }
             None if !normals.is_empty() => Some(faces.clone()),
             None => None,
         };
@@ -500,7 +508,7 @@ impl Parser<'_> {
                 uvs: None,
             });
         }
-        Ok(triangles)
+        Ok(flatten_uniform_normals(triangles))
     }
 
     /// `{ n, <…>, <…>, … }`.
@@ -554,7 +562,7 @@ impl Parser<'_> {
     }
 
     /// A float > 0.
-    fn positive_float(&mut self, what: &str) -> Parsed<f64> {
+    pub(super) fn positive_float(&mut self, what: &str) -> Parsed<f64> {
         let offset = self.offset();
         let v = self.float()?;
         if v > 0.0 && v.is_finite() {
@@ -585,4 +593,18 @@ impl Parser<'_> {
             self.error_at(offset, format!("{what} must be a non-zero vector"))
         }
     }
+}
+
+/// POV-Ray's `Parse_Mesh`/`Parse_Mesh2` mark a triangle smooth only when its vertex normals differ; with
+/// three equal normals it is flat, shaded with its geometric normal.
+fn flatten_uniform_normals(mut triangles: Vec<Triangle>) -> Vec<Triangle> {
+    for t in &mut triangles {
+        if let Some([a, b, c]) = t.normals {
+            let differ = |p: Vec3, q: Vec3| (p - q).length_squared() > 1e-10;
+            if !differ(a, b) && !differ(a, c) {
+                t.normals = None;
+            }
+        }
+    }
+    triangles
 }

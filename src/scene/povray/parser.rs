@@ -31,6 +31,8 @@ pub struct Parser<'a> {
     pub warnings: Vec<String>,
     /// Current nesting depth.
     nesting: usize,
+    /// Whether a `#version` directive was read.
+    pub version_seen: bool,
 }
 
 /// Result type of the reader.
@@ -48,17 +50,13 @@ impl<'a> Parser<'a> {
             symbols: HashMap::new(),
             warnings: Vec::new(),
             nesting: 0,
+            version_seen: false,
         }
     }
 
     /// The next token, not consumed.
     pub fn peek(&self) -> &Token {
         &self.tokens[self.position.min(self.tokens.len() - 1)]
-    }
-
-    /// The token after the next one, not consumed.
-    pub fn peek_second(&self) -> &Token {
-        &self.tokens[(self.position + 1).min(self.tokens.len() - 1)]
     }
 
     /// Consumes and returns the next token (the final `End` is never passed).
@@ -267,6 +265,7 @@ impl<'a> Parser<'a> {
 
     /// A full expression: sums of products.
     pub fn expression(&mut self) -> Parsed<Vector> {
+        let offset = self.offset();
         self.enter()?;
         let mut value = self.term()?;
         loop {
@@ -281,6 +280,15 @@ impl<'a> Parser<'a> {
             }
         }
         self.leave();
+        let finite_f32 = value.components[..value.length]
+            .iter()
+            .all(|c| c.is_finite() && c.abs() <= f64::from(f32::MAX));
+        if !finite_f32 {
+            return self.error_at(
+                offset,
+                "this value is not finite or exceeds single precision",
+            );
+        }
         Ok(value)
     }
 
@@ -339,8 +347,8 @@ impl<'a> Parser<'a> {
             "x" | "u" | "red" => 0,
             "y" | "v" | "green" => 1,
             "z" | "blue" => 2,
-            "filter" => 3,
-            "t" | "transmit" => 4,
+            "t" | "filter" => 3,
+            "transmit" => 4,
             _ => return self.error_at(offset, format!("unknown component '.{name}'")),
         };
         if index >= value.length {
@@ -366,7 +374,7 @@ impl<'a> Parser<'a> {
                 let mut length = 0;
                 loop {
                     let offset = self.offset();
-                    let c = self.additive_in_vector()?;
+                    let c = self.expression()?;
                     if c.length != 1 {
                         return self.error_at(offset, "vector components must be floats");
                     }
@@ -396,12 +404,6 @@ impl<'a> Parser<'a> {
         }
     }
 
-    /// Inside `<…>` the expression is the same; kept separate so a future comparison operator `>`
-    /// cannot swallow the closing bracket.
-    fn additive_in_vector(&mut self) -> Parsed<Vector> {
-        self.expression()
-    }
-
     fn word_value(&mut self, offset: usize, word: &str) -> Parsed<Vector> {
         let constant = match word {
             "pi" => Some(Vector::float(std::f64::consts::PI)),
@@ -412,7 +414,7 @@ impl<'a> Parser<'a> {
             "y" => Some(Vector::from_dvec3(DVec3::Y)),
             "z" => Some(Vector::from_dvec3(DVec3::Z)),
             "t" => Some(Vector {
-                components: [0.0, 0.0, 0.0, 0.0, 1.0],
+                components: [0.0, 0.0, 0.0, 1.0, 0.0],
                 length: 4,
             }),
             _ => None,
@@ -429,8 +431,8 @@ impl<'a> Parser<'a> {
                 ),
             };
         }
-        if matches!(word, "rgb" | "rgbf" | "rgbt" | "rgbft" | "color" | "colour") {
-            return self.color_after(offset, word);
+        if is_color_keyword(word) {
+            return self.color_after(word, ColorTerms::Rgb);
         }
         self.function(offset, word)
     }
@@ -502,33 +504,28 @@ impl<'a> Parser<'a> {
     }
 
     /// A colour: `[color] rgb|rgbf|rgbt|rgbft EXPR | [color] EXPR`, followed by any `red green blue filter
-    /// transmit F` component overrides. Always five components.
-    pub fn color(&mut self) -> Parsed<Vector> {
-        let offset = self.offset();
+    /// transmit F` component overrides; always five components. As POV-Ray's `Parse_Colour`
+    /// (`source/backend/parser/express.cpp`): a bare float fills every term the context takes (`terms`:
+    /// five for pigments, checkers and backgrounds, so `color 0.5` is half transparent there; three
+    /// elsewhere), and every term a vector carries is kept (`rgb <1, 0, 0, 0.5>` has filter 0.5).
+    pub fn color(&mut self, terms: ColorTerms) -> Parsed<Vector> {
         let word = match &self.peek().kind {
-            TokenKind::Word(w)
-                if matches!(
-                    w.as_str(),
-                    "rgb" | "rgbf" | "rgbt" | "rgbft" | "color" | "colour"
-                ) =>
-            {
-                Some(w.clone())
-            }
+            TokenKind::Word(w) if is_color_keyword(w) => Some(w.clone()),
             _ => None,
         };
         match word {
             Some(w) => {
                 self.advance();
-                self.color_after(offset, &w)
+                self.color_after(&w, terms)
             }
             None => {
                 let v = self.expression()?;
-                self.color_overrides(v.promoted(3).promoted(5))
+                self.color_overrides(bare_color(&v, terms))
             }
         }
     }
 
-    fn color_after(&mut self, offset: usize, word: &str) -> Parsed<Vector> {
+    fn color_after(&mut self, word: &str, terms: ColorTerms) -> Parsed<Vector> {
         let mut word = word.to_owned();
         if word == "color" || word == "colour" {
             match &self.peek().kind {
@@ -543,36 +540,52 @@ impl<'a> Parser<'a> {
                 }
                 _ => {
                     let v = self.expression()?;
-                    return self.color_overrides(v.promoted(3).promoted(5));
+                    return self.color_overrides(bare_color(&v, terms));
                 }
             }
         }
         let expression_offset = self.offset();
         let v = self.expression()?;
-        let needed = match word.as_str() {
-            "rgb" => 3,
-            "rgbf" | "rgbt" => 4,
-            _ => 5,
-        };
-        if v.length != 1 && v.length < needed {
-            return self.error_at(
-                expression_offset,
-                format!("'{word}' needs {needed} components, found {}", v.length),
-            );
-        }
-        let v = v.promoted(needed);
         let mut c = [0.0; 5];
-        c[..3].copy_from_slice(&v.components[..3]);
-        match word.as_str() {
-            "rgbf" => c[3] = v.components[3],
-            "rgbt" => c[4] = v.components[3],
-            "rgbft" => {
-                c[3] = v.components[3];
-                c[4] = v.components[4];
+        if v.length == 1 {
+            // A float fills the terms the keyword names.
+            let value = v.components[0];
+            c[..3].fill(value);
+            match word.as_str() {
+                "rgbf" => c[3] = value,
+                "rgbt" => c[4] = value,
+                "rgbft" => c[3..].fill(value),
+                _ => {}
             }
-            _ => {}
+        } else {
+            if v.length < 3 {
+                return self.error_at(
+                    expression_offset,
+                    format!("'{word}' needs at least 3 components, found {}", v.length),
+                );
+            }
+            c[..3].copy_from_slice(&v.components[..3]);
+            let needed = match word.as_str() {
+                "rgbf" | "rgbt" => 4,
+                "rgbft" => 5,
+                _ => 3,
+            };
+            if v.length < needed {
+                self.warn_at(
+                    expression_offset,
+                    format!(
+                        "suspicious expression after {word}: {} components, the missing ones are 0",
+                        v.length
+                    ),
+                );
+            }
+            if word == "rgbt" {
+                c[4] = v.components[3];
+            } else {
+                // rgb, rgbf and rgbft keep whatever further terms the vector has.
+                c[3..].copy_from_slice(&v.components[3..]);
+            }
         }
-        let _ = offset;
         self.color_overrides(Vector {
             components: c,
             length: 5,
@@ -605,6 +618,30 @@ impl<'a> Parser<'a> {
                 format!("expected an identifier, found {}", describe(&other)),
             ),
         }
+    }
+}
+
+/// How many terms a colour context takes: a bare float fills all of them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColorTerms {
+    /// Red, green, blue (finish colours, light colours, fade_color, ambient_light).
+    Rgb,
+    /// Red, green, blue, filter, transmit (pigment colours, checker colours, the background).
+    Rgbft,
+}
+
+/// Whether `word` begins a colour.
+#[must_use]
+pub fn is_color_keyword(word: &str) -> bool {
+    matches!(word, "rgb" | "rgbf" | "rgbt" | "rgbft" | "color" | "colour")
+}
+
+/// A colour written as a plain expression.
+fn bare_color(v: &Vector, terms: ColorTerms) -> Vector {
+    if v.length == 1 && terms == ColorTerms::Rgbft {
+        v.promoted(5)
+    } else {
+        v.promoted(3).promoted(5)
     }
 }
 

@@ -5,7 +5,7 @@ use glam::DVec3;
 
 use super::lexer::TokenKind;
 use super::objects::{OBJECT_KEYWORDS, UNSUPPORTED_OBJECTS};
-use super::parser::{Parsed, Parser};
+use super::parser::{ColorTerms, Parsed, Parser, is_color_keyword};
 use super::transforms::TransformKeyword;
 use super::values::{
     CameraSpec, InteriorSpec, LightSpec, PigmentSpec, PovObject, TextureSpec, Value, Vector,
@@ -35,6 +35,7 @@ impl Parser<'_> {
     /// The whole file.
     pub fn scene(&mut self) -> Parsed<PovScene> {
         let mut scene = PovScene::default();
+        let start = self.offset();
         loop {
             let token = self.advance();
             match &token.kind {
@@ -45,9 +46,11 @@ impl Parser<'_> {
                     "background" => {
                         let mut color = None;
                         self.block("background", |p, _, w| {
-                            if matches!(w, "color" | "colour" | "rgb" | "rgbf" | "rgbt" | "rgbft") {
-                                p.unread();
-                                color = Some(p.color()?);
+                            if is_color_keyword(w)
+                                || matches!(p.symbols.get(w), Some(Value::Vector(_)))
+                            {
+                                p.step_back();
+                                color = Some(p.color(ColorTerms::Rgbft)?);
                                 Ok(true)
                             } else {
                                 Ok(false)
@@ -83,13 +86,11 @@ impl Parser<'_> {
                 }
             }
         }
+        if !self.version_seen {
+            // POV-Ray then applies 3.6.2 rules in places (e.g. an rgbt background turns opaque).
+            self.warn_at(start, "no #version: POV-Ray would fall back to 3.6.2 rules in places; prism follows 3.7 (add #version 3.7;)");
+        }
         Ok(scene)
-    }
-
-    /// Steps back over the token just read (used where a keyword is both a block entry and the start of a
-    /// value, like `color` in `background { color … }`).
-    pub fn unread(&mut self) {
-        self.step_back();
     }
 
     fn directive(&mut self, offset: usize, name: &str) -> Parsed<()> {
@@ -98,8 +99,9 @@ impl Parser<'_> {
                 let v = self.float()?;
                 self.accept_symbol(';');
                 if v < 3.7 {
-                    self.warn_at(offset, format!("#version {v}: prism follows POV-Ray 3.7 semantics"));
+                    return self.error_at(offset, format!("#version {v}: prism implements POV-Ray 3.7's semantics only (older versions change e.g. the background's transparency and the filter formula)"));
                 }
+                self.version_seen = true;
                 Ok(())
             }
             "declare" | "local" => {
@@ -145,8 +147,8 @@ impl Parser<'_> {
                     self.advance();
                     return Ok(Value::Interior(self.interior(InteriorSpec::default())?));
                 }
-                "color" | "colour" | "rgb" | "rgbf" | "rgbt" | "rgbft" => {
-                    return Ok(Value::Vector(self.color()?));
+                w if is_color_keyword(w) => {
+                    return Ok(Value::Vector(self.color(ColorTerms::Rgb)?));
                 }
                 w if OBJECT_KEYWORDS.contains(&w) => {
                     let w = w.to_owned();
@@ -193,7 +195,7 @@ impl Parser<'_> {
                     }
                     scene.adc_bailout = Some(adc);
                 }
-                "ambient_light" => scene.ambient_light = Some(p.color()?),
+                "ambient_light" => scene.ambient_light = Some(p.color(ColorTerms::Rgb)?),
                 "charset" => {
                     p.advance();
                     p.warn_at(offset, "charset only affects text objects; ignored");
@@ -247,19 +249,23 @@ impl Parser<'_> {
         self.optional_comma();
         let mut light = LightSpec {
             location,
-            color: Vector::float(1.0).promoted(3).promoted(5),
+            // POV-Ray's Parse_Colour starts from black: a light without a colour gives no light.
+            color: Vector::float(0.0).promoted(5),
             fade_distance: 0.0,
             fade_power: 0.0,
             shadowless: false,
             parallel: false,
-            point_at: DVec3::ZERO,
+            // POV-Ray's LightSource constructor: Points_At <0, 0, 1>.
+            point_at: DVec3::Z,
             offset,
         };
+        let mut color_given = false;
         self.block_body("a light_source", |p, offset, w| {
             match w {
-                "color" | "colour" | "rgb" | "rgbf" | "rgbt" | "rgbft" => {
-                    p.unread();
-                    light.color = p.color()?;
+                w if is_color_keyword(w) || matches!(p.symbols.get(w), Some(Value::Vector(_))) => {
+                    p.step_back();
+                    light.color = p.color(ColorTerms::Rgb)?;
+                    color_given = true;
                 }
                 "fade_distance" => {
                     light.fade_distance = p.float()?;
@@ -294,6 +300,12 @@ impl Parser<'_> {
             }
             Ok(true)
         })?;
+        if !color_given {
+            self.warn_at(
+                offset,
+                "light_source without a colour is black, as in POV-Ray",
+            );
+        }
         Ok(light)
     }
 }

@@ -196,7 +196,8 @@ fn every_object_kind_and_modifier() {
     let ShapeDescription::Plane { normal, offset } = &s.objects[0].shape else {
         panic!()
     };
-    assert_eq!((*normal, *offset), (DVec3::Y, 2.0));
+    // POV-Ray normalizes the normal but keeps the distance: plane { <0, 2, 0>, 4 } is y = 4.
+    assert_eq!((*normal, *offset), (DVec3::Y, 4.0));
     let ShapeDescription::Plane { normal, offset } = &s.objects[1].shape else {
         panic!()
     };
@@ -219,7 +220,8 @@ fn every_object_kind_and_modifier() {
     let ShapeDescription::Mesh { triangles } = &s.objects[6].shape else {
         panic!()
     };
-    assert_eq!(triangles[0].normals, Some([-Vec3::Z; 3]));
+    // Three equal normals: POV-Ray makes the triangle flat.
+    assert_eq!(triangles[0].normals, None);
     assert!(matches!(
         s.objects[7].shape,
         ShapeDescription::Disc {
@@ -552,7 +554,6 @@ fn malformed_corpus_is_rejected() {
         "global_settings { max_trace_level 0 }",
         "global_settings { adc_bailout 2 }",
         "sphere { 0, 1 finish { roughness -1 } }",
-        "sphere { 0, 1 pigment { color rgbf <1, 1, 1> } }",
         "sphere { 0, 1e400 }",
         "light_source { 0 parallel point_at 0 }",
         "object { }",
@@ -573,4 +574,102 @@ fn malformed_corpus_is_rejected() {
     assert!(parse(&deep, Path::new("deep.pov")).is_err());
     let unions = format!("{}{}", "union { ".repeat(5_000), "}".repeat(5_000));
     assert!(parse(&unions, Path::new("deep.pov")).is_err());
+}
+
+#[test]
+fn review_findings_follow_povray() {
+    // A bare float fills all five terms of a pigment colour; rgb keeps a vector's extra terms.
+    let s = scene(
+        "#version 3.7;
+         #declare C = rgbft <0.1, 0.2, 0.3, 0.4, 0.5>;
+         sphere { 0, 1 pigment { color 0.5 } }
+         sphere { 0, 1 pigment { rgb <1, 0, 0, 0.5> } }
+         sphere { 0, 1 pigment { rgb C } }
+         sphere { 0, 1 finish { ambient 0.3 } }
+         background { color 0.5 }",
+    );
+    let solid = |i: usize| match &classic(&s, i).pigment {
+        Texture::Solid(c) => *c,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!((solid(0).filter, solid(0).transmit), (0.5, 0.5));
+    assert_eq!(
+        (solid(1).rgb, solid(1).filter),
+        (Rgb::new(1.0, 0.0, 0.0), 0.5)
+    );
+    assert_eq!((solid(2).filter, solid(2).transmit), (0.4, 0.5));
+    assert_eq!(classic(&s, 3).ambient, Rgb::new(0.3, 0.3, 0.3));
+    // background { color 0.5 }: transmit 0.5 composited over black.
+    assert_eq!(s.background, Rgb::new(0.25, 0.25, 0.25));
+    // A light without a colour is black; a parallel light points at <0, 0, 1> by default.
+    let s = scene(
+        "#version 3.7; light_source { <0, 5, 0> } light_source { <0, 5, 0> color rgb 1 parallel }",
+    );
+    let Light::Point(a) = &s.lights[0] else {
+        panic!()
+    };
+    assert_eq!(a.intensity, Rgb::BLACK);
+    assert!(
+        s.warnings.iter().any(|w| w.contains("without a colour")),
+        "{:?}",
+        s.warnings
+    );
+    let Light::Directional(b) = &s.lights[1] else {
+        panic!()
+    };
+    // From <0, 5, 0> toward <0, 0, 1> in POV-Ray's frame, z negated.
+    assert!(
+        (b.direction - Vec3::new(0.0, -5.0, -1.0).normalize()).length() < 1e-6,
+        "{}",
+        b.direction
+    );
+    // roughness 0: a Blinn exponent of 0.
+    let s = scene("#version 3.7; sphere { 0, 1 finish { specular 1 roughness 0 } }");
+    assert_eq!(classic(&s, 0).roughness, f32::INFINITY);
+    // Mesh triangles with three equal normals are flat.
+    let s = scene(
+        "#version 3.7; mesh { smooth_triangle { <0,0,0>, <0,1,1>, <1,0,0>, <0,1,1>, <0,1,0>, <0,1,1> }
+                              smooth_triangle { <0,0,0>, y, <1,0,0>, x, <0,1,0>, z } }",
+    );
+    let ShapeDescription::Mesh { triangles } = &s.objects[0].shape else {
+        panic!()
+    };
+    assert!(triangles[0].normals.is_none());
+    assert!(triangles[1].normals.is_some());
+    // A declared finish's fresnel does not clear the minimum of a new reflection block.
+    let s = scene(
+        "#version 3.7; #declare F = finish { reflection { 0.5 fresnel on } }
+         sphere { 0, 1 finish { F reflection { 0.3 } } }",
+    );
+    let r = &classic(&s, 0).reflection;
+    assert_eq!(
+        (r.min, r.max),
+        (Rgb::new(0.3, 0.3, 0.3), Rgb::new(0.3, 0.3, 0.3))
+    );
+    // t is the fourth axis; .t its component.
+    let s = scene("#version 3.7; sphere { <1, 2, 3>, (<1, 2, 3, 4>).t + t.t }");
+    let ShapeDescription::Sphere { radius, .. } = &s.objects[0].shape else {
+        panic!()
+    };
+    assert_eq!(*radius, 5.0);
+    // No #version: a warning; an older version: refused.
+    assert!(
+        scene("sphere { 0, 1 }")
+            .warnings
+            .iter()
+            .any(|w| w.contains("#version"))
+    );
+    let (_, _, message) = error("#version 3.6; sphere { 0, 1 }");
+    assert!(message.contains("3.7"), "{message}");
+    for bad in [
+        "#version 3.7; union { sphere { 0, 1 } texture { pigment { rgb 1 } } texture { pigment { rgb 0 } } }",
+        "#version 3.7; sphere { 0, 1 pigment { rgb exp(1000) } }",
+        "#version 3.7; sphere { 0, 1 pigment { rgb 1e39 } }",
+        "#version 3.7; mesh { }",
+        "#version 3.7; camera { angle 179.99999999 }",
+        "#version 3.7; mesh2 { vertex_vectors { 3, 0, x, y } normal_vectors { 1, z } face_indices { 1, <0, 1, 2> } }",
+    ] {
+        let (line, column, _) = error(bad);
+        assert!(line >= 1 && column >= 1);
+    }
 }

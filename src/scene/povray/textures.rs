@@ -1,11 +1,11 @@
 //! `texture`, `pigment`, `finish` and `interior` blocks, with POV-Ray 3.7's parsing rules
-//! (`Parse_Pigment`, `Parse_Finish`, `Parse_Interior` in `source/parser/parstxtr.cpp`): a declared value may
-//! open a block and is then modified; `reflection { C }` with `fresnel` means min 0, max C; `exponent E`
-//! raises the reflected colour to 1/E; `metallic` without a value is 1; `roughness 0` is refused by POV-Ray
-//! with a warning and leaves the value unchanged.
+//! (`Parse_Pigment`, `Parse_Finish`, `Parse_Interior` in `source/backend/parser/parstxtr.cpp`): a declared
+//! value may open a block and is then modified; `reflection { C }` with `fresnel` in the same block means
+//! min 0, max C; `exponent E` raises the reflected colour to 1/E; `metallic` without a value is 1;
+//! `roughness 0` gives a Blinn exponent of 0 (a flat highlight) with POV-Ray's warning.
 
 use super::lexer::TokenKind;
-use super::parser::{Parsed, Parser};
+use super::parser::{ColorTerms, Parsed, Parser, is_color_keyword};
 use super::transforms::TransformKeyword;
 use super::values::{InteriorSpec, PatternSpec, PigmentSpec, TextureSpec, Value, Vector};
 use crate::materials::ClassicMaterial;
@@ -55,13 +55,13 @@ impl Parser<'_> {
                 TokenKind::Word(w) if w == "checker" => {
                     self.advance();
                     let even = if self.starts_color() {
-                        self.color()?
+                        self.color(ColorTerms::Rgbft)?
                     } else {
                         blue()
                     };
                     self.optional_comma();
                     let odd = if self.starts_color() {
-                        self.color()?
+                        self.color(ColorTerms::Rgbft)?
                     } else {
                         green()
                     };
@@ -75,7 +75,7 @@ impl Parser<'_> {
                 }
                 TokenKind::Word(w) if w == "quick_color" || w == "quick_colour" => {
                     self.advance();
-                    self.color()?;
+                    self.color(ColorTerms::Rgbft)?;
                     self.warn_at(
                         token.offset,
                         "quick_color only affects POV-Ray's low-quality previews; ignored",
@@ -85,7 +85,7 @@ impl Parser<'_> {
                     if checker_in_block {
                         return self.expected("'}' or a transform after the checker colours");
                     }
-                    pigment.pattern = PatternSpec::Solid(self.color()?);
+                    pigment.pattern = PatternSpec::Solid(self.color(ColorTerms::Rgbft)?);
                 }
                 TokenKind::Word(w) => {
                     return self.unsupported(token.offset, w, "a pigment");
@@ -103,10 +103,7 @@ impl Parser<'_> {
     fn starts_color(&self) -> bool {
         match &self.peek().kind {
             TokenKind::Word(w) => {
-                matches!(
-                    w.as_str(),
-                    "rgb" | "rgbf" | "rgbt" | "rgbft" | "color" | "colour"
-                ) || matches!(self.symbols.get(w), Some(Value::Vector(_)))
+                is_color_keyword(w) || matches!(self.symbols.get(w), Some(Value::Vector(_)))
             }
             TokenKind::Symbol('<' | '(' | '-') | TokenKind::Number(_) => true,
             _ => false,
@@ -123,8 +120,8 @@ impl Parser<'_> {
         let mut roughness_warning = None;
         self.block_body("a finish", |p, offset, word| {
             match word {
-                "ambient" => f.ambient = rgb_of(&p.color()?),
-                "emission" => f.emission = rgb_of(&p.color()?),
+                "ambient" => f.ambient = rgb_of(&p.color(ColorTerms::Rgb)?),
+                "emission" => f.emission = rgb_of(&p.color(ColorTerms::Rgb)?),
                 "diffuse" => {
                     if p.at_word("albedo") {
                         return p.unsupported(p.offset(), "albedo", "a finish");
@@ -151,7 +148,9 @@ impl Parser<'_> {
                 "roughness" => {
                     let r = p.float()?;
                     if r == 0.0 {
+                        // POV-Ray stores 1/roughness and keeps 0 for 0: the highlight is flat.
                         roughness_warning = Some(offset);
+                        f.roughness = f32::INFINITY;
                     } else if r < 0.0 {
                         return p.error_at(offset, "roughness must be positive");
                     } else {
@@ -161,7 +160,7 @@ impl Parser<'_> {
                 "metallic" => f.metallic = p.optional_float()?.unwrap_or(1.0) as f32,
                 "conserve_energy" => f.conserve_energy = p.flag()?,
                 "reflection_exponent" => {
-                    f.reflection.exponent = positive(p, offset, "reflection_exponent")?
+                    f.reflection.exponent = p.positive_float("reflection_exponent")? as f32
                 }
                 "reflection" => f.reflection = p.reflection(f.reflection.clone())?,
                 _ => return Ok(false),
@@ -171,7 +170,7 @@ impl Parser<'_> {
         if let Some(offset) = roughness_warning {
             self.warn_at(
                 offset,
-                "roughness 0 is refused by POV-Ray, which keeps the previous value; so does prism",
+                "zero roughness used: the Blinn exponent is 0, so the specular highlight is flat (as in POV-Ray)",
             );
         }
         Ok(f)
@@ -181,7 +180,7 @@ impl Parser<'_> {
     fn reflection(&mut self, base: Reflection) -> Parsed<Reflection> {
         let mut r = base;
         if !self.at_symbol('{') {
-            let c = rgb_of(&self.color()?);
+            let c = rgb_of(&self.color(ColorTerms::Rgb)?);
             r.min = c;
             r.max = c;
             r.falloff = 1.0;
@@ -190,20 +189,24 @@ impl Parser<'_> {
         }
         self.advance();
         self.enter()?;
-        let first = rgb_of(&self.color()?);
+        let first = rgb_of(&self.color(ColorTerms::Rgb)?);
+        let mut fresnel_in_block = false;
         let mut second = None;
         self.optional_comma();
         if self.starts_color() {
-            second = Some(rgb_of(&self.color()?));
+            second = Some(rgb_of(&self.color(ColorTerms::Rgb)?));
         }
         loop {
             let token = self.advance();
             match &token.kind {
                 TokenKind::Symbol('}') => break,
                 TokenKind::Word(w) => match w.as_str() {
-                    "fresnel" => r.fresnel = self.flag()?,
-                    "falloff" => r.falloff = positive(self, token.offset, "falloff")?,
-                    "exponent" => r.exponent = positive(self, token.offset, "exponent")?,
+                    "fresnel" => {
+                        r.fresnel = self.flag()?;
+                        fresnel_in_block = r.fresnel;
+                    }
+                    "falloff" => r.falloff = self.positive_float("falloff")? as f32,
+                    "exponent" => r.exponent = self.positive_float("exponent")? as f32,
                     "metallic" => r.metallic = self.optional_float()?.unwrap_or(1.0) as f32,
                     other => return self.unsupported(token.offset, other, "a reflection block"),
                 },
@@ -218,7 +221,8 @@ impl Parser<'_> {
                 r.min = first;
                 r.max = max;
             }
-            None if r.fresnel => {
+            // Only a `fresnel` in this very block clears the minimum (a declared finish's does not).
+            None if fresnel_in_block => {
                 r.min = Rgb::BLACK;
                 r.max = first;
             }
@@ -258,7 +262,7 @@ impl Parser<'_> {
                         return p.error_at(offset, "fade_power must not be negative");
                     }
                 }
-                "fade_color" | "fade_colour" => i.fade_color = p.color()?,
+                "fade_color" | "fade_colour" => i.fade_color = p.color(ColorTerms::Rgb)?,
                 "dispersion" => {
                     i.dispersion = p.float()?;
                     if !(i.dispersion > 0.0) {
@@ -267,8 +271,8 @@ impl Parser<'_> {
                 }
                 "dispersion_samples" => {
                     i.dispersion_samples = p.float()?;
-                    if !(i.dispersion_samples >= 2.0) {
-                        return p.error_at(offset, "dispersion_samples must be at least 2");
+                    if !(2.0..=100.0).contains(&i.dispersion_samples) {
+                        return p.error_at(offset, "dispersion_samples must lie in [2, 100]");
                     }
                 }
                 _ => return Ok(false),
@@ -299,16 +303,6 @@ impl Parser<'_> {
             Ok(true)
         })?;
         Ok(t)
-    }
-}
-
-/// A positive float for a keyword.
-fn positive(p: &mut Parser<'_>, offset: usize, name: &str) -> Parsed<f32> {
-    let v = p.float()?;
-    if v > 0.0 {
-        Ok(v as f32)
-    } else {
-        p.error_at(offset, format!("{name} must be positive"))
     }
 }
 

@@ -1,4 +1,4 @@
-//! `translate`, `rotate`, `scale` and `matrix` with POV-Ray's definitions (`source/base/mathutil.cpp`,
+//! `translate`, `rotate`, `scale` and `matrix` with POV-Ray's definitions (`source/backend/math/matrices.cpp`,
 //! `Compute_Rotation_Transform`, `Compute_Scaling_Transform`): `rotate <a, b, c>` turns about x by `a`
 //! degrees, then y by `b`, then z by `c`, with the usual rotation matrices (which look clockwise in
 //! POV-Ray's left-handed frame); `matrix` lists the 4×3 row-vector matrix row by row; a zero scale

@@ -125,7 +125,8 @@ pub struct InteriorSpec {
     pub ior: f64,
     /// `fade_distance` (0: no fading).
     pub fade_distance: f64,
-    /// `fade_power` (default 0, which halves transmitted light when `fade_distance` is set).
+    /// `fade_power` (default 0, which halves light transmitted to camera rays when `fade_distance` is set;
+    /// shadow rays fade only with a positive power).
     pub fade_power: f64,
     /// `fade_color`.
     pub fade_color: Vector,
@@ -248,7 +249,7 @@ pub struct LightSpec {
     pub shadowless: bool,
     /// `parallel`.
     pub parallel: bool,
-    /// `point_at` (default the origin).
+    /// `point_at` (POV-Ray's default `<0, 0, 1>`).
     pub point_at: DVec3,
     /// Byte offset of the block, for diagnostics.
     pub offset: usize,
