@@ -29,6 +29,7 @@ pub struct FirstHit {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PixelSums {
     radiance: [f64; 3],
+    radiance_squared: [f64; 3],
     albedo: [f64; 3],
     normal: [f64; 3],
     depth: f64,
@@ -45,6 +46,9 @@ impl PixelSums {
         self.radiance[0] += f64::from(r.r);
         self.radiance[1] += f64::from(r.g);
         self.radiance[2] += f64::from(r.b);
+        self.radiance_squared[0] += f64::from(r.r) * f64::from(r.r);
+        self.radiance_squared[1] += f64::from(r.g) * f64::from(r.g);
+        self.radiance_squared[2] += f64::from(r.b) * f64::from(r.b);
         if let Some(hit) = sample.first_hit {
             self.hits += 1;
             self.albedo[0] += f64::from(hit.albedo.r);
@@ -61,6 +65,22 @@ impl PixelSums {
     #[must_use]
     pub fn sample_count(&self) -> u32 {
         self.samples
+    }
+
+    /// Per channel, the unbiased estimate of the variance of the pixel's mean radiance,
+    /// `(Σx² − n·x̄²) / (n(n − 1))`; 0 with fewer than two samples.
+    #[must_use]
+    pub fn variance_of_mean(&self) -> [f64; 3] {
+        if self.samples < 2 {
+            return [0.0; 3];
+        }
+        let n = f64::from(self.samples);
+        let mut variance = [0.0; 3];
+        for (c, v) in variance.iter_mut().enumerate() {
+            let mean = self.radiance[c] / n;
+            *v = ((self.radiance_squared[c] - n * mean * mean) / (n * (n - 1.0))).max(0.0);
+        }
+        variance
     }
 }
 
@@ -85,6 +105,9 @@ pub struct FrameBuffer {
     pub normal: [Vec<f32>; 3],
     /// Mean camera distance over the samples that hit (zero where nothing was hit).
     pub depth: Vec<f32>,
+    /// Per channel, the estimated variance of each pixel's mean radiance (from the per-pixel samples; with a
+    /// wide reconstruction filter it describes the box-filtered estimate).
+    pub variance: [Vec<f32>; 3],
     /// Samples accumulated per pixel (zero for pixels an interrupted render never reached).
     pub sample_counts: Vec<u32>,
 }
@@ -104,6 +127,7 @@ impl FrameBuffer {
             albedo: [vec![0.0; count], vec![0.0; count], vec![0.0; count]],
             normal: [vec![0.0; count], vec![0.0; count], vec![0.0; count]],
             depth: vec![0.0; count],
+            variance: [vec![0.0; count], vec![0.0; count], vec![0.0; count]],
             sample_counts: vec![0; count],
         };
         for (i, pixel) in sums.iter().enumerate().take(count) {
@@ -116,6 +140,9 @@ impl FrameBuffer {
             fb.green[i] = (pixel.radiance[1] * inverse) as f32;
             fb.blue[i] = (pixel.radiance[2] * inverse) as f32;
             fb.alpha[i] = (f64::from(pixel.hits) * inverse) as f32;
+            for (c, v) in pixel.variance_of_mean().iter().enumerate() {
+                fb.variance[c][i] = *v as f32;
+            }
             if pixel.hits > 0 {
                 let inverse_hits = 1.0 / f64::from(pixel.hits);
                 for c in 0..3 {
@@ -184,6 +211,23 @@ mod tests {
         assert_eq!(fb.normal[1][1], 1.0);
         assert_eq!(fb.depth[1], 2.0);
         assert_eq!(fb.alpha[1], 1.0);
+    }
+
+    #[test]
+    fn variance_of_the_mean_is_unbiased() {
+        let mut pixel = PixelSums::default();
+        for value in [1.0f32, 2.0, 3.0, 4.0] {
+            pixel.add(&FilmSample {
+                radiance: Rgb::new(value, 5.0, 0.0),
+                first_hit: None,
+            });
+        }
+        // Sample variance of 1..4 is 5/3; of the mean, 5/12. Constant channels have none.
+        let v = pixel.variance_of_mean();
+        assert!((v[0] - 5.0 / 12.0).abs() < 1e-12);
+        assert_eq!((v[1], v[2]), (0.0, 0.0));
+        let fb = FrameBuffer::resolve(1, 1, &[pixel]);
+        assert!((fb.variance[0][0] - 5.0 / 12.0).abs() < 1e-7);
     }
 
     #[test]

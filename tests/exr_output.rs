@@ -21,6 +21,7 @@ fn framebuffer(values: &[f32]) -> FrameBuffer {
         albedo: [vec![0.1; n], vec![0.2; n], vec![0.3; n]],
         normal: [vec![0.0; n], vec![1.0; n], vec![0.0; n]],
         depth: vec![7.5; n],
+        variance: [vec![0.01; n], vec![0.02; n], vec![0.03; n]],
         sample_counts: vec![4; n],
     }
 }
@@ -94,7 +95,20 @@ fn float_round_trip_keeps_values_channels_and_attributes() {
         .map(|c| c.name.to_string())
         .collect();
     for expected in [
-        "A", "B", "G", "R", "albedo.B", "albedo.G", "albedo.R", "N.X", "N.Y", "N.Z", "depth.Z",
+        "A",
+        "B",
+        "G",
+        "R",
+        "albedo.B",
+        "albedo.G",
+        "albedo.R",
+        "N.X",
+        "N.Y",
+        "N.Z",
+        "depth.Z",
+        "variance.R",
+        "variance.G",
+        "variance.B",
     ] {
         assert!(
             names.contains(&expected.to_owned()),

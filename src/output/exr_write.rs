@@ -1,4 +1,5 @@
-//! Linear OpenEXR output: `R G B A` radiance plus `albedo.R/G/B`, `N.X/Y/Z` and `depth.Z` AOVs in one part,
+//! Linear OpenEXR output: `R G B A` radiance plus `albedo.R/G/B`, `N.X/Y/Z`, `depth.Z` and `variance.R/G/B`
+//! (variance of each pixel's mean) AOVs in one part,
 //! scanline ZIP compression, float32 or half, with header attributes recording what produced the image.
 
 use std::io;
@@ -124,6 +125,9 @@ pub fn write_exr(
         samples("N.Y", &fb.normal[1]),
         samples("N.Z", &fb.normal[2]),
         samples("depth.Z", &fb.depth),
+        samples("variance.R", &fb.variance[0]),
+        samples("variance.G", &fb.variance[1]),
+        samples("variance.B", &fb.variance[2]),
     ]));
     let text = |s: &str| AttributeValue::Text(Text::from(s));
     let other = [
