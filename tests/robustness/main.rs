@@ -1,0 +1,6 @@
+//! The robustness suite: numerically hard cases (see docs/robustness.md for each case, the technique that
+//! handles it and the test here that guards it), one module per concern.
+
+mod scale;
+mod self_intersection;
+mod support;
