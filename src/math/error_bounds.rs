@@ -1,7 +1,7 @@
 //! Floating-point error bounds (Higham's γₙ) and the error-bounded ray-origin offset of pbrt-v4
 //! (Pharr, Jakob, Humphreys, *Physically Based Rendering*, 4th ed., §6.8).
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 /// Unit roundoff of `f32`: half the distance from 1 to the next float.
 pub const MACHINE_EPSILON: f32 = f32::EPSILON * 0.5;
@@ -62,6 +62,25 @@ pub fn next_float_up(value: f32) -> f32 {
 #[must_use]
 pub fn rounding_error(point: Vec3) -> Vec3 {
     gamma(3) * point.abs()
+}
+
+/// Relative bound on the double-precision work behind a hit point (mapping the ray into object space,
+/// solving, re-projecting, mapping back) and behind the next intersection test of a ray leaving it: a few
+/// hundred f64 roundings, `2⁻⁴⁴`, far below one `f32` ulp of the terms involved.
+pub const F64_WORK: f64 = 1.0 / (1u64 << 44) as f64;
+
+/// The error bound of a hit point computed in double precision from terms whose magnitudes sum to
+/// `magnitude` per component, then rounded to `f32`: the rounding (γ₃|p|) plus [`F64_WORK`] of the terms.
+///
+/// The second part matters where the point is small beside the terms that produced it — the top of a ground
+/// sphere of radius 10⁶ centred at −10⁶, whose hit points lie near y = 0 while `center + r·n` and the next
+/// test's `origin − center` carry absolute f64 errors of 10⁻¹⁰: γ₃|p| alone is then smaller than the error,
+/// and offset rays start on the wrong side (pbrt-v4 carries the same terms through its transforms' error
+/// bounds, §6.8.6).
+#[inline]
+#[must_use]
+pub fn f64_point_error(point: Vec3, magnitude: DVec3) -> Vec3 {
+    rounding_error(point) + (magnitude * F64_WORK).as_vec3()
 }
 
 #[cfg(test)]

@@ -8,7 +8,6 @@
 
 use glam::{DAffine3, DMat3, DVec3, Vec3};
 
-use crate::math::error_bounds::rounding_error;
 use crate::math::{Bounds3, Ray, Transform};
 
 /// Which part of an axial shape a candidate hit lies on (stored in `Candidate::payload[0]`).
@@ -17,12 +16,6 @@ pub(super) const SIDE: f32 = 0.0;
 pub(super) const BASE_CAP: f32 = 1.0;
 /// The end cap at canonical `z = height`.
 pub(super) const TOP_CAP: f32 = 2.0;
-
-/// Relative bound on the double-precision work between the ray and the world hit point (mapping the ray to
-/// canonical space, solving, re-projecting, mapping back): a few hundred f64 roundings, far below one `f32` ulp,
-/// but it keeps the bound non-zero on components where the world point is near 0 while the terms that produced
-/// it are not.
-const F64_WORK: f64 = 1.0 / (1u64 << 44) as f64;
 
 /// The world-from-canonical transform for a shape whose canonical origin is `origin` and whose axis is the unit
 /// vector `axis`, both in object space, under the object's `transform`.
@@ -54,20 +47,10 @@ pub(super) fn local_ray(transform: &Transform, ray: &Ray) -> (DVec3, DVec3) {
 }
 
 /// The world point of a canonical point that lies on the surface, rounded to `f32`, and a per-component bound
-/// on its error: the rounding to `f32` (γ₃|p|) plus the double-precision work, relative to the magnitudes of
-/// the terms of `M·local + t`.
+/// on its error (see [`super::world_point_and_error`]).
 #[inline]
 pub(super) fn world_point(transform: &Transform, local: DVec3) -> (Vec3, Vec3) {
-    let map = &transform.world_from_object;
-    let world = map.transform_point3(local);
-    let m = map.matrix3;
-    let magnitude = m.x_axis.abs() * local.x.abs()
-        + m.y_axis.abs() * local.y.abs()
-        + m.z_axis.abs() * local.z.abs()
-        + map.translation.abs();
-    let point = world.as_vec3();
-    let error = rounding_error(point) + (magnitude * F64_WORK).as_vec3();
-    (point, error)
+    super::world_point_and_error(transform, local, local.abs())
 }
 
 /// A canonical-space normal as a unit world-space normal.

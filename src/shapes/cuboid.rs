@@ -3,7 +3,6 @@
 use glam::{DVec3, Vec3};
 
 use super::{Candidate, SurfaceHit};
-use crate::math::error_bounds::rounding_error;
 use crate::math::{Bounds3, Ray, Transform};
 
 /// The box `[min, max]` in object space, mapped to world space by `transform`.
@@ -123,7 +122,7 @@ impl Cuboid {
         };
         let mut object_normal = DVec3::ZERO;
         object_normal[axis] = if max_side { 1.0 } else { -1.0 };
-        let point = self.transform.point_to_world(local).as_vec3();
+        let (point, point_error) = super::world_point_and_error(&self.transform, local, local.abs());
         let normal = self
             .transform
             .normal_to_world(object_normal)
@@ -132,7 +131,7 @@ impl Cuboid {
         SurfaceHit {
             t: candidate.t,
             point,
-            point_error: rounding_error(point),
+            point_error,
             geometric_normal: normal,
             shading_normal: normal,
         }

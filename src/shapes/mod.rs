@@ -15,9 +15,10 @@ pub mod plane;
 pub mod sphere;
 pub mod triangle;
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
-use crate::math::{Bounds3, Ray};
+use crate::math::error_bounds::f64_point_error;
+use crate::math::{Bounds3, Ray, Transform};
 
 pub use cone::Cone;
 pub use cuboid::Cuboid;
@@ -129,4 +130,23 @@ impl Shape {
             Self::Cone(_) => "cone",
         }
     }
+}
+
+/// The world point of an object-space point computed in double precision, rounded to `f32`, and a
+/// per-component bound on its error: the rounding to `f32` plus the double-precision work, relative to the
+/// magnitudes of the terms of `M·local + t` (`local_magnitude` bounds the terms that produced `local`).
+#[inline]
+pub(crate) fn world_point_and_error(
+    transform: &Transform,
+    local: DVec3,
+    local_magnitude: DVec3,
+) -> (Vec3, Vec3) {
+    let map = &transform.world_from_object;
+    let m = map.matrix3;
+    let magnitude = m.x_axis.abs() * local_magnitude.x
+        + m.y_axis.abs() * local_magnitude.y
+        + m.z_axis.abs() * local_magnitude.z
+        + map.translation.abs();
+    let point = map.transform_point3(local).as_vec3();
+    (point, f64_point_error(point, magnitude))
 }

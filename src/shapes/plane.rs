@@ -3,7 +3,7 @@
 use glam::DVec3;
 
 use super::{Candidate, SurfaceHit};
-use crate::math::error_bounds::rounding_error;
+use crate::math::error_bounds::f64_point_error;
 use crate::math::{Ray, Transform};
 
 /// The plane `{p : p·normal = offset}`, with `normal` the outward side.
@@ -58,14 +58,18 @@ impl Plane {
     /// Surface geometry; the point is projected back onto the plane.
     #[must_use]
     pub fn surface(&self, ray: &Ray, candidate: &Candidate) -> SurfaceHit {
-        let mut point = ray.origin.as_dvec3() + candidate.t_precise * ray.direction.as_dvec3();
+        let origin = ray.origin.as_dvec3();
+        let travelled = candidate.t_precise * ray.direction.as_dvec3();
+        let mut point = origin + travelled;
         point -= self.normal * (point.dot(self.normal) - self.offset);
         let point_f32 = point.as_vec3();
         let normal = self.normal.as_vec3();
+        // Terms of the f64 work: the origin, the path along the ray and the plane's own offset.
+        let magnitude = origin.abs() + travelled.abs() + (self.normal * self.offset).abs();
         SurfaceHit {
             t: candidate.t,
             point: point_f32,
-            point_error: rounding_error(point_f32),
+            point_error: f64_point_error(point_f32, magnitude),
             geometric_normal: normal,
             shading_normal: normal,
         }

@@ -3,7 +3,7 @@
 use glam::{DVec3, Vec3};
 
 use super::{Candidate, SurfaceHit};
-use crate::math::error_bounds::rounding_error;
+use crate::math::error_bounds::f64_point_error;
 use crate::math::{Bounds3, Ray, Transform};
 
 /// A sphere of `radius` about `center`, optionally mapped by a general affine transform (then `center` and
@@ -132,20 +132,33 @@ impl Sphere {
             DVec3::Z
         };
         let local = object_normal * self.radius;
-        let (point, normal) = match &self.transform {
-            None => (self.center + local, object_normal.as_vec3()),
-            Some(t) => (
-                t.point_to_world(self.center + local),
-                t.normal_to_world(object_normal)
+        // The error bound covers the f64 sum `center + r·n` (and the next test's `origin − center`), not only
+        // the rounding to f32: at the top of a ground sphere of radius 10⁶ the point is near 0 while the
+        // terms are 10⁶.
+        let magnitude = self.center.abs() + local.abs();
+        let (point, point_error, normal) = match &self.transform {
+            None => {
+                let point = (self.center + local).as_vec3();
+                (
+                    point,
+                    f64_point_error(point, magnitude),
+                    object_normal.as_vec3(),
+                )
+            }
+            Some(t) => {
+                let (point, error) =
+                    super::world_point_and_error(t, self.center + local, magnitude);
+                let normal = t
+                    .normal_to_world(object_normal)
                     .as_vec3()
-                    .normalize_or(Vec3::Z),
-            ),
+                    .normalize_or(Vec3::Z);
+                (point, error, normal)
+            }
         };
-        let point = point.as_vec3();
         SurfaceHit {
             t: candidate.t,
             point,
-            point_error: rounding_error(point),
+            point_error,
             geometric_normal: normal,
             shading_normal: normal,
         }

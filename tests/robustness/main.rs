@@ -2,5 +2,6 @@
 //! handles it and the test here that guards it), one module per concern.
 
 mod scale;
-mod self_intersection;
 mod support;
+mod self_intersection;
+mod spheres;
