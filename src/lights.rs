@@ -152,6 +152,15 @@ impl Light {
         }
     }
 
+    /// Where the light is, for lights at a point (shadow rays end exactly there).
+    #[must_use]
+    pub fn position(&self) -> Option<Vec3> {
+        match self {
+            Self::Point(light) => Some(light.position),
+            Self::Directional(_) => None,
+        }
+    }
+
     /// Whether shadow rays are traced toward it (a shadowless light also gives no highlights).
     #[must_use]
     pub fn casts_shadows(&self) -> bool {

@@ -409,16 +409,21 @@ impl RayTree {
         let mut transmittance = R::splat(1.0);
         let mut blocker = String::new();
         if sample.casts_shadows {
-            let shadow = Ray::spawn(
+            // Toward a point light the segment is measured from the offset origin and ends just short of
+            // the light (`Ray::spawn_to`), so a surface the light lies on does not shadow it.
+            let (point, error, normal) = (
                 frame.surface.point,
                 frame.surface.point_error,
                 frame.geometric_normal,
-                sample.wi,
             );
+            let (shadow, distance) = match light.position() {
+                Some(position) => Ray::spawn_to(point, error, normal, position),
+                None => (Ray::spawn(point, error, normal, sample.wi), sample.distance),
+            };
             transmittance = self.shadow_transmittance::<R>(
                 scene,
                 shadow,
-                sample.distance,
+                distance,
                 wavelengths,
                 &mut blocker,
                 T::ENABLED,

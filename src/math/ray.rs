@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 
-use super::error_bounds::offset_ray_origin;
+use super::error_bounds::{gamma, offset_ray_origin};
 
 /// A half-line `origin + t · direction`, `t ≥ 0`. Directions of camera and secondary rays are unit length.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -36,6 +36,29 @@ impl Ray {
         Self::new(
             offset_ray_origin(point, point_error, normal, direction),
             direction,
+        )
+    }
+
+    /// A ray leaving a surface point toward the exactly known point `target` (a point light), and the
+    /// parameter where it must stop (pbrt-v4's `SpawnRayTo`): the origin is offset as by [`Ray::spawn`], the
+    /// direction and length are measured from the offset origin — not from the surface point, which would
+    /// carry the segment past the target by the offset — and the length is shortened by its own rounding
+    /// error. A surface through the target (a point light lying on a plane) is then found at `t` within
+    /// `(γ₃ + γ₅κ)·t` of the length, where γ₃ bounds the computed length, γ₅ the unit direction and
+    /// κ = Σ|dᵢnᵢ|/|d·n| ≥ 1 the conditioning of the crossing; γ₁₆ covers κ up to 2.6 (crossings more than
+    /// ~22° off grazing), so such a surface does not shadow the segment that ends on it.
+    #[inline]
+    #[must_use]
+    pub fn spawn_to(point: Vec3, point_error: Vec3, normal: Vec3, target: Vec3) -> (Self, f32) {
+        let origin = offset_ray_origin(point, point_error, normal, target - point);
+        let to_target = target - origin;
+        let length = to_target.length();
+        if !(length > 0.0) || !length.is_finite() {
+            return (Self::new(origin, normal), 0.0);
+        }
+        (
+            Self::new(origin, to_target / length),
+            length * (1.0 - gamma(16)),
         )
     }
 }

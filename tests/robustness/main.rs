@@ -5,3 +5,4 @@ mod scale;
 mod support;
 mod self_intersection;
 mod spheres;
+mod values;
