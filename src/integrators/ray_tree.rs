@@ -10,6 +10,12 @@
 //! Depth counts surface interactions along a branch: the primary hit is depth 1, and `max_depth = N` allows
 //! N (POV-Ray's `max_trace_level`). A ray passing straight through an index-matched surface does not use up
 //! depth.
+//!
+//! Each branch carries the stack of objects it is inside ([`Media`]), so an interface refracts with the
+//! ratio of the indices on its two sides (glass in water is a water–glass interface) and absorption is
+//! charged to the medium a segment really crosses. A hit that leaves an object the stack does not hold
+//! (a camera inside glass) shows the segment ran inside it; surfaces that coincide with the hit within their
+//! error bounds (two boxes sharing a face) are crossed together as one interface.
 
 use glam::Vec3;
 
@@ -18,8 +24,9 @@ use crate::film::{FilmSample, FirstHit};
 use crate::lights::Light;
 use crate::materials::classic::{ShadingFrame, povray_greyscale};
 use crate::materials::fresnel::{fresnel_conductor, fresnel_dielectric, reflect, refract};
-use crate::materials::{ConductorFresnel, Interior, Material, SurfaceColor};
+use crate::materials::{ConductorFresnel, Material, SurfaceColor};
 use crate::math::Ray;
+use crate::math::error_bounds::next_float_up;
 use crate::radiance::{Radiance, Rgb};
 use crate::scene::Scene;
 use crate::shapes::SurfaceHit;
@@ -42,8 +49,8 @@ struct Branch {
     depth: u32,
     /// Product of the scalar weights from the root, compared with the cutoff.
     weight: f32,
-    /// The object whose interior the ray travels through.
-    inside: Option<u32>,
+    /// The objects whose interiors the ray travels through, innermost last.
+    media: Media,
     parent: Option<usize>,
     /// Factor of this ray's radiance in its parent's sum (for the recorded tree only).
     coefficient: Rgb,
@@ -56,10 +63,88 @@ struct Spawn {
     kind: NodeKind,
     /// The child's branch weight (compared with the cutoff).
     weight: f32,
-    /// The object whose interior the child travels through.
-    inside: Option<u32>,
+    /// The objects whose interiors the child travels through.
+    media: Media,
     /// Factor of the child's radiance in the parent's sum (recorded trees only).
     coefficient: Rgb,
+}
+
+/// The objects a ray is inside, innermost last: a fixed stack, so branches copy it without allocating
+/// (deeper nesting than this forgets the innermost objects beyond it).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+struct Media {
+    objects: [u32; 8],
+    len: u8,
+}
+
+impl Media {
+    fn innermost(&self) -> Option<u32> {
+        self.len.checked_sub(1).map(|i| self.objects[i as usize])
+    }
+
+    fn contains(&self, object: u32) -> bool {
+        self.objects[..self.len as usize].contains(&object)
+    }
+
+    fn with(mut self, object: u32) -> Self {
+        if !self.contains(object) && (self.len as usize) < self.objects.len() {
+            self.objects[self.len as usize] = object;
+            self.len += 1;
+        }
+        self
+    }
+
+    fn without(mut self, object: u32) -> Self {
+        if let Some(i) = self.objects[..self.len as usize]
+            .iter()
+            .position(|&o| o == object)
+        {
+            self.objects.copy_within(i + 1..self.len as usize, i);
+            self.len -= 1;
+        }
+        self
+    }
+
+    /// The media on both sides of a hit that crosses the surfaces of `crossings` (object, whether the ray
+    /// leaves it) at one point: before (a left object the stack does not hold is added, since the segment
+    /// ran inside it) and after.
+    fn across(self, crossings: &[(u32, bool)]) -> (Self, Self) {
+        let mut before = self;
+        for &(object, leaving) in crossings {
+            if leaving {
+                before = before.with(object);
+            }
+        }
+        let mut after = before;
+        for &(object, leaving) in crossings {
+            after = if leaving {
+                after.without(object)
+            } else {
+                after.with(object)
+            };
+        }
+        (before, after)
+    }
+}
+
+/// Index of refraction of an object's interior as the ray tree refracts with it (1 for materials that never
+/// transmit).
+fn interior_ior(scene: &Scene, object: Option<u32>) -> f32 {
+    let Some(object) = object else { return 1.0 };
+    match &scene.materials[scene.objects[object as usize].material as usize] {
+        Material::Dielectric(d) => d.interior.ior,
+        Material::Classic(c) => c.interior.ior,
+        _ => 1.0,
+    }
+}
+
+/// Whether a material spawns transmitted rays (and so bounds a medium).
+fn transmits(material: &Material) -> bool {
+    match material {
+        Material::Dielectric(_) => true,
+        Material::Classic(c) => c.pigment.may_be_transparent(),
+        _ => false,
+    }
 }
 
 /// The local frame at a hit, oriented toward the viewer.
@@ -71,21 +156,16 @@ struct HitFrame {
     shading_normal: Vec3,
     /// Whether the ray arrived from the back of the surface (leaving the object).
     exiting: bool,
-    object: u32,
+    /// Media on the incident side (reflected children) and beyond the surface (transmitted children).
+    media_before: Media,
+    media_after: Media,
+    /// Index beyond the surface over the index on the incident side, `η₂/η₁`.
+    relative_ior: f32,
 }
 
 impl HitFrame {
-    /// Whether the ray arrived from the object's inside, so a transmitted child leaves it.
-    fn inside_after_transmission(&self) -> Option<u32> {
-        if self.exiting {
-            None
-        } else {
-            Some(self.object)
-        }
-    }
-
     /// The mirror-reflected child, leaving on the viewer's side and staying in the current medium.
-    fn reflected(&self, ray: &Ray, branch: &Branch, weight: f32, coefficient: Rgb) -> Spawn {
+    fn reflected(&self, ray: &Ray, weight: f32, coefficient: Rgb) -> Spawn {
         let mut direction = reflect(ray.direction, self.shading_normal);
         // A shading normal can send the mirror direction below the geometric surface: reflect it back.
         if direction.dot(self.geometric_normal) < 0.0 {
@@ -101,7 +181,7 @@ impl HitFrame {
             ),
             kind: NodeKind::Reflected,
             weight,
-            inside: branch.inside,
+            media: self.media_before,
             coefficient,
         }
     }
@@ -134,7 +214,7 @@ impl HitFrame {
             ),
             kind,
             weight,
-            inside: self.inside_after_transmission(),
+            media: self.media_after,
             coefficient,
         })
     }
@@ -153,7 +233,7 @@ impl RayTree {
             kind: NodeKind::Primary,
             depth: 0,
             weight: 1.0,
-            inside: None,
+            media: Media::default(),
             parent: None,
             coefficient: Rgb::WHITE,
         };
@@ -182,7 +262,7 @@ impl RayTree {
             ray,
             kind,
             weight,
-            inside,
+            media,
             coefficient,
         } = spawn;
         // `parent.depth` is the level of the parent's hit; the child's own hit adds one unless it is a
@@ -191,7 +271,7 @@ impl RayTree {
             kind,
             depth: parent.depth,
             weight,
-            inside,
+            media,
             parent: Some(node),
             coefficient,
         };
@@ -246,12 +326,29 @@ impl RayTree {
         } else {
             surface.shading_normal
         };
+        let mut surface = surface;
+        let mut crossings = [(object_index, exiting), (u32::MAX, false)];
+        let mut crossing_count = 1;
+        if transmits(material)
+            && let Some((partner, partner_exiting, error)) =
+                coincident_surface(scene, ray, &candidate, &surface, object_index)
+        {
+            crossings[1] = (partner, partner_exiting);
+            crossing_count = 2;
+            // Children leave both surfaces: offset them by the error of either hit point.
+            surface.point_error = error;
+        }
+        let (media_before, media_after) = branch.media.across(&crossings[..crossing_count]);
+        let relative_ior = interior_ior(scene, media_after.innermost())
+            / interior_ior(scene, media_before.innermost());
         let frame = HitFrame {
             surface,
             geometric_normal,
             shading_normal,
             exiting,
-            object: object_index,
+            media_before,
+            media_after,
+            relative_ior,
         };
         if T::ENABLED {
             let name = format!(
@@ -341,11 +438,11 @@ impl RayTree {
                     });
                 }
                 let weight = branch.weight * reflectance.max_value();
-                let spawn = frame.reflected(ray, &branch, weight, reflectance);
+                let spawn = frame.reflected(ray, weight, reflectance);
                 let child = self.child::<R, T>(scene, &branch, node, spawn, wavelengths, recorder);
                 R::from_rgb(reflectance, wavelengths) * child
             }
-            Material::Dielectric(dielectric) => {
+            Material::Dielectric(_) => {
                 if branch.kind == NodeKind::Primary {
                     *first_hit = Some(FirstHit {
                         albedo: Rgb::WHITE,
@@ -359,7 +456,6 @@ impl RayTree {
                     &branch,
                     node,
                     &frame,
-                    &dielectric.interior,
                     wavelengths,
                     recorder,
                 )
@@ -367,8 +463,9 @@ impl RayTree {
         };
         // Physical media attenuate everything that reaches the ray through them (Beer–Lambert along the
         // segment); classic interiors fade as POV-Ray does, inside `shade_classic`.
-        let radiance = match branch
-            .inside
+        let radiance = match frame
+            .media_before
+            .innermost()
             .map(|o| &scene.materials[scene.objects[o as usize].material as usize])
         {
             Some(Material::Dielectric(d)) if d.interior.attenuates() => {
@@ -435,7 +532,7 @@ impl RayTree {
                 kind: NodeKind::Shadow,
                 depth: 0,
                 weight: 0.0,
-                inside: None,
+                media: Media::default(),
                 parent: Some(node),
                 coefficient: Rgb::WHITE,
             };
@@ -499,22 +596,32 @@ impl RayTree {
             let surface = scene.aggregate.shapes[primitive as usize].surface(&ray, &candidate);
             let object_index = scene.primitive_objects[primitive as usize];
             let object = &scene.objects[object_index as usize];
-            let Material::Classic(classic) = &scene.materials[object.material as usize] else {
-                if describe {
-                    *blocker = format!("blocked by {}", object.name);
+            let interior = match &scene.materials[object.material as usize] {
+                Material::Classic(classic) => {
+                    let color = classic
+                        .pigment
+                        .evaluate(object.texture_point(surface.point));
+                    if color.filter + color.transmit < self.cutoff {
+                        if describe {
+                            *blocker = format!("blocked by {}", object.name);
+                        }
+                        return R::default();
+                    }
+                    transmittance *= R::from_rgb(color.transmitted(), wavelengths);
+                    &classic.interior
                 }
-                return R::default();
+                // An index-matched dielectric neither deflects nor reflects: light passes straight through
+                // it, absorbed only inside (`Material::may_transmit_shadows`).
+                Material::Dielectric(dielectric) if dielectric.interior.ior == 1.0 => {
+                    &dielectric.interior
+                }
+                _ => {
+                    if describe {
+                        *blocker = format!("blocked by {}", object.name);
+                    }
+                    return R::default();
+                }
             };
-            let color = classic
-                .pigment
-                .evaluate(object.texture_point(surface.point));
-            if color.filter + color.transmit < self.cutoff {
-                if describe {
-                    *blocker = format!("blocked by {}", object.name);
-                }
-                return R::default();
-            }
-            transmittance *= R::from_rgb(color.transmitted(), wavelengths);
             let exiting = ray.direction.dot(surface.geometric_normal) > 0.0;
             travelled += surface.t;
             if exiting {
@@ -523,10 +630,8 @@ impl RayTree {
                     let (_, entered) = inside[position];
                     inside_count -= 1;
                     inside[position] = inside[inside_count];
-                    if classic.interior.attenuates_shadows() {
-                        transmittance *= classic
-                            .interior
-                            .transmittance::<R>(travelled - entered, wavelengths);
+                    if interior.attenuates_shadows() {
+                        transmittance *= interior.transmittance::<R>(travelled - entered, wavelengths);
                     }
                 }
             } else if inside_count < inside.len() {
@@ -601,12 +706,8 @@ impl RayTree {
 
         let interior = &material.interior;
         let cos_incidence = (-ray.direction.dot(frame.shading_normal)).clamp(0.0, 1.0);
-        // Relative index beyond the surface over the index here (η₂/η₁).
-        let relative_ior = if frame.exiting {
-            1.0 / interior.ior
-        } else {
-            interior.ior
-        };
+        // Relative index beyond the surface over the index here (η₂/η₁), from the media on both sides.
+        let relative_ior = frame.relative_ior;
         let (reflectivity, reflection_weight) =
             material.reflectivity(color, cos_incidence, relative_ior);
         let filter = material.transmission_filter(color, reflectivity);
@@ -632,7 +733,7 @@ impl RayTree {
                 None => {
                     // Total internal reflection: the reflected light is added unfiltered.
                     total_internal_reflection = true;
-                    let spawn = frame.reflected(ray, branch, weight, fade.to_rgb(wavelengths));
+                    let spawn = frame.reflected(ray, weight, fade.to_rgb(wavelengths));
                     let child =
                         self.child::<R, T>(scene, branch, node, spawn, wavelengths, recorder);
                     radiance += fade * child;
@@ -641,7 +742,7 @@ impl RayTree {
         }
         if material.reflection.is_reflective() && !total_internal_reflection {
             let weight = branch.weight * reflection_weight;
-            let spawn = frame.reflected(ray, branch, weight, reflectivity);
+            let spawn = frame.reflected(ray, weight, reflectivity);
             let child = self.child::<R, T>(scene, branch, node, spawn, wavelengths, recorder);
             let child = if material.reflection.exponent == 1.0 {
                 child
@@ -666,24 +767,17 @@ impl RayTree {
         branch: &Branch,
         node: usize,
         frame: &HitFrame,
-        interior: &Interior,
         wavelengths: &R::Wavelengths,
         recorder: &mut T,
     ) -> R {
         let cos_incidence = (-ray.direction.dot(frame.shading_normal)).clamp(0.0, 1.0);
-        let fresnel = fresnel_dielectric(
-            if frame.exiting {
-                -cos_incidence
-            } else {
-                cos_incidence
-            },
-            interior.ior,
-        );
+        // The incident side is the "outside" of the interface, whose relative index is η₂/η₁.
+        let fresnel = fresnel_dielectric(cos_incidence, frame.relative_ior);
         let mut radiance = R::default();
         if fresnel.reflectance < 1.0 {
             let share = (1.0 - fresnel.reflectance) * fresnel.eta_ti * fresnel.eta_ti;
             let coefficient = Rgb::new(share, share, share);
-            let index_matched = interior.ior == 1.0;
+            let index_matched = frame.relative_ior == 1.0;
             if let Some(spawn) = frame.transmitted(
                 ray,
                 fresnel.eta_ti,
@@ -699,7 +793,6 @@ impl RayTree {
             let share = fresnel.reflectance;
             let spawn = frame.reflected(
                 ray,
-                branch,
                 branch.weight * share,
                 Rgb::new(share, share, share),
             );
@@ -708,6 +801,42 @@ impl RayTree {
         }
         radiance
     }
+}
+
+/// Another transmitting object whose surface passes through the hit point within the two hit points' error
+/// bounds (two boxes sharing a face, a sphere inside an identical one): `(object, whether the ray leaves
+/// it, the error bound covering both hit points)`. The spawned children would start beyond such a surface
+/// and never see it, so the hit crosses both at once.
+fn coincident_surface(
+    scene: &Scene,
+    ray: &Ray,
+    candidate: &crate::shapes::Candidate,
+    surface: &SurfaceHit,
+    object: u32,
+) -> Option<(u32, bool, Vec3)> {
+    let cos = ray.direction.dot(surface.geometric_normal).abs();
+    if !(cos > 0.0) {
+        return None;
+    }
+    // Along the ray a surface within the error box lies at most |error|/cos beyond this hit (and at least
+    // one float beyond, so that a surface at exactly the same t is found: the query's bound is exclusive).
+    let reach = next_float_up(candidate.t + 2.0 * surface.point_error.length() / cos);
+    let accept = |primitive: u32| {
+        let other = scene.primitive_objects[primitive as usize];
+        other != object
+            && transmits(&scene.materials[scene.objects[other as usize].material as usize])
+    };
+    let (primitive, other) = scene.aggregate.closest_hit(ray, reach, accept)?;
+    let other_surface = scene.aggregate.shapes[primitive as usize].surface(ray, &other);
+    let gap = (other_surface.point - surface.point).abs();
+    if gap.cmpgt(surface.point_error + other_surface.point_error).any() {
+        return None;
+    }
+    Some((
+        scene.primitive_objects[primitive as usize],
+        ray.direction.dot(other_surface.geometric_normal) > 0.0,
+        surface.point_error + other_surface.point_error + gap,
+    ))
 }
 
 /// A node with the branch's data and nothing hit yet.

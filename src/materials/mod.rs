@@ -66,11 +66,14 @@ pub enum Material {
 }
 
 impl Material {
-    /// Whether a shadow ray may pass through this material (filtered classic surfaces).
+    /// Whether a shadow ray may pass through this material: filtered classic surfaces, and index-matched
+    /// (IOR 1) dielectrics, which light crosses undeflected (other dielectrics cast a full shadow: the ray
+    /// tree does not follow light refracted toward a light).
     #[must_use]
     pub fn may_transmit_shadows(&self) -> bool {
         match self {
             Self::Classic(c) => c.pigment.may_be_transparent(),
+            Self::Dielectric(d) => d.interior.ior == 1.0,
             _ => false,
         }
     }

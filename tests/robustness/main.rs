@@ -6,3 +6,4 @@ mod support;
 mod self_intersection;
 mod spheres;
 mod values;
+mod optics;
