@@ -7,3 +7,7 @@ mod self_intersection;
 mod spheres;
 mod values;
 mod optics;
+mod watertight;
+mod accumulation;
+mod half_output;
+mod properties;
