@@ -157,6 +157,28 @@ impl Cone {
         } else {
             (cap_point(local, self.height, self.cap_radius), DVec3::Z)
         };
+        let (_, first_error) = world_point(&self.transform, local);
+        // Keep the point its spawned rays' reach inside the rims, so they start inside the cone.
+        let margin = super::edge_margin(&self.transform, first_error);
+        let local = if part == SIDE {
+            let z = super::clamp_inside(local.z, 0.0, self.height, margin.z);
+            let radius = (self.base_radius + self.slope * z).max(0.0);
+            let rho = local.x.hypot(local.y);
+            let (cos, sin) = if rho > 0.0 {
+                (local.x / rho, local.y / rho)
+            } else {
+                (1.0, 0.0)
+            };
+            DVec3::new(cos * radius, sin * radius, z)
+        } else {
+            let radius = if part == BASE_CAP {
+                self.base_radius
+            } else {
+                self.cap_radius
+            };
+            let rim = (radius - margin.x.hypot(margin.y)).max(0.0);
+            cap_point(local, local.z, rim)
+        };
         let (point, point_error) = world_point(&self.transform, local);
         let normal = world_normal(&self.transform, object_normal);
         SurfaceHit {

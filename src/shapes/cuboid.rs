@@ -122,7 +122,19 @@ impl Cuboid {
         };
         let mut object_normal = DVec3::ZERO;
         object_normal[axis] = if max_side { 1.0 } else { -1.0 };
-        let (point, point_error) = super::world_point_and_error(&self.transform, local, local.abs());
+        let (_, first_error) = super::world_point_and_error(&self.transform, local, local.abs());
+        // Keep the point its spawned rays' reach inside the face's edges, so they start inside the box.
+        let margin = super::edge_margin(&self.transform, first_error);
+        for other in (0..3).filter(|&a| a != axis) {
+            local[other] = super::clamp_inside(
+                local[other],
+                self.min[other],
+                self.max[other],
+                margin[other],
+            );
+        }
+        let (point, point_error) =
+            super::world_point_and_error(&self.transform, local, local.abs());
         let normal = self
             .transform
             .normal_to_world(object_normal)
@@ -171,6 +183,9 @@ mod tests {
         assert_eq!(c.t, 1.0);
         let hit = cuboid.surface(&ray, &c);
         assert_eq!(hit.geometric_normal, -Vec3::Z);
-        assert_eq!(hit.point, Vec3::new(0.0, 0.5, 0.0));
+        // On the z = 0 face at y = 0.5; the x = 0 edge is moved inside by the reach of the spawned rays'
+        // origins (`edge_margin`), a few ulps.
+        assert_eq!((hit.point.y, hit.point.z), (0.5, 0.0));
+        assert!(hit.point.x > 0.0 && hit.point.x < 1e-6, "{}", hit.point.x);
     }
 }

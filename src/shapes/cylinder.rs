@@ -133,6 +133,19 @@ impl Cylinder {
         } else {
             (cap_point(local, self.height, self.radius), DVec3::Z)
         };
+        let (_, first_error) = world_point(&self.transform, local);
+        // Keep the point its spawned rays' reach inside the rim, so they start inside the cylinder.
+        let margin = super::edge_margin(&self.transform, first_error);
+        let local = if part == SIDE {
+            DVec3::new(
+                local.x,
+                local.y,
+                super::clamp_inside(local.z, 0.0, self.height, margin.z),
+            )
+        } else {
+            let rim = (self.radius - margin.x.hypot(margin.y)).max(0.0);
+            cap_point(local, local.z, rim)
+        };
         let (point, point_error) = world_point(&self.transform, local);
         let normal = world_normal(&self.transform, object_normal);
         SurfaceHit {

@@ -150,3 +150,27 @@ pub(crate) fn world_point_and_error(
     let point = map.transform_point3(local).as_vec3();
     (point, f64_point_error(point, magnitude))
 }
+
+/// How far inside the edges of its face a hit point must stay, per object axis (object units), so that rays
+/// spawned from it start inside every face of a closed solid, not only the one it lies on. A hit within
+/// rounding of a box edge or of a cylinder's or cone's rim could otherwise be offset out through the
+/// neighbouring face and escape the solid (or re-enter it). The spawned origin can lie up to the rounding
+/// error plus the offset from the exact surface point, at most twice the ℓ¹ size of the world error box;
+/// mapped to object space, that is the margin.
+#[inline]
+pub(crate) fn edge_margin(transform: &Transform, point_error: Vec3) -> DVec3 {
+    let reach = 2.0 * f64::from(point_error.x + point_error.y + point_error.z);
+    let m = transform.object_from_world.matrix3;
+    (m.x_axis.abs() + m.y_axis.abs() + m.z_axis.abs()) * reach
+}
+
+/// `value` clamped to `[low + margin, high − margin]`, or the middle of `[low, high]` when the margins
+/// overlap (a face narrower than its own rounding error).
+#[inline]
+pub(crate) fn clamp_inside(value: f64, low: f64, high: f64, margin: f64) -> f64 {
+    if low + margin <= high - margin {
+        value.clamp(low + margin, high - margin)
+    } else {
+        0.5 * (low + high)
+    }
+}

@@ -11,6 +11,10 @@
 //! - into a closed solid, the first hit must exist (no hole) and be an exit (the ray reaches the far side,
 //!   not the surface it started on);
 //! - through a flat shape, nothing may be hit.
+//!
+//! Hits within rounding of a box edge or of a cylinder's or cone's rim are the hard ones: the offset along
+//! one face's normal can carry the origin out through the neighbouring face (`shapes::edge_margin` keeps
+//! hit points far enough inside their face's edges).
 
 use glam::{DAffine3, DVec3, Vec3};
 use prism::materials::fresnel::{reflect, refract};
@@ -18,7 +22,7 @@ use prism::math::sampling::Pcg32;
 use prism::math::{Ray, Transform};
 use prism::shapes::{Cone, Cuboid, Cylinder, Disc, Plane, Shape, Sphere, Triangle};
 
-use crate::support::{log_uniform, unit_vector};
+use crate::support::{log_uniform, num, render_toml, unit_vector, vec3};
 
 /// A shape kind and whether it is a closed convex solid (otherwise flat).
 #[derive(Clone, Copy, Debug)]
@@ -94,13 +98,9 @@ fn make(kind: Kind, rng: &mut Pcg32, size: f64) -> (Shape, DVec3) {
             })
         }
         Kind::Disc => Shape::Disc(Disc::new(DVec3::ZERO, DVec3::Z, 1.0, 0.3, &transform)),
-        Kind::Cylinder => Shape::Cylinder(Cylinder::new(
-            -DVec3::Z,
-            DVec3::Z,
-            0.8,
-            false,
-            &transform,
-        )),
+        Kind::Cylinder => {
+            Shape::Cylinder(Cylinder::new(-DVec3::Z, DVec3::Z, 0.8, false, &transform))
+        }
         Kind::Cone => Shape::Cone(Cone::new(-DVec3::Z, 1.0, DVec3::Z, 0.25, false, &transform)),
     };
     (shape, centre)
@@ -172,9 +172,7 @@ fn check_hit(shape: &Shape, solid: bool, ray: &Ray, rng: &mut Pcg32, size: f64, 
     // Toward the arrival side: nothing, for convex solids arrived at from outside and for flat shapes. From
     // inside a solid, the arrival side is the interior: the ray must reach the far side.
     let inward_of_solid = |side_is_arrival: bool| solid && (side_is_arrival != from_outside);
-    for (directions, side_is_arrival, normal) in
-        [(&same_side, true, n), (&other_side, false, -n)]
-    {
+    for (directions, side_is_arrival, normal) in [(&same_side, true, n), (&other_side, false, -n)] {
         for &direction in directions {
             let spawned = Ray::spawn(hit.point, hit.point_error, normal, direction);
             tally.spawned += 1;
@@ -224,13 +222,27 @@ fn check_hit(shape: &Shape, solid: bool, ray: &Ray, rng: &mut Pcg32, size: f64, 
 
 #[test]
 fn spawned_rays_never_rehit_their_own_surface() {
-    let mut rng = Pcg32::new(4, 11);
+    reintersect(4, 64);
+}
+
+/// The same experiment, 32 times larger (slow tier: `cargo test --release -- --ignored`).
+#[test]
+#[ignore = "slow tier: run with `cargo test --release -- --ignored`"]
+fn spawned_rays_never_rehit_their_own_surface_at_length() {
+    for seed in 100..108 {
+        reintersect(seed, 256);
+    }
+}
+
+/// `instances` random shapes of every kind at every size, 24 rays at each (and 24 from inside solids).
+fn reintersect(seed: u64, instances: usize) {
+    let mut rng = Pcg32::new(seed, 11);
     let mut failures = Vec::new();
     for kind in Kind::ALL {
         for exponent in [-4, -2, 0, 2, 4] {
             let size = 10f64.powi(exponent);
             let mut tally = Tally::default();
-            for _ in 0..24 {
+            for _ in 0..instances {
                 let (shape, centre) = make(kind, &mut rng, size);
                 let bounds = shape.bounds();
                 let aim = |rng: &mut Pcg32| match bounds {
@@ -238,10 +250,9 @@ fn spawned_rays_never_rehit_their_own_surface() {
                         let u = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
                         b.min + u * (b.max - b.min)
                     }
-                    None => {
-                        (centre + unit_vector(rng).as_dvec3() * size * f64::from(rng.next_f32()))
-                            .as_vec3()
-                    }
+                    None => (centre
+                        + unit_vector(rng).as_dvec3() * size * f64::from(rng.next_f32()))
+                    .as_vec3(),
                 };
                 for _ in 0..24 {
                     let target = aim(&mut rng);
@@ -255,7 +266,11 @@ fn spawned_rays_never_rehit_their_own_surface() {
                     }
                 }
             }
-            assert!(tally.hits > 100, "{kind:?} at 1e{exponent}: only {} hits", tally.hits);
+            assert!(
+                tally.hits > 4 * instances as u32,
+                "{kind:?} at 1e{exponent}: only {} hits",
+                tally.hits
+            );
             if tally.rehits + tally.holes > 0 {
                 failures.push(format!(
                     "{kind:?} at size 1e{exponent}: {} re-hits, {} holes of {} spawned rays; first: {}",
@@ -268,4 +283,93 @@ fn spawned_rays_never_rehit_their_own_surface() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// No shadow acne on a plane lit at grazing angles, tilted and far from the origin: shadowed and shadowless
+/// renders are identical (nothing but the plane itself could shadow it) and equal the closed form
+/// `ρ E sin(elevation) / π`.
+#[test]
+fn no_shadow_acne_on_a_plane_lit_at_grazing_angles() {
+    for (offset, elevation_degrees) in [(0.0f64, 5.0f64), (0.0, 0.1), (1e4, 1.0), (1e4, 0.01)] {
+        let e = elevation_degrees.to_radians();
+        // The plane's normal is (0.6, 0.8, 0); the light arrives `e` above it, in the plane's tangent
+        // direction (−0.8, 0.6, 0) rotated toward the normal.
+        let (n, t) = ([0.6, 0.8, 0.0f64], [-0.8, 0.6, 0.0f64]);
+        let direction = [0, 1, 2].map(|i| -(n[i] * e.sin() + t[i] * e.cos()));
+        let centre = [offset, offset, offset];
+        let text = |shadows: bool| {
+            format!(
+                "[camera]\nposition = {eye}\nlook_at = {centre}\nfov = 50\nwidth = 32\nheight = 32\n\
+                 [render]\nspp = 1\n[material.m.lambertian]\nalbedo = {{ color = 0.8 }}\n\
+                 [[plane]]\nnormal = [0.6, 0.8, 0]\noffset = {plane_offset}\nmaterial = \"m\"\n\
+                 [[directional_light]]\ndirection = {direction}\nintensity = 2\nshadows = {shadows}\n",
+                eye = vec3([0, 1, 2].map(|i| centre[i] + 3.0 * n[i] + [0.0, 0.0, 2.0][i])),
+                centre = vec3(centre),
+                plane_offset = num(centre[0] * 0.6 + centre[1] * 0.8),
+                direction = vec3(direction),
+            )
+        };
+        let shadowed = render_toml(&text(true));
+        let shadowless = render_toml(&text(false));
+        let acne = (0..shadowed.green.len())
+            .filter(|&i| shadowed.green[i] != shadowless.green[i])
+            .count();
+        assert_eq!(
+            acne, 0,
+            "{acne} pixels of acne at offset {offset}, elevation {elevation_degrees}°"
+        );
+        let full = (0.8 * 2.0 / std::f64::consts::PI) as f32;
+        let expected = full * e.sin() as f32;
+        // cos θ = n·l in f32 cancels at grazing: allow its rounding, ~10⁻⁷ of the unit vectors' products.
+        for &g in &shadowed.green {
+            assert!(
+                (g - expected).abs() <= 1e-5 * expected + 1e-6 * full,
+                "{g}, expected {expected}"
+            );
+        }
+    }
+}
+
+/// A glass slab 10⁻⁴ thick (η 1.5, casting no shadow) in front of a lit Lambertian backdrop, seen at
+/// incidence angles up to 70°: every refracted ray enters, crosses the thin slab and exits (an offset larger
+/// than the thickness, or on the wrong side, would lose it), so each pixel is the backdrop's radiance times
+/// the slab's incoherent transmittance `(1 − R)/(1 + R)` with R the Fresnel reflectance at the pixel's angle.
+#[test]
+fn refracted_rays_cross_a_thin_glass_slab() {
+    for (offset, angle_degrees) in [(0.0f64, 0.0f64), (0.0, 40.0), (0.0, 70.0), (30.0, 40.0)] {
+        let a = angle_degrees.to_radians();
+        let c = [offset; 3];
+        let text = format!(
+            "[camera]\nposition = {eye}\nlook_at = {look}\nfov = 2\nwidth = 8\nheight = 8\n\
+             [render]\nspp = 1\nmax_depth = 64\ncutoff = 0\n\
+             [material.glass.dielectric]\nior = 1.5\n[material.wall.lambertian]\nalbedo = {{ color = 0.8 }}\n\
+             [[box]]\nmin = {lo}\nmax = {hi}\nmaterial = \"glass\"\nshadows = false\n\
+             [[plane]]\nnormal = [0, 0, 1]\noffset = {wall}\nmaterial = \"wall\"\n\
+             [[directional_light]]\ndirection = [0, 0, -1]\nintensity = 1\n",
+            eye = vec3([c[0], c[1] + 3.0 * a.sin(), c[2] + 3.0 * a.cos()]),
+            look = vec3(c),
+            lo = vec3([c[0] - 5.0, c[1] - 5.0, c[2] - 1e-4]),
+            hi = vec3([c[0] + 5.0, c[1] + 5.0, c[2]]),
+            wall = num(c[2] - 2.0),
+        );
+        let built = crate::support::scene(&text);
+        let fb = crate::support::render_scene(&built);
+        let backdrop = 0.8 / std::f64::consts::PI;
+        for (i, &g) in fb.green.iter().enumerate() {
+            let ray = built
+                .camera
+                .generate_ray((i % 8) as f32 + 0.5, (i / 8) as f32 + 0.5);
+            let cos = f64::from(ray.direction.z.abs());
+            let sin_t = (1.0 - cos * cos).sqrt() / 1.5;
+            let cos_t = (1.0 - sin_t * sin_t).sqrt();
+            let rs = (cos - 1.5 * cos_t) / (cos + 1.5 * cos_t);
+            let rp = (1.5 * cos - cos_t) / (1.5 * cos + cos_t);
+            let r = 0.5 * (rs * rs + rp * rp);
+            let expected = backdrop * (1.0 - r) / (1.0 + r);
+            assert!(
+                (f64::from(g) - expected).abs() < 1e-5 * expected,
+                "offset {offset}, {angle_degrees}°: pixel {i} {g}, expected {expected}"
+            );
+        }
+    }
 }
