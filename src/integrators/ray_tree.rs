@@ -127,8 +127,8 @@ impl Media {
     }
 }
 
-/// Index of refraction of an object's interior as the ray tree refracts with it (1 for materials that never
-/// transmit).
+/// Index of refraction of an object's interior as the ray tree refracts (and, for classic materials,
+/// Fresnel-reflects) with it; 1 outside every object and for Lambertian and conductor materials.
 fn interior_ior(scene: &Scene, object: Option<u32>) -> f32 {
     let Some(object) = object else { return 1.0 };
     match &scene.materials[scene.objects[object as usize].material as usize] {
@@ -327,16 +327,21 @@ impl RayTree {
             surface.shading_normal
         };
         let mut surface = surface;
+        // Objects with an interior bound media (a classic surface's Fresnel reflection uses its interior's
+        // index even when opaque, as in POV-Ray); Lambertian and conductor hits leave the stack as it is.
         let mut crossings = [(object_index, exiting), (u32::MAX, false)];
-        let mut crossing_count = 1;
-        if transmits(material)
-            && let Some((partner, partner_exiting, error)) =
-                coincident_surface(scene, ray, &candidate, &surface, object_index)
-        {
-            crossings[1] = (partner, partner_exiting);
-            crossing_count = 2;
-            // Children leave both surfaces: offset them by the error of either hit point.
-            surface.point_error = error;
+        let mut crossing_count = 0;
+        if matches!(material, Material::Dielectric(_) | Material::Classic(_)) {
+            crossing_count = 1;
+            if transmits(material)
+                && let Some((partner, partner_exiting, error)) =
+                    coincident_surface(scene, ray, &candidate, &surface, object_index)
+            {
+                crossings[1] = (partner, partner_exiting);
+                crossing_count = 2;
+                // Children leave both surfaces: offset them by the error of either hit point.
+                surface.point_error = error;
+            }
         }
         let (media_before, media_after) = branch.media.across(&crossings[..crossing_count]);
         let relative_ior = interior_ior(scene, media_after.innermost())
@@ -631,7 +636,8 @@ impl RayTree {
                     inside_count -= 1;
                     inside[position] = inside[inside_count];
                     if interior.attenuates_shadows() {
-                        transmittance *= interior.transmittance::<R>(travelled - entered, wavelengths);
+                        transmittance *=
+                            interior.transmittance::<R>(travelled - entered, wavelengths);
                     }
                 }
             } else if inside_count < inside.len() {
@@ -791,11 +797,7 @@ impl RayTree {
         }
         if fresnel.reflectance > 0.0 {
             let share = fresnel.reflectance;
-            let spawn = frame.reflected(
-                ray,
-                branch.weight * share,
-                Rgb::new(share, share, share),
-            );
+            let spawn = frame.reflected(ray, branch.weight * share, Rgb::new(share, share, share));
             let child = self.child::<R, T>(scene, branch, node, spawn, wavelengths, recorder);
             radiance += child * share;
         }
@@ -829,7 +831,10 @@ fn coincident_surface(
     let (primitive, other) = scene.aggregate.closest_hit(ray, reach, accept)?;
     let other_surface = scene.aggregate.shapes[primitive as usize].surface(ray, &other);
     let gap = (other_surface.point - surface.point).abs();
-    if gap.cmpgt(surface.point_error + other_surface.point_error).any() {
+    if gap
+        .cmpgt(surface.point_error + other_surface.point_error)
+        .any()
+    {
         return None;
     }
     Some((
