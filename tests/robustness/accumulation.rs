@@ -14,7 +14,7 @@ fn a_million_samples_average_to_the_correctly_rounded_mean() {
     // Red alternates 10⁴ and 10⁻⁴; green is a ramp; blue is one outlier of 10⁶ among 10⁻³s.
     let sample = |i: u32| {
         Rgb::new(
-            if i % 2 == 0 { 1e4 } else { 1e-4 },
+            if i.is_multiple_of(2) { 1e4 } else { 1e-4 },
             i as f32 * 1e-6,
             if i == 0 { 1e6 } else { 1e-3 },
         )
@@ -36,7 +36,10 @@ fn a_million_samples_average_to_the_correctly_rounded_mean() {
     assert_eq!(pixel.sample_count(), n);
     let fb = FrameBuffer::resolve(1, 1, &[pixel]);
     let mean = |c: usize| (exact[c] / f64::from(n)) as f32;
-    assert_eq!([fb.red[0], fb.green[0], fb.blue[0]], [mean(0), mean(1), mean(2)]);
+    assert_eq!(
+        [fb.red[0], fb.green[0], fb.blue[0]],
+        [mean(0), mean(1), mean(2)]
+    );
     // The same sums in f32 would be visibly wrong: the outlier swallows every 10⁻³ that follows it.
     assert!((naive[2] / n as f32 - mean(2)).abs() > 5e-4);
 }
@@ -75,11 +78,16 @@ fn empty_pixels_resolve_to_zero() {
     };
     assert_eq!(channels(0), [0.0; 9], "a pixel without samples");
     assert_eq!(fb.sample_counts[0], 0);
-    assert_eq!(&channels(1)[3..], &[0.0; 6], "AOVs of a pixel whose rays all escaped");
+    assert_eq!(
+        &channels(1)[3..],
+        &[0.0; 6],
+        "AOVs of a pixel whose rays all escaped"
+    );
     // A zero normal sum renormalises to zero, not NaN.
     assert_eq!(&channels(2)[5..8], &[0.0; 3]);
     // A rendered scene with nothing in it: black, transparent, zero AOVs.
-    let empty = render_toml("[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nwidth = 8\nheight = 8\n");
+    let empty =
+        render_toml("[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nwidth = 8\nheight = 8\n");
     for plane in [&empty.red, &empty.alpha, &empty.depth, &empty.normal[1]] {
         assert!(plane.iter().all(|&v| v == 0.0));
     }

@@ -57,11 +57,16 @@ fn values_beyond_the_largest_half_read_back_as_65504_with_a_count() {
     let report = write_exr(&path, &framebuffer, &metadata, Precision::Half).expect("writes");
     let image = read_rgba(&path).expect("reads back");
     std::fs::remove_dir_all(&dir).expect("clean up");
-    assert_eq!(report.clamped_to_half, 6, "1e5, 65519.99, 65520, ∞, −1e5 and f32::MAX");
+    assert_eq!(
+        report.clamped_to_half, 6,
+        "1e5, 65519.99, 65520, ∞, −1e5 and f32::MAX"
+    );
     let red: Vec<f32> = image.pixels.iter().map(|p| p[0]).collect();
     assert_eq!(
         red,
-        [HALF_MAX, HALF_MAX, HALF_MAX, HALF_MAX, -HALF_MAX, HALF_MAX, HALF_MAX, 65472.0, 1.0]
+        [
+            HALF_MAX, HALF_MAX, HALF_MAX, HALF_MAX, -HALF_MAX, HALF_MAX, HALF_MAX, 65472.0, 1.0
+        ]
     );
     assert!(image.pixels.iter().all(|p| p.iter().all(|v| v.is_finite())));
 }

@@ -6,7 +6,7 @@
 use glam::Vec3;
 use prism::materials::fresnel::{fresnel_conductor, fresnel_dielectric, reflect, refract};
 
-use crate::support::{render_toml, rel_mae};
+use crate::support::{rel_mae, render_toml};
 
 /// Unpolarised Fresnel reflectance in f64 from the textbook formulas, `n1` the index on the incident side.
 fn fresnel_reference(cos_i: f64, n1: f64, n2: f64) -> f64 {
@@ -30,11 +30,18 @@ fn fresnel_at_the_ends_of_the_cosine_range() {
             (-1.0 - eps, -1.0),
             (-1.0 - 2.0 * eps, -1.0),
         ] {
-            assert_eq!(fresnel_dielectric(cos, eta), fresnel_dielectric(at, eta), "η {eta}, cos {cos}");
+            assert_eq!(
+                fresnel_dielectric(cos, eta),
+                fresnel_dielectric(at, eta),
+                "η {eta}, cos {cos}"
+            );
         }
         for cos in [1.0f32, -1.0, 0.0, -0.0, 1e-30, -1e-30] {
             let f = fresnel_dielectric(cos, eta);
-            assert!((0.0..=1.0).contains(&f.reflectance) && f.cos_theta_t.is_finite(), "η {eta}, cos {cos}");
+            assert!(
+                (0.0..=1.0).contains(&f.reflectance) && f.cos_theta_t.is_finite(),
+                "η {eta}, cos {cos}"
+            );
             assert!((-1.0..=1.0).contains(&f.cos_theta_t));
         }
         // Normal incidence: ((η − 1)/(η + 1))² from either side.
@@ -59,7 +66,10 @@ fn fresnel_at_the_ends_of_the_cosine_range() {
             let r = fresnel_conductor(cos, eta, k);
             assert!((0.0..=1.0).contains(&r), "η {eta}, k {k}, cos {cos}: {r}");
         }
-        assert_eq!(fresnel_conductor(1.0 + eps, eta, k), fresnel_conductor(1.0, eta, k));
+        assert_eq!(
+            fresnel_conductor(1.0 + eps, eta, k),
+            fresnel_conductor(1.0, eta, k)
+        );
         assert!((fresnel_conductor(0.0, eta, k) - 1.0).abs() < 1e-6);
     }
 }
@@ -71,11 +81,18 @@ fn snell_and_the_dielectric_reflectance_agree_with_the_closed_form() {
         let u = Vec3::new(theta.sin() as f32, -(theta.cos() as f32), 0.0);
         for (eta_ti, n1, n2) in [(1.0 / 1.5, 1.0, 1.5), (1.5, 1.5, 1.0)] {
             let f = fresnel_dielectric(
-                if n1 < n2 { theta.cos() as f32 } else { -(theta.cos() as f32) },
+                if n1 < n2 {
+                    theta.cos() as f32
+                } else {
+                    -(theta.cos() as f32)
+                },
                 1.5,
             );
             let expected = fresnel_reference(theta.cos(), n1, n2);
-            assert!((f64::from(f.reflectance) - expected).abs() < 2e-6, "θ {theta}, n1 {n1}");
+            assert!(
+                (f64::from(f.reflectance) - expected).abs() < 2e-6,
+                "θ {theta}, n1 {n1}"
+            );
             match refract(u, Vec3::Y, eta_ti) {
                 Some(t) => {
                     assert!(expected < 1.0);
@@ -83,7 +100,8 @@ fn snell_and_the_dielectric_reflectance_agree_with_the_closed_form() {
                     assert!((f64::from(u.x) * n1 - f64::from(t.x) * n2).abs() < 1e-5);
                     assert!(t.y < 0.0 && (t.length() - 1.0).abs() < 1e-6);
                     // Reversibility: refracting the reversed ray back gives the reversed incident ray.
-                    let back = refract(-t, -Vec3::Y, 1.0 / eta_ti).expect("the reverse path exists");
+                    let back =
+                        refract(-t, -Vec3::Y, 1.0 / eta_ti).expect("the reverse path exists");
                     assert!((back + u).length() < 1e-5);
                 }
                 None => assert_eq!(expected, 1.0, "TIR only beyond the critical angle"),
@@ -135,7 +153,10 @@ material = "glass"
         let value = f64::from(render_toml(&text).green[0]);
         let f = fresnel_reference(t.cos(), 1.5, 1.0);
         let expected = 0.5 * ((1.0 - f) * 2.25 + f);
-        assert!((value - expected).abs() < 1e-5 * expected, "θ {theta}: {value}, expected {expected}");
+        assert!(
+            (value - expected).abs() < 1e-5 * expected,
+            "θ {theta}: {value}, expected {expected}"
+        );
         if theta > 41.9 {
             assert_eq!(value, 0.5, "θ {theta}: total internal reflection");
         }
@@ -182,7 +203,10 @@ fn ior_one_sphere_renders_like_an_empty_scene() {
     let worst = (0..empty.red.len())
         .map(|i| (matched.green[i] - empty.green[i]).abs() / (empty.green[i] + 1e-3))
         .fold(0.0f32, f32::max);
-    assert!(mae < 1e-6 && worst < 1e-5, "relMAE {mae:e}, largest pixel error {worst:e}");
+    assert!(
+        mae < 1e-6 && worst < 1e-5,
+        "relMAE {mae:e}, largest pixel error {worst:e}"
+    );
 }
 
 /// The camera at the centre of an absorbing glass sphere (η = 1.5, σ = 0.5, r = 1) under a uniform
@@ -214,7 +238,10 @@ material = "glass"
     let (r, tau) = (0.04f64, (-0.5f64).exp());
     let expected = (1.0 - r) * 2.25 * tau / (1.0 - r * tau * tau);
     for &g in &fb.green {
-        assert!((f64::from(g) - expected).abs() < 1e-5, "{g}, expected {expected}");
+        assert!(
+            (f64::from(g) - expected).abs() < 1e-5,
+            "{g}, expected {expected}"
+        );
     }
 }
 
@@ -280,7 +307,10 @@ fn nested_dielectrics_use_the_relative_index_and_the_enclosing_medium() {
     let (aw, wg) = (normal_reflectance(1.0, 1.33), normal_reflectance(1.33, 1.5));
     let (water, glass) = ((-0.1f64).exp(), (-0.2f64 * 2.0).exp());
     let expected = stack_transmission(&[aw, wg, wg, aw], &[water, glass, water]);
-    assert!((value - expected).abs() < 1e-5 * expected, "{value}, expected {expected}");
+    assert!(
+        (value - expected).abs() < 1e-5 * expected,
+        "{value}, expected {expected}"
+    );
 }
 
 /// Coincident interfaces: two glass boxes sharing a face are one slab of glass (the shared face is
@@ -303,7 +333,10 @@ fn coincident_dielectric_interfaces_form_one_interface() {
     );
     let one_slab = axial_view(&boxes("glass", "glass"), GLASS_AND_WATER);
     let expected = stack_transmission(&[ag, ag], &[glass * glass]);
-    assert!((one_slab - expected).abs() < 1e-5 * expected, "glass|glass: {one_slab}, expected {expected}");
+    assert!(
+        (one_slab - expected).abs() < 1e-5 * expected,
+        "glass|glass: {one_slab}, expected {expected}"
+    );
     let glass_water = axial_view(&boxes("glass", "water"), GLASS_AND_WATER);
     let expected = stack_transmission(&[ag, gw, aw], &[glass, water]);
     assert!(

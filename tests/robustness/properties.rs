@@ -5,10 +5,10 @@
 //! receives.
 
 use glam::Vec3;
-use proptest::prelude::*;
 use prism::materials::fresnel::{fresnel_conductor, fresnel_dielectric, reflect, refract};
 use prism::math::{Bounds3, Ray, Transform};
 use prism::shapes::{Plane, Sphere, Triangle};
+use proptest::prelude::*;
 
 use crate::support::render_toml;
 

@@ -138,7 +138,10 @@ fn scaled_scenes_render_the_same_image() {
             mae < 1e-6 && worst < 1e-4,
             "scale 1e{exponent}: relMAE {mae:e}, largest pixel error {worst:e} at pixel {at}"
         );
-        assert_eq!(scaled.alpha, reference.alpha, "coverage at scale 1e{exponent}");
+        assert_eq!(
+            scaled.alpha, reference.alpha,
+            "coverage at scale 1e{exponent}"
+        );
     }
 }
 

@@ -90,7 +90,10 @@ fn tiny_far_sphere_agrees_with_the_exact_line_and_its_hits_lie_on_it() {
             // point's error is γ₅|p|), and the normal is the unit radial direction.
             let radial = (hit.point.as_dvec3() - center).length();
             let bound = f64::from(hit.point_error.length());
-            assert!((radial - 1e-3).abs() <= bound, "|p − c| = {radial}, bound {bound}");
+            assert!(
+                (radial - 1e-3).abs() <= bound,
+                "|p − c| = {radial}, bound {bound}"
+            );
             assert!(bound < 1e-2);
             assert!((hit.geometric_normal.length() - 1.0).abs() < 1e-6);
         }
@@ -159,7 +162,10 @@ fn origins_on_and_inside_the_surface() {
             .expect("diameter");
         assert!((through.t_precise - 2.0 * r).abs() <= 1e-6 * r);
         let from_centre = s
-            .intersect(&Ray::new(Vec3::ZERO, Vec3::new(0.6, 0.0, 0.8)), f32::INFINITY)
+            .intersect(
+                &Ray::new(Vec3::ZERO, Vec3::new(0.6, 0.0, 0.8)),
+                f32::INFINITY,
+            )
             .expect("from the centre");
         assert!((from_centre.t_precise - r).abs() <= 1e-7 * r);
     }

@@ -60,7 +60,10 @@ pub fn assert_finite(fb: &FrameBuffer) {
         .chain(fb.albedo.iter())
         .chain(fb.normal.iter());
     for plane in planes {
-        assert!(plane.iter().all(|v| v.is_finite()), "non-finite framebuffer value");
+        assert!(
+            plane.iter().all(|v| v.is_finite()),
+            "non-finite framebuffer value"
+        );
     }
 }
 

@@ -9,7 +9,7 @@ use prism::radiance::Rgb;
 use prism::shapes::Sphere;
 use std::f32::consts::FRAC_1_PI;
 
-use crate::support::{max_rel_error, num, pixel, render_toml, scene, render_scene};
+use crate::support::{max_rel_error, num, pixel, render_scene, render_toml, scene};
 
 /// A Lambertian floor and sphere under one point light, and a classic emitter, with the light intensity and
 /// the emission multiplied by `k`.
@@ -100,12 +100,22 @@ intensity = {irradiance}
         let white = render_toml(&text("lambertian = { albedo = { color = 1 } }", e));
         let expected = (e as f32) * FRAC_1_PI;
         assert!(
-            white.green.iter().all(|&g| (g - expected).abs() <= expected * 1e-6),
+            white
+                .green
+                .iter()
+                .all(|&g| (g - expected).abs() <= expected * 1e-6),
             "albedo 1 under E = {e:e}: {:?}, expected {expected:e}",
             white.green[0]
         );
         let black = render_toml(&text("lambertian = { albedo = { color = 0 } }", e));
-        assert!(black.red.iter().chain(&black.green).chain(&black.blue).all(|&v| v == 0.0));
+        assert!(
+            black
+                .red
+                .iter()
+                .chain(&black.green)
+                .chain(&black.blue)
+                .all(|&v| v == 0.0)
+        );
     }
     let mirror = render_toml(&text("mirror = { reflectance = 1 }", 1.0));
     assert!((0..64).all(|i| pixel(&mirror, i) == Rgb::new(0.25, 0.5, 1.0)));
@@ -169,7 +179,12 @@ intensity = 10
         }
     }
     assert!(lit > 100, "the sphere's underside faces the light");
-    assert!(wrong.is_empty(), "{} sphere pixels wrong: {:?}", wrong.len(), &wrong[..wrong.len().min(5)]);
+    assert!(
+        wrong.is_empty(),
+        "{} sphere pixels wrong: {:?}",
+        wrong.len(),
+        &wrong[..wrong.len().min(5)]
+    );
 }
 
 /// A point light exactly on top of an opaque sphere resting above a floor shines only into the half-space
@@ -204,7 +219,10 @@ intensity = 10
     let outside = "position = [0, 2.5, 5]\nlook_at = [0, 0.5, 0]";
     for light in ["[0, 2, 0]", "[0, 1.5, 0]"] {
         let fb = render_toml(&text(outside, light));
-        assert!(fb.green.iter().all(|&g| g == 0.0), "light at {light}: something outside is lit");
+        assert!(
+            fb.green.iter().all(|&g| g == 0.0),
+            "light at {light}: something outside is lit"
+        );
     }
     let inside = render_toml(&text(
         "position = [0.1, 1.5, 0.1]\nlook_at = [0.1, 1.5, -1]\nfov = 60",
@@ -213,7 +231,10 @@ intensity = 10
     // The wall at distance r = 0.5 from the light, lit along its normal.
     let expected = 0.5 * FRAC_1_PI * 10.0 / 0.25;
     for &g in &inside.green {
-        assert!((g - expected).abs() <= 1e-5 * expected, "inside wall {g}, expected {expected}");
+        assert!(
+            (g - expected).abs() <= 1e-5 * expected,
+            "inside wall {g}, expected {expected}"
+        );
     }
 }
 

@@ -31,7 +31,10 @@ fn rays_at_a_shared_edge_midpoint_always_hit() {
         let (axis, angle) = if case == 0 {
             (DVec3::ONE.normalize(), std::f64::consts::FRAC_PI_2)
         } else {
-            (unit_vector(&mut rng).as_dvec3(), f64::from(rng.next_f32()) * 6.283)
+            (
+                unit_vector(&mut rng).as_dvec3(),
+                f64::from(rng.next_f32()) * std::f64::consts::TAU,
+            )
         };
         let scale = 10f64.powi(case % 5 - 2);
         let offset = unit_vector(&mut rng).as_dvec3() * scale * f64::from(case) * 10.0;
@@ -53,7 +56,10 @@ fn rays_at_a_shared_edge_midpoint_always_hit() {
                     .iter()
                     .filter(|t| t.intersect(&ray, f32::INFINITY).is_some())
                     .count();
-                assert!(hits >= 1, "case {case}: ray {i},{j} passed through the shared edge");
+                assert!(
+                    hits >= 1,
+                    "case {case}: ray {i},{j} passed through the shared edge"
+                );
             }
         }
     }
@@ -81,10 +87,26 @@ fn closed_mesh(rng: &mut Pcg32, center: Vec3, radius: f32) -> (Vec<Vec3>, Vec<[u
     .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
     .collect();
     let mut faces = vec![
-        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11],
-        [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
-        [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9],
-        [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
     ];
     for _ in 0..2 {
         let mut midpoints = std::collections::HashMap::new();
@@ -184,10 +206,26 @@ fn degenerate_triangles_never_produce_nan() {
             Vec3::new(-1113.45459, -87.0922699, -56.2431908),
             Vec3::new(-1113.45459, -29.3315144, -56.2431908),
         ],
-        [Vec3::ZERO, Vec3::new(1.0, 1e-30, 0.0), Vec3::new(2.0, 0.0, 1e-30)],
-        [Vec3::ZERO, Vec3::new(1e-20, 0.0, 0.0), Vec3::new(0.0, 1e-20, 0.0)],
-        [Vec3::ZERO, Vec3::new(1e10, 0.0, 0.0), Vec3::new(0.0, 1e-10, 0.0)],
-        [Vec3::new(0.0, 0.0, 1.0), Vec3::new(1.0, 0.0, 1.0 + 1e-7), Vec3::new(2.0, 0.0, 1.0)],
+        [
+            Vec3::ZERO,
+            Vec3::new(1.0, 1e-30, 0.0),
+            Vec3::new(2.0, 0.0, 1e-30),
+        ],
+        [
+            Vec3::ZERO,
+            Vec3::new(1e-20, 0.0, 0.0),
+            Vec3::new(0.0, 1e-20, 0.0),
+        ],
+        [
+            Vec3::ZERO,
+            Vec3::new(1e10, 0.0, 0.0),
+            Vec3::new(0.0, 1e-10, 0.0),
+        ],
+        [
+            Vec3::new(0.0, 0.0, 1.0),
+            Vec3::new(1.0, 0.0, 1.0 + 1e-7),
+            Vec3::new(2.0, 0.0, 1.0),
+        ],
     ];
     let mut rng = Pcg32::new(8, 8);
     for vertices in cases {
@@ -200,11 +238,17 @@ fn degenerate_triangles_never_produce_nan() {
             let Some(c) = tri.intersect(&ray, f32::INFINITY) else {
                 continue;
             };
-            assert!(!tri.is_degenerate(), "a degenerate triangle {vertices:?} was hit");
+            assert!(
+                !tri.is_degenerate(),
+                "a degenerate triangle {vertices:?} was hit"
+            );
             assert!(c.t.is_finite() && c.t > 0.0 && c.payload.iter().all(|b| b.is_finite()));
             let hit = tri.surface(&ray, &c);
             assert!(hit.point.is_finite() && hit.point_error.is_finite());
-            assert!((hit.geometric_normal.length() - 1.0).abs() < 1e-5, "{vertices:?}");
+            assert!(
+                (hit.geometric_normal.length() - 1.0).abs() < 1e-5,
+                "{vertices:?}"
+            );
             assert!(hit.shading_normal.is_finite());
         }
     }
