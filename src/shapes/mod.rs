@@ -15,9 +15,10 @@ pub mod plane;
 pub mod sphere;
 pub mod triangle;
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
-use crate::math::{Bounds3, Ray};
+use crate::math::error_bounds::f64_point_error;
+use crate::math::{Bounds3, Ray, Transform};
 
 pub use cone::Cone;
 pub use cuboid::Cuboid;
@@ -128,5 +129,48 @@ impl Shape {
             Self::Cylinder(_) => "cylinder",
             Self::Cone(_) => "cone",
         }
+    }
+}
+
+/// The world point of an object-space point computed in double precision, rounded to `f32`, and a
+/// per-component bound on its error: the rounding to `f32` plus the double-precision work, relative to the
+/// magnitudes of the terms of `M·local + t` (`local_magnitude` bounds the terms that produced `local`).
+#[inline]
+pub(crate) fn world_point_and_error(
+    transform: &Transform,
+    local: DVec3,
+    local_magnitude: DVec3,
+) -> (Vec3, Vec3) {
+    let map = &transform.world_from_object;
+    let m = map.matrix3;
+    let magnitude = m.x_axis.abs() * local_magnitude.x
+        + m.y_axis.abs() * local_magnitude.y
+        + m.z_axis.abs() * local_magnitude.z
+        + map.translation.abs();
+    let point = map.transform_point3(local).as_vec3();
+    (point, f64_point_error(point, magnitude))
+}
+
+/// How far inside the edges of its face a hit point must stay, per object axis (object units), so that rays
+/// spawned from it start inside every face of a closed solid, not only the one it lies on. A hit within
+/// rounding of a box edge or of a cylinder's or cone's rim could otherwise be offset out through the
+/// neighbouring face and escape the solid (or re-enter it). The spawned origin can lie up to the rounding
+/// error plus the offset from the exact surface point, at most twice the ℓ¹ size of the world error box;
+/// mapped to object space, that is the margin.
+#[inline]
+pub(crate) fn edge_margin(transform: &Transform, point_error: Vec3) -> DVec3 {
+    let reach = 2.0 * f64::from(point_error.x + point_error.y + point_error.z);
+    let m = transform.object_from_world.matrix3;
+    (m.x_axis.abs() + m.y_axis.abs() + m.z_axis.abs()) * reach
+}
+
+/// `value` clamped to `[low + margin, high − margin]`, or the middle of `[low, high]` when the margins
+/// overlap (a face narrower than its own rounding error).
+#[inline]
+pub(crate) fn clamp_inside(value: f64, low: f64, high: f64, margin: f64) -> f64 {
+    if low + margin <= high - margin {
+        value.clamp(low + margin, high - margin)
+    } else {
+        0.5 * (low + high)
     }
 }
