@@ -1,10 +1,12 @@
 //! Scenes: the format-neutral description every front-end produces ([`description`]), the native TOML
-//! front-end ([`toml_format`]) with its OBJ loader ([`obj`]), and the renderable [`Scene`] built from a
+//! front-end ([`toml_format`]) with its OBJ loader ([`obj`]), the POV-Ray ([`povray`]) and Mitsuba 3
+//! ([`mitsuba`]) front-ends, and the renderable [`Scene`] built from a
 //! description ([`build`]).
 
 pub mod build;
 pub mod description;
 pub mod error;
+pub mod mitsuba;
 pub mod obj;
 pub mod povray;
 pub mod toml_format;
@@ -100,10 +102,11 @@ pub fn load_description(path: &std::path::Path) -> Result<SceneDescription, Scen
     {
         Some("toml") => toml_format::load_file(path),
         Some("pov") => povray::load_file(path),
+        Some("xml") => mitsuba::load_file(path),
         other => Err(SceneError::Scene {
             path: path.to_owned(),
             message: format!(
-                "unsupported scene format {}: expected a .toml or .pov scene",
+                "unsupported scene format {}: expected a .toml, .pov or .xml (Mitsuba 3) scene",
                 other.map_or_else(|| "(no extension)".to_owned(), |e| format!("'.{e}'"))
             ),
         }),

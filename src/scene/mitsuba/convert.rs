@@ -1,0 +1,480 @@
+//! From the format-level [`MitsubaScene`] to prism's [`SceneDescription`], for what the description can
+//! hold today; everything else is an error "not supported yet: … " at the element's line and column, never
+//! dropped. What converts:
+//!
+//! - the first `perspective` sensor: Mitsuba's camera looks along local +z of `to_world` with local +y up
+//!   and local +x toward the image's left edge (`look_at`'s `left = up × dir`; `perspective_projection` in
+//!   include/mitsuba/render/sensor.h maps camera +x to screen x = 0). prism's camera has `right =
+//!   forward × up`, which is local −x: the same image. The field of view becomes Mitsuba's horizontal one
+//!   (`parse_fov`), prism's `FovAxis::Horizontal`. Like Mitsuba, a camera transform with scale is refused;
+//!   a mirroring one is not supported yet;
+//! - `hdrfilm` width/height with a `box` filter (prism's film is box-filtered); `sample_count` and `seed`;
+//! - `path` integrator `max_depth`: Mitsuba counts path vertices with the emitter's (2 is direct
+//!   lighting), prism counts rays along a branch with lighting at every hit (1 is direct lighting), so
+//!   prism's depth is Mitsuba's minus 1; unlimited (−1) becomes [`UNLIMITED_DEPTH`]. The weight cutoff is 0:
+//!   Mitsuba has none;
+//! - `point` emitters: intensity in W/sr with inverse-square falloff; `directional`: irradiance along its
+//!   direction, from infinity;
+//! - shapes: `sphere` (center, radius under `to_world`), `rectangle` and `cube` as Mitsuba's triangle
+//!   meshes ([`super::geometry`]), `disk` as prism's disc (unit radius, normal +z, under `to_world`), `obj`
+//!   and `ply` meshes (`flip_tex_coords`, `face_normals`, `flip_normals` as Mitsuba applies them);
+//! - BSDFs: `diffuse` with a constant reflectance → Lambertian (prism's is lit from both sides where
+//!   Mitsuba's is black from behind; `twosided` diffuse is exactly Lambertian), `conductor` → prism's
+//!   conductor (eta 0, k 1 with a `specular_reflectance` → constant reflectance; other eta/k with
+//!   specular_reflectance 1 → exact complex Fresnel), `dielectric` with unit specular factors → prism's
+//!   dielectric with ior = int_ior/ext_ior; a shape without a BSDF gets Mitsuba's default, diffuse 0.5.
+
+use glam::{DAffine3, DMat4, DVec3, Vec3};
+
+use super::geometry;
+use super::ply;
+use super::reader::Located;
+use super::scene::{
+    Bsdf, BsdfKind, ColorParam, EmitterKind, FilterKind, MitsubaScene, Sensor, Shape, ShapeKind,
+};
+use super::xml::Location;
+use crate::camera::FovAxis;
+use crate::lights::{Attenuation, DirectionalLight, Light, PointLight};
+use crate::materials::{
+    Conductor, ConductorFresnel, Dielectric, Interior, Lambertian, Material, SurfaceColor, Texture,
+};
+use crate::math::Transform;
+use crate::radiance::Rgb;
+use crate::scene::SceneError;
+use crate::scene::description::{
+    CameraDescription, ObjectDescription, RenderSettings, SceneDescription, ShapeDescription,
+};
+
+/// prism's depth for Mitsuba's unlimited `max_depth = -1`.
+pub const UNLIMITED_DEPTH: u32 = 64;
+
+fn not_supported(at: Location, what: impl AsRef<str>) -> Located {
+    (at, format!("not supported yet: {}", what.as_ref()))
+}
+
+/// Converts the scene; errors are located in the scene file, except those of mesh files, which name theirs.
+pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneError> {
+    let at_scene = |(at, message): Located| SceneError::Invalid {
+        path: scene.source.clone(),
+        line: at.line,
+        column: at.column,
+        message,
+    };
+    let Some(sensor) = scene.sensors.first() else {
+        return Err(SceneError::Scene {
+            path: scene.source.clone(),
+            message: "the scene has no <sensor>".to_owned(),
+        });
+    };
+    if let Some(second) = scene.sensors.get(1) {
+        return Err(at_scene(not_supported(
+            second.at,
+            "a second <sensor> (prism renders one camera)",
+        )));
+    }
+    let camera = camera(sensor).map_err(at_scene)?;
+    let mut settings = RenderSettings {
+        width: sensor.film.width,
+        height: sensor.film.height,
+        samples_per_pixel: sensor.sampler.sample_count,
+        seed: u64::from(sensor.sampler.seed),
+        cutoff: 0.0,
+        max_depth: UNLIMITED_DEPTH,
+    };
+    if let Some(problem) = RenderSettings::resolution_problem(settings.width, settings.height) {
+        return Err(at_scene((sensor.film.at, problem)));
+    }
+    let mut warnings = Vec::new();
+    if let Some(integrator) = &scene.integrator {
+        match integrator.kind {
+            super::scene::IntegratorKind::Path => {}
+            super::scene::IntegratorKind::Direct { .. } => {
+                return Err(at_scene(not_supported(
+                    integrator.at,
+                    "integrator \"direct\"",
+                )));
+            }
+        }
+        settings.max_depth = match integrator.max_depth {
+            -1 => UNLIMITED_DEPTH,
+            depth if depth >= 2 => (depth - 1) as u32,
+            depth => {
+                return Err(at_scene(not_supported(
+                    integrator.at,
+                    format!(
+                        "max_depth {depth} (prism's ray tree always lights the first hit; use max_depth ≥ 2)"
+                    ),
+                )));
+            }
+        };
+    }
+    let mut lights = Vec::new();
+    for emitter in &scene.emitters {
+        match &emitter.kind {
+            EmitterKind::Point {
+                position,
+                intensity,
+            } => lights.push(Light::Point(PointLight {
+                position: position.as_vec3(),
+                intensity: *intensity,
+                attenuation: Attenuation::INVERSE_SQUARE,
+                casts_shadows: true,
+            })),
+            EmitterKind::Directional {
+                direction,
+                irradiance,
+            } => lights.push(Light::Directional(DirectionalLight {
+                direction: direction.as_vec3(),
+                irradiance: *irradiance,
+                casts_shadows: true,
+                emitting_plane_point: None,
+                attenuation: Attenuation::NONE,
+            })),
+            other => {
+                return Err(at_scene(not_supported(
+                    emitter.at,
+                    format!("emitter \"{}\"", other.plugin()),
+                )));
+            }
+        }
+    }
+    let mut materials = Vec::new();
+    let mut objects = Vec::new();
+    for shape in &scene.shapes {
+        if shape.emitter.is_some() {
+            return Err(at_scene(not_supported(
+                shape.emitter.as_ref().map_or(shape.at, |e| e.at),
+                "area emitters",
+            )));
+        }
+        let material = match &shape.bsdf {
+            None => Material::Lambertian(Lambertian {
+                albedo: Texture::Solid(SurfaceColor::opaque(Rgb::new(0.5, 0.5, 0.5))),
+            }),
+            Some(bsdf) => material(bsdf).map_err(at_scene)?,
+        };
+        let name = shape
+            .id
+            .clone()
+            .unwrap_or_else(|| format!("{} at {}", shape.kind.plugin(), shape.at));
+        let material_name = shape
+            .bsdf
+            .as_ref()
+            .and_then(|b| b.id.clone())
+            .unwrap_or_else(|| format!("bsdf of {name}"));
+        let index = match materials
+            .iter()
+            .position(|(n, m)| *n == material_name && *m == material)
+        {
+            Some(index) => index,
+            None => {
+                materials.push((material_name, material));
+                materials.len() - 1
+            }
+        };
+        let (description, transform) = shape_description(shape, scene)?;
+        objects.push(ObjectDescription {
+            name: Some(name),
+            shape: description,
+            material: index,
+            transform,
+            casts_shadows: true,
+        });
+    }
+    let film = &sensor.film;
+    if film.pixel_format != "rgb" && film.pixel_format != "rgba" {
+        warnings.push(format!(
+            "{}:{}: film pixel_format \"{}\" ignored: prism writes RGBA with its AOVs",
+            film.at.line, film.at.column, film.pixel_format
+        ));
+    }
+    Ok(SceneDescription {
+        source: scene.source.clone(),
+        camera,
+        settings,
+        background: Rgb::BLACK,
+        ambient_light: Rgb::BLACK,
+        materials,
+        objects,
+        lights,
+        warnings,
+    })
+}
+
+fn camera(sensor: &Sensor) -> Result<CameraDescription, Located> {
+    let m = sensor.to_world;
+    if !super::transforms::is_affine(&m) {
+        return Err(not_supported(sensor.at, "a projective camera transform"));
+    }
+    let linear = glam::DMat3::from_mat4(m);
+    for i in 0..3 {
+        for j in i..3 {
+            let dot = linear.row(i).dot(linear.row(j));
+            if (dot - if i == j { 1.0 } else { 0.0 }).abs() > 1e-3 {
+                return Err((
+                    sensor.at,
+                    "scale factors in the camera-to-world transformation are not allowed"
+                        .to_owned(),
+                ));
+            }
+        }
+    }
+    if linear.determinant() < 0.0 {
+        return Err(not_supported(sensor.at, "a mirrored camera transform"));
+    }
+    let film = &sensor.film;
+    if film.rfilter.kind != FilterKind::Box {
+        let name = match film.rfilter.kind {
+            FilterKind::Tent => "tent".to_owned(),
+            FilterKind::Gaussian { stddev } => format!("gaussian (stddev {stddev})"),
+            FilterKind::Box => unreachable!("checked above"),
+        };
+        let what = if film.rfilter.at == film.at {
+            format!(
+                "the film's default reconstruction filter, {name} (add <rfilter type=\"box\"/>: prism's film is box-filtered)"
+            )
+        } else {
+            format!("rfilter {name} (prism's film is box-filtered)")
+        };
+        return Err(not_supported(film.rfilter.at, what));
+    }
+    if film.crop.is_some() {
+        return Err(not_supported(film.at, "a crop window"));
+    }
+    if film.sample_border {
+        return Err(not_supported(film.at, "sample_border"));
+    }
+    if sensor.principal_point_offset != [0.0, 0.0] {
+        return Err(not_supported(sensor.at, "a principal point offset"));
+    }
+    if sensor.near_clip != 1e-2 || sensor.far_clip != 1e4 {
+        return Err(not_supported(
+            sensor.at,
+            "near_clip/far_clip other than Mitsuba's defaults (prism's camera does not clip)",
+        ));
+    }
+    let position = m.transform_point3(DVec3::ZERO);
+    let forward = m.transform_vector3(DVec3::Z).normalize();
+    let up = m.transform_vector3(DVec3::Y).normalize();
+    Ok(CameraDescription {
+        position: position.as_vec3(),
+        look_at: (position + forward).as_vec3(),
+        up: up.as_vec3(),
+        fov_degrees: sensor.x_fov_degrees as f32,
+        fov_axis: FovAxis::Horizontal,
+        image_plane_aspect: None,
+    })
+}
+
+fn constant(param: &ColorParam, what: &str, at: Location) -> Result<Rgb, Located> {
+    match param {
+        ColorParam::Value(c) => Ok(*c),
+        ColorParam::Texture(texture) => Err(not_supported(
+            texture.at,
+            format!("a texture as {what} (at {at})"),
+        )),
+    }
+}
+
+fn material(bsdf: &Bsdf) -> Result<Material, Located> {
+    let at = bsdf.at;
+    match &bsdf.kind {
+        BsdfKind::Diffuse { reflectance } => Ok(Material::Lambertian(Lambertian {
+            albedo: Texture::Solid(SurfaceColor::opaque(constant(
+                reflectance,
+                "diffuse reflectance",
+                at,
+            )?)),
+        })),
+        BsdfKind::TwoSided { front, back: None }
+            if matches!(front.kind, BsdfKind::Diffuse { .. }) =>
+        {
+            material(front)
+        }
+        BsdfKind::Conductor {
+            eta,
+            k,
+            specular_reflectance,
+            ..
+        } => {
+            let (eta, k) = (constant(eta, "eta", at)?, constant(k, "k", at)?);
+            let s = constant(specular_reflectance, "specular_reflectance", at)?;
+            let fresnel = if eta == Rgb::new(0.0, 0.0, 0.0) && k == Rgb::new(1.0, 1.0, 1.0) {
+                ConductorFresnel::Constant(s)
+            } else if s == Rgb::new(1.0, 1.0, 1.0) {
+                ConductorFresnel::Complex { eta, k }
+            } else {
+                return Err(not_supported(
+                    at,
+                    "a conductor with both an index (eta/k) and a specular_reflectance",
+                ));
+            };
+            Ok(Material::Conductor(Conductor { fresnel }))
+        }
+        BsdfKind::Dielectric {
+            int_ior,
+            ext_ior,
+            specular_reflectance,
+            specular_transmittance,
+        } => {
+            let one = Rgb::new(1.0, 1.0, 1.0);
+            if constant(specular_reflectance, "specular_reflectance", at)? != one
+                || constant(specular_transmittance, "specular_transmittance", at)? != one
+            {
+                return Err(not_supported(
+                    at,
+                    "a dielectric with specular_reflectance or specular_transmittance other than 1",
+                ));
+            }
+            Ok(Material::Dielectric(Dielectric {
+                interior: Interior {
+                    ior: int_ior / ext_ior,
+                    ..Interior::default()
+                },
+            }))
+        }
+        other => Err(not_supported(at, format!("bsdf \"{}\"", other.plugin()))),
+    }
+}
+
+/// A shape's object-space description and its transform.
+fn shape_description(
+    shape: &Shape,
+    scene: &MitsubaScene,
+) -> Result<(ShapeDescription, Transform), SceneError> {
+    let at_scene = |(at, message): Located| SceneError::Invalid {
+        path: scene.source.clone(),
+        line: at.line,
+        column: at.column,
+        message,
+    };
+    let transform = affine_transform(&shape.to_world).ok_or_else(|| {
+        at_scene((
+            shape.at,
+            "the shape's to_world is singular, not finite or projective".to_owned(),
+        ))
+    })?;
+    let flip_unsupported = |what: &str| {
+        at_scene(not_supported(
+            shape.at,
+            format!("flip_normals on a {what} (prism's {what}s have a fixed outside)"),
+        ))
+    };
+    let mesh = |triangles: Vec<crate::shapes::Triangle>| {
+        let triangles = if shape.flip_normals {
+            geometry::flipped(triangles)
+        } else {
+            triangles
+        };
+        ShapeDescription::Mesh {
+            triangles: triangles
+                .into_iter()
+                .filter(|t| !t.is_degenerate())
+                .collect(),
+        }
+    };
+    let description = match &shape.kind {
+        ShapeKind::Sphere { center, radius } => {
+            if shape.flip_normals {
+                return Err(flip_unsupported("sphere"));
+            }
+            ShapeDescription::Sphere {
+                center: *center,
+                radius: *radius,
+            }
+        }
+        ShapeKind::Disk => {
+            if shape.flip_normals {
+                return Err(flip_unsupported("disk"));
+            }
+            ShapeDescription::Disc {
+                center: DVec3::ZERO,
+                normal: DVec3::Z,
+                radius: 1.0,
+                hole_radius: 0.0,
+            }
+        }
+        ShapeKind::Rectangle => mesh(geometry::rectangle()),
+        ShapeKind::Cube => mesh(geometry::cube()),
+        ShapeKind::Obj {
+            filename,
+            face_normals,
+            flip_tex_coords,
+        } => {
+            let mut triangles = crate::scene::obj::load_file(filename)?;
+            adjust_mesh(&mut triangles, *face_normals, *flip_tex_coords).map_err(|m| {
+                at_scene(not_supported(
+                    shape.at,
+                    format!("{m} in {}", filename.display()),
+                ))
+            })?;
+            mesh(triangles)
+        }
+        ShapeKind::Ply {
+            filename,
+            face_normals,
+            flip_tex_coords,
+        } => {
+            let data = std::fs::read(filename).map_err(|source| SceneError::Io {
+                path: filename.clone(),
+                source,
+            })?;
+            let parsed = ply::parse(&data).map_err(|message| SceneError::Scene {
+                path: filename.clone(),
+                message,
+            })?;
+            let mut triangles = parsed.to_triangles();
+            adjust_mesh(&mut triangles, *face_normals, *flip_tex_coords).map_err(|m| {
+                at_scene(not_supported(
+                    shape.at,
+                    format!("{m} in {}", filename.display()),
+                ))
+            })?;
+            mesh(triangles)
+        }
+    };
+    if let Some(problem) = description.problem() {
+        return Err(at_scene((shape.at, problem)));
+    }
+    Ok((description, transform))
+}
+
+/// Mitsuba's mesh options: `face_normals` drops the file's normals (flat shading), `flip_tex_coords`
+/// maps v to 1 − v. A mesh without normals is smoothed by Mitsuba, which prism does not do yet.
+fn adjust_mesh(
+    triangles: &mut [crate::shapes::Triangle],
+    face_normals: bool,
+    flip_tex_coords: bool,
+) -> Result<(), String> {
+    for t in triangles.iter_mut() {
+        if face_normals {
+            t.normals = None;
+        } else if t.normals.is_none() {
+            return Err(
+                "a mesh without vertex normals (Mitsuba computes smooth ones; set face_normals=true for flat shading)"
+                    .to_owned(),
+            );
+        }
+        if flip_tex_coords && let Some(uvs) = &mut t.uvs {
+            for uv in uvs {
+                uv.y = 1.0 - uv.y;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// An affine 4×4 matrix as prism's transform; `None` when projective or singular.
+#[must_use]
+pub fn affine_transform(m: &DMat4) -> Option<Transform> {
+    if !super::transforms::is_affine(m) {
+        return None;
+    }
+    Transform::from_world_from_object(DAffine3::from_mat4(*m))
+}
+
+/// A point as f32 (re-exported for tests).
+#[must_use]
+pub fn to_vec3(v: DVec3) -> Vec3 {
+    v.as_vec3()
+}

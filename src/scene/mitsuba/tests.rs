@@ -1,0 +1,954 @@
+//! Tests of the Mitsuba front-end: every construct, conversion, located errors, a malformed corpus.
+
+use std::path::Path;
+
+use glam::{DMat4, DVec3, Vec3};
+
+use super::scene::{
+    BsdfKind, ColorParam, Distribution, EmitterKind, FilterKind, FloatParam, FovAxis,
+    IntegratorKind, MitsubaScene, ShapeKind, TextureKind,
+};
+use super::{parse, parse_tree};
+use crate::lights::Light;
+use crate::materials::{ConductorFresnel, Material};
+use crate::radiance::Rgb;
+use crate::scene::SceneError;
+use crate::scene::description::ShapeDescription;
+
+/// Files named in the scenes resolve against this folder (the reference scenes' assets live there).
+const PATH: &str = "scenes/mitsuba/test.xml";
+
+fn tree(text: &str) -> MitsubaScene {
+    parse_tree(text, Path::new(PATH), &[]).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn tree_error(text: &str) -> (usize, usize, String) {
+    match parse_tree(text, Path::new(PATH), &[]) {
+        Err(SceneError::Invalid {
+            line,
+            column,
+            message,
+            ..
+        }) => (line, column, message),
+        other => panic!("expected a located error, got {other:?}"),
+    }
+}
+
+fn convert_error(text: &str) -> (usize, usize, String) {
+    match parse(text, Path::new(PATH)) {
+        Err(SceneError::Invalid {
+            line,
+            column,
+            message,
+            ..
+        }) => (line, column, message),
+        other => panic!("expected a located error, got {other:?}"),
+    }
+}
+
+fn scene(body: &str) -> String {
+    format!(
+        "<scene version=\"3.0.0\">\n<sensor type=\"perspective\">\n<film type=\"hdrfilm\"><integer name=\"width\" value=\"32\"/><integer name=\"height\" value=\"16\"/><rfilter type=\"box\"/></film>\n</sensor>\n{body}\n</scene>\n"
+    )
+}
+
+fn rgb(r: f32, g: f32, b: f32) -> ColorParam {
+    ColorParam::Value(Rgb::new(r, g, b))
+}
+
+fn close(a: DVec3, b: DVec3) -> bool {
+    (a - b).length() < 1e-9
+}
+
+#[test]
+fn defaults_parameters_and_overrides() {
+    let text = r#"<scene version="3.0.0">
+        <default name="spp" value="16"/>
+        <default name="spp_max" value="99"/>
+        <default name="w" value="64"/>
+        <sensor type="perspective">
+            <sampler type="independent"><integer name="sample_count" value="$spp"/><integer name="seed" value="$spp_max"/></sampler>
+            <film type="hdrfilm"><integer name="width" value="$w"/><integer name="height" value="3$w"/><rfilter type="box"/></film>
+            <string name="fov_axis" value="\$y"/>
+        </sensor>
+    </scene>"#;
+    // `\$y` is a literal dollar sign: the fov_axis "$y" is then unknown.
+    let (_, _, message) = tree_error(text);
+    assert!(message.contains("unknown fov_axis \"$y\""), "{message}");
+    let text = text.replace(r#"<string name="fov_axis" value="\$y"/>"#, "");
+    let s = tree(&text);
+    let sensor = &s.sensors[0];
+    assert_eq!(sensor.sampler.sample_count, 16);
+    assert_eq!(
+        sensor.sampler.seed, 99,
+        "the longest parameter name is substituted first"
+    );
+    assert_eq!((sensor.film.width, sensor.film.height), (64, 364));
+    let overridden = parse_tree(
+        &text,
+        Path::new(PATH),
+        &[("spp".to_owned(), "7".to_owned())],
+    )
+    .expect("parses");
+    assert_eq!(
+        overridden.sensors[0].sampler.sample_count, 7,
+        "a caller's value beats <default>"
+    );
+    let (line, column, message) = tree_error(&text.replace("$spp\"", "$nope\""));
+    assert_eq!((line, column), (6, 70), "{message}");
+    assert_eq!(message, "undefined parameter: $nope");
+}
+
+#[test]
+fn property_types_and_transforms() {
+    let s = tree(&scene(
+        r#"<shape type="sphere" id="s">
+            <point name="center" x="1" y="2" z="3"/>
+            <float name="radius" value="2"/>
+            <boolean name="flip_normals" value="FALSE"/>
+            <transform name="to_world">
+                <scale value="2"/>
+                <rotate x="0" y="0" z="1" angle="90"/>
+                <rotate value="1 0 0" angle="0"/>
+                <translate value="1, 0, 0"/>
+                <scale x="1" y="1" z="1"/>
+                <matrix value="1 0 0 0  0 1 0 0  0 0 1 5  0 0 0 1"/>
+                <matrix value="1 0 0 0 1 0 0 0 1"/>
+            </transform>
+        </shape>"#,
+    ));
+    let shape = &s.shapes[0];
+    assert_eq!(
+        shape.kind,
+        ShapeKind::Sphere {
+            center: DVec3::new(1.0, 2.0, 3.0),
+            radius: 2.0
+        }
+    );
+    assert_eq!(shape.id.as_deref(), Some("s"));
+    // (1, 0, 0) → scale → (2, 0, 0) → rotate z 90° → (0, 2, 0) → translate → (1, 2, 0) → z + 5.
+    let p = shape.to_world.transform_point3(DVec3::X);
+    assert!(close(p, DVec3::new(1.0, 2.0, 5.0)), "{p}");
+}
+
+#[test]
+fn spectra_blackbody_and_presets() {
+    let s = tree(&scene(
+        r#"<emitter type="point" id="bb">
+            <spectrum type="blackbody" name="intensity"><float name="temperature" value="3000"/></spectrum>
+        </emitter>
+        <emitter type="point">
+            <spectrum name="intensity" value="2"/>
+            <vector name="position" value="1"/>
+        </emitter>
+        <emitter type="directional">
+            <float name="irradiance" value="3"/>
+            <transform name="to_world"><lookat origin="0 0 0" target="0 -1 0" up="0 0 1"/></transform>
+        </emitter>
+        <bsdf type="diffuse" id="list">
+            <spectrum name="reflectance" value="400:0.1, 500:0.5, 600:0.9, 700:0.3"/>
+        </bsdf>
+        <bsdf type="conductor" id="gold"><string name="material" value="Au"/></bsdf>
+        <bsdf type="dielectric" id="water"><string name="int_ior" value="water"/><float name="ext_ior" value="1"/></bsdf>
+        <bsdf type="plastic" id="pl"/>"#,
+    ));
+    let EmitterKind::Point { intensity, .. } = s.emitters[0].kind else {
+        panic!("point")
+    };
+    assert!(
+        intensity.r > intensity.b && intensity.b > 0.0,
+        "{intensity:?}"
+    );
+    let EmitterKind::Point {
+        intensity,
+        position,
+    } = s.emitters[1].kind
+    else {
+        panic!("point")
+    };
+    // A uniform emitter spectrum is v · xyz_to_srgb(1, 1, 1) in Mitsuba's RGB variants.
+    assert!(
+        (intensity.r - 2.0 * 1.204_883).abs() < 1e-3,
+        "{intensity:?}"
+    );
+    assert_eq!(position, DVec3::ONE);
+    let EmitterKind::Directional {
+        direction,
+        irradiance,
+    } = s.emitters[2].kind
+    else {
+        panic!("directional")
+    };
+    assert!(close(direction, -DVec3::Y));
+    assert_eq!(
+        irradiance,
+        Rgb::new(3.0, 3.0, 3.0),
+        "a float emitter value is grey, not D65-corrected"
+    );
+    let BsdfKind::Diffuse {
+        reflectance: ColorParam::Value(c),
+    } = &s.bsdfs[0].kind
+    else {
+        panic!("diffuse")
+    };
+    assert!(
+        (c.r - 0.854_798).abs() < 1e-4 && (c.b - 0.265_015).abs() < 1e-4,
+        "{c:?}"
+    );
+    let BsdfKind::Conductor { eta, material, .. } = &s.bsdfs[1].kind else {
+        panic!("conductor")
+    };
+    assert_eq!(material.as_deref(), Some("Au"));
+    assert!(matches!(eta, ColorParam::Value(e) if e.r < 0.2 && e.b > 1.0));
+    assert_eq!(
+        s.bsdfs[2].kind,
+        BsdfKind::Dielectric {
+            int_ior: 1.333,
+            ext_ior: 1.0,
+            specular_reflectance: rgb(1.0, 1.0, 1.0),
+            specular_transmittance: rgb(1.0, 1.0, 1.0),
+        }
+    );
+    let BsdfKind::Plastic {
+        int_ior, ext_ior, ..
+    } = s.bsdfs[3].kind
+    else {
+        panic!("plastic")
+    };
+    assert_eq!((int_ior, ext_ior), (1.49, 1.000_277));
+}
+
+#[test]
+fn every_bsdf_with_its_parameters() {
+    let s = tree(&scene(
+        r#"<texture type="checkerboard" id="checks">
+            <rgb name="color0" value="1 0 0"/>
+            <transform name="to_uv"><scale x="4" y="2"/><translate x="0.5"/></transform>
+        </texture>
+        <bsdf type="roughconductor" id="rc">
+            <string name="distribution" value="GGX"/>
+            <float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/>
+            <boolean name="sample_visible" value="false"/>
+            <rgb name="eta" value="0.2 0.9 1.1"/><rgb name="k" value="3.9 2.4 2.2"/>
+            <rgb name="specular_reflectance" value="0.9"/>
+        </bsdf>
+        <bsdf type="roughdielectric" id="rd"><float name="alpha" value="0.2"/><rgb name="specular_transmittance" value="0.5"/></bsdf>
+        <bsdf type="thindielectric" id="td"><string name="int_ior" value="diamond"/></bsdf>
+        <bsdf type="roughplastic" id="rp">
+            <string name="distribution" value="beckmann"/><float name="alpha" value="0.3"/>
+            <ref name="diffuse_reflectance" id="checks"/><boolean name="nonlinear" value="true"/>
+        </bsdf>
+        <bsdf type="twosided" id="ts"><bsdf type="diffuse"/><ref id="rc"/></bsdf>
+        <bsdf type="diffuse" id="tex">
+            <texture type="bitmap" name="reflectance">
+                <string name="filename" value="textures/grid.png"/>
+                <string name="filter_type" value="nearest"/><string name="wrap_mode" value="clamp"/>
+                <boolean name="raw" value="true"/>
+            </texture>
+        </bsdf>"#,
+    ));
+    let TextureKind::Checkerboard {
+        color0,
+        color1,
+        to_uv,
+    } = &s.textures[0].kind
+    else {
+        panic!("checkerboard")
+    };
+    assert_eq!((color0, color1), (&rgb(1.0, 0.0, 0.0), &rgb(0.2, 0.2, 0.2)));
+    let uv = to_uv.transform_point2(glam::DVec2::new(1.0, 1.0));
+    assert_eq!(uv, glam::DVec2::new(4.5, 2.0));
+    let BsdfKind::RoughConductor {
+        roughness,
+        specular_reflectance,
+        material,
+        ..
+    } = &s.bsdfs[0].kind
+    else {
+        panic!("roughconductor")
+    };
+    assert_eq!(roughness.distribution, Distribution::Ggx);
+    assert_eq!(
+        (
+            &roughness.alpha_u,
+            &roughness.alpha_v,
+            roughness.sample_visible
+        ),
+        (&FloatParam::Value(0.1), &FloatParam::Value(0.3), false)
+    );
+    assert_eq!(
+        (specular_reflectance, material),
+        (&rgb(0.9, 0.9, 0.9), &None)
+    );
+    let BsdfKind::RoughDielectric {
+        roughness,
+        int_ior,
+        specular_transmittance,
+        ..
+    } = &s.bsdfs[1].kind
+    else {
+        panic!("roughdielectric")
+    };
+    assert_eq!(
+        roughness.distribution,
+        Distribution::Beckmann,
+        "Mitsuba's default"
+    );
+    assert_eq!(
+        (roughness.alpha_u.clone(), *int_ior),
+        (FloatParam::Value(0.2), 1.5046)
+    );
+    assert_eq!(specular_transmittance, &rgb(0.5, 0.5, 0.5));
+    assert!(
+        matches!(s.bsdfs[2].kind, BsdfKind::ThinDielectric { int_ior, .. } if int_ior == 2.419)
+    );
+    let BsdfKind::RoughPlastic {
+        diffuse_reflectance,
+        nonlinear,
+        roughness,
+        ..
+    } = &s.bsdfs[3].kind
+    else {
+        panic!("roughplastic")
+    };
+    assert!(
+        matches!(diffuse_reflectance, ColorParam::Texture(t) if t.id.as_deref() == Some("checks"))
+    );
+    assert!(*nonlinear && roughness.alpha_u == roughness.alpha_v);
+    let BsdfKind::TwoSided { front, back } = &s.bsdfs[4].kind else {
+        panic!("twosided")
+    };
+    assert!(matches!(front.kind, BsdfKind::Diffuse { .. }));
+    assert!(matches!(
+        back.as_deref().map(|b| &b.kind),
+        Some(BsdfKind::RoughConductor { .. })
+    ));
+    let BsdfKind::Diffuse {
+        reflectance: ColorParam::Texture(texture),
+    } = &s.bsdfs[5].kind
+    else {
+        panic!("textured diffuse")
+    };
+    let TextureKind::Bitmap {
+        filename,
+        filter_type,
+        wrap_mode,
+        raw,
+        ..
+    } = &texture.kind
+    else {
+        panic!("bitmap")
+    };
+    assert!(
+        filename.ends_with("scenes/mitsuba/textures/grid.png"),
+        "{filename:?}"
+    );
+    assert_eq!(
+        (filter_type.as_str(), wrap_mode.as_str(), *raw),
+        ("nearest", "clamp", true)
+    );
+}
+
+#[test]
+fn sensors_films_samplers_integrators_and_emitters() {
+    let s = tree(
+        r#"<scene version="2.1">
+        <integrator type="path"><integer name="max_depth" value="7"/><integer name="rr_depth" value="3"/><boolean name="hide_emitters" value="true"/></integrator>
+        <sensor type="perspective">
+            <float name="fov" value="60"/><string name="fov_axis" value="y"/>
+            <film type="hdrfilm"><integer name="width" value="200"/><integer name="height" value="100"/>
+                <rfilter type="gaussian"><float name="stddev" value="0.3"/></rfilter></film>
+            <sampler type="stratified"><integer name="sample_count" value="9"/><boolean name="jitter" value="false"/></sampler>
+        </sensor>
+        <emitter type="constant"><rgb name="radiance" value="0.5"/></emitter>
+        <emitter type="envmap"><string name="filename" value="textures/sky.exr"/><float name="scale" value="2"/></emitter>
+        <shape type="disk"><emitter type="area"><rgb name="radiance" value="1 2 3"/></emitter></shape>
+        <shape type="ply"><string name="filename" value="meshes/wedge.ply"/></shape>
+        <shape type="obj"><string name="filename" value="../meshes/icosphere.obj"/><boolean name="face_normals" value="true"/></shape>
+        </scene>"#,
+    );
+    let integrator = s.integrator.as_ref().expect("integrator");
+    assert_eq!(
+        (
+            integrator.kind.clone(),
+            integrator.max_depth,
+            integrator.rr_depth,
+            integrator.hide_emitters
+        ),
+        (IntegratorKind::Path, 7, 3, true)
+    );
+    let sensor = &s.sensors[0];
+    assert_eq!(sensor.fov_axis, FovAxis::Y);
+    // Mitsuba's parse_fov: x_fov = 2 atan(tan(30°) · 2).
+    let expected = (2.0 * (30f64.to_radians().tan() * 2.0).atan()).to_degrees();
+    assert!((sensor.x_fov_degrees - expected).abs() < 1e-9);
+    assert_eq!(
+        sensor.film.rfilter.kind,
+        FilterKind::Gaussian { stddev: 0.3 }
+    );
+    assert_eq!(
+        (sensor.sampler.kind.as_str(), sensor.sampler.jitter),
+        ("stratified", false)
+    );
+    assert!(
+        matches!(s.emitters[0].kind, EmitterKind::Constant { radiance } if radiance == Rgb::new(0.5, 0.5, 0.5))
+    );
+    assert!(matches!(&s.emitters[1].kind, EmitterKind::EnvMap { scale, .. } if *scale == 2.0));
+    assert!(matches!(
+        s.shapes[0].emitter.as_ref().map(|e| &e.kind),
+        Some(EmitterKind::Area { radiance }) if *radiance == rgb(1.0, 2.0, 3.0)
+    ));
+    assert!(matches!(
+        &s.shapes[1].kind,
+        ShapeKind::Ply {
+            flip_tex_coords: false,
+            ..
+        }
+    ));
+    assert!(matches!(
+        &s.shapes[2].kind,
+        ShapeKind::Obj {
+            face_normals: true,
+            flip_tex_coords: true,
+            ..
+        }
+    ));
+}
+
+#[test]
+fn fov_axes_follow_parse_fov() {
+    use super::plugins::x_fov;
+    let aspect = 2.0;
+    assert_eq!(x_fov(40.0, FovAxis::X, aspect), 40.0);
+    assert_eq!(x_fov(40.0, FovAxis::Larger, aspect), 40.0);
+    assert_eq!(
+        x_fov(40.0, FovAxis::Smaller, aspect),
+        x_fov(40.0, FovAxis::Y, aspect)
+    );
+    assert_eq!(x_fov(40.0, FovAxis::Smaller, 0.5), 40.0);
+    let diagonal = x_fov(40.0, FovAxis::Diagonal, aspect);
+    let half_width = (0.5 * diagonal.to_radians()).tan();
+    let half_diagonal = (20f64.to_radians()).tan();
+    assert!((half_width * (1.0 + 0.25f64).sqrt() - half_diagonal).abs() < 1e-12);
+    // No fov: a 50 mm lens on 36 × 24 mm film spans its diagonal.
+    let s = tree(&scene(""));
+    let expected = x_fov(
+        2.0 * ((36.0f64 * 36.0 + 24.0 * 24.0).sqrt() / 100.0)
+            .atan()
+            .to_degrees(),
+        FovAxis::Diagonal,
+        2.0,
+    );
+    assert!((s.sensors[0].x_fov_degrees - expected).abs() < 1e-9);
+}
+
+#[test]
+fn references_aliases_and_nesting() {
+    let s = tree(&scene(
+        r#"<shape type="cube"><ref id="later"/></shape>
+        <bsdf type="diffuse" id="later"><rgb name="reflectance" value="0.25"/></bsdf>
+        <alias id="later" as="other"/>
+        <shape type="rectangle"><ref name="bsdf" id="other"/></shape>"#,
+    ));
+    for shape in &s.shapes {
+        assert_eq!(
+            shape.bsdf.as_ref().map(|b| &b.kind),
+            Some(&BsdfKind::Diffuse {
+                reflectance: rgb(0.25, 0.25, 0.25)
+            })
+        );
+    }
+    let (_, _, message) = tree_error(&scene(
+        r#"<bsdf type="twosided" id="a"><ref id="a"/></bsdf>"#,
+    ));
+    assert!(message.contains("nest too deeply"), "{message}");
+}
+
+#[test]
+fn conversion_to_the_description() {
+    let text = scene(
+        r#"<integrator type="path"><integer name="max_depth" value="5"/></integrator>
+        <emitter type="point"><point name="position" x="1" y="2" z="3"/><rgb name="intensity" value="10"/></emitter>
+        <emitter type="directional"><vector name="direction" x="0" y="-2" z="0"/></emitter>
+        <shape type="rectangle"><bsdf type="diffuse"><rgb name="reflectance" value="0.2 0.4 0.6"/></bsdf></shape>
+        <shape type="cube"><boolean name="flip_normals" value="true"/><bsdf type="conductor"><rgb name="specular_reflectance" value="0.9"/></bsdf></shape>
+        <shape type="sphere"><bsdf type="conductor"><string name="material" value="Cu"/></bsdf></shape>
+        <shape type="disk"><bsdf type="dielectric"><float name="int_ior" value="1.5"/><float name="ext_ior" value="1.25"/></bsdf></shape>
+        <shape type="ply"><string name="filename" value="meshes/wedge.ply"/><bsdf type="twosided"><bsdf type="diffuse"/></bsdf></shape>
+        <shape type="obj"><string name="filename" value="../meshes/icosphere.obj"/></shape>"#,
+    );
+    let d = parse(&text, Path::new(PATH)).expect("converts");
+    assert_eq!(
+        (d.settings.width, d.settings.height, d.settings.max_depth),
+        (32, 16, 4)
+    );
+    assert_eq!((d.settings.samples_per_pixel, d.settings.cutoff), (4, 0.0));
+    assert_eq!(d.lights.len(), 2);
+    let Light::Point(point) = &d.lights[0] else {
+        panic!("point")
+    };
+    assert_eq!(
+        (point.position, point.intensity),
+        (Vec3::new(1.0, 2.0, 3.0), Rgb::new(10.0, 10.0, 10.0))
+    );
+    assert_eq!(
+        point.attenuation,
+        crate::lights::Attenuation::INVERSE_SQUARE
+    );
+    let Light::Directional(directional) = &d.lights[1] else {
+        panic!("directional")
+    };
+    assert_eq!(directional.direction, -Vec3::Y);
+    assert_eq!(d.objects.len(), 6);
+    let ShapeDescription::Mesh { triangles } = &d.objects[0].shape else {
+        panic!("mesh")
+    };
+    assert_eq!(triangles.len(), 2);
+    let ShapeDescription::Mesh { triangles } = &d.objects[1].shape else {
+        panic!("mesh")
+    };
+    // flip_normals: inward normals.
+    assert!(triangles.iter().all(|t| {
+        let c = (t.vertices[0] + t.vertices[1] + t.vertices[2]) / 3.0;
+        t.normals.is_some_and(|n| n[0].dot(c) < 0.0)
+    }));
+    let material = |i: usize| &d.materials[d.objects[i].material].1;
+    assert!(matches!(material(0), Material::Lambertian(_)));
+    assert!(
+        matches!(material(1), Material::Conductor(c) if c.fresnel == ConductorFresnel::Constant(Rgb::new(0.9, 0.9, 0.9)))
+    );
+    assert!(
+        matches!(material(2), Material::Conductor(c) if matches!(c.fresnel, ConductorFresnel::Complex { .. }))
+    );
+    assert!(matches!(material(3), Material::Dielectric(g) if g.interior.ior == 1.2));
+    assert!(matches!(d.objects[3].shape, ShapeDescription::Disc { radius, .. } if radius == 1.0));
+    assert!(matches!(material(4), Material::Lambertian(_)));
+    assert!(
+        matches!(material(5), Material::Lambertian(_)),
+        "no BSDF: Mitsuba's diffuse 0.5"
+    );
+    let ShapeDescription::Mesh { triangles } = &d.objects[4].shape else {
+        panic!("ply")
+    };
+    assert_eq!(triangles.len(), 8);
+}
+
+#[test]
+fn the_camera_keeps_mitsubas_image_orientation() {
+    let text = scene(
+        r#"<sensor type="perspective"/>"#,
+    )
+    .replace(
+        "<sensor type=\"perspective\">\n",
+        "<sensor type=\"perspective\"><float name=\"fov\" value=\"90\"/><transform name=\"to_world\"><lookat origin=\"1, 2, 3\" target=\"1, 2, 0\" up=\"0, 1, 0\"/></transform>\n",
+    );
+    let (_, _, message) = convert_error(&text);
+    assert!(message.contains("second <sensor>"), "{message}");
+    let text = text.replace("<sensor type=\"perspective\"/>", "");
+    let d = parse(&text, Path::new(PATH)).expect("converts");
+    let camera = &d.camera;
+    assert_eq!(camera.position, Vec3::new(1.0, 2.0, 3.0));
+    assert_eq!(camera.look_at, Vec3::new(1.0, 2.0, 2.0));
+    assert_eq!(camera.up, Vec3::Y);
+    assert_eq!(
+        (camera.fov_degrees, camera.fov_axis),
+        (90.0, crate::camera::FovAxis::Horizontal)
+    );
+    // Mitsuba's camera-space +x (left = up × dir = −x here) is the image's left edge; prism's right is
+    // forward × up = +x: the same image.
+    let built = crate::camera::Camera::look_at(
+        camera.position,
+        camera.look_at,
+        camera.up,
+        camera.fov_degrees,
+        camera.fov_axis,
+        32,
+        16,
+    )
+    .expect("camera");
+    let to_world = super::transforms::look_at(
+        DVec3::new(1.0, 2.0, 3.0),
+        DVec3::new(1.0, 2.0, 0.0),
+        DVec3::Y,
+    )
+    .expect("lookat");
+    assert_eq!(
+        built.right.as_dvec3(),
+        -to_world.transform_vector3(DVec3::X)
+    );
+    let scaled = text.replace(
+        "target=\"1, 2, 0\" up=\"0, 1, 0\"/>",
+        "target=\"1, 2, 0\" up=\"0, 1, 0\"/><scale value=\"2\"/>",
+    );
+    let (_, _, message) = convert_error(&scaled);
+    assert!(message.contains("scale factors"), "{message}");
+    let mirrored = text.replace(
+        "target=\"1, 2, 0\" up=\"0, 1, 0\"/>",
+        "target=\"1, 2, 0\" up=\"0, 1, 0\"/><scale x=\"-1\"/>",
+    );
+    let (_, _, message) = convert_error(&mirrored);
+    assert!(
+        message.contains("not supported yet: a mirrored camera"),
+        "{message}"
+    );
+    let _ = DMat4::IDENTITY;
+}
+
+#[test]
+fn what_the_description_cannot_hold_is_named_with_its_place() {
+    let cases: &[(&str, &str)] = &[
+        (
+            r#"<shape type="rectangle"><emitter type="area"/></shape>"#,
+            "not supported yet: area emitters",
+        ),
+        (
+            r#"<emitter type="constant"/>"#,
+            "not supported yet: emitter \"constant\"",
+        ),
+        (
+            r#"<emitter type="envmap"><string name="filename" value="textures/sky.exr"/></emitter>"#,
+            "not supported yet: emitter \"envmap\"",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="roughconductor"/></shape>"#,
+            "not supported yet: bsdf \"roughconductor\"",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="plastic"/></shape>"#,
+            "not supported yet: bsdf \"plastic\"",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="twosided"><bsdf type="diffuse"/><bsdf type="diffuse"/></bsdf></shape>"#,
+            "not supported yet: bsdf \"twosided\"",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="diffuse"><texture name="reflectance" type="checkerboard"/></bsdf></shape>"#,
+            "not supported yet: a texture as diffuse reflectance",
+        ),
+        (
+            r#"<shape type="cube"><bsdf type="dielectric"><rgb name="specular_transmittance" value="0.5"/></bsdf></shape>"#,
+            "not supported yet: a dielectric with",
+        ),
+        (
+            r#"<shape type="sphere"><boolean name="flip_normals" value="true"/></shape>"#,
+            "not supported yet: flip_normals on a sphere",
+        ),
+        (
+            r#"<integrator type="direct"/>"#,
+            "not supported yet: integrator \"direct\"",
+        ),
+        (
+            r#"<integrator type="path"><integer name="max_depth" value="1"/></integrator>"#,
+            "not supported yet: max_depth 1",
+        ),
+    ];
+    for (body, expected) in cases {
+        let text = scene(body);
+        let (line, column, message) = convert_error(&text);
+        assert!(message.contains(expected), "{body}: {message}");
+        assert_eq!(line, 5, "{body}: {message}");
+        assert!(column > 1 || body.starts_with('<'), "{column}");
+    }
+    // The film's default Gaussian filter is named at the film.
+    let text = scene("").replace("<rfilter type=\"box\"/>", "");
+    let (line, _, message) = convert_error(&text);
+    assert_eq!(line, 3);
+    assert!(
+        message.contains("not supported yet: the film's default reconstruction filter, gaussian"),
+        "{message}"
+    );
+    let text = scene("").replace("<rfilter type=\"box\"/>", "<rfilter type=\"tent\"/>");
+    assert!(convert_error(&text).2.contains("rfilter tent"));
+}
+
+#[test]
+fn errors_name_line_and_column() {
+    let cases: &[(&str, (usize, usize), &str)] = &[
+        ("<bogus/>", (5, 1), "unsupported XML element: <bogus>"),
+        (
+            "<shape type=\"cube\" colour=\"red\"/>",
+            (5, 20),
+            "unexpected attribute 'colour' in <shape>",
+        ),
+        (
+            "<shape type=\"cube\"><float name=\"radius\" value=\"1\"/></shape>",
+            (5, 20),
+            "unexpected property 'radius' (a float) in <shape type=\"cube\">",
+        ),
+        (
+            "<shape type=\"sphere\"><string name=\"radius\" value=\"1\"/></shape>",
+            (5, 22),
+            "wrong type: expected a float, found a string",
+        ),
+        (
+            "<shape type=\"sphere\"><float name=\"radius\" value=\"one\"/></shape>",
+            (5, 22),
+            "could not parse floating point value \"one\"",
+        ),
+        (
+            "<shape type=\"sphere\"><float name=\"radius\" value=\"inf\"/></shape>",
+            (5, 22),
+            "could not parse floating point value",
+        ),
+        (
+            "<shape type=\"sphere\"><integer name=\"radius\" value=\"1.5\"/></shape>",
+            (5, 22),
+            "could not parse integer value",
+        ),
+        (
+            "<shape type=\"cube\"><ref id=\"nothing\"/></shape>",
+            (5, 20),
+            "reference to an undefined id \"nothing\"",
+        ),
+        (
+            "<bsdf type=\"diffuse\" id=\"a\"/><bsdf type=\"diffuse\" id=\"a\"/>",
+            (5, 30),
+            "duplicate id \"a\" (previous was at 5:1)",
+        ),
+        (
+            "<translate x=\"1\"/>",
+            (5, 1),
+            "can only appear inside a <transform>",
+        ),
+        (
+            "<shape type=\"cube\"><transform name=\"to_world\"><lookat origin=\"0 0 0\" target=\"0 0 0\"/></transform></shape>",
+            (5, 47),
+            "invalid lookat",
+        ),
+        (
+            "<shape type=\"cube\"><transform name=\"to_world\"><rotate angle=\"10\"/></transform></shape>",
+            (5, 47),
+            "rotation axis cannot be zero",
+        ),
+        (
+            "<shape type=\"cube\"><transform name=\"to_world\"><matrix value=\"1 2 3\"/></transform></shape>",
+            (5, 47),
+            "matrix must have 9 or 16 values, got 3",
+        ),
+        (
+            "<shape type=\"cube\"><transform name=\"to_world\"><matrix value=\"1 0 0 0 0 1 0 0 0 0 1 0 0 0 1 1\"/></transform></shape>",
+            (5, 20),
+            "projective",
+        ),
+        (
+            "<shape type=\"cube\"><transform name=\"to_world\"><shear/></transform></shape>",
+            (5, 47),
+            "unexpected <shear> element inside <transform>",
+        ),
+        (
+            "<shape type=\"torus\"/>",
+            (5, 1),
+            "not supported yet: shape type \"torus\"",
+        ),
+        (
+            "<bsdf type=\"principled\"/>",
+            (5, 1),
+            "not supported yet: bsdf type \"principled\"",
+        ),
+        (
+            "<emitter type=\"spot\"/>",
+            (5, 1),
+            "not supported yet: emitter type \"spot\"",
+        ),
+        (
+            "<shape type=\"ply\"><string name=\"filename\" value=\"missing.ply\"/></shape>",
+            (5, 19),
+            "not found",
+        ),
+        (
+            "<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"2\"/></bsdf>",
+            (5, 22),
+            "must be in the range [0, 1]",
+        ),
+        (
+            "<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"1 2\"/></bsdf>",
+            (5, 22),
+            "one or three values",
+        ),
+        (
+            "<bsdf type=\"diffuse\"><spectrum name=\"reflectance\" value=\"500:1, 400:2\"/></bsdf>",
+            (5, 22),
+            "increasing order",
+        ),
+        (
+            "<bsdf type=\"dielectric\"><string name=\"int_ior\" value=\"kryptonite\"/></bsdf>",
+            (5, 25),
+            "unable to find an IOR value for \"kryptonite\"",
+        ),
+        (
+            "<bsdf type=\"conductor\"><string name=\"material\" value=\"Xx\"/></bsdf>",
+            (5, 24),
+            "unknown conductor material \"Xx\"",
+        ),
+        (
+            "<bsdf type=\"conductor\"><string name=\"material\" value=\"Au\"/><rgb name=\"eta\" value=\"1\"/></bsdf>",
+            (5, 24),
+            "either (eta, k) or material",
+        ),
+        (
+            "<bsdf type=\"roughconductor\"><float name=\"alpha_u\" value=\"0.1\"/></bsdf>",
+            (5, 1),
+            "both 'alpha_u' and 'alpha_v'",
+        ),
+        (
+            "<bsdf type=\"roughconductor\"><string name=\"distribution\" value=\"phong\"/></bsdf>",
+            (5, 29),
+            "invalid distribution \"phong\"",
+        ),
+        (
+            "<bsdf type=\"diffuse\"><spectrum type=\"blackbody\" name=\"reflectance\"><float name=\"temperature\" value=\"3000\"/></spectrum></bsdf>",
+            (5, 22),
+            "only makes sense for emission",
+        ),
+        (
+            "<emitter type=\"point\"><point name=\"position\" value=\"0\"/><transform name=\"to_world\"/></emitter>",
+            (5, 57),
+            "only one of the parameters 'position' and 'to_world'",
+        ),
+        (
+            "<emitter type=\"area\"/>",
+            (5, 1),
+            "must be attached to a <shape>",
+        ),
+        (
+            "<shape type=\"cube\"><emitter type=\"point\"/></shape>",
+            (5, 20),
+            "cannot be attached to a shape",
+        ),
+        (
+            "<shape type=\"cube\"><bsdf type=\"diffuse\"/><bsdf type=\"diffuse\"/></shape>",
+            (5, 42),
+            "only one <bsdf>",
+        ),
+        (
+            "<float name=\"x\" value=\"1\"><float name=\"y\" value=\"2\"/></float>",
+            (5, 27),
+            "cannot occur inside the property <float>",
+        ),
+        (
+            "<include filename=\"other.xml\"/>",
+            (5, 1),
+            "not supported yet: <include>",
+        ),
+        (
+            "<medium type=\"homogeneous\"/>",
+            (5, 1),
+            "not supported yet: <medium>",
+        ),
+        (
+            "<shape type=\"cube\"><float name=\"x\" value=\"1\"/><float name=\"x\" value=\"2\"/></shape>",
+            (5, 47),
+            "property 'x' of <shape type=\"cube\"> was already set at 5:20",
+        ),
+        (
+            "<spectrum name=\"x\" filename=\"a.spd\"/>",
+            (5, 1),
+            "not supported yet: <spectrum filename",
+        ),
+        (
+            "<boolean name=\"x\" value=\"yes\"/>",
+            (5, 1),
+            "must be \"true\" or \"false\"",
+        ),
+        ("<shape/>", (5, 1), "<shape> needs the attribute 'type'"),
+        (
+            "<shape type=\"cube\" type=\"disk\"/>",
+            (5, 1),
+            "malformed XML",
+        ),
+    ];
+    for (body, (line, column), expected) in cases {
+        let text = scene(body);
+        let (l, c, message) = tree_error(&text);
+        assert!(message.contains(expected), "{body}: {message}");
+        if !expected.starts_with("malformed") {
+            assert_eq!((l, c), (*line, *column), "{body}: {message}");
+        }
+    }
+}
+
+#[test]
+fn the_root_and_version_are_checked() {
+    let (l, c, m) = tree_error("<bsdf type=\"diffuse\" version=\"3.0.0\"/>");
+    assert_eq!((l, c), (1, 1));
+    assert!(m.contains("root element must be <scene>"), "{m}");
+    let (_, _, m) = tree_error("<scene/>");
+    assert!(m.contains("needs the attribute 'version'"), "{m}");
+    let (l, c, m) = tree_error("<scene version=\"0.6.0\"/>");
+    assert_eq!((l, c), (1, 8));
+    assert!(m.contains("version \"0.6.0\" is not supported"), "{m}");
+    let (_, _, m) = tree_error("<scene version=\"three\"/>");
+    assert!(m.contains("invalid version number"), "{m}");
+    match parse("<scene version=\"3.0.0\"/>", Path::new(PATH)) {
+        Err(SceneError::Scene { message, .. }) => assert!(message.contains("no <sensor>")),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn the_reference_scenes_parse() {
+    for entry in std::fs::read_dir("scenes/mitsuba").expect("scenes/mitsuba") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|e| e == "xml") {
+            let tree = super::load_tree(&path, &[]).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(
+                tree.sensors[0].film.rfilter.kind,
+                FilterKind::Box,
+                "{path:?}"
+            );
+            assert!(tree.integrator.is_some(), "{path:?}: explicit integrator");
+            // Conversion either succeeds or names what is not supported yet.
+            match super::load_file(&path) {
+                Ok(_) => {}
+                Err(SceneError::Invalid { message, .. }) => {
+                    assert!(
+                        message.starts_with("not supported yet"),
+                        "{path:?}: {message}"
+                    );
+                }
+                Err(other) => panic!("{path:?}: {other}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn a_malformed_corpus_never_panics() {
+    let text = std::fs::read_to_string("scenes/mitsuba/cornell-box.xml").expect("scene");
+    let path = Path::new("scenes/mitsuba/cornell-box.xml");
+    // Every truncation.
+    for cut in (0..text.len()).filter(|i| text.is_char_boundary(*i)) {
+        let _ = parse_tree(&text[..cut], path, &[]);
+    }
+    // Deterministic byte corruption (a small LCG), kept valid UTF-8.
+    let mut state = 0x2545_f491_u64;
+    let bytes = text.as_bytes();
+    for _ in 0..2000 {
+        let mut corrupted = bytes.to_vec();
+        for _ in 0..3 {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1);
+            let at = (state >> 33) as usize % corrupted.len();
+            let replacement = b"<>/=\"' $a1.-x\n"[(state >> 20) as usize % 14];
+            corrupted[at] = replacement;
+        }
+        if let Ok(s) = std::str::from_utf8(&corrupted) {
+            let _ = parse(s, path);
+        }
+    }
+    for snippet in [
+        "",
+        "<",
+        "<scene",
+        "<scene version=\"3.0.0\">",
+        "<scene version=\"3.0.0\"><shape type=\"obj\"><string name=\"filename\" value=\"/\"/></shape></scene>",
+        "<scene version=\"3.0.0\"><default name=\"a\" value=\"$a\"/><float name=\"$a\" value=\"1\"/></scene>",
+        "<scene version=\"3.0.0\"><texture type=\"checkerboard\" id=\"t\"><ref name=\"color0\" id=\"t\"/></texture><bsdf type=\"diffuse\"><ref name=\"reflectance\" id=\"t\"/></bsdf></scene>",
+        "<!DOCTYPE scene><scene version=\"3.0.0\"/>",
+        "<scene version=\"3.0.0\">&bogus;</scene>",
+        "<scene version=\"3.0.0\"><rgb name=\"x\" value=\"nan\"/></scene>",
+    ] {
+        let _ = parse(snippet, path);
+    }
+}
