@@ -471,3 +471,57 @@ fn povray_scenes_render_and_export() {
     assert!(!refused.exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn mitsuba_scenes_render_or_name_what_is_not_supported() {
+    let dir = scratch("mitsuba");
+    let out = dir.join("exact.exr");
+    let output = prism(&[
+        "render",
+        "scenes/mitsuba/ray-tree-exact.xml",
+        "-o",
+        out.to_str().expect("utf-8"),
+        "--spp",
+        "1",
+        "--width",
+        "40",
+        "--height",
+        "30",
+        "-q",
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(out.is_file());
+    let out = dir.join("cornell.exr");
+    let output = prism(&[
+        "render",
+        "scenes/mitsuba/cornell-box.xml",
+        "-o",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("scenes/mitsuba/cornell-box.xml:48:9: not supported yet: area emitters"),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+    let bad = dir.join("bad.xml");
+    std::fs::write(
+        &bad,
+        "<scene version=\"3.0.0\">\n  <shape type=\"cube\" size=\"2\"/>\n</scene>\n",
+    )
+    .expect("write");
+    let output = prism(&["render", bad.to_str().expect("utf-8")]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success());
+    assert!(
+        stderr.contains("bad.xml:2:22: unexpected attribute 'size' in <shape>"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -23,6 +23,12 @@
 //!   conductor (eta 0, k 1 with a `specular_reflectance` → constant reflectance; other eta/k with
 //!   specular_reflectance 1 → exact complex Fresnel), `dielectric` with unit specular factors → prism's
 //!   dielectric with ior = int_ior/ext_ior; a shape without a BSDF gets Mitsuba's default, diffuse 0.5.
+//!
+//! Kept in the tree without an effect on the converted scene, because they do not change the expected
+//! image prism computes: `rr_depth` (Russian roulette is unbiased), `hide_emitters` (no emitter prism
+//! converts is visible), `sampling_weight`, the sampler type and `jitter` (prism always stratifies), and the
+//! film's pixel, component and file formats (prism writes its own EXR; a pixel format other than rgb/rgba
+//! gets a warning).
 
 use glam::{DAffine3, DMat4, DVec3, Vec3};
 

@@ -27,7 +27,7 @@ pub struct Graph {
     pub root: Node,
     /// `version` of the root element.
     pub version: String,
-    /// Where each id was declared, and aliases (`<alias id as>`: `as` → `id`).
+    /// Aliases (`<alias id as>`: `as` → `id`).
     pub aliases: HashMap<String, String>,
 }
 
