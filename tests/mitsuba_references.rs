@@ -1,8 +1,8 @@
 //! The Mitsuba 3 cross-check for what prism renders today: scenes whose Mitsuba reference (made by
 //! `tools/make-references`, recorded in `reference/MANIFEST.toml` with a variance image) prism's ray tree
-//! computes exactly. Now that is `ray-tree-exact.xml` (delta lights, one diffuse plane, mirror and glass,
-//! Mitsuba's `max_depth` 3); the other Mitsuba scenes need the path tracer and are only checked to parse
-//! (`src/scene/mitsuba/tests.rs`).
+//! computes exactly: `ray-tree-exact.xml` (delta lights, one diffuse plane, mirror, copper and glass,
+//! Mitsuba's `max_depth` 3) and `shapes.xml` (every shape type under delta lights, direct lighting only).
+//! The other Mitsuba scenes need the path tracer and are only checked to parse (`src/scene/mitsuba/tests.rs`).
 //!
 //! The test is statistical. After 2×2 box downsampling, the reference's own noise alone gives an expected
 //! relMAE of `Σ sqrt(2/π · var/4) / Σ |r|` (the mean absolute value of a normal error with the reference's
@@ -20,7 +20,7 @@ use prism::render::{RenderOptions, render};
 use prism::scene::{build::build, load_description};
 
 /// The Mitsuba scenes prism's ray tree renders exactly.
-const RAY_TREE_EXACT: &[&str] = &["ray-tree-exact"];
+const RAY_TREE_EXACT: &[&str] = &["ray-tree-exact", "shapes"];
 /// Samples per pixel for prism's side.
 const SAMPLES_PER_PIXEL: u32 = 16;
 /// Allowance for prism's own pixel-sampling noise at edges, on top of the reference's noise floor.

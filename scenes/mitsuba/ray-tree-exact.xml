@@ -63,6 +63,13 @@
             <string name="ext_ior" value="air"/>
         </bsdf>
     </shape>
+    <shape type="sphere">
+        <point name="center" x="-2.0" y="0.4" z="1.5"/>
+        <float name="radius" value="0.4"/>
+        <bsdf type="conductor">
+            <string name="material" value="Cu"/>
+        </bsdf>
+    </shape>
     <shape type="rectangle">
         <transform name="to_world">
             <scale x="0.8" y="0.6" z="1"/>

@@ -15,7 +15,7 @@
 //!   Mitsuba has none;
 //! - `point` emitters: intensity in W/sr with inverse-square falloff; `directional`: irradiance along its
 //!   direction, from infinity;
-//! - shapes: `sphere` (center, radius under `to_world`), `rectangle` and `cube` as Mitsuba's triangle
+//! - shapes: `sphere` (Mitsuba's world sphere: centre `to_world·center`, radius `radius·|to_world·x̂|`), `rectangle` and `cube` as Mitsuba's triangle
 //!   meshes ([`super::geometry`]), `disk` as prism's disc (unit radius, normal +z, under `to_world`), `obj`
 //!   and `ply` meshes (`flip_tex_coords`, `face_normals`, `flip_normals` as Mitsuba applies them);
 //! - BSDFs: `diffuse` with a constant reflectance → Lambertian (prism's is lit from both sides where
@@ -178,7 +178,8 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
                 materials.len() - 1
             }
         };
-        let (description, transform) = shape_description(shape, scene)?;
+        let (description, transform, warning) = shape_description(shape, scene)?;
+        warnings.extend(warning);
         objects.push(ObjectDescription {
             name: Some(name),
             shape: description,
@@ -347,7 +348,8 @@ fn material(bsdf: &Bsdf) -> Result<Material, Located> {
 fn shape_description(
     shape: &Shape,
     scene: &MitsubaScene,
-) -> Result<(ShapeDescription, Transform), SceneError> {
+) -> Result<(ShapeDescription, Transform, Option<String>), SceneError> {
+    let mut warning = None;
     let at_scene = |(at, message): Located| SceneError::Invalid {
         path: scene.source.clone(),
         line: at.line,
@@ -381,13 +383,43 @@ fn shape_description(
     };
     let description = match &shape.kind {
         ShapeKind::Sphere { center, radius } => {
-            if shape.flip_normals {
+            // Mitsuba's sphere (src/shapes/sphere.cpp, `update`): M = to_world · translate(center) ·
+            // scale(radius); the world sphere has centre M·0 and radius |M·x̂|, whatever else M does (it
+            // warns about shear and non-uniform scale, and a mirroring M turns the normals inward).
+            let m = shape.to_world
+                * DMat4::from_translation(*center)
+                * DMat4::from_scale(DVec3::splat(*radius));
+            let linear = glam::DMat3::from_mat4(m);
+            let flipped = shape.flip_normals != (linear.determinant() < 0.0);
+            if flipped {
                 return Err(flip_unsupported("sphere"));
             }
-            ShapeDescription::Sphere {
-                center: *center,
-                radius: *radius,
+            let world_radius = m.transform_vector3(DVec3::X).length();
+            let gram = linear.transpose() * linear;
+            let similar = (0..3).all(|i| {
+                (0..3).all(|j| {
+                    let expected = if i == j {
+                        world_radius * world_radius
+                    } else {
+                        0.0
+                    };
+                    (gram.col(j)[i] - expected).abs() <= 1e-6 * world_radius * world_radius
+                })
+            });
+            if !similar {
+                warning = Some(format!(
+                    "{}:{}: the sphere's to_world has shear or non-uniform scale; like Mitsuba, prism renders the sphere of centre to_world·0 and radius |to_world·x| instead of an ellipsoid",
+                    shape.at.line, shape.at.column
+                ));
             }
+            return Ok((
+                ShapeDescription::Sphere {
+                    center: m.transform_point3(DVec3::ZERO),
+                    radius: world_radius,
+                },
+                Transform::IDENTITY,
+                warning,
+            ));
         }
         ShapeKind::Disk => {
             if shape.flip_normals {
@@ -442,7 +474,7 @@ fn shape_description(
     if let Some(problem) = description.problem() {
         return Err(at_scene((shape.at, problem)));
     }
-    Ok((description, transform))
+    Ok((description, transform, warning))
 }
 
 /// Mitsuba's mesh options: `face_normals` drops the file's normals (flat shading), `flip_tex_coords`

@@ -952,3 +952,38 @@ fn a_malformed_corpus_never_panics() {
         let _ = parse(snippet, path);
     }
 }
+
+#[test]
+fn spheres_become_mitsubas_world_spheres() {
+    let text = scene(
+        r#"<shape type="sphere"><point name="center" x="1" y="0" z="0"/><float name="radius" value="0.5"/>
+            <transform name="to_world"><rotate y="1" angle="90"/><scale value="2"/><translate y="3"/></transform></shape>
+        <shape type="sphere"><transform name="to_world"><scale x="1" y="3" z="1"/></transform></shape>"#,
+    );
+    let d = parse(&text, Path::new(PATH)).expect("converts");
+    // to_world · translate(center) · scale(radius): the centre (1, 0, 0) turns to (0, 0, −1), doubles and
+    // rises by 3; the radius doubles.
+    let ShapeDescription::Sphere { center, radius } = d.objects[0].shape else {
+        panic!("sphere")
+    };
+    assert!(close(center, DVec3::new(0.0, 3.0, -2.0)), "{center}");
+    assert!((radius - 1.0).abs() < 1e-12);
+    assert_eq!(d.objects[0].transform, crate::math::Transform::IDENTITY);
+    // Mitsuba renders a sphere (and warns) where to_world is not a similarity.
+    assert!(
+        matches!(d.objects[1].shape, ShapeDescription::Sphere { radius, .. } if (radius - 1.0).abs() < 1e-12)
+    );
+    assert!(
+        d.warnings.iter().any(|w| w.contains("non-uniform scale")),
+        "{:?}",
+        d.warnings
+    );
+    let mirrored = scene(
+        r#"<shape type="sphere"><transform name="to_world"><scale x="-1"/></transform></shape>"#,
+    );
+    assert!(
+        convert_error(&mirrored)
+            .2
+            .contains("flip_normals on a sphere")
+    );
+}
