@@ -1,12 +1,15 @@
-//! Geometry and numerics shared by every layer: rays, bounds, transforms, floating-point error bounds and
-//! sampling. Depends only on `glam`.
+//! Geometry and numerics shared by every layer: rays, bounds, transforms, floating-point error bounds,
+//! sampling, warps of the unit square and piecewise-constant distributions. Depends only on `glam`.
 
 pub mod bounds;
+pub mod distribution;
 pub mod error_bounds;
 pub mod ray;
 pub mod sampling;
 pub mod transform;
+pub mod warp;
 
 pub use bounds::Bounds3;
-pub use ray::Ray;
+pub use distribution::{Distribution1D, Distribution2D};
+pub use ray::{Ray, SurfacePoint};
 pub use transform::Transform;

@@ -38,4 +38,39 @@ impl Ray {
             direction,
         )
     }
+
+    /// A shadow ray between two surface points, both ends moved off their surfaces toward each other by
+    /// their error bounds (pbrt-v4's `SpawnRayTo` for two interactions): the unit-direction ray and the
+    /// `t_max` that stops it `SHADOW_EPSILON` (relative) short of the moved target, so it can hit neither the
+    /// surface it leaves nor the one it aims at. `None` when the moved points coincide.
+    #[inline]
+    #[must_use]
+    pub fn spawn_to(from: SurfacePoint, to: SurfacePoint) -> Option<(Self, f32)> {
+        let origin = offset_ray_origin(from.point, from.error, from.normal, to.point - from.point);
+        let target = offset_ray_origin(to.point, to.error, to.normal, origin - to.point);
+        let offset = target - origin;
+        let length = offset.length();
+        if !(length > 0.0) || !length.is_finite() {
+            return None;
+        }
+        Some((
+            Self::new(origin, offset / length),
+            length * (1.0 - SHADOW_EPSILON),
+        ))
+    }
+}
+
+/// Relative shortening of shadow rays between two surface points (pbrt-v4's `ShadowEpsilon`).
+pub const SHADOW_EPSILON: f32 = 1e-4;
+
+/// A point on a surface with what robust ray spawning needs: its rounding-error bound and the surface normal
+/// (either orientation).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// The point, world space.
+    pub point: Vec3,
+    /// Per-component bound on the absolute rounding error of `point`.
+    pub error: Vec3,
+    /// Unit surface normal at `point`.
+    pub normal: Vec3,
 }

@@ -111,6 +111,49 @@ pub(super) fn plane_crossing(
     (t > 0.0 && t < t_max).then_some(t)
 }
 
+/// The azimuth `φ ∈ [0, 2π)` of a canonical point about the z axis and the unit radial direction
+/// `(cos φ, sin φ, 0)` (`φ = 0`, `+x`, on the axis).
+#[inline]
+pub(super) fn azimuth(local: DVec3) -> (f64, DVec3) {
+    let rho = local.x.hypot(local.y);
+    if !(rho > 0.0) {
+        return (0.0, DVec3::X);
+    }
+    let mut phi = local.y.atan2(local.x);
+    if phi < 0.0 {
+        phi += std::f64::consts::TAU;
+    }
+    (phi, DVec3::new(local.x / rho, local.y / rho, 0.0))
+}
+
+/// The uv and `∂p/∂u` of a canonical point on a cylinder or cone of `height` (Mitsuba 3's `cylinder`,
+/// `src/shapes/cylinder.cpp`): on the side `(φ/2π, z/height)` with `∂p/∂u = 2π·(−y, x, 0)`; on an end cap
+/// (whose radius is `cap_radii.0` at the base, `.1` at the top) the disk's `(ρ/radius, φ/2π)`.
+pub(super) fn axial_parameterisation(
+    transform: &Transform,
+    local: DVec3,
+    part: f32,
+    height: f64,
+    cap_radii: (f64, f64),
+) -> (glam::Vec2, Vec3) {
+    let (phi, radial) = azimuth(local);
+    let tau = std::f64::consts::TAU;
+    if part == SIDE {
+        let uv = glam::Vec2::new((phi / tau) as f32, (local.z / height) as f32);
+        let dpdu = transform.vector_to_world(DVec3::new(-local.y, local.x, 0.0) * tau);
+        (uv, dpdu.as_vec3())
+    } else {
+        let radius = if part == BASE_CAP {
+            cap_radii.0
+        } else {
+            cap_radii.1
+        };
+        let rho = local.x.hypot(local.y);
+        let uv = glam::Vec2::new((rho / radius) as f32, (phi / tau) as f32);
+        (uv, transform.vector_to_world(radial * radius).as_vec3())
+    }
+}
+
 /// Squared distance from the axis of the canonical ray's point at `t`.
 #[inline]
 pub(super) fn radial_squared_at(origin: DVec3, direction: DVec3, t: f64) -> f64 {

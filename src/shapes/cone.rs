@@ -7,8 +7,8 @@
 use glam::DVec3;
 
 use super::axial::{
-    BASE_CAP, SIDE, TOP_CAP, canonical_transform, cap_point, hull_bounds, keep_nearer, local_ray,
-    plane_crossing, radial_squared_at, world_normal, world_point,
+    BASE_CAP, SIDE, TOP_CAP, axial_parameterisation, canonical_transform, cap_point, hull_bounds,
+    keep_nearer, local_ray, plane_crossing, radial_squared_at, world_normal, world_point,
 };
 use super::{Candidate, SurfaceHit};
 use crate::math::{Bounds3, Ray, Transform};
@@ -159,12 +159,21 @@ impl Cone {
         };
         let (point, point_error) = world_point(&self.transform, local);
         let normal = world_normal(&self.transform, object_normal);
+        let (uv, dpdu) = axial_parameterisation(
+            &self.transform,
+            local,
+            part,
+            self.height,
+            (self.base_radius, self.cap_radius),
+        );
         SurfaceHit {
             t: candidate.t,
             point,
             point_error,
             geometric_normal: normal,
             shading_normal: normal,
+            uv,
+            dpdu,
         }
     }
 }

@@ -6,8 +6,8 @@
 use glam::DVec3;
 
 use super::axial::{
-    BASE_CAP, SIDE, TOP_CAP, canonical_transform, cap_point, hull_bounds, keep_nearer, local_ray,
-    plane_crossing, radial_squared_at, world_normal, world_point,
+    BASE_CAP, SIDE, TOP_CAP, axial_parameterisation, canonical_transform, cap_point, hull_bounds,
+    keep_nearer, local_ray, plane_crossing, radial_squared_at, world_normal, world_point,
 };
 use super::{Candidate, SurfaceHit};
 use crate::math::{Bounds3, Ray, Transform};
@@ -135,12 +135,21 @@ impl Cylinder {
         };
         let (point, point_error) = world_point(&self.transform, local);
         let normal = world_normal(&self.transform, object_normal);
+        let (uv, dpdu) = axial_parameterisation(
+            &self.transform,
+            local,
+            part,
+            self.height,
+            (self.radius, self.radius),
+        );
         SurfaceHit {
             t: candidate.t,
             point,
             point_error,
             geometric_normal: normal,
             shading_normal: normal,
+            uv,
+            dpdu,
         }
     }
 }
@@ -607,5 +616,35 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn uv_is_mitsubas_cylinder_and_disk_on_the_caps() {
+        let cylinder = Cylinder::new(
+            DVec3::ZERO,
+            DVec3::new(0.0, 0.0, 2.0),
+            1.0,
+            false,
+            &Transform::IDENTITY,
+        );
+        // Side: (φ/2π, z/height).
+        let ray = Ray::new(Vec3::new(0.0, 5.0, 1.5), -Vec3::Y);
+        let c = cylinder.intersect(&ray, f32::INFINITY).expect("hit");
+        let hit = cylinder.surface(&ray, &c);
+        assert!(
+            (hit.uv - glam::Vec2::new(0.25, 0.75)).length() < 1e-5,
+            "{}",
+            hit.uv
+        );
+        assert!((hit.dpdu - Vec3::new(-std::f32::consts::TAU, 0.0, 0.0)).length() < 1e-4);
+        // Top cap: (ρ/radius, φ/2π).
+        let ray = Ray::new(Vec3::new(-0.5, 0.0, 5.0), -Vec3::Z);
+        let c = cylinder.intersect(&ray, f32::INFINITY).expect("hit");
+        let hit = cylinder.surface(&ray, &c);
+        assert!(
+            (hit.uv - glam::Vec2::new(0.5, 0.5)).length() < 1e-5,
+            "{}",
+            hit.uv
+        );
     }
 }

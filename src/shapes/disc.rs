@@ -2,11 +2,23 @@
 //! the points of the plane through `center` perpendicular to `normal` whose distance `ρ` from the centre
 //! satisfies `hole_radius ≤ ρ ≤ radius` (both ends included, as POV-Ray's `Disc::Intersect` tests). Two-sided;
 //! the geometric normal is the given normal whichever side a ray arrives from.
+//!
+//! The parameterisation is Mitsuba 3's `disk` (`src/shapes/disk.cpp`, `compute_surface_interaction`):
+//! `uv = (ρ/radius, φ/2π)` with `φ ∈ [0, 2π)` measured in the canonical frame and `∂p/∂u` the radial
+//! direction times the radius. The canonical frame's x axis is the first vector of
+//! `normal.any_orthonormal_pair()`, which for the normal +z (Mitsuba's disk) is +x, as in Mitsuba. Sampling is
+//! uniform by area under any affine transform (concentric map for a full disc, as Mitsuba's
+//! `sample_position`; `ρ² ` uniform in `[hole², radius²]` with a hole).
 
-use glam::{DVec3, Vec3};
+use std::f64::consts::{PI, TAU};
 
-use super::axial::{canonical_transform, disc_bounds, local_ray, world_normal, world_point};
-use super::{Candidate, SurfaceHit};
+use glam::{DVec3, Vec2, Vec3};
+
+use super::axial::{
+    azimuth, canonical_transform, disc_bounds, local_ray, world_normal, world_point,
+};
+use super::{AreaSample, Candidate, SurfaceHit};
+use crate::math::warp::square_to_uniform_disk_concentric;
 use crate::math::{Bounds3, Ray, Transform};
 
 /// A disc in its canonical frame (centre at the origin, normal along +z), mapped to world space.
@@ -91,12 +103,61 @@ impl Disc {
         let local = DVec3::new(local.x * scale, local.y * scale, 0.0);
         let (point, point_error) = world_point(&self.transform, local);
         let normal: Vec3 = world_normal(&self.transform, DVec3::Z);
+        let (uv, dpdu) = self.parameterisation(local);
         SurfaceHit {
             t: candidate.t,
             point,
             point_error,
             geometric_normal: normal,
             shading_normal: normal,
+            uv,
+            dpdu,
+        }
+    }
+
+    /// Mitsuba's disk uv and `∂p/∂u` at a canonical point of the disc.
+    fn parameterisation(&self, local: DVec3) -> (Vec2, Vec3) {
+        let rho = local.x.hypot(local.y);
+        let (phi, radial) = azimuth(local);
+        let uv = Vec2::new((rho / self.radius) as f32, (phi / TAU) as f32);
+        let dpdu = self
+            .transform
+            .vector_to_world(radial * self.radius)
+            .as_vec3();
+        (uv, dpdu)
+    }
+
+    /// World-space area: `π(radius² − hole²)` times the area scale of the transform on the disc's plane.
+    #[must_use]
+    pub fn area(&self) -> f64 {
+        let m = self.transform.world_from_object.matrix3;
+        PI * (self.radius * self.radius - self.hole_radius * self.hole_radius)
+            * m.x_axis.cross(m.y_axis).length()
+    }
+
+    /// A point uniform by area.
+    #[must_use]
+    pub fn sample_area(&self, u: Vec2) -> AreaSample {
+        let local = if self.hole_radius == 0.0 {
+            square_to_uniform_disk_concentric(u).as_dvec2() * self.radius
+        } else {
+            let (inner, outer) = (
+                self.hole_radius * self.hole_radius,
+                self.radius * self.radius,
+            );
+            let rho = (inner + f64::from(u.x) * (outer - inner)).sqrt();
+            let phi = TAU * f64::from(u.y);
+            glam::DVec2::new(rho * phi.cos(), rho * phi.sin())
+        };
+        let local = DVec3::new(local.x, local.y, 0.0);
+        let (point, point_error) = world_point(&self.transform, local);
+        let (uv, _) = self.parameterisation(local);
+        AreaSample {
+            point,
+            point_error,
+            normal: world_normal(&self.transform, DVec3::Z),
+            pdf: (1.0 / self.area()) as f32,
+            uv,
         }
     }
 }
@@ -306,5 +367,75 @@ mod tests {
         assert!(disc.intersect(&outside, f32::INFINITY).is_none());
         let b = disc.bounds();
         assert!(b.max.x >= 3.0 && b.max.x < 3.0001);
+    }
+
+    #[test]
+    fn uv_is_mitsubas_disk() {
+        // Normal +z: the canonical frame is the object's (x, y), as Mitsuba's disk.
+        let disc = Disc::new(
+            DVec3::new(0.0, 0.0, 1.0),
+            DVec3::Z,
+            2.0,
+            0.0,
+            &Transform::IDENTITY,
+        );
+        for (x, y, u, v) in [
+            (1.0, 0.0, 0.5, 0.0),
+            (0.0, 1.0, 0.5, 0.25),
+            (-2.0, 0.0, 1.0, 0.5),
+            (0.0, -1.5, 0.75, 0.75),
+        ] {
+            let ray = Ray::new(Vec3::new(x, y, 5.0), -Vec3::Z);
+            let c = disc.intersect(&ray, f32::INFINITY).expect("hit");
+            let hit = disc.surface(&ray, &c);
+            assert!(
+                (hit.uv - glam::Vec2::new(u, v)).length() < 1e-5,
+                "({x}, {y}): {}",
+                hit.uv
+            );
+            // ∂p/∂u is radial, of length radius.
+            let radial = Vec3::new(x, y, 0.0).normalize();
+            assert!((hit.dpdu - radial * 2.0).length() < 1e-5, "{}", hit.dpdu);
+        }
+    }
+
+    #[test]
+    fn area_sampling_is_uniform_under_affine_maps() {
+        let transform = Transform::from_world_from_object(
+            glam::DAffine3::from_rotation_x(0.7)
+                * glam::DAffine3::from_scale(DVec3::new(3.0, 1.0, 2.0)),
+        )
+        .expect("invertible");
+        let normal = DVec3::new(0.0, 0.6, 0.8);
+        for hole in [0.0, 0.5] {
+            let disc = Disc::new(DVec3::new(0.3, 0.1, 0.0), normal, 1.0, hole, &transform);
+            // Area: the canonical ellipse's area times the transform's area scale on the disc's plane.
+            let (u, v) = normal.any_orthonormal_pair();
+            let m = transform.world_from_object.matrix3;
+            let expected =
+                std::f64::consts::PI * (1.0 - hole * hole) * (m * u).cross(m * v).length();
+            assert!((disc.area() - expected).abs() < 1e-9 * expected);
+            let mut rng = Pcg32::new(8, 1);
+            let n = 40_000;
+            // Rings of equal area: ρ² in equal steps over [hole², 1].
+            let mut rings = [0u32; 4];
+            for _ in 0..n {
+                let s = disc.sample_area(rng.next_2d());
+                assert!((f64::from(s.pdf) - 1.0 / expected).abs() < 1e-5 / expected);
+                let local = disc.transform.point_to_object(s.point.as_dvec3());
+                assert!(local.z.abs() < 1e-5, "off the plane");
+                let rho2 = local.x * local.x + local.y * local.y;
+                assert!(rho2 <= 1.0 + 1e-5 && rho2 >= hole * hole - 1e-5);
+                assert!((s.uv.x as f64 - rho2.sqrt()).abs() < 1e-4);
+                let ring = ((rho2 - hole * hole) / (1.0 - hole * hole) * 4.0) as usize;
+                rings[ring.min(3)] += 1;
+            }
+            for count in rings {
+                assert!(
+                    (f64::from(count) / f64::from(n) - 0.25).abs() < 0.012,
+                    "{rings:?}"
+                );
+            }
+        }
     }
 }

@@ -15,7 +15,7 @@ pub mod plane;
 pub mod sphere;
 pub mod triangle;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 use crate::math::{Bounds3, Ray};
 
@@ -51,6 +51,41 @@ pub struct SurfaceHit {
     pub geometric_normal: Vec3,
     /// Unit shading normal (interpolated for smooth triangles), same hemisphere as `geometric_normal`.
     pub shading_normal: Vec3,
+    /// Surface parameterisation at the hit, Mitsuba 3's for every shape Mitsuba has (see each shape's
+    /// `surface`): spheres `(φ/2π, θ/π)`, discs `(ρ/radius, φ/2π)`, triangles the interpolated vertex `uv`s or
+    /// the barycentrics `(b₁, b₂)`, boxes each face onto `[0, 1]²` as Mitsuba's `cube`.
+    pub uv: Vec2,
+    /// `∂p/∂u`, world space, not normalised (0 where the parameterisation is singular, such as a sphere's
+    /// poles).
+    pub dpdu: Vec3,
+}
+
+/// A point drawn on a shape's surface by [`Shape::sample_area`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AreaSample {
+    /// The point, world space.
+    pub point: Vec3,
+    /// Per-component bound on the absolute rounding error of `point`.
+    pub point_error: Vec3,
+    /// Unit geometric normal there, in the shape's outward orientation (the one [`SurfaceHit`] reports).
+    pub normal: Vec3,
+    /// Density of the point per unit world-space area.
+    pub pdf: f32,
+    /// Surface parameterisation at the point, as [`SurfaceHit::uv`].
+    pub uv: Vec2,
+}
+
+/// A point of a shape drawn as seen from a reference point by [`Shape::sample_solid_angle`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DirectionSample {
+    /// The point on the surface, its error bound, normal, area density (unused here) and uv.
+    pub surface: AreaSample,
+    /// Unit direction from the reference point to `surface.point`.
+    pub wi: Vec3,
+    /// Distance from the reference point to `surface.point`.
+    pub distance: f32,
+    /// Density of `wi` per unit solid angle at the reference point.
+    pub pdf: f32,
 }
 
 /// Every kind of primitive prism intersects.
@@ -114,6 +149,103 @@ impl Shape {
             Self::Cylinder(c) => c.surface(ray, candidate),
             Self::Cone(c) => c.surface(ray, candidate),
         }
+    }
+
+    /// World-space surface area of the shapes that can be sampled (spheres and ellipsoids, discs, triangles,
+    /// boxes); `None` for planes, cylinders and cones, which cannot carry area lights.
+    #[must_use]
+    pub fn area(&self) -> Option<f64> {
+        match self {
+            Self::Sphere(s) => Some(s.area()),
+            Self::Cuboid(c) => Some(c.area()),
+            Self::Triangle(t) => Some(t.area()),
+            Self::Disc(d) => Some(d.area()),
+            Self::Plane(_) | Self::Cylinder(_) | Self::Cone(_) => None,
+        }
+    }
+
+    /// A point of the surface from `u ∈ [0, 1)²`: uniform by world-space area for spheres, discs, triangles
+    /// and boxes under any affine transform (an affine map scales every area of a plane by one factor), and
+    /// for ellipsoids (spheres under a transform that is not a similarity) uniform on the object-space sphere
+    /// with the exact, non-uniform, world-space density. `None` for shapes without [`Shape::area`].
+    #[inline]
+    #[must_use]
+    pub fn sample_area(&self, u: Vec2) -> Option<AreaSample> {
+        match self {
+            Self::Sphere(s) => Some(s.sample_area(u)),
+            Self::Cuboid(c) => Some(c.sample_area(u)),
+            Self::Triangle(t) => Some(t.sample_area(u)),
+            Self::Disc(d) => Some(d.sample_area(u)),
+            Self::Plane(_) | Self::Cylinder(_) | Self::Cone(_) => None,
+        }
+    }
+
+    /// Density per unit area of [`Shape::sample_area`] at a point on the surface (0 for shapes that cannot
+    /// be sampled).
+    #[inline]
+    #[must_use]
+    pub fn pdf_area(&self, point: Vec3) -> f32 {
+        match self {
+            Self::Sphere(s) => s.pdf_area(point),
+            Self::Cuboid(_) | Self::Triangle(_) | Self::Disc(_) => {
+                self.area().map_or(0.0, |a| (1.0 / a) as f32)
+            }
+            Self::Plane(_) | Self::Cylinder(_) | Self::Cone(_) => 0.0,
+        }
+    }
+
+    /// A point of the surface as seen from `reference`, with the density of its direction per unit solid
+    /// angle: spheres (without a non-similarity transform) seen from outside sample the cone of directions
+    /// that meets them uniformly (pbrt-v4 `Sphere::Sample(ctx, u)`, Mitsuba `Sphere::sample_direction`), every
+    /// direction of which reaches the visible cap; every other case draws [`Shape::sample_area`] and converts
+    /// its density by `d²/|cos θ|`. `None` when the point coincides with `reference` or is seen edge-on.
+    #[inline]
+    #[must_use]
+    pub fn sample_solid_angle(&self, reference: Vec3, u: Vec2) -> Option<DirectionSample> {
+        if let Self::Sphere(s) = self
+            && let Some(sample) = s.sample_cone(reference, u)
+        {
+            return Some(sample);
+        }
+        let surface = self.sample_area(u)?;
+        let offset = surface.point - reference;
+        let distance_squared = offset.length_squared();
+        let distance = distance_squared.sqrt();
+        if !(distance > 0.0) || !distance.is_finite() {
+            return None;
+        }
+        let wi = offset / distance;
+        let cos = wi.dot(surface.normal).abs();
+        if !(cos > 0.0) {
+            return None;
+        }
+        let pdf = surface.pdf * distance_squared / cos;
+        pdf.is_finite().then_some(DirectionSample {
+            surface,
+            wi,
+            distance,
+            pdf,
+        })
+    }
+
+    /// Density per unit solid angle at `reference` of [`Shape::sample_solid_angle`] choosing the surface
+    /// point `point` (with unit geometric normal `normal`), as when a ray from `reference` hits it.
+    #[inline]
+    #[must_use]
+    pub fn pdf_solid_angle(&self, reference: Vec3, point: Vec3, normal: Vec3) -> f32 {
+        if let Self::Sphere(s) = self
+            && let Some(pdf) = s.cone_pdf(reference)
+        {
+            return pdf;
+        }
+        let offset = point - reference;
+        let distance_squared = offset.length_squared();
+        let cos = offset.dot(normal).abs() / distance_squared.sqrt();
+        if !(cos > 0.0) || !(distance_squared > 0.0) {
+            return 0.0;
+        }
+        let pdf = self.pdf_area(point) * distance_squared / cos;
+        if pdf.is_finite() { pdf } else { 0.0 }
     }
 
     /// Short name of the shape kind, for diagnostics.

@@ -1,6 +1,10 @@
 //! Infinite planes, intersected in double precision.
+//!
+//! Mitsuba has no infinite plane; the parameterisation here is the plane's own coordinates along the tangent
+//! pair `(s, t) = normal.any_orthonormal_pair()` from the point `offset·normal`: `uv = ((p − p₀)·s,
+//! (p − p₀)·t)`, unbounded, with `∂p/∂u = s`.
 
-use glam::DVec3;
+use glam::{DVec3, Vec2};
 
 use super::{Candidate, SurfaceHit};
 use crate::math::error_bounds::rounding_error;
@@ -62,12 +66,16 @@ impl Plane {
         point -= self.normal * (point.dot(self.normal) - self.offset);
         let point_f32 = point.as_vec3();
         let normal = self.normal.as_vec3();
+        let (s, t) = self.normal.any_orthonormal_pair();
+        let relative = point - self.normal * self.offset;
         SurfaceHit {
             t: candidate.t,
             point: point_f32,
             point_error: rounding_error(point_f32),
             geometric_normal: normal,
             shading_normal: normal,
+            uv: Vec2::new(relative.dot(s) as f32, relative.dot(t) as f32),
+            dpdu: s.as_vec3(),
         }
     }
 }

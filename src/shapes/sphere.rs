@@ -1,9 +1,22 @@
 //! Spheres (and ellipsoids under non-uniform transforms), intersected in double precision.
+//!
+//! The surface parameterisation is Mitsuba 3's (`src/shapes/sphere.cpp`, `compute_surface_interaction`): with
+//! `(x, y, z)` the unit direction from the centre in the object's frame, `θ = acos z` (0 at the +z pole),
+//! `φ = atan2(y, x)` in `[0, 2π)`, and `uv = (φ/2π, θ/π)`; `∂p/∂u = 2π·r·(−y, x, 0)` mapped to world space.
+//!
+//! Sampling: uniform by area (`4πr²`); seen from an outside point, the cone of directions that meets the
+//! sphere is sampled uniformly (pbrt-v4 `Sphere::Sample(ctx, u)` after Akalin's visible-sphere mapping, as
+//! Mitsuba's `Sphere::sample_direction`). Ellipsoids are sampled uniformly on their object-space sphere; the
+//! world density is then `1/(4πr²·J)` with the area scale `J = |det M|·|M⁻ᵀn|` of the affine map `M` at the
+//! object normal `n`, exact although not uniform, and their area is integrated numerically.
 
-use glam::{DVec3, Vec3};
+use std::f64::consts::{PI, TAU};
 
-use super::{Candidate, SurfaceHit};
+use glam::{DMat3, DVec3, Vec2, Vec3};
+
+use super::{AreaSample, Candidate, DirectionSample, SurfaceHit};
 use crate::math::error_bounds::rounding_error;
+use crate::math::warp::square_to_uniform_sphere;
 use crate::math::{Bounds3, Ray, Transform};
 
 /// A sphere of `radius` about `center`, optionally mapped by a general affine transform (then `center` and
@@ -16,25 +29,208 @@ pub struct Sphere {
     pub radius: f64,
     /// World-from-object map for spheres under a transform that is not a similarity.
     pub transform: Option<Box<Transform>>,
+    /// For a similarity transform with a rotation (or reflection): the orthonormal object-from-world map of
+    /// directions, used only by the uv parameterisation. `None`: the object's axes are the world's.
+    pub rotation: Option<Box<DMat3>>,
 }
 
+/// Seen from farther than this fraction of the radius from the centre, a point is outside the sphere for
+/// cone sampling (Mitsuba's `radius·(1 − RayEpsilon)` test, with room for a reference point rounded onto the
+/// surface).
+const OUTSIDE: f64 = 1.0 - 1e-5;
+
+/// Below this `sin²θ_max` (1.5°) the cone is sampled by its small-angle expansion (Mitsuba's threshold).
+const SMALL_CONE: f64 = 0.000_685_23;
+
 impl Sphere {
-    /// A sphere under `transform`: similarity transforms are baked into centre and radius.
+    /// A sphere under `transform`: similarity transforms are baked into centre and radius (their rotation
+    /// kept for the uv parameterisation).
     #[must_use]
     pub fn new(center: DVec3, radius: f64, transform: &Transform) -> Self {
         if let Some(scale) = transform.uniform_scale() {
+            let rotation = transform.object_from_world.matrix3 * scale;
+            // Translations and scales alone leave the axes as they are (up to the inverse's rounding).
+            let turned = !rotation.abs_diff_eq(DMat3::IDENTITY, 1e-12);
             Self {
                 center: transform.point_to_world(center),
                 radius: radius * scale,
                 transform: None,
+                rotation: turned.then(|| Box::new(rotation)),
             }
         } else {
             Self {
                 center,
                 radius,
                 transform: Some(Box::new(*transform)),
+                rotation: None,
             }
         }
+    }
+
+    /// The unit object-space direction `n` from the centre as a world point, world normal and uv.
+    fn on_surface(&self, n: DVec3) -> (Vec3, Vec3, Vec2) {
+        let local = self.center + n * self.radius;
+        match &self.transform {
+            None => {
+                let frame_n = self.rotation.as_ref().map_or(n, |r| r.mul_vec3(n));
+                (local.as_vec3(), n.as_vec3(), sphere_uv(frame_n))
+            }
+            Some(t) => (
+                t.point_to_world(local).as_vec3(),
+                t.normal_to_world(n).as_vec3().normalize_or(Vec3::Z),
+                sphere_uv(n),
+            ),
+        }
+    }
+
+    /// `∂p/∂u` at the unit object-space direction `n`.
+    fn dpdu(&self, n: DVec3) -> Vec3 {
+        let object = DVec3::new(-n.y, n.x, 0.0) * (TAU * self.radius);
+        match &self.transform {
+            None => match &self.rotation {
+                // The rotation's inverse is its transpose.
+                Some(r) => {
+                    let frame_n = r.mul_vec3(n);
+                    r.transpose()
+                        .mul_vec3(DVec3::new(-frame_n.y, frame_n.x, 0.0) * (TAU * self.radius))
+                        .as_vec3()
+                }
+                None => object.as_vec3(),
+            },
+            Some(t) => t.vector_to_world(object).as_vec3(),
+        }
+    }
+
+    /// World area: `4πr²`, or for an ellipsoid the integral of the area scale over the object sphere
+    /// (midpoint rule in θ and φ with 32, 64 and 128 rows of 128 columns, Romberg-extrapolated: the
+    /// integrand is smooth, periodic in φ, so the result is accurate to ~1e-9 relative).
+    #[must_use]
+    pub fn area(&self) -> f64 {
+        let sphere = 4.0 * PI * self.radius * self.radius;
+        let Some(t) = &self.transform else {
+            return sphere;
+        };
+        let midpoint = |rows: usize| {
+            let columns = 128usize;
+            let mut sum = 0.0;
+            for i in 0..rows {
+                let theta = (i as f64 + 0.5) * PI / rows as f64;
+                let (sin_theta, cos_theta) = theta.sin_cos();
+                for j in 0..columns {
+                    let phi = (j as f64 + 0.5) * TAU / columns as f64;
+                    let (sin_phi, cos_phi) = phi.sin_cos();
+                    let n = DVec3::new(sin_theta * cos_phi, sin_theta * sin_phi, cos_theta);
+                    sum += area_scale(t, n) * sin_theta;
+                }
+            }
+            sum * (PI / rows as f64) * (TAU / columns as f64)
+        };
+        let (coarse, middle, fine) = (midpoint(32), midpoint(64), midpoint(128));
+        let first = (4.0 * middle - coarse) / 3.0;
+        let second = (4.0 * fine - middle) / 3.0;
+        (16.0 * second - first) / 15.0 * self.radius * self.radius
+    }
+
+    /// A point uniform on the object-space sphere (uniform by area unless an ellipsoid).
+    #[must_use]
+    pub fn sample_area(&self, u: Vec2) -> AreaSample {
+        let n = square_to_uniform_sphere(u).as_dvec3().normalize();
+        let (point, normal, uv) = self.on_surface(n);
+        let scale = self.transform.as_ref().map_or(1.0, |t| area_scale(t, n));
+        AreaSample {
+            point,
+            point_error: rounding_error(point),
+            normal,
+            pdf: (1.0 / (4.0 * PI * self.radius * self.radius * scale)) as f32,
+            uv,
+        }
+    }
+
+    /// Density per unit world area of [`Self::sample_area`] at a surface point.
+    #[must_use]
+    pub fn pdf_area(&self, point: Vec3) -> f32 {
+        let scale = match &self.transform {
+            None => 1.0,
+            Some(t) => {
+                let n = (t.point_to_object(point.as_dvec3()) - self.center).normalize_or(DVec3::Z);
+                area_scale(t, n)
+            }
+        };
+        (1.0 / (4.0 * PI * self.radius * self.radius * scale)) as f32
+    }
+
+    /// The cone seen from `reference`, when it is outside an untransformed sphere: `(axis from the centre
+    /// toward the reference, distance to the centre, sin²θ_max, 1 − cos θ_max)`.
+    fn cone(&self, reference: Vec3) -> Option<(DVec3, f64, f64, f64)> {
+        if self.transform.is_some() {
+            return None;
+        }
+        let offset = reference.as_dvec3() - self.center;
+        let distance_squared = offset.length_squared();
+        let r = self.radius;
+        if !(distance_squared > r * r * OUTSIDE * OUTSIDE) || !distance_squared.is_finite() {
+            return None;
+        }
+        let distance = distance_squared.sqrt();
+        let sin2_max = (r * r / distance_squared).min(1.0);
+        let one_minus_cos_max = if sin2_max < SMALL_CONE {
+            // 1 − √(1 − x) = x/2 + x²/8 + …; the first term is Mitsuba's.
+            0.5 * sin2_max
+        } else {
+            1.0 - (1.0 - sin2_max).sqrt()
+        };
+        Some((offset / distance, distance, sin2_max, one_minus_cos_max))
+    }
+
+    /// Density per unit solid angle of cone sampling from `reference`, `None` when cone sampling does not
+    /// apply (inside, or an ellipsoid).
+    #[must_use]
+    pub fn cone_pdf(&self, reference: Vec3) -> Option<f32> {
+        let (_, _, _, one_minus_cos_max) = self.cone(reference)?;
+        Some((1.0 / (TAU * one_minus_cos_max)) as f32)
+    }
+
+    /// Uniform sampling of the cone of directions from `reference` that meet the sphere, with the point each
+    /// direction first reaches (on the visible cap); `None` when cone sampling does not apply.
+    #[must_use]
+    pub fn sample_cone(&self, reference: Vec3, u: Vec2) -> Option<DirectionSample> {
+        let (axis, distance_to_center, sin2_max, one_minus_cos_max) = self.cone(reference)?;
+        let (u0, u1) = (f64::from(u.x), f64::from(u.y));
+        // θ from the reference point: cos θ uniform in [cos θ_max, 1].
+        let sin2_theta = if sin2_max < SMALL_CONE {
+            sin2_max * u0
+        } else {
+            let cos_theta = 1.0 - u0 * one_minus_cos_max;
+            (1.0 - cos_theta * cos_theta).max(0.0)
+        };
+        let cos_theta = (1.0 - sin2_theta).max(0.0).sqrt();
+        // α, the angle at the centre between the axis and the point the direction first meets.
+        let sin_max = sin2_max.sqrt();
+        let cos_alpha =
+            sin2_theta / sin_max + cos_theta * (1.0 - sin2_theta / sin2_max).max(0.0).sqrt();
+        let sin_alpha = (1.0 - cos_alpha * cos_alpha).max(0.0).sqrt();
+        let phi = TAU * u1;
+        let (s, t) = axis.any_orthonormal_pair();
+        let n = (s * (sin_alpha * phi.cos()) + t * (sin_alpha * phi.sin()) + axis * cos_alpha)
+            .normalize();
+        let (point, normal, uv) = self.on_surface(n);
+        let offset = self.center + n * self.radius - reference.as_dvec3();
+        let distance = offset.length();
+        if !(distance > 0.0) || !(distance_to_center > 0.0) {
+            return None;
+        }
+        Some(DirectionSample {
+            surface: AreaSample {
+                point,
+                point_error: rounding_error(point),
+                normal,
+                pdf: self.pdf_area(point),
+                uv,
+            },
+            wi: (offset / distance).as_vec3(),
+            distance: distance as f32,
+            pdf: (1.0 / (TAU * one_minus_cos_max)) as f32,
+        })
     }
 
     /// World-space bounds.
@@ -142,14 +338,44 @@ impl Sphere {
             ),
         };
         let point = point.as_vec3();
+        let frame_normal = match &self.rotation {
+            Some(r) if self.transform.is_none() => r.mul_vec3(object_normal),
+            _ => object_normal,
+        };
         SurfaceHit {
             t: candidate.t,
             point,
             point_error: rounding_error(point),
             geometric_normal: normal,
             shading_normal: normal,
+            uv: sphere_uv(frame_normal),
+            dpdu: self.dpdu(object_normal),
         }
     }
+}
+
+/// Mitsuba's sphere uv of a unit direction in the object's frame: `(φ/2π, θ/π)`, `φ ∈ [0, 2π)`.
+#[inline]
+fn sphere_uv(n: DVec3) -> Vec2 {
+    let theta = n.x.hypot(n.y).atan2(n.z);
+    let mut phi = n.y.atan2(n.x);
+    if phi < 0.0 {
+        phi += TAU;
+    }
+    Vec2::new((phi / TAU) as f32, (theta / PI) as f32)
+}
+
+/// Area scale `|det M|·|M⁻ᵀn|` of the affine map at the unit object normal `n`.
+#[inline]
+fn area_scale(transform: &Transform, n: DVec3) -> f64 {
+    let m = transform.world_from_object.matrix3;
+    m.determinant().abs()
+        * transform
+            .object_from_world
+            .matrix3
+            .transpose()
+            .mul_vec3(n)
+            .length()
 }
 
 #[cfg(test)]
@@ -270,5 +496,138 @@ mod tests {
         assert!((hit.geometric_normal - -Vec3::X).length() < 1e-6);
         let b = ellipsoid.bounds();
         assert!(b.min.x <= -2.0 && b.max.x >= 2.0);
+    }
+
+    fn hit_from(sphere: &Sphere, origin: Vec3, target: Vec3) -> SurfaceHit {
+        let ray = Ray::new(origin, (target - origin).normalize());
+        let c = sphere
+            .intersect(&ray, f32::INFINITY)
+            .expect("aimed at the sphere");
+        sphere.surface(&ray, &c)
+    }
+
+    #[test]
+    fn uv_of_poles_and_equator_is_mitsubas() {
+        let r = 2.0;
+        let sphere = Sphere::new(DVec3::new(1.0, -1.0, 0.5), r, &Transform::IDENTITY);
+        let c = sphere.center.as_vec3();
+        // (direction from the centre, expected uv): θ from +z, φ from +x toward +y.
+        let cases = [
+            (Vec3::Z, None, 0.0),
+            (-Vec3::Z, None, 1.0),
+            (Vec3::X, Some(0.0), 0.5),
+            (Vec3::Y, Some(0.25), 0.5),
+            (-Vec3::X, Some(0.5), 0.5),
+            (-Vec3::Y, Some(0.75), 0.5),
+            (Vec3::new(1.0, 0.0, 1.0).normalize(), Some(0.0), 0.25),
+        ];
+        for (direction, u, v) in cases {
+            let hit = hit_from(&sphere, c + direction * 10.0, c);
+            assert!((hit.uv.y - v).abs() < 1e-5, "{direction}: {}", hit.uv);
+            if let Some(u) = u {
+                assert!((hit.uv.x - u).abs() < 1e-5, "{direction}: {}", hit.uv);
+            }
+        }
+        // ∂p/∂u = 2πr(−y, x, 0): at +x it points along +y with length 2πr.
+        let hit = hit_from(&sphere, c + Vec3::X * 10.0, c);
+        assert!((hit.dpdu - Vec3::Y * (std::f32::consts::TAU * 2.0)).length() < 1e-3);
+        // Under a rotation (a similarity: baked, its frame kept), the object's +x maps to world +y: the
+        // world +y point has u = 0 and ∂p/∂u along world −x.
+        let rotation = Transform::from_world_from_object(DAffine3::from_rotation_z(
+            std::f64::consts::FRAC_PI_2,
+        ))
+        .expect("rotation");
+        let rotated = Sphere::new(DVec3::ZERO, 1.0, &rotation);
+        assert!(rotated.transform.is_none());
+        let hit = hit_from(&rotated, Vec3::Y * 10.0, Vec3::ZERO);
+        assert!(
+            hit.uv.x.abs() < 1e-5 && (hit.uv.y - 0.5).abs() < 1e-5,
+            "{}",
+            hit.uv
+        );
+        assert!(
+            (hit.dpdu.normalize() + Vec3::X).length() < 1e-5,
+            "{}",
+            hit.dpdu
+        );
+        // An ellipsoid's uv is that of its object-space direction.
+        let stretch =
+            Transform::from_world_from_object(DAffine3::from_scale(DVec3::new(3.0, 1.0, 1.0)))
+                .expect("scale");
+        let ellipsoid = Sphere::new(DVec3::ZERO, 1.0, &stretch);
+        let hit = hit_from(&ellipsoid, Vec3::new(0.0, -10.0, 0.0), Vec3::ZERO);
+        assert!(
+            (hit.uv - Vec2::new(0.75, 0.5)).length() < 1e-5,
+            "{}",
+            hit.uv
+        );
+    }
+
+    #[test]
+    fn area_samples_lie_on_the_sphere_with_pdf_one_over_area() {
+        let sphere = Sphere::new(DVec3::new(0.5, 2.0, -1.0), 1.5, &Transform::IDENTITY);
+        let area = sphere.area();
+        assert!((area - 4.0 * std::f64::consts::PI * 2.25).abs() < 1e-9);
+        let mut rng = crate::math::sampling::Pcg32::new(4, 4);
+        let mut hemisphere = 0;
+        let n = 20_000;
+        for _ in 0..n {
+            let s = sphere.sample_area(rng.next_2d());
+            let offset = s.point.as_dvec3() - sphere.center;
+            assert!((offset.length() - 1.5).abs() < 1e-5);
+            assert!((offset.normalize().as_vec3() - s.normal).length() < 1e-5);
+            assert!((f64::from(s.pdf) - 1.0 / area).abs() < 1e-6 / area);
+            assert_eq!(s.pdf, sphere.pdf_area(s.point));
+            hemisphere += usize::from(offset.z > 0.0);
+        }
+        assert!((hemisphere as f64 / n as f64 - 0.5).abs() < 0.015);
+    }
+
+    #[test]
+    fn ellipsoid_area_and_density_are_exact() {
+        // A prolate spheroid with semi-axes a = 2 (x), b = c = 1: area 2πb²(1 + a/(b e)·asin e),
+        // e = √(1 − b²/a²).
+        let stretch =
+            Transform::from_world_from_object(DAffine3::from_scale(DVec3::new(2.0, 1.0, 1.0)))
+                .expect("scale");
+        let spheroid = Sphere::new(DVec3::ZERO, 1.0, &stretch);
+        let e = (1.0f64 - 0.25).sqrt();
+        let exact = 2.0 * std::f64::consts::PI * (1.0 + 2.0 / e * e.asin());
+        assert!(
+            (spheroid.area() - exact).abs() < 1e-8 * exact,
+            "{} vs {exact}",
+            spheroid.area()
+        );
+        // A rotated, sheared, translated ellipsoid: E[1/pdf] over its samples is its area, and the density
+        // at a sampled point is what pdf_area says.
+        let general = Transform::from_world_from_object(
+            DAffine3::from_translation(DVec3::new(1.0, 2.0, 3.0))
+                * DAffine3::from_rotation_y(0.3)
+                * DAffine3::from_cols_array(&[
+                    1.0, 0.4, 0.0, 0.0, 0.7, 0.2, 0.1, 0.0, 1.8, 0.0, 0.0, 0.0,
+                ]),
+        )
+        .expect("invertible");
+        let ellipsoid = Sphere::new(DVec3::new(0.2, 0.0, 0.0), 0.8, &general);
+        let area = ellipsoid.area();
+        let mut rng = crate::math::sampling::Pcg32::new(5, 4);
+        let n = 200_000;
+        let (mut sum, mut sum2) = (0.0f64, 0.0f64);
+        for _ in 0..n {
+            let s = ellipsoid.sample_area(rng.next_2d());
+            let inverse = 1.0 / f64::from(s.pdf);
+            sum += inverse;
+            sum2 += inverse * inverse;
+            assert!((s.pdf - ellipsoid.pdf_area(s.point)).abs() < 1e-4 * s.pdf);
+            // On the surface: the object-space point is at the radius.
+            let local = general.point_to_object(s.point.as_dvec3()) - ellipsoid.center;
+            assert!((local.length() - 0.8).abs() < 1e-5);
+        }
+        let mean = sum / n as f64;
+        let error = ((sum2 / n as f64 - mean * mean) / n as f64).sqrt();
+        assert!(
+            (mean - area).abs() < 4.0 * error,
+            "{mean} ± {error} vs {area}"
+        );
     }
 }

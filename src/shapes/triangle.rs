@@ -1,10 +1,16 @@
 //! Triangles, with the watertight intersection of Woop, Benthin and Wald (JCGT 2013) as pbrt-v4 presents it:
 //! no ray passes between two triangles that share an edge or a vertex.
+//!
+//! The parameterisation is Mitsuba 3's mesh (`src/render/mesh.cpp`, `compute_surface_interaction`): the
+//! interpolated vertex texture coordinates when the triangle has them, with `∂p/∂u` from the change of
+//! variables between barycentrics and uv; otherwise the barycentrics `uv = (b₁, b₂)` and `∂p/∂u = p₁ − p₀`.
+//! Area sampling uses Mitsuba's `square_to_uniform_triangle`.
 
 use glam::{DVec3, Vec2, Vec3};
 
-use super::{Candidate, SurfaceHit};
+use super::{AreaSample, Candidate, SurfaceHit};
 use crate::math::error_bounds::gamma;
+use crate::math::warp::square_to_uniform_triangle;
 use crate::math::{Bounds3, Ray};
 
 /// A triangle in world space with optional per-vertex shading normals and texture coordinates.
@@ -144,12 +150,65 @@ impl Triangle {
             }
             None => geometric_normal,
         };
+        let (uv, dpdu) = self.parameterisation(b1, b2);
         SurfaceHit {
             t: candidate.t,
             point,
             point_error,
             geometric_normal,
             shading_normal,
+            uv,
+            dpdu,
+        }
+    }
+
+    /// Mitsuba's uv and `∂p/∂u` at barycentrics `(b₁, b₂)`.
+    fn parameterisation(&self, b1: f32, b2: f32) -> (Vec2, Vec3) {
+        let [p0, p1, p2] = self.vertices;
+        let (e1, e2) = (p1 - p0, p2 - p0);
+        match self.uvs {
+            Some([uv0, uv1, uv2]) => {
+                let (duv0, duv1) = (uv1 - uv0, uv2 - uv0);
+                let uv = uv0 + duv0 * b1 + duv1 * b2;
+                let determinant = duv0.x * duv1.y - duv0.y * duv1.x;
+                let dpdu = if determinant != 0.0 && determinant.is_finite() {
+                    (duv1.y * e1 - duv0.y * e2) / determinant
+                } else {
+                    Vec3::ZERO
+                };
+                (uv, dpdu)
+            }
+            None => (Vec2::new(b1, b2), e1),
+        }
+    }
+
+    /// World-space area, `|e₁ × e₂|/2`, in double precision.
+    #[must_use]
+    pub fn area(&self) -> f64 {
+        let [p0, p1, p2] = self.vertices;
+        0.5 * (p1 - p0).as_dvec3().cross((p2 - p0).as_dvec3()).length()
+    }
+
+    /// A point uniform by area, with the error bound of a barycentric combination (γ₆ as pbrt-v4's
+    /// `Triangle::Sample`).
+    #[must_use]
+    pub fn sample_area(&self, u: Vec2) -> AreaSample {
+        let [p0, p1, p2] = self.vertices;
+        let b = square_to_uniform_triangle(u);
+        let b0 = (1.0 - b.x - b.y).max(0.0);
+        let point = b0 * p0 + b.x * p1 + b.y * p2;
+        let point_error = gamma(6) * ((b0 * p0).abs() + (b.x * p1).abs() + (b.y * p2).abs());
+        let normal = (p1 - p0)
+            .as_dvec3()
+            .cross((p2 - p0).as_dvec3())
+            .normalize_or(DVec3::Z)
+            .as_vec3();
+        AreaSample {
+            point,
+            point_error,
+            normal,
+            pdf: (1.0 / self.area()) as f32,
+            uv: self.parameterisation(b.x, b.y).0,
         }
     }
 }
@@ -265,6 +324,83 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn uv_is_barycentric_or_interpolated() {
+        let mut tri = triangle(
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(0.0, 4.0, 0.0),
+        );
+        let ray = Ray::new(Vec3::new(0.5, 1.0, 3.0), -Vec3::Z);
+        let c = tri.intersect(&ray, f32::INFINITY).expect("hit");
+        let hit = tri.surface(&ray, &c);
+        // Without texture coordinates: (b₁, b₂) = (x/2, y/4), ∂p/∂u = p₁ − p₀.
+        assert!(
+            (hit.uv - Vec2::new(0.25, 0.25)).length() < 1e-6,
+            "{}",
+            hit.uv
+        );
+        assert_eq!(hit.dpdu, Vec3::new(2.0, 0.0, 0.0));
+        // With texture coordinates: interpolated, and ∂p/∂u follows the map (here u = x/4 + 0.5, v = y/8).
+        tri.uvs = Some([
+            Vec2::new(0.5, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(0.5, 0.5),
+        ]);
+        let hit = tri.surface(&ray, &c);
+        assert!(
+            (hit.uv - Vec2::new(0.625, 0.125)).length() < 1e-6,
+            "{}",
+            hit.uv
+        );
+        assert!(
+            (hit.dpdu - Vec3::new(4.0, 0.0, 0.0)).length() < 1e-5,
+            "{}",
+            hit.dpdu
+        );
+    }
+
+    #[test]
+    fn area_samples_are_uniform_inside() {
+        let tri = triangle(
+            Vec3::new(1.0, 0.2, 3.0),
+            Vec3::new(2.0, 0.5, 3.5),
+            Vec3::new(1.2, 1.9, 2.8),
+        );
+        let area = tri.area();
+        let [p0, p1, p2] = tri.vertices;
+        let n = 40_000;
+        // The four triangles of the midpoint subdivision have equal areas.
+        let mut parts = [0u32; 4];
+        let mut rng = crate::math::sampling::Pcg32::new(9, 9);
+        for _ in 0..n {
+            let s = tri.sample_area(rng.next_2d());
+            assert!((f64::from(s.pdf) - 1.0 / area).abs() < 1e-5 / area);
+            let (b1, b2) = (s.uv.x, s.uv.y);
+            let b0 = 1.0 - b1 - b2;
+            assert!(b0 >= -1e-6 && b1 >= 0.0 && b2 >= 0.0);
+            let point = b0 * p0 + b1 * p1 + b2 * p2;
+            assert!((point - s.point).length() < 1e-5);
+            assert!((s.point - p0).dot(s.normal).abs() < 1e-5);
+            let part = if b1 > 0.5 {
+                1
+            } else if b2 > 0.5 {
+                2
+            } else if b0 > 0.5 {
+                0
+            } else {
+                3
+            };
+            parts[part] += 1;
+        }
+        for count in parts {
+            assert!(
+                (f64::from(count) / f64::from(n) - 0.25).abs() < 0.012,
+                "{parts:?}"
+            );
         }
     }
 }
