@@ -212,3 +212,43 @@ fn bundled_icosphere_is_closed_and_faces_outward() {
         }
     }
 }
+
+#[test]
+fn ray_tree_sees_emitters_and_the_environment() {
+    // An emissive black sphere under a constant environment: the ray tree shows the emitter's radiance
+    // where it is seen and the environment (not the background) where rays escape; with no next-event
+    // estimation toward either, the black sphere's own shading stays zero.
+    let text = r#"
+[camera]
+position = [0, 0, 5]
+look_at = [0, 0, 0]
+width = 21
+height = 21
+fov = 40
+
+[render]
+spp = 1
+
+[material.black.lambertian]
+albedo = { color = 0 }
+
+[[sphere]]
+center = [0, 0, 0]
+radius = 1
+material = "black"
+emission = [2, 3, 4]
+
+[environment]
+radiance = [0.1, 0.2, 0.3]
+"#;
+    let description =
+        prism::scene::toml_format::parse(text, Path::new("emitters.toml")).expect("valid scene");
+    let fb = render_description(&description, Traversal::Bvh, 1);
+    assert_eq!(fb.radiance(10, 10), Rgb::new(2.0, 3.0, 4.0));
+    assert_eq!(fb.radiance(0, 0), Rgb::new(0.1, 0.2, 0.3));
+    // Seen from inside, the sphere's back faces do not emit (one-sided, as Mitsuba's area emitter).
+    let mut inside = description.clone();
+    inside.camera.position = glam::Vec3::new(0.0, 0.0, 0.5);
+    let fb = render_description(&inside, Traversal::Bvh, 1);
+    assert_eq!(fb.radiance(10, 10), Rgb::BLACK);
+}

@@ -10,6 +10,13 @@
 //! Depth counts surface interactions along a branch: the primary hit is depth 1, and `max_depth = N` allows
 //! N (POV-Ray's `max_trace_level`). A ray passing straight through an index-matched surface does not use up
 //! depth.
+//!
+//! Area and environment lights (for the path tracer) are seen, not sampled: a ray that hits the front side
+//! of an emissive object adds its radiance to the surface's shading, and a ray that escapes returns the
+//! environment light's radiance in its direction instead of the background when the scene has one. Local
+//! illumination still comes from the point and directional lights alone: there is no next-event
+//! estimation toward area lights or the environment here (the path tracer does that), so surfaces are not
+//! lit by them unless a mirror or refraction branch happens to see them.
 
 use glam::Vec3;
 
@@ -227,7 +234,7 @@ impl RayTree {
         let Some((primitive, candidate)) =
             scene.aggregate.closest_hit(ray, f32::INFINITY, |_| true)
         else {
-            let background = R::from_rgb(scene.background, wavelengths);
+            let background = R::from_rgb(scene.escaped_radiance(ray.direction), wavelengths);
             recorder.finish(node, background.to_rgb(wavelengths));
             return background;
         };
@@ -364,6 +371,21 @@ impl RayTree {
                     recorder,
                 )
             }
+        };
+        // An emitter seen from its front side adds its radiance.
+        let radiance = match scene.emitted(
+            primitive,
+            frame.surface.point,
+            frame.surface.geometric_normal,
+            -ray.direction,
+        ) {
+            Some((_, emitted, _)) if emitted != Rgb::BLACK => {
+                if T::ENABLED {
+                    recorder.annotate(node, |n| n.local += emitted);
+                }
+                radiance + R::from_rgb(emitted, wavelengths)
+            }
+            _ => radiance,
         };
         // Physical media attenuate everything that reaches the ray through them (Beer–Lambert along the
         // segment); classic interiors fade as POV-Ray does, inside `shade_classic`.

@@ -6,6 +6,7 @@ use super::error::SceneError;
 use super::{ObjectInstance, Scene};
 use crate::accel::{Aggregate, Traversal};
 use crate::camera::Camera;
+use crate::lights::{AreaLight, Light, LightSampler};
 use crate::materials::Material;
 use crate::shapes::{Cone, Cuboid, Cylinder, Disc, Plane, Shape, Sphere, Triangle};
 
@@ -25,19 +26,32 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
     let mut primitive_objects = Vec::new();
     let mut objects = Vec::new();
     let mut kind_counts = std::collections::HashMap::<&str, usize>::new();
+    // The primitive range of every emissive object, for its area light.
+    let mut emitters = Vec::new();
+    let object_label = |index: u32, name: &Option<String>| {
+        name.as_ref()
+            .map_or_else(|| format!("#{}: ", index + 1), |n| format!("'{n}': "))
+    };
     for object in &description.objects {
         let object_index = objects.len() as u32;
         let transform = &object.transform;
+        let first_primitive = shapes.len() as u32;
+        if let Some(problem) = object.emission_problem() {
+            return Err(SceneError::Scene {
+                path: description.source.clone(),
+                message: format!(
+                    "object {}{problem}",
+                    object_label(object_index, &object.name)
+                ),
+            });
+        }
         // Front-ends validate as they read; this catches a description from anywhere else.
         if let Some(problem) = object.shape.problem() {
             return Err(SceneError::Scene {
                 path: description.source.clone(),
                 message: format!(
                     "object {}{problem}",
-                    object.name.as_ref().map_or_else(
-                        || format!("#{}: ", object_index + 1),
-                        |n| format!("'{n}': ")
-                    )
+                    object_label(object_index, &object.name)
                 ),
             });
         }
@@ -130,6 +144,9 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
                 }
             }
         };
+        if let Some(radiance) = object.emission {
+            emitters.push((object_index, radiance, first_primitive..shapes.len() as u32));
+        }
         let count = kind_counts.entry(kind).or_insert(0);
         *count += 1;
         objects.push(ObjectInstance {
@@ -160,6 +177,52 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
         .iter()
         .map(|&o| objects[o as usize].casts_shadows)
         .collect();
+    let scene_error = |message: String| SceneError::Scene {
+        path: description.source.clone(),
+        message,
+    };
+    let mut lights = description.lights.clone();
+    let mut environment_light = None;
+    for (index, light) in lights.iter().enumerate() {
+        match light {
+            Light::Area(_) => {
+                return Err(scene_error(
+                    "area lights come from an object's emission, not from the list of lights"
+                        .to_owned(),
+                ));
+            }
+            Light::Constant(_) | Light::EnvironmentMap(_) => {
+                if environment_light.is_some() {
+                    return Err(scene_error(
+                        "a scene can have at most one environment light (constant or map), as in Mitsuba"
+                            .to_owned(),
+                    ));
+                }
+                environment_light = Some(index as u32);
+            }
+            Light::Point(_) | Light::Directional(_) => {}
+        }
+    }
+    let mut emitter_of_primitive = vec![None; shapes.len()];
+    for (object_index, radiance, primitives) in emitters {
+        let light = AreaLight::new(radiance, object_index, primitives.clone(), &shapes).map_err(
+            |problem| {
+                scene_error(format!(
+                    "object {}{problem}",
+                    object_label(
+                        object_index,
+                        &description.objects[object_index as usize].name
+                    )
+                ))
+            },
+        )?;
+        let light_index = lights.len() as u32;
+        for primitive in primitives {
+            emitter_of_primitive[primitive as usize] = Some(light_index);
+        }
+        lights.push(Light::Area(light));
+    }
+    let light_sampler = LightSampler::uniform(lights.len());
     Ok(Scene {
         aggregate: Aggregate::new(shapes, traversal),
         primitive_objects,
@@ -167,7 +230,10 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
         objects,
         materials,
         material_names,
-        lights: description.lights.clone(),
+        lights,
+        emitter_of_primitive,
+        environment_light,
+        light_sampler,
         camera,
         background: description.background,
         ambient_light: description.ambient_light,
@@ -184,6 +250,7 @@ mod tests {
     use glam::DVec3;
 
     use super::*;
+    use crate::radiance::Rgb;
     use crate::scene::toml_format;
 
     const SCENE: &str = r#"
@@ -302,5 +369,137 @@ material = "white"
             open: true,
         };
         assert!(build(&description, Traversal::BruteForce).is_ok());
+    }
+
+    const EMITTERS: &str = r#"
+[camera]
+position = [0, 0, 5]
+look_at = [0, 0, 0]
+
+[material.white.lambertian]
+albedo = { color = 0.5 }
+
+[[plane]]
+normal = [0, 1, 0]
+offset = -1
+material = "white"
+
+[[sphere]]
+center = [0, 0, 0]
+radius = 0.5
+material = "white"
+emission = [4, 3, 2]
+
+[[box]]
+min = [1, 0, 0]
+max = [2, 1, 1]
+material = "white"
+emission = 1
+
+[[point_light]]
+position = [0, 3, 0]
+
+[environment]
+radiance = [0.1, 0.2, 0.3]
+"#;
+
+    #[test]
+    fn emissive_objects_become_area_lights_on_their_primitives() {
+        let description = toml_format::parse(EMITTERS, Path::new("emitters.toml")).expect("valid");
+        // The TOML front-end lists spheres, then planes, then boxes.
+        assert_eq!(
+            description.objects[0].emission,
+            Some(Rgb::new(4.0, 3.0, 2.0))
+        );
+        let scene = build(&description, Traversal::BruteForce).expect("builds");
+        // The description's lights first (point, environment), then one area light per emitter.
+        let kinds: Vec<&str> = scene.lights.iter().map(Light::kind_name).collect();
+        assert_eq!(
+            kinds,
+            [
+                "point light",
+                "constant environment",
+                "area light",
+                "area light"
+            ]
+        );
+        assert_eq!(scene.environment_light, Some(1));
+        assert_eq!(scene.emitter_of_primitive, [Some(2), None, Some(3)]);
+        let Light::Area(sphere_light) = &scene.lights[2] else {
+            panic!("area light expected")
+        };
+        assert_eq!(sphere_light.object, 0);
+        assert_eq!(sphere_light.primitives, 0..1);
+        assert!((sphere_light.area - std::f64::consts::PI).abs() < 1e-9);
+        assert_eq!(scene.light_sampler.len(), 4);
+        assert_eq!(scene.light_sampler.probability(3), 0.25);
+        // Escaping rays see the environment; the sphere emits toward the outside only.
+        assert_eq!(
+            scene.escaped_radiance(glam::Vec3::X),
+            Rgb::new(0.1, 0.2, 0.3)
+        );
+        let (index, radiance, hit) = scene
+            .emitted(
+                0,
+                glam::Vec3::new(0.0, 0.0, 0.5),
+                glam::Vec3::Z,
+                glam::Vec3::Z,
+            )
+            .expect("an emitter");
+        assert_eq!(
+            (index, radiance, hit.primitive),
+            (2, Rgb::new(4.0, 3.0, 2.0), 0)
+        );
+        let (_, behind, _) = scene
+            .emitted(
+                0,
+                glam::Vec3::new(0.0, 0.0, 0.5),
+                glam::Vec3::Z,
+                -glam::Vec3::Z,
+            )
+            .expect("an emitter");
+        assert_eq!(behind, Rgb::BLACK);
+        assert!(
+            scene
+                .emitted(1, glam::Vec3::ZERO, glam::Vec3::Y, glam::Vec3::Y)
+                .is_none()
+        );
+        // Without an environment, escaping rays see the background.
+        let mut plain = description.clone();
+        plain.lights.truncate(1);
+        plain.background = Rgb::new(0.5, 0.5, 0.5);
+        let scene = build(&plain, Traversal::BruteForce).expect("builds");
+        assert_eq!(scene.environment_light, None);
+        assert_eq!(
+            scene.escaped_radiance(glam::Vec3::X),
+            Rgb::new(0.5, 0.5, 0.5)
+        );
+    }
+
+    #[test]
+    fn emitters_and_environments_that_cannot_be_built_are_rejected() {
+        let description = toml_format::parse(EMITTERS, Path::new("emitters.toml")).expect("valid");
+        let reject = |d: &SceneDescription, expected: &str| match build(d, Traversal::BruteForce) {
+            Err(SceneError::Scene { message, .. }) => {
+                assert!(message.contains(expected), "{message}")
+            }
+            other => panic!("accepted: {:?}", other.map(|_| ())),
+        };
+        // A plane cannot carry an area light (from any front-end).
+        let mut plane = description.clone();
+        plane.objects[1].emission = Some(Rgb::WHITE);
+        reject(&plane, "object #2: a plane cannot be an area light");
+        let mut negative = description.clone();
+        negative.objects[0].emission = Some(Rgb::new(1.0, -1.0, 0.0));
+        reject(&negative, "emission must be finite and ≥ 0");
+        // At most one environment, as in Mitsuba.
+        let mut two = description.clone();
+        two.lights.push(description.lights[1].clone());
+        reject(&two, "at most one environment light");
+        // Area lights are made from emission, not listed.
+        let mut listed = description.clone();
+        let scene = build(&description, Traversal::BruteForce).expect("builds");
+        listed.lights.push(scene.lights[2].clone());
+        reject(&listed, "area lights come from an object's emission");
     }
 }

@@ -230,6 +230,32 @@ impl ShapeDescription {
     }
 }
 
+impl ShapeDescription {
+    /// Whether the shape can carry an area light: it can be sampled by area (spheres and ellipsoids, discs,
+    /// boxes, triangles); planes, cylinders and cones cannot.
+    #[must_use]
+    pub fn can_emit(&self) -> bool {
+        matches!(
+            self,
+            Self::Sphere { .. } | Self::Disc { .. } | Self::Box { .. } | Self::Mesh { .. }
+        )
+    }
+
+    /// Short name of the shape kind, for diagnostics.
+    #[must_use]
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Self::Sphere { .. } => "sphere",
+            Self::Plane { .. } => "plane",
+            Self::Box { .. } => "box",
+            Self::Mesh { .. } => "mesh",
+            Self::Disc { .. } => "disc",
+            Self::Cylinder { .. } => "cylinder",
+            Self::Cone { .. } => "cone",
+        }
+    }
+}
+
 fn positive_radius(name: &str, radius: f64) -> Option<String> {
     (!(radius > 0.0 && radius.is_finite()))
         .then(|| format!("{name} must be a finite number > 0, found {radius}"))
@@ -248,6 +274,32 @@ pub struct ObjectDescription {
     pub transform: Transform,
     /// Whether it blocks shadow rays.
     pub casts_shadows: bool,
+    /// Radiance emitted from the front side of every primitive (Mitsuba's `area` emitter): the object
+    /// becomes an [`AreaLight`](crate::lights::AreaLight). Only spheres, discs, boxes and meshes can emit
+    /// (see [`ShapeDescription::can_emit`]). `None`: not an emitter.
+    pub emission: Option<Rgb>,
+}
+
+impl ObjectDescription {
+    /// Why its emission cannot be used, if it cannot: a shape that cannot be sampled, or a radiance that is
+    /// negative or not finite.
+    #[must_use]
+    pub fn emission_problem(&self) -> Option<String> {
+        let radiance = self.emission?;
+        if !self.shape.can_emit() {
+            return Some(format!(
+                "a {} cannot be an area light (emission needs a sphere, disc, box, triangle or mesh)",
+                self.shape.kind_name()
+            ));
+        }
+        let bad = |c: f32| !(c >= 0.0 && c.is_finite());
+        (bad(radiance.r) || bad(radiance.g) || bad(radiance.b)).then(|| {
+            format!(
+                "emission must be finite and ≥ 0, found [{}, {}, {}]",
+                radiance.r, radiance.g, radiance.b
+            )
+        })
+    }
 }
 
 /// A complete scene, independent of the file format it came from.
@@ -267,7 +319,9 @@ pub struct SceneDescription {
     pub materials: Vec<(String, Material)>,
     /// Objects.
     pub objects: Vec<ObjectDescription>,
-    /// Lights.
+    /// Lights: point and directional, and at most one environment ([`Light::Constant`] or
+    /// [`Light::EnvironmentMap`]). Area lights are not listed here: they come from
+    /// [`ObjectDescription::emission`] and are appended by [`super::build`].
     pub lights: Vec<Light>,
     /// Non-fatal remarks from the front-end (statements accepted although they change nothing), printed by
     /// the binary.

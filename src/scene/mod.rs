@@ -4,6 +4,7 @@
 
 pub mod build;
 pub mod description;
+pub mod environment;
 pub mod error;
 pub mod obj;
 pub mod povray;
@@ -13,7 +14,7 @@ use glam::Vec3;
 
 use crate::accel::Aggregate;
 use crate::camera::Camera;
-use crate::lights::Light;
+use crate::lights::{EmitterHit, Light, LightSampler};
 use crate::materials::Material;
 use crate::math::Transform;
 use crate::radiance::Rgb;
@@ -65,11 +66,18 @@ pub struct Scene {
     pub materials: Vec<Material>,
     /// Material names, parallel to `materials`.
     pub material_names: Vec<String>,
-    /// Lights.
+    /// Lights: the description's (point, directional, at most one environment) in their order, then one
+    /// [`Light::Area`] per emissive object, in object order.
     pub lights: Vec<Light>,
+    /// For each primitive, the index into `lights` of the area light it belongs to.
+    pub emitter_of_primitive: Vec<Option<u32>>,
+    /// Index into `lights` of the environment light (constant or map), if there is one.
+    pub environment_light: Option<u32>,
+    /// How next-event estimation chooses a light: uniformly, as Mitsuba 3 (see [`LightSampler`]).
+    pub light_sampler: LightSampler,
     /// The camera.
     pub camera: Camera,
-    /// Radiance of rays that hit nothing.
+    /// Radiance of rays that hit nothing when there is no environment light (the ray tree's background).
     pub background: Rgb,
     /// Global ambient light for classic materials (POV-Ray's `ambient_light`).
     pub ambient_light: Rgb,
@@ -87,6 +95,49 @@ impl Scene {
     #[must_use]
     pub fn object_of(&self, primitive: u32) -> &ObjectInstance {
         &self.objects[self.primitive_objects[primitive as usize] as usize]
+    }
+
+    /// Radiance seen along an escaping ray's unit `direction`: the environment light's when there is one,
+    /// the background otherwise.
+    #[inline]
+    #[must_use]
+    pub fn escaped_radiance(&self, direction: Vec3) -> Rgb {
+        match self.environment_light {
+            Some(index) => self.lights[index as usize].environment_radiance(direction),
+            None => self.background,
+        }
+    }
+
+    /// The area light of `primitive`, if it emits, with its index into `lights`.
+    #[inline]
+    #[must_use]
+    pub fn emitter_of(&self, primitive: u32) -> Option<(u32, &Light)> {
+        let index = self.emitter_of_primitive[primitive as usize]?;
+        Some((index, &self.lights[index as usize]))
+    }
+
+    /// Radiance emitted toward `wo` (unit, away from the surface) by the point `point` with unit geometric
+    /// normal `normal` of `primitive`, and the [`EmitterHit`] to give [`Light::pdf_li`]; `None` when the
+    /// primitive is not an emitter.
+    #[inline]
+    #[must_use]
+    pub fn emitted(
+        &self,
+        primitive: u32,
+        point: Vec3,
+        normal: Vec3,
+        wo: Vec3,
+    ) -> Option<(u32, Rgb, EmitterHit)> {
+        let (index, light) = self.emitter_of(primitive)?;
+        Some((
+            index,
+            light.radiance_leaving(normal, wo),
+            EmitterHit {
+                primitive,
+                point,
+                normal,
+            },
+        ))
     }
 }
 

@@ -17,7 +17,7 @@ use super::description::{
 use super::error::{SceneError, line_and_column};
 use super::obj;
 use crate::camera::{Camera, FovAxis};
-use crate::lights::{Attenuation, DirectionalLight, Light, PointLight};
+use crate::lights::{Attenuation, ConstantEnvironment, DirectionalLight, Light, PointLight};
 use crate::materials::{
     ClassicMaterial, Conductor, ConductorFresnel, Dielectric, Interior, InteriorAttenuation,
     Lambertian, Material, Reflection, SurfaceColor, Texture,
@@ -333,6 +333,19 @@ struct SceneFile {
     point_light: Vec<PointLightEntry>,
     #[serde(default)]
     directional_light: Vec<DirectionalLightEntry>,
+    environment: Option<Spanned<EnvironmentEntry>>,
+}
+
+/// `[environment]`: a constant radiance or an equirectangular EXR map (Mitsuba's `constant` / `envmap`).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EnvironmentEntry {
+    radiance: Option<Color>,
+    file: Option<Spanned<String>>,
+    #[serde(default)]
+    scale: Option<Spanned<NonNegative>>,
+    #[serde(default = "no_transform")]
+    transform: Spanned<Vec<TransformStep>>,
 }
 
 #[derive(Deserialize)]
@@ -508,6 +521,8 @@ struct SphereEntry {
     transform: Spanned<Vec<TransformStep>>,
     #[serde(default = "yes")]
     shadows: bool,
+    #[serde(default)]
+    emission: Option<Spanned<Color>>,
 }
 
 #[derive(Deserialize)]
@@ -522,6 +537,8 @@ struct PlaneEntry {
     transform: Spanned<Vec<TransformStep>>,
     #[serde(default = "yes")]
     shadows: bool,
+    #[serde(default)]
+    emission: Option<Spanned<Color>>,
 }
 
 #[derive(Deserialize)]
@@ -535,6 +552,8 @@ struct BoxEntry {
     transform: Spanned<Vec<TransformStep>>,
     #[serde(default = "yes")]
     shadows: bool,
+    #[serde(default)]
+    emission: Option<Spanned<Color>>,
 }
 
 #[derive(Deserialize)]
@@ -551,6 +570,8 @@ struct DiscEntry {
     transform: Spanned<Vec<TransformStep>>,
     #[serde(default = "yes")]
     shadows: bool,
+    #[serde(default)]
+    emission: Option<Spanned<Color>>,
 }
 
 #[derive(Deserialize)]
@@ -567,6 +588,8 @@ struct CylinderEntry {
     transform: Spanned<Vec<TransformStep>>,
     #[serde(default = "yes")]
     shadows: bool,
+    #[serde(default)]
+    emission: Option<Spanned<Color>>,
 }
 
 #[derive(Deserialize)]
@@ -584,6 +607,8 @@ struct ConeEntry {
     transform: Spanned<Vec<TransformStep>>,
     #[serde(default = "yes")]
     shadows: bool,
+    #[serde(default)]
+    emission: Option<Spanned<Color>>,
 }
 
 #[derive(Deserialize)]
@@ -597,6 +622,8 @@ struct TriangleEntry {
     transform: Spanned<Vec<TransformStep>>,
     #[serde(default = "yes")]
     shadows: bool,
+    #[serde(default)]
+    emission: Option<Spanned<Color>>,
 }
 
 #[derive(Deserialize)]
@@ -611,6 +638,8 @@ struct MeshEntry {
     transform: Spanned<Vec<TransformStep>>,
     #[serde(default = "yes")]
     shadows: bool,
+    #[serde(default)]
+    emission: Option<Spanned<Color>>,
 }
 
 #[derive(Deserialize)]
@@ -793,11 +822,23 @@ impl SceneFile {
         };
         let mut objects = Vec::new();
         let mut push = |name: Option<String>,
-                        shape,
+                        shape: ShapeDescription,
                         material: &Spanned<String>,
                         transform: &Spanned<Vec<TransformStep>>,
-                        shadows|
+                        shadows,
+                        emission: Option<Spanned<Color>>|
          -> Result<(), SceneError> {
+            if let Some(e) = &emission
+                && !shape.can_emit()
+            {
+                return context.error(
+                    e.span(),
+                    format!(
+                        "a {} cannot be an area light (emission needs a sphere, disc, box, triangle or mesh)",
+                        shape.kind_name()
+                    ),
+                );
+            }
             objects.push(ObjectDescription {
                 name,
                 shape,
@@ -807,6 +848,7 @@ impl SceneFile {
                     Ok,
                 )?,
                 casts_shadows: shadows,
+                emission: emission.map(|e| e.into_inner().rgb()),
             });
             Ok(())
         };
@@ -821,6 +863,7 @@ impl SceneFile {
                 &e.material,
                 &e.transform,
                 e.shadows,
+                e.emission,
             )?;
         }
         for entry in self.plane {
@@ -829,7 +872,14 @@ impl SceneFile {
                 normal: e.normal.vec3().as_dvec3(),
                 offset: f64::from(e.offset.map_or(0.0, |o| o.0)),
             };
-            push(e.name, shape, &e.material, &e.transform, e.shadows)?;
+            push(
+                e.name,
+                shape,
+                &e.material,
+                &e.transform,
+                e.shadows,
+                e.emission,
+            )?;
         }
         for entry in self.boxes {
             let span = entry.span();
@@ -853,6 +903,7 @@ impl SceneFile {
                 &e.material,
                 &e.transform,
                 e.shadows,
+                e.emission,
             )?;
         }
         for entry in self.disc {
@@ -868,7 +919,14 @@ impl SceneFile {
             if let Some(problem) = shape.problem() {
                 return context.error(hole_span, problem);
             }
-            push(e.name, shape, &e.material, &e.transform, e.shadows)?;
+            push(
+                e.name,
+                shape,
+                &e.material,
+                &e.transform,
+                e.shadows,
+                e.emission,
+            )?;
         }
         for entry in self.cylinder {
             let e = entry.into_inner();
@@ -881,7 +939,14 @@ impl SceneFile {
             if let Some(problem) = shape.problem() {
                 return context.error(e.cap.span(), problem);
             }
-            push(e.name, shape, &e.material, &e.transform, e.shadows)?;
+            push(
+                e.name,
+                shape,
+                &e.material,
+                &e.transform,
+                e.shadows,
+                e.emission,
+            )?;
         }
         for entry in self.cone {
             let e = entry.into_inner();
@@ -901,7 +966,14 @@ impl SceneFile {
                 };
                 return context.error(span, problem);
             }
-            push(e.name, shape, &e.material, &e.transform, e.shadows)?;
+            push(
+                e.name,
+                shape,
+                &e.material,
+                &e.transform,
+                e.shadows,
+                e.emission,
+            )?;
         }
         for entry in self.triangle {
             let span = entry.span();
@@ -922,6 +994,7 @@ impl SceneFile {
                 &e.material,
                 &e.transform,
                 e.shadows,
+                e.emission,
             )?;
         }
         for entry in self.mesh {
@@ -953,6 +1026,7 @@ impl SceneFile {
                 &e.material,
                 &e.transform,
                 e.shadows,
+                e.emission,
             )?;
         }
 
@@ -984,6 +1058,9 @@ impl SceneFile {
                 attenuation: Attenuation::NONE,
             }));
         }
+        if let Some(entry) = self.environment {
+            lights.push(environment_light(entry, context)?);
+        }
         Ok(SceneDescription {
             source: context.path.to_owned(),
             camera: camera_description,
@@ -995,6 +1072,49 @@ impl SceneFile {
             lights,
             warnings: Vec::new(),
         })
+    }
+}
+
+/// The `[environment]` light: `radiance` for a constant environment, or `file` (an equirectangular EXR,
+/// relative to the scene) with `scale` and `transform` for a map.
+fn environment_light(
+    entry: Spanned<EnvironmentEntry>,
+    context: &Context,
+) -> Result<Light, SceneError> {
+    let span = entry.span();
+    let e = entry.into_inner();
+    match (e.radiance, e.file) {
+        (Some(radiance), None) => {
+            if let Some(scale) = &e.scale {
+                return context.error(scale.span(), "scale applies to an environment map (file)");
+            }
+            if !e.transform.get_ref().is_empty() {
+                return context.error(
+                    e.transform.span(),
+                    "transform applies to an environment map (file)",
+                );
+            }
+            Ok(Light::Constant(ConstantEnvironment {
+                radiance: radiance.rgb(),
+            }))
+        }
+        (None, Some(file)) => {
+            let to_world = build_transform(e.transform.get_ref()).map_or_else(
+                || context.error(e.transform.span(), "transform is singular (not invertible)"),
+                Ok,
+            )?;
+            let path = resolve_relative(context.path, file.get_ref());
+            let scale = e.scale.map_or(1.0, |s| s.into_inner().0);
+            match super::environment::load_environment_map(&path, scale, to_world) {
+                Ok(map) => Ok(Light::EnvironmentMap(map)),
+                Err(message) => context.error(file.span(), message),
+            }
+        }
+        (Some(_), Some(_)) => context.error(span, "give either radiance or file, not both"),
+        (None, None) => context.error(
+            span,
+            "expected radiance = [r, g, b] (constant) or file = \"map.exr\" (environment map)",
+        ),
     }
 }
 
@@ -1491,5 +1611,94 @@ material = "white"
             assert!(message.contains(words), "{objects}: {message}");
             assert_eq!(line, first_line + line_in_objects, "{objects}: {message}");
         }
+    }
+
+    #[test]
+    fn emission_and_environment_keys() {
+        let emissive = |emission: &str| {
+            MINIMAL.replacen(
+                "material = \"white\"\n",
+                &format!("material = \"white\"\nemission = {emission}\n"),
+                1,
+            )
+        };
+        let scene = parse(
+            &format!("{}\n[environment]\nradiance = 0.5\n", emissive("[1, 2, 3]")),
+            Path::new("s.toml"),
+        )
+        .expect("valid");
+        assert_eq!(scene.objects[0].emission, Some(Rgb::new(1.0, 2.0, 3.0)));
+        assert_eq!(
+            scene.lights[1],
+            Light::Constant(ConstantEnvironment {
+                radiance: Rgb::new(0.5, 0.5, 0.5)
+            })
+        );
+        let error = |text: String| {
+            parse(&text, Path::new("s.toml"))
+                .expect_err("invalid")
+                .to_string()
+        };
+        let text = format!(
+            "{MINIMAL}\n[[plane]]\nnormal = [0, 1, 0]\nmaterial = \"white\"\nemission = 1\n"
+        );
+        let line = text
+            .lines()
+            .position(|l| l.starts_with("emission"))
+            .expect("emission line")
+            + 1;
+        let planar = error(text);
+        assert!(
+            planar.contains(&format!("s.toml:{line}:12"))
+                && planar.contains("a plane cannot be an area light"),
+            "{planar}"
+        );
+        let negative = error(emissive("[1, -1, 0]"));
+        assert!(negative.contains("≥ 0"), "{negative}");
+        let both = error(format!(
+            "{MINIMAL}\n[environment]\nradiance = 1\nfile = \"sky.exr\"\n"
+        ));
+        assert!(both.contains("either radiance or file"), "{both}");
+        let scaled = error(format!(
+            "{MINIMAL}\n[environment]\nradiance = 1\nscale = 2\n"
+        ));
+        assert!(
+            scaled.contains("scale applies to an environment map"),
+            "{scaled}"
+        );
+        let missing = error(format!(
+            "{MINIMAL}\n[environment]\nfile = \"no-such-map.exr\"\n"
+        ));
+        assert!(missing.contains("no-such-map.exr"), "{missing}");
+    }
+
+    #[test]
+    fn environment_map_from_an_exr_file() {
+        let directory =
+            std::env::temp_dir().join(format!("prism-envmap-test-{}", std::process::id()));
+        std::fs::create_dir_all(&directory).expect("create test directory");
+        let map = directory.join("sky.exr");
+        // 8 × 4: the top row bright, the rest dim.
+        exr::prelude::write_rgb_file(&map, 8, 4, |_, y| {
+            if y == 0 {
+                (4.0f32, 4.0f32, 4.0f32)
+            } else {
+                (0.5, 0.5, 0.5)
+            }
+        })
+        .expect("write test map");
+        let text = format!(
+            "{MINIMAL}\n[environment]\nfile = \"sky.exr\"\nscale = 2\ntransform = [{{ rotate = [0, 90, 0] }}]\n"
+        );
+        let scene = parse(&text, &directory.join("scene.toml")).expect("valid");
+        std::fs::remove_dir_all(&directory).expect("clean up");
+        let [_, Light::EnvironmentMap(environment)] = scene.lights.as_slice() else {
+            panic!("an environment map expected: {:?}", scene.lights)
+        };
+        assert_eq!(environment.resolution(), (8, 4));
+        assert_eq!(environment.scale(), 2.0);
+        // Straight up is the top row, times the scale; the horizon is dim.
+        assert!((environment.radiance(Vec3::Y).g - 8.0).abs() < 1e-4);
+        assert!((environment.radiance(Vec3::X).g - 1.0).abs() < 1e-4);
     }
 }

@@ -338,6 +338,7 @@ fn flatten(
         material: materials.len() - 1,
         transform: mirror.after(&object.world_from_object).after(&mirror),
         casts_shadows: !no_shadow,
+        emission: None,
     });
 }
 

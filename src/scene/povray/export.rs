@@ -5,7 +5,8 @@
 //! object matrix is conjugated by the mirror), so that patterns evaluated in object space land where they
 //! did. Objects are written with their texture first and one `matrix` after it. Only what POV-Ray's model can express exactly is exported:
 //! classic materials (physical ones have no POV-Ray equivalent) and light falloff that POV-Ray's
-//! `fade_distance`/`fade_power` reproduces.
+//! `fade_distance`/`fade_power` reproduces; scenes with area lights (emissive objects) or environment lights
+//! are refused.
 
 use std::fmt::Write as _;
 
@@ -60,6 +61,12 @@ pub fn to_povray(scene: &SceneDescription) -> Result<String, ExportError> {
                 "material '{name}' is a physical material; POV-Ray's classic model has no exact equivalent"
             )));
         };
+        if object.emission.is_some() {
+            return Err(ExportError(format!(
+                "object {} is an area light; POV-Ray's classic model has no exact equivalent",
+                object.name.as_deref().unwrap_or("(unnamed)")
+            )));
+        }
         if let Some(name) = &object.name {
             let _ = writeln!(out, "// {name}");
         }
@@ -192,6 +199,12 @@ fn write_light(out: &mut String, light: &Light) -> Result<(), ExportError> {
                 d.casts_shadows,
                 Some(location + direction),
             )
+        }
+        Light::Area(_) | Light::Constant(_) | Light::EnvironmentMap(_) => {
+            return Err(ExportError(format!(
+                "a {} has no exact equivalent in POV-Ray's classic model",
+                light.kind_name()
+            )));
         }
     };
     let fade = match (light, parallel) {

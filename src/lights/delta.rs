@@ -4,6 +4,7 @@
 
 use glam::Vec3;
 
+use super::LightSample;
 use crate::radiance::Rgb;
 
 /// How a light's contribution falls off with the distance `d` to the receiver.
@@ -71,109 +72,62 @@ pub struct DirectionalLight {
     pub attenuation: Attenuation,
 }
 
-/// Every kind of light, dispatched by `match`.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Light {
-    /// A point light.
-    Point(PointLight),
-    /// A directional light.
-    Directional(DirectionalLight),
-}
-
-/// What a light delivers to one receiving point.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LightSample {
-    /// Unit direction from the receiver toward the light.
-    pub wi: Vec3,
-    /// Distance to the light (∞ for directional lights).
-    pub distance: f32,
-    /// The light's colour before attenuation (intensity or irradiance).
-    pub emitted: Rgb,
-    /// Radial attenuation factor applied to `emitted`.
-    pub attenuation: f32,
-    /// Whether a shadow ray must be traced.
-    pub casts_shadows: bool,
-}
-
-impl LightSample {
-    /// Irradiance-like quantity arriving at the receiver: `emitted × attenuation`.
-    #[inline]
-    #[must_use]
-    pub fn arriving(&self) -> Rgb {
-        self.emitted * self.attenuation
-    }
-}
-
-impl Light {
-    /// What the light delivers to `point`; `None` when the light sits exactly on the point or delivers nothing.
+impl PointLight {
+    /// What the light delivers to `point`; `None` when the light sits exactly on the point or its
+    /// attenuation there is infinite.
     #[inline]
     #[must_use]
     pub fn sample(&self, point: Vec3) -> Option<LightSample> {
-        match self {
-            Self::Point(light) => {
-                let to_light = light.position - point;
-                let distance = to_light.length();
-                if !(distance > 0.0) || !distance.is_finite() {
-                    return None;
-                }
-                let attenuation = light.attenuation.factor(distance);
-                if !attenuation.is_finite() {
-                    return None;
-                }
-                Some(LightSample {
-                    wi: to_light / distance,
-                    distance,
-                    emitted: light.intensity,
-                    attenuation,
-                    casts_shadows: light.casts_shadows,
-                })
-            }
-            Self::Directional(light) => {
-                let (distance, attenuation) = match light.emitting_plane_point {
-                    None => (f32::INFINITY, 1.0),
-                    Some(plane_point) => {
-                        // POV-Ray's parallel lights: the depth is the projection of (location − p) onto the
-                        // light's direction; points beyond the plane see no blockers.
-                        let distance = (plane_point - point).dot(-light.direction).max(0.0);
-                        (distance, light.attenuation.factor(distance))
-                    }
-                };
-                if !attenuation.is_finite() {
-                    return None;
-                }
-                Some(LightSample {
-                    wi: -light.direction,
-                    distance,
-                    emitted: light.irradiance,
-                    attenuation,
-                    casts_shadows: light.casts_shadows,
-                })
-            }
+        let to_light = self.position - point;
+        let distance = to_light.length();
+        if !(distance > 0.0) || !distance.is_finite() {
+            return None;
         }
+        let attenuation = self.attenuation.factor(distance);
+        if !attenuation.is_finite() {
+            return None;
+        }
+        Some(LightSample {
+            wi: to_light / distance,
+            distance,
+            emitted: self.intensity,
+            attenuation,
+            casts_shadows: self.casts_shadows,
+        })
     }
+}
 
-    /// Whether shadow rays are traced toward it (a shadowless light also gives no highlights).
+impl DirectionalLight {
+    /// What the light delivers to `point`; `None` when its attenuation there is infinite.
+    #[inline]
     #[must_use]
-    pub fn casts_shadows(&self) -> bool {
-        match self {
-            Self::Point(light) => light.casts_shadows,
-            Self::Directional(light) => light.casts_shadows,
+    pub fn sample(&self, point: Vec3) -> Option<LightSample> {
+        let (distance, attenuation) = match self.emitting_plane_point {
+            None => (f32::INFINITY, 1.0),
+            Some(plane_point) => {
+                // POV-Ray's parallel lights: the depth is the projection of (location − p) onto the
+                // light's direction; points beyond the plane see no blockers.
+                let distance = (plane_point - point).dot(-self.direction).max(0.0);
+                (distance, self.attenuation.factor(distance))
+            }
+        };
+        if !attenuation.is_finite() {
+            return None;
         }
-    }
-
-    /// Short kind name for diagnostics.
-    #[must_use]
-    pub fn kind_name(&self) -> &'static str {
-        match self {
-            Self::Point(_) => "point light",
-            Self::Directional(_) => "directional light",
-        }
+        Some(LightSample {
+            wi: -self.direction,
+            distance,
+            emitted: self.irradiance,
+            attenuation,
+            casts_shadows: self.casts_shadows,
+        })
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lights::Light;
 
     #[test]
     fn inverse_square_and_classic_falloff() {
