@@ -16,6 +16,13 @@
 //! charged to the medium a segment really crosses. A hit that leaves an object the stack does not hold
 //! (a camera inside glass) shows the segment ran inside it; surfaces that coincide with the hit within their
 //! error bounds (two boxes sharing a face) are crossed together as one interface.
+//!
+//! Area and environment lights (for the path tracer) are seen, not sampled: a ray that hits the front side
+//! of an emissive object adds its radiance to the surface's shading, and a ray that escapes returns the
+//! environment light's radiance in its direction instead of the background when the scene has one. Local
+//! illumination still comes from the point and directional lights alone: there is no next-event
+//! estimation toward area lights or the environment here (the path tracer does that), so surfaces are not
+//! lit by them unless a mirror or refraction branch happens to see them.
 
 use glam::Vec3;
 
@@ -307,7 +314,7 @@ impl RayTree {
         let Some((primitive, candidate)) =
             scene.aggregate.closest_hit(ray, f32::INFINITY, |_| true)
         else {
-            let background = R::from_rgb(scene.background, wavelengths);
+            let background = R::from_rgb(scene.escaped_radiance(ray.direction), wavelengths);
             recorder.finish(node, background.to_rgb(wavelengths));
             return background;
         };
@@ -466,6 +473,21 @@ impl RayTree {
                 )
             }
         };
+        // An emitter seen from its front side adds its radiance.
+        let radiance = match scene.emitted(
+            primitive,
+            frame.surface.point,
+            frame.surface.geometric_normal,
+            -ray.direction,
+        ) {
+            Some((_, emitted, _)) if emitted != Rgb::BLACK => {
+                if T::ENABLED {
+                    recorder.annotate(node, |n| n.local += emitted);
+                }
+                radiance + R::from_rgb(emitted, wavelengths)
+            }
+            _ => radiance,
+        };
         // Physical media attenuate everything that reaches the ray through them (Beer–Lambert along the
         // segment); classic interiors fade as POV-Ray does, inside `shade_classic`.
         let radiance = match frame
@@ -519,7 +541,7 @@ impl RayTree {
                 frame.geometric_normal,
             );
             let (shadow, distance) = match light.position() {
-                Some(position) => Ray::spawn_to(point, error, normal, position),
+                Some(position) => Ray::spawn_to_point(point, error, normal, position),
                 None => (Ray::spawn(point, error, normal, sample.wi), sample.distance),
             };
             transmittance = self.shadow_transmittance::<R>(

@@ -49,7 +49,12 @@ impl Ray {
     /// ~22° off grazing), so such a surface does not shadow the segment that ends on it.
     #[inline]
     #[must_use]
-    pub fn spawn_to(point: Vec3, point_error: Vec3, normal: Vec3, target: Vec3) -> (Self, f32) {
+    pub fn spawn_to_point(
+        point: Vec3,
+        point_error: Vec3,
+        normal: Vec3,
+        target: Vec3,
+    ) -> (Self, f32) {
         let origin = offset_ray_origin(point, point_error, normal, target - point);
         let to_target = target - origin;
         let length = to_target.length();
@@ -61,4 +66,39 @@ impl Ray {
             length * (1.0 - gamma(16)),
         )
     }
+
+    /// A shadow ray between two surface points, both ends moved off their surfaces toward each other by
+    /// their error bounds (pbrt-v4's `SpawnRayTo` for two interactions): the unit-direction ray and the
+    /// `t_max` that stops it `SHADOW_EPSILON` (relative) short of the moved target, so it can hit neither the
+    /// surface it leaves nor the one it aims at. `None` when the moved points coincide.
+    #[inline]
+    #[must_use]
+    pub fn spawn_to(from: SurfacePoint, to: SurfacePoint) -> Option<(Self, f32)> {
+        let origin = offset_ray_origin(from.point, from.error, from.normal, to.point - from.point);
+        let target = offset_ray_origin(to.point, to.error, to.normal, origin - to.point);
+        let offset = target - origin;
+        let length = offset.length();
+        if !(length > 0.0) || !length.is_finite() {
+            return None;
+        }
+        Some((
+            Self::new(origin, offset / length),
+            length * (1.0 - SHADOW_EPSILON),
+        ))
+    }
+}
+
+/// Relative shortening of shadow rays between two surface points (pbrt-v4's `ShadowEpsilon`).
+pub const SHADOW_EPSILON: f32 = 1e-4;
+
+/// A point on a surface with what robust ray spawning needs: its rounding-error bound and the surface normal
+/// (either orientation).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// The point, world space.
+    pub point: Vec3,
+    /// Per-component bound on the absolute rounding error of `point`.
+    pub error: Vec3,
+    /// Unit surface normal at `point`.
+    pub normal: Vec3,
 }

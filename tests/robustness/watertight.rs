@@ -267,6 +267,7 @@ fn degenerate_triangles_never_produce_nan() {
         material: 0,
         transform: prism::math::Transform::IDENTITY,
         casts_shadows: true,
+        emission: None,
     });
     let scene = build(&description, Traversal::Bvh).expect("builds");
     render_scene(&scene);

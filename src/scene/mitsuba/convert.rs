@@ -195,6 +195,8 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
             material: index,
             transform,
             casts_shadows: true,
+            // Area emitters are refused above until the path tracer renders them.
+            emission: None,
         });
     }
     let film = &sensor.film;
