@@ -109,6 +109,26 @@ pub fn fresnel_conductor(cos_theta_i: f32, eta: f32, k: f32) -> f32 {
     }
 }
 
+/// Hemispherically averaged Fresnel reflectance of a dielectric interface with relative index `eta` seen from
+/// the side where `eta` is the index ratio (Mitsuba's `fresnel_diffuse_reflectance`, "Fdr"): the fraction of
+/// uniform diffuse illumination reflected. Egan and Hilgeman's fit (1973) for `eta < 1`, d'Eon and Irving's
+/// (2011) otherwise.
+#[inline]
+#[must_use]
+pub fn fresnel_diffuse_reflectance(eta: f32) -> f32 {
+    let inv_eta = 1.0 / eta;
+    if eta < 1.0 {
+        0.0636 * inv_eta + (eta * (eta * -1.4399 + 0.7099) + 0.6681)
+    } else {
+        0.919_317
+            + inv_eta
+                * (-3.4793
+                    + inv_eta
+                        * (6.75335
+                            + inv_eta * (-7.80989 + inv_eta * (4.98554 + inv_eta * -1.36881))))
+    }
+}
+
 fn complex_sqrt(z: (f32, f32)) -> (f32, f32) {
     let modulus = (z.0 * z.0 + z.1 * z.1).sqrt();
     if modulus == 0.0 {
@@ -191,6 +211,26 @@ mod tests {
             reflect(Vec3::new(1.0, -1.0, 0.0), Vec3::Y),
             Vec3::new(1.0, 1.0, 0.0)
         );
+    }
+
+    #[test]
+    fn diffuse_fresnel_reflectance_matches_the_hemispherical_average() {
+        // Fdr = ∫ F(cos θ)·2 cos θ d(cos θ), integrated numerically, for both sides of glass and water.
+        for eta in [1.5f32, 1.0 / 1.5, 1.33, 1.0 / 1.33] {
+            let n = 20_000;
+            let mut sum = 0.0f64;
+            for i in 0..n {
+                let cos = (i as f32 + 0.5) / n as f32;
+                sum +=
+                    f64::from(fresnel_dielectric(cos, eta).reflectance * 2.0 * cos) / f64::from(n);
+            }
+            let fit = f64::from(fresnel_diffuse_reflectance(eta));
+            assert!(
+                (fit - sum).abs() < 2e-3 * sum.max(0.05),
+                "eta {eta}: {fit} vs {sum}"
+            );
+        }
+        assert!(fresnel_diffuse_reflectance(1.0).abs() < 1e-3);
     }
 
     #[test]
