@@ -65,6 +65,15 @@ impl FilterName {
     }
 }
 
+/// Integrators selectable on the command line.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum IntegratorName {
+    /// The classic ray tree (Whitted; POV-Ray's model).
+    Whitted,
+    /// Path tracing (Mitsuba's `path`).
+    Path,
+}
+
 /// Formats `prism export` writes.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
 enum ExportFormat {
@@ -119,6 +128,9 @@ struct Overrides {
     /// Pixel reconstruction filter (Mitsuba's definitions: tent radius 1, gaussian σ 0.5).
     #[arg(long, value_enum)]
     filter: Option<FilterName>,
+    /// Integrator: the classic ray tree or the path tracer (default: the scene's; .xml scenes path trace).
+    #[arg(long, value_enum)]
+    integrator: Option<IntegratorName>,
     /// Contribution cutoff (branches with a smaller weight are not traced).
     #[arg(long)]
     cutoff: Option<f32>,
@@ -310,6 +322,22 @@ fn load_scene(path: &Path, overrides: &Overrides) -> Result<SceneDescription> {
     settings.seed = overrides.seed.unwrap_or(settings.seed);
     if let Some(filter) = overrides.filter {
         settings.filter = filter.filter();
+    }
+    if let Some(integrator) = overrides.integrator {
+        settings.integrator = match integrator {
+            IntegratorName::Whitted => prism::scene::description::IntegratorKind::RayTree,
+            IntegratorName::Path => prism::scene::description::IntegratorKind::Path,
+        };
+    }
+    if settings.integrator == prism::scene::description::IntegratorKind::Path
+        && description
+            .materials
+            .iter()
+            .any(|(_, m)| matches!(m, prism::materials::Material::Classic(_)))
+    {
+        eprintln!(
+            "warning: the path tracer does not render classic (POV-Ray) materials: they absorb all light; use --integrator whitted"
+        );
     }
     if let Some(problem) =
         prism::scene::RenderSettings::resolution_problem(settings.width, settings.height)

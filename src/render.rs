@@ -129,8 +129,9 @@ fn sample_pixel_at<R: Radiance, T: Recorder>(
 ) -> (FilmSample, Vec2) {
     let seed = scene.settings.seed;
     let offset = stratified_sample(index, count, pixel_pattern(seed, x, y));
+    let mut rng = sample_rng(seed, x, y, index);
     let u = if R::SAMPLES_WAVELENGTHS {
-        sample_rng(seed, x, y, index).next_f32()
+        rng.next_f32()
     } else {
         0.0
     };
@@ -139,7 +140,7 @@ fn sample_pixel_at<R: Radiance, T: Recorder>(
         .camera
         .generate_ray(x as f32 + offset.x, y as f32 + offset.y);
     let sample = integrator
-        .sample::<R, T>(scene, &ray, &wavelengths, recorder)
+        .sample::<R, T>(scene, &ray, &wavelengths, &mut rng, recorder)
         .1;
     (sample, offset)
 }

@@ -1,13 +1,12 @@
-//! The Mitsuba 3 cross-check for what prism renders today: scenes whose Mitsuba reference (made by
-//! `tools/make-references`, recorded in `reference/MANIFEST.toml` with a variance image) prism's ray tree
-//! computes exactly: `ray-tree-exact.xml` (delta lights, one diffuse plane, mirror, copper and glass,
-//! Mitsuba's `max_depth` 3) and `shapes.xml` (every shape type under delta lights, direct lighting only).
-//! The other Mitsuba scenes need the path tracer and are only checked to parse (`src/scene/mitsuba/tests.rs`).
+//! The Mitsuba 3 cross-check: Mitsuba scenes rendered by prism's path tracer (Mitsuba's `path` integrator
+//! semantics) against Mitsuba's references (made by `tools/make-references`, recorded in
+//! `reference/MANIFEST.toml` with a variance image).
 //!
-//! The test is statistical. After 2×2 box downsampling, the reference's own noise alone gives an expected
-//! relMAE of `Σ sqrt(2/π · var/4) / Σ |r|` (the mean absolute value of a normal error with the reference's
-//! variance of the mean, summed over pixels and channels). The bar is that noise floor, plus prism's own
-//! sampling noise at the edges, bounded by 0.5 %.
+//! The test is statistical. After 2×2 box downsampling, the noise of both images gives an expected relMAE of
+//! `Σ sqrt(2/π · (var_ref + var_prism)/4) / Σ |r|` (the mean absolute value of a normal error with the two
+//! variances of the mean, summed over pixels and channels; prism's comes from its own variance AOV). The bar
+//! is 1.25× that floor plus 0.3 % for edge aliasing; the channel means must agree within 0.5 %.
+//! docs/validation.md lists every Mitsuba scene's figures, including those not (yet) within the bar.
 
 use std::path::PathBuf;
 
@@ -19,18 +18,25 @@ use prism::radiance::Rgb;
 use prism::render::{RenderOptions, render};
 use prism::scene::{build::build, load_description};
 
-/// The Mitsuba scenes prism's ray tree renders exactly.
-const RAY_TREE_EXACT: &[&str] = &["ray-tree-exact", "shapes"];
+/// The Mitsuba scenes checked in `cargo test` (the others are listed with their figures in
+/// docs/validation.md).
+const CHECKED: &[&str] = &[
+    "ray-tree-exact",
+    "shapes",
+    "cornell-box",
+    "interreflection",
+    "envmap",
+];
 /// Samples per pixel for prism's side.
-const SAMPLES_PER_PIXEL: u32 = 16;
-/// Allowance for prism's own pixel-sampling noise at edges, on top of the reference's noise floor.
-const ALLOWANCE: f64 = 0.005;
+const SAMPLES_PER_PIXEL: u32 = 32;
+/// Allowance for edge aliasing, on top of the noise floor.
+const ALLOWANCE: f64 = 0.003;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn render_with_prism(name: &str) -> LinearImage {
+fn render_with_prism(name: &str) -> (LinearImage, LinearImage) {
     let path = root().join(format!("scenes/mitsuba/{name}.xml"));
     let mut description = load_description(&path).unwrap_or_else(|e| panic!("{e}"));
     description.settings.samples_per_pixel = SAMPLES_PER_PIXEL;
@@ -55,11 +61,21 @@ fn render_with_prism(name: &str) -> LinearImage {
             [c.r, c.g, c.b, 1.0]
         })
         .collect();
-    LinearImage {
-        width,
-        height,
-        pixels,
-    }
+    let variance = (0..width * height)
+        .map(|i| [fb.variance[0][i], fb.variance[1][i], fb.variance[2][i], 0.0])
+        .collect();
+    (
+        LinearImage {
+            width,
+            height,
+            pixels,
+        },
+        LinearImage {
+            width,
+            height,
+            pixels: variance,
+        },
+    )
 }
 
 #[test]
@@ -103,33 +119,40 @@ fn the_manifest_records_every_mitsuba_scene_with_its_variance() {
 }
 
 #[test]
-fn prisms_ray_tree_matches_mitsuba_where_it_is_exact() {
+fn prisms_path_tracer_matches_mitsuba() {
     let options = CompareOptions {
         downsample: 2,
         ..CompareOptions::default()
     };
-    for name in RAY_TREE_EXACT {
+    for name in CHECKED {
         let reference =
             read_rgba(&root().join(format!("reference/mitsuba/{name}.exr"))).expect("reference");
         let variance = read_rgba(&root().join(format!("reference/mitsuba/{name}.variance.exr")))
             .expect("variance");
-        let test = render_with_prism(name);
+        let (test, test_variance) = render_with_prism(name);
         let comparison = compare(&test, &reference, &options).expect("comparable");
         let small_variance = downsample(&variance, 2).expect("downsamples");
         let small_reference = downsample(&reference, 2).expect("downsamples");
+        let small_test_variance = downsample(&test_variance, 2).expect("downsamples");
         let (mut noise, mut total) = (0.0f64, 0.0f64);
-        for (v, r) in small_variance.pixels.iter().zip(&small_reference.pixels) {
+        for ((v, w), r) in small_variance
+            .pixels
+            .iter()
+            .zip(&small_test_variance.pixels)
+            .zip(&small_reference.pixels)
+        {
             for c in 0..3 {
                 // Downsampling averages 4 independent pixels: the variance of the block mean is var/4.
-                noise += (2.0 / std::f64::consts::PI * f64::from(v[c].max(0.0)) / 4.0).sqrt();
+                let combined = f64::from(v[c].max(0.0)) + f64::from(w[c].max(0.0));
+                noise += (2.0 / std::f64::consts::PI * combined / 4.0).sqrt();
                 total += f64::from(r[c].abs());
             }
         }
         let floor = noise / total;
         let relmae = comparison.relative_mean_absolute_error;
-        eprintln!("{name:<20} relMAE {relmae:.5}, reference noise floor {floor:.5}");
+        eprintln!("{name:<20} relMAE {relmae:.5}, noise floor {floor:.5}");
         assert!(
-            relmae <= floor + ALLOWANCE,
+            relmae <= 1.25 * floor + ALLOWANCE,
             "{name}: relMAE {relmae} over the noise floor {floor} + {ALLOWANCE}"
         );
         for (channel, ratio) in comparison.channel_mean_ratios.iter().enumerate() {

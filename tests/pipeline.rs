@@ -298,3 +298,20 @@ radiance = [0.1, 0.2, 0.3]
     let fb = render_description(&inside, Traversal::Bvh, 1);
     assert_eq!(fb.radiance(10, 10), Rgb::BLACK);
 }
+
+#[test]
+fn path_tracer_matches_the_closed_form_lambert_pixel() {
+    // One Lambertian sphere under one point light: nothing to interreflect, so the path tracer's
+    // next-event estimate is exact, ρ/π · I · cos θ / d² at the centre, as for the ray tree.
+    let mut description = load("analytic-lambert.toml", 101, 101, 16);
+    description.settings.integrator = prism::scene::description::IntegratorKind::Path;
+    let fb = render_description(&description, Traversal::Bvh, 2);
+    let expected = 0.5 / std::f32::consts::PI * 10.0 / 16.0;
+    let centre = fb.radiance(50, 50);
+    for value in [centre.r, centre.g, centre.b] {
+        assert!(
+            (value - expected).abs() / expected < 1e-3,
+            "centre pixel {value}, expected {expected}"
+        );
+    }
+}

@@ -1,14 +1,18 @@
 //! Integrators: how radiance along a camera ray is computed. One interface, generic over the radiance type
-//! and monomorphized per variant; the recursive ray tree now, the path tracer joins it later. No I/O here.
+//! and monomorphized per variant: the recursive ray tree and the path tracer. No I/O here.
 
+pub mod path;
 pub mod ray_tree;
 pub mod trace_record;
 
 use crate::film::FilmSample;
 use crate::math::Ray;
+use crate::math::sampling::Pcg32;
 use crate::radiance::Radiance;
 use crate::scene::Scene;
+use crate::scene::description::IntegratorKind;
 
+pub use path::PathTracer;
 pub use ray_tree::RayTree;
 pub use trace_record::{NoRecord, Recorder, TraceNode, TraceTree};
 
@@ -17,16 +21,27 @@ pub use trace_record::{NoRecord, Recorder, TraceNode, TraceTree};
 pub enum Integrator {
     /// The classic recursive ray tree (Whitted).
     RayTree(RayTree),
+    /// Unidirectional path tracing with next-event estimation and MIS (Mitsuba's `path`).
+    Path(PathTracer),
 }
 
 impl Integrator {
     /// The integrator a scene's settings ask for.
     #[must_use]
     pub fn for_scene(scene: &Scene) -> Self {
-        Self::RayTree(RayTree {
-            max_depth: scene.settings.max_depth,
-            cutoff: scene.settings.cutoff,
-        })
+        let settings = &scene.settings;
+        match settings.integrator {
+            IntegratorKind::RayTree => Self::RayTree(RayTree {
+                max_depth: settings.max_depth,
+                cutoff: settings.cutoff,
+            }),
+            // `max_depth` counts surface interactions; Mitsuba's counts path segments, one more.
+            IntegratorKind::Path => Self::Path(PathTracer {
+                max_depth: settings.max_depth.checked_add(1),
+                rr_depth: settings.rr_depth,
+                hide_emitters: settings.hide_emitters,
+            }),
+        }
     }
 
     /// Name recorded in output metadata.
@@ -34,20 +49,24 @@ impl Integrator {
     pub fn name(&self) -> &'static str {
         match self {
             Self::RayTree(_) => "ray_tree",
+            Self::Path(_) => "path",
         }
     }
 
-    /// Radiance and first-hit AOVs along one camera ray; `recorder` sees every node of the ray tree.
+    /// Radiance and first-hit AOVs along one camera ray; `recorder` sees every node of the ray tree; `rng`
+    /// is the sample's own random stream (the path tracer's; the ray tree is deterministic).
     #[inline]
     pub fn sample<R: Radiance, T: Recorder>(
         &self,
         scene: &Scene,
         ray: &Ray,
         wavelengths: &R::Wavelengths,
+        rng: &mut Pcg32,
         recorder: &mut T,
     ) -> (R, FilmSample) {
         match self {
             Self::RayTree(tree) => tree.sample::<R, T>(scene, ray, wavelengths, recorder),
+            Self::Path(path) => path.sample::<R, T>(scene, ray, wavelengths, rng, recorder),
         }
     }
 }

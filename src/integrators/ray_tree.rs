@@ -401,6 +401,37 @@ impl RayTree {
                     recorder,
                 )
             }
+            Material::Bsdf(bsdf) => {
+                // Direct light from the delta lights through the BSDF's non-delta lobes, in the surface's own
+                // orientation (Mitsuba's one-sided BSDFs are black from behind); no recursion.
+                let uv = frame.surface.uv;
+                if branch.kind == NodeKind::Primary {
+                    *first_hit = Some(FirstHit {
+                        albedo: bsdf.albedo(uv),
+                        normal: frame.surface.shading_normal,
+                        depth: frame.surface.t,
+                    });
+                }
+                let shading = crate::bsdf::ShadingFrame::from_normal(frame.surface.shading_normal);
+                let ctx = crate::bsdf::BsdfContext::new(crate::bsdf::TransportMode::Radiance);
+                let wo = shading.to_local(-ray.direction);
+                let mut local = R::default();
+                for (light_index, light) in scene.lights.iter().enumerate() {
+                    if let Some((wi, arriving)) = self.light_arriving::<R, T>(
+                        scene,
+                        &frame,
+                        light,
+                        light_index,
+                        node,
+                        wavelengths,
+                        recorder,
+                    ) {
+                        let f: R = bsdf.eval(&ctx, wo, shading.to_local(wi), uv, wavelengths);
+                        local += f * arriving;
+                    }
+                }
+                local
+            }
             Material::Lambertian(lambertian) => {
                 let albedo = lambertian.albedo.evaluate(texture_point).rgb;
                 if branch.kind == NodeKind::Primary {

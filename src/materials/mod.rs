@@ -63,6 +63,8 @@ pub enum Material {
     Conductor(Conductor),
     /// Smooth dielectric.
     Dielectric(Dielectric),
+    /// One of Mitsuba 3's BSDFs (path tracing; the ray tree uses its non-delta lobes for direct light).
+    Bsdf(Box<crate::bsdf::Bsdf>),
 }
 
 impl Material {
@@ -86,6 +88,7 @@ impl Material {
             Self::Lambertian(_) => "lambertian",
             Self::Conductor(_) => "conductor",
             Self::Dielectric(_) => "dielectric",
+            Self::Bsdf(b) => b.kind_name(),
         }
     }
 }

@@ -31,6 +31,22 @@ pub struct RenderSettings {
     pub seed: u64,
     /// Pixel reconstruction filter.
     pub filter: ReconstructionFilter,
+    /// Which integrator renders the scene.
+    pub integrator: IntegratorKind,
+    /// Path depth from which the path tracer applies Russian roulette (Mitsuba's `rr_depth`, default 5).
+    pub rr_depth: u32,
+    /// Whether the path tracer hides emitters the camera sees directly (Mitsuba's `hide_emitters`).
+    pub hide_emitters: bool,
+}
+
+/// The integrators a scene can ask for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum IntegratorKind {
+    /// The classic ray tree (Whitted; POV-Ray's model).
+    #[default]
+    RayTree,
+    /// Path tracing (Mitsuba's `path`).
+    Path,
 }
 
 impl RenderSettings {
@@ -73,6 +89,9 @@ impl Default for RenderSettings {
             cutoff: 1.0 / 255.0,
             seed: 0,
             filter: ReconstructionFilter::Box,
+            integrator: IntegratorKind::RayTree,
+            rr_depth: 5,
+            hide_emitters: false,
         }
     }
 }

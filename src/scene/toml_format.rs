@@ -395,6 +395,15 @@ struct RenderSection {
     cutoff: Option<NonNegative>,
     seed: Option<u64>,
     filter: Option<FilterEntry>,
+    integrator: Option<IntegratorEntry>,
+}
+
+/// `integrator = "whitted" | "path"`.
+#[derive(Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum IntegratorEntry {
+    Whitted,
+    Path,
 }
 
 /// `filter = "box" | "tent" | "gaussian"` (Mitsuba's definitions and default sizes).
@@ -763,6 +772,12 @@ impl SceneFile {
                 FilterEntry::Box => ReconstructionFilter::Box,
                 FilterEntry::Tent => ReconstructionFilter::TENT,
                 FilterEntry::Gaussian => ReconstructionFilter::GAUSSIAN,
+            };
+        }
+        if let Some(integrator) = self.render.integrator {
+            settings.integrator = match integrator {
+                IntegratorEntry::Whitted => crate::scene::description::IntegratorKind::RayTree,
+                IntegratorEntry::Path => crate::scene::description::IntegratorKind::Path,
             };
         }
         let camera_description = CameraDescription {

@@ -36,9 +36,11 @@ use super::geometry;
 use super::ply;
 use super::reader::Located;
 use super::scene::{
-    Bsdf, BsdfKind, ColorParam, EmitterKind, FilterKind, MitsubaScene, Sensor, Shape, ShapeKind,
+    Bsdf, BsdfKind, ColorParam, Distribution, EmitterKind, FilterKind, FloatParam, MitsubaScene,
+    Roughness, Sensor, Shape, ShapeKind,
 };
 use super::xml::Location;
+use crate::bsdf::{Bsdf as BsdfModel, Texture2d};
 use crate::camera::FovAxis;
 use crate::lights::{Attenuation, DirectionalLight, Light, PointLight};
 use crate::materials::{
@@ -87,6 +89,9 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
         seed: u64::from(sensor.sampler.seed),
         cutoff: 0.0,
         max_depth: UNLIMITED_DEPTH,
+        integrator: crate::scene::description::IntegratorKind::Path,
+        rr_depth: 5,
+        hide_emitters: false,
         // Mitsuba's filters, Gaussian by default (prism's definitions follow Mitsuba's).
         filter: match sensor.film.rfilter.kind {
             FilterKind::Box => ReconstructionFilter::Box,
@@ -122,6 +127,8 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
                 )));
             }
         };
+        settings.rr_depth = integrator.rr_depth.max(0) as u32;
+        settings.hide_emitters = integrator.hide_emitters;
     }
     let mut lights = Vec::new();
     for emitter in &scene.emitters {
@@ -145,6 +152,28 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
                 emitting_plane_point: None,
                 attenuation: Attenuation::NONE,
             })),
+            EmitterKind::Constant { radiance } => {
+                lights.push(Light::Constant(crate::lights::ConstantEnvironment {
+                    radiance: *radiance,
+                }));
+            }
+            EmitterKind::EnvMap {
+                filename,
+                scale,
+                to_world,
+                ..
+            } => {
+                let to_world = affine_transform(to_world).ok_or_else(|| {
+                    at_scene((
+                        emitter.at,
+                        "the envmap's to_world is singular, not finite or projective".to_owned(),
+                    ))
+                })?;
+                let map =
+                    crate::scene::environment::load_environment_map(filename, *scale, to_world)
+                        .map_err(|message| at_scene((emitter.at, message.to_string())))?;
+                lights.push(Light::EnvironmentMap(map));
+            }
             other => {
                 return Err(at_scene(not_supported(
                     emitter.at,
@@ -156,12 +185,21 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
     let mut materials = Vec::new();
     let mut objects = Vec::new();
     for shape in &scene.shapes {
-        if shape.emitter.is_some() {
-            return Err(at_scene(not_supported(
-                shape.emitter.as_ref().map_or(shape.at, |e| e.at),
-                "area emitters",
-            )));
-        }
+        let emission = match shape.emitter.as_ref().map(|e| (&e.kind, e.at)) {
+            None => None,
+            Some((
+                EmitterKind::Area {
+                    radiance: ColorParam::Value(radiance),
+                },
+                _,
+            )) => Some(*radiance),
+            Some((_, at)) => {
+                return Err(at_scene(not_supported(
+                    at,
+                    "a textured or non-area emitter on a shape",
+                )));
+            }
+        };
         let material = match &shape.bsdf {
             None => Material::Lambertian(Lambertian {
                 albedo: Texture::Solid(SurfaceColor::opaque(Rgb::new(0.5, 0.5, 0.5))),
@@ -195,8 +233,7 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
             material: index,
             transform,
             casts_shadows: true,
-            // Area emitters are refused above until the path tracer renders them.
-            emission: None,
+            emission,
         });
     }
     let film = &sensor.film;
@@ -336,8 +373,168 @@ fn material(bsdf: &Bsdf) -> Result<Material, Located> {
                 },
             }))
         }
+        BsdfKind::RoughConductor {
+            roughness,
+            eta,
+            k,
+            specular_reflectance,
+            ..
+        } => {
+            let conductor = crate::bsdf::ConductorParameters {
+                eta: constant(eta, "eta", at)?,
+                k: constant(k, "k", at)?,
+                specular_reflectance: Texture2d::Constant(constant(
+                    specular_reflectance,
+                    "specular_reflectance",
+                    at,
+                )?),
+            };
+            let microfacet = microfacet(roughness, at)?;
+            bsdf_material(
+                crate::bsdf::RoughConductor::new(crate::bsdf::RoughConductorParameters {
+                    conductor,
+                    microfacet,
+                })
+                .map(BsdfModel::RoughConductor),
+                at,
+            )
+        }
+        BsdfKind::RoughDielectric {
+            roughness,
+            int_ior,
+            ext_ior,
+            specular_reflectance,
+            specular_transmittance,
+        } => {
+            let dielectric = crate::bsdf::DielectricParameters {
+                int_ior: *int_ior,
+                ext_ior: *ext_ior,
+                specular_reflectance: Texture2d::Constant(constant(
+                    specular_reflectance,
+                    "specular_reflectance",
+                    at,
+                )?),
+                specular_transmittance: Texture2d::Constant(constant(
+                    specular_transmittance,
+                    "specular_transmittance",
+                    at,
+                )?),
+            };
+            let microfacet = microfacet(roughness, at)?;
+            bsdf_material(
+                crate::bsdf::RoughDielectric::new(crate::bsdf::RoughDielectricParameters {
+                    dielectric,
+                    microfacet,
+                })
+                .map(BsdfModel::RoughDielectric),
+                at,
+            )
+        }
+        BsdfKind::Plastic {
+            int_ior,
+            ext_ior,
+            diffuse_reflectance,
+            specular_reflectance,
+            nonlinear,
+        } => bsdf_material(
+            crate::bsdf::Plastic::new(plastic_parameters(
+                *int_ior,
+                *ext_ior,
+                diffuse_reflectance,
+                specular_reflectance,
+                *nonlinear,
+                at,
+            )?)
+            .map(BsdfModel::Plastic),
+            at,
+        ),
+        BsdfKind::RoughPlastic {
+            roughness,
+            int_ior,
+            ext_ior,
+            diffuse_reflectance,
+            specular_reflectance,
+            nonlinear,
+        } => {
+            let plastic = plastic_parameters(
+                *int_ior,
+                *ext_ior,
+                diffuse_reflectance,
+                specular_reflectance,
+                *nonlinear,
+                at,
+            )?;
+            let microfacet = microfacet(roughness, at)?;
+            bsdf_material(
+                crate::bsdf::RoughPlastic::new(crate::bsdf::RoughPlasticParameters {
+                    plastic,
+                    microfacet,
+                })
+                .map(|b| BsdfModel::RoughPlastic(Box::new(b))),
+                at,
+            )
+        }
         other => Err(not_supported(at, format!("bsdf \"{}\"", other.plugin()))),
     }
+}
+
+/// A BSDF built by the BSDF library, or its parameter error at `at`.
+fn bsdf_material(
+    built: Result<BsdfModel, crate::bsdf::BsdfError>,
+    at: Location,
+) -> Result<Material, Located> {
+    built
+        .map(|b| Material::Bsdf(Box::new(b)))
+        .map_err(|e| (at, e.to_string()))
+}
+
+/// Microfacet parameters with constant roughness.
+fn microfacet(
+    roughness: &Roughness,
+    at: Location,
+) -> Result<crate::bsdf::MicrofacetParameters, Located> {
+    let alpha = |p: &FloatParam, what: &str| match p {
+        FloatParam::Value(v) => Ok(*v),
+        FloatParam::Texture(texture) => Err(not_supported(
+            texture.at,
+            format!("a texture as {what} (at {at})"),
+        )),
+    };
+    Ok(crate::bsdf::MicrofacetParameters {
+        distribution: match roughness.distribution {
+            Distribution::Beckmann => crate::bsdf::MicrofacetType::Beckmann,
+            Distribution::Ggx => crate::bsdf::MicrofacetType::Ggx,
+        },
+        alpha_u: alpha(&roughness.alpha_u, "alpha_u")?,
+        alpha_v: alpha(&roughness.alpha_v, "alpha_v")?,
+        sample_visible: roughness.sample_visible,
+    })
+}
+
+/// Plastic parameters with constant reflectances.
+fn plastic_parameters(
+    int_ior: f32,
+    ext_ior: f32,
+    diffuse_reflectance: &ColorParam,
+    specular_reflectance: &ColorParam,
+    nonlinear: bool,
+    at: Location,
+) -> Result<crate::bsdf::PlasticParameters, Located> {
+    Ok(crate::bsdf::PlasticParameters {
+        int_ior,
+        ext_ior,
+        diffuse_reflectance: Texture2d::Constant(constant(
+            diffuse_reflectance,
+            "diffuse_reflectance",
+            at,
+        )?),
+        specular_reflectance: Texture2d::Constant(constant(
+            specular_reflectance,
+            "specular_reflectance",
+            at,
+        )?),
+        nonlinear,
+    })
 }
 
 /// A shape's object-space description and its transform.

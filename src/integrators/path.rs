@@ -1,0 +1,297 @@
+//! The unidirectional path tracer, following Mitsuba 3's `path` integrator (`src/integrators/path.cpp`):
+//! at every vertex, next-event estimation toward one uniformly chosen light (shadow-tested) and a BSDF-sampled
+//! continuation, the two combined by multiple importance sampling with the power heuristic (Veach 1997);
+//! emitters hit by BSDF-sampled rays are weighted by the same heuristic. Russian roulette from `rr_depth` on,
+//! with Mitsuba's continuation probability `min(max(throughput)·η², 0.95)`. `max_depth` has Mitsuba's meaning:
+//! the longest path, in segments, that is followed (1: only emitters seen directly; 2: direct lighting);
+//! `None` is unlimited. Materials are evaluated through [`crate::bsdf::Bsdf`] in the shading frame of the
+//! surface as oriented by the shape (one-sided BSDFs are black from behind, as in Mitsuba).
+
+use std::borrow::Cow;
+
+use glam::Vec3;
+
+use super::trace_record::Recorder;
+use crate::bsdf::{
+    Bsdf, BsdfContext, Conductor, ConductorParameters, Dielectric, DielectricParameters, Diffuse,
+    ShadingFrame, Texture2d, TransportMode,
+};
+use crate::film::{FilmSample, FirstHit};
+use crate::materials::{ConductorFresnel, Material};
+use crate::math::sampling::Pcg32;
+use crate::math::{Ray, SurfacePoint};
+use crate::radiance::{Radiance, Rgb};
+use crate::scene::Scene;
+
+/// Mitsuba's default `rr_depth`.
+pub const DEFAULT_RUSSIAN_ROULETTE_DEPTH: u32 = 5;
+
+/// The path-tracing integrator.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PathTracer {
+    /// Longest path followed, in segments from the camera (`None`: unlimited, Mitsuba's `-1`).
+    pub max_depth: Option<u32>,
+    /// Path depth from which Russian roulette may end paths.
+    pub rr_depth: u32,
+    /// Whether emitters seen directly by the camera are left out (Mitsuba's `hide_emitters`).
+    pub hide_emitters: bool,
+}
+
+/// The power heuristic with exponent 2 (Veach 1997, §9.2.4), `a²/(a² + b²)`, safe for infinite or zero
+/// densities (Mitsuba's `mis_weight`).
+#[inline]
+#[must_use]
+pub fn power_heuristic(a: f32, b: f32) -> f32 {
+    let (a2, b2) = (a * a, b * b);
+    let w = a2 / (a2 + b2);
+    if w.is_finite() {
+        w
+    } else if a2 > b2 {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+/// The BSDF of a scene material at a hit: scene BSDFs as they are, the TOML front-end's physical materials
+/// translated to their Mitsuba equivalents (their texture evaluated at the point); classic (POV-Ray)
+/// materials have none.
+fn bsdf_at<'a>(scene: &'a Scene, primitive: u32, point: Vec3) -> Option<Cow<'a, Bsdf>> {
+    let object = scene.object_of(primitive);
+    match &scene.materials[object.material as usize] {
+        Material::Bsdf(bsdf) => Some(Cow::Borrowed(bsdf.as_ref())),
+        Material::Lambertian(lambertian) => {
+            let albedo = lambertian.albedo.evaluate(object.texture_point(point)).rgb;
+            Some(Cow::Owned(Bsdf::Diffuse(Diffuse::new(
+                Texture2d::Constant(albedo),
+            ))))
+        }
+        Material::Conductor(conductor) => {
+            let parameters = match conductor.fresnel {
+                ConductorFresnel::Complex { eta, k } => ConductorParameters {
+                    eta,
+                    k,
+                    ..ConductorParameters::default()
+                },
+                // A constant reflectance: Mitsuba's perfect mirror (η 0, k 1 → R = 1) scaled by it.
+                ConductorFresnel::Constant(reflectance) => ConductorParameters {
+                    specular_reflectance: Texture2d::Constant(reflectance),
+                    ..ConductorParameters::default()
+                },
+            };
+            Some(Cow::Owned(Bsdf::Conductor(Conductor::new(parameters))))
+        }
+        Material::Dielectric(dielectric) => Dielectric::new(DielectricParameters {
+            int_ior: dielectric.interior.ior,
+            ext_ior: 1.0,
+            ..DielectricParameters::default()
+        })
+        .ok()
+        .map(|d| Cow::Owned(Bsdf::Dielectric(d))),
+        Material::Classic(_) => None,
+    }
+}
+
+impl PathTracer {
+    /// Radiance along a camera ray and its first-hit AOVs.
+    pub fn sample<R: Radiance, T: Recorder>(
+        &self,
+        scene: &Scene,
+        camera_ray: &Ray,
+        wavelengths: &R::Wavelengths,
+        rng: &mut Pcg32,
+        _recorder: &mut T,
+    ) -> (R, FilmSample) {
+        let ctx = BsdfContext::new(TransportMode::Radiance);
+        let mut result = R::default();
+        let mut throughput = R::splat(1.0);
+        let mut eta = 1.0f32;
+        let mut ray = *camera_ray;
+        let mut first_hit = None;
+        // The previous vertex, for MIS on emitters hit by a BSDF-sampled ray.
+        let mut previous_point = ray.origin;
+        let mut previous_bsdf_pdf = 1.0f32;
+        let mut previous_bsdf_delta = true;
+        let mut depth = 0u32;
+        loop {
+            let hit = scene
+                .aggregate
+                .closest_hit(&ray, f32::INFINITY, |_| true)
+                .map(|(primitive, candidate)| {
+                    (
+                        primitive,
+                        scene.aggregate.shapes[primitive as usize].surface(&ray, &candidate),
+                    )
+                });
+            let emitter_visible = depth > 0 || !self.hide_emitters;
+            // ---- Emission seen by this ray (area light hit, or the environment on a miss) ----
+            let Some((primitive, surface)) = hit else {
+                if emitter_visible && let Some(index) = scene.environment_light {
+                    let light = &scene.lights[index as usize];
+                    let radiance = light.environment_radiance(ray.direction);
+                    let weight = if previous_bsdf_delta {
+                        1.0
+                    } else {
+                        let light_pdf = scene.light_sampler.probability(index as usize)
+                            * light.pdf_li(
+                                previous_point,
+                                ray.direction,
+                                None,
+                                &scene.aggregate.shapes,
+                            );
+                        power_heuristic(previous_bsdf_pdf, light_pdf)
+                    };
+                    result += throughput * R::from_rgb(radiance, wavelengths) * weight;
+                }
+                break;
+            };
+            if emitter_visible
+                && let Some((index, radiance, emitter_hit)) = scene.emitted(
+                    primitive,
+                    surface.point,
+                    surface.geometric_normal,
+                    -ray.direction,
+                )
+                && !radiance.is_black()
+            {
+                let weight = if previous_bsdf_delta {
+                    1.0
+                } else {
+                    let light = &scene.lights[index as usize];
+                    let light_pdf = scene.light_sampler.probability(index as usize)
+                        * light.pdf_li(
+                            previous_point,
+                            ray.direction,
+                            Some(&emitter_hit),
+                            &scene.aggregate.shapes,
+                        );
+                    power_heuristic(previous_bsdf_pdf, light_pdf)
+                };
+                result += throughput * R::from_rgb(radiance, wavelengths) * weight;
+            }
+            let bsdf = bsdf_at(scene, primitive, surface.point);
+            if depth == 0 {
+                first_hit = Some(FirstHit {
+                    albedo: bsdf.as_ref().map_or(Rgb::BLACK, |b| b.albedo(surface.uv)),
+                    normal: surface.shading_normal,
+                    depth: surface.t,
+                });
+            }
+            // Mitsuba: the path continues past this vertex only while depth + 1 < max_depth.
+            if self.max_depth.is_some_and(|m| depth + 1 >= m) {
+                break;
+            }
+            let Some(bsdf) = bsdf else { break };
+            let frame = ShadingFrame::from_normal(surface.shading_normal);
+            let wo = frame.to_local(-ray.direction);
+            let here = SurfacePoint {
+                point: surface.point,
+                error: surface.point_error,
+                normal: surface.geometric_normal,
+            };
+            // ---- Next-event estimation ----
+            if !bsdf.is_purely_delta()
+                && let Some((index, pick_probability, _)) = scene.light_sampler.pick(rng.next_f32())
+            {
+                let light = &scene.lights[index];
+                if let Some(sample) =
+                    light.sample_li(surface.point, rng.next_2d(), &scene.aggregate.shapes)
+                    && sample.pdf > 0.0
+                    && !sample.radiance.is_black()
+                {
+                    let wi_local = frame.to_local(sample.wi);
+                    let (f, bsdf_pdf) =
+                        bsdf.eval_pdf::<R>(&ctx, wo, wi_local, surface.uv, wavelengths);
+                    if !f.is_black() && self.unoccluded(scene, &here, &sample) {
+                        let light_pdf = sample.pdf * pick_probability;
+                        let weight = if sample.delta {
+                            1.0
+                        } else {
+                            power_heuristic(light_pdf, bsdf_pdf)
+                        };
+                        result += throughput
+                            * f
+                            * R::from_rgb(sample.radiance, wavelengths)
+                            * (weight / light_pdf);
+                    }
+                }
+            }
+            // ---- BSDF sampling ----
+            let u_lobe = rng.next_f32();
+            let u = rng.next_2d();
+            let Some(sample) = bsdf.sample::<R>(&ctx, wo, surface.uv, u_lobe, u, wavelengths)
+            else {
+                break;
+            };
+            let wi = frame.to_world(sample.wi);
+            throughput *= sample.weight;
+            eta *= sample.eta;
+            previous_point = surface.point;
+            previous_bsdf_pdf = sample.pdf;
+            previous_bsdf_delta = sample.delta;
+            ray = Ray::spawn(
+                surface.point,
+                surface.point_error,
+                surface.geometric_normal,
+                wi,
+            );
+            depth += 1;
+            // ---- Russian roulette ----
+            let throughput_max = throughput.max_component();
+            if !(throughput_max > 0.0) {
+                break;
+            }
+            if depth >= self.rr_depth {
+                let q = (throughput_max * eta * eta).min(0.95);
+                if rng.next_f32() >= q {
+                    break;
+                }
+                throughput = throughput * (1.0 / q);
+            }
+        }
+        (
+            result,
+            FilmSample {
+                radiance: result.to_rgb(wavelengths),
+                first_hit,
+            },
+        )
+    }
+
+    /// Whether nothing blocks the way from `here` to the light sample.
+    fn unoccluded(
+        &self,
+        scene: &Scene,
+        here: &SurfacePoint,
+        sample: &crate::lights::LightSampleLi,
+    ) -> bool {
+        if !sample.casts_shadows {
+            return true;
+        }
+        let casts = |p: u32| scene.primitive_casts_shadows[p as usize];
+        match sample.target {
+            Some(target) => match Ray::spawn_to(*here, target) {
+                Some((ray, t_max)) => !scene.aggregate.any_hit(&ray, t_max, casts),
+                None => false,
+            },
+            None => {
+                let ray = Ray::spawn(here.point, here.error, here.normal, sample.wi);
+                !scene.aggregate.any_hit(&ray, sample.distance, casts)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn power_heuristic_limits() {
+        assert_eq!(power_heuristic(1.0, 1.0), 0.5);
+        assert_eq!(power_heuristic(1.0, 0.0), 1.0);
+        assert_eq!(power_heuristic(0.0, 1.0), 0.0);
+        assert_eq!(power_heuristic(f32::INFINITY, 1.0), 1.0);
+        assert!((power_heuristic(3.0, 1.0) - 0.9).abs() < 1e-6);
+    }
+}
