@@ -495,17 +495,40 @@ fn mitsuba_scenes_render_or_name_what_is_not_supported() {
         String::from_utf8_lossy(&output.stderr)
     );
     assert!(out.is_file());
+    // The Cornell box (area light) renders with the path tracer.
     let out = dir.join("cornell.exr");
     let output = prism(&[
         "render",
         "scenes/mitsuba/cornell-box.xml",
         "-o",
         out.to_str().expect("utf-8"),
+        "--spp",
+        "1",
+        "--width",
+        "32",
+        "--height",
+        "32",
+        "-q",
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(out.is_file());
+    // What the importer does not convert yet is named with its place, and nothing is written.
+    let out = dir.join("glass.exr");
+    let output = prism(&[
+        "render",
+        "scenes/mitsuba/glass.xml",
+        "-o",
+        out.to_str().expect("utf-8"),
     ]);
     assert!(!output.status.success());
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(
-        stderr.contains("scenes/mitsuba/cornell-box.xml:48:9: not supported yet: area emitters"),
+        stderr
+            .contains("scenes/mitsuba/glass.xml:79:9: not supported yet: bsdf \"thindielectric\""),
         "{stderr}"
     );
     assert!(!out.exists());
