@@ -65,10 +65,22 @@ pub fn temporary_path(target: &Path) -> PathBuf {
 
 /// Writes `target` through `write`, which receives a buffered temporary file. On success the temporary is
 /// flushed, synced and renamed over `target`; on any error it is removed and `target` is left untouched.
+///
+/// A target that exists and is not a regular file (`/dev/null`, a named pipe, a terminal) is written in
+/// place instead: renaming over it would replace the device node itself with a regular file.
 pub fn write_atomically<E: From<io::Error>>(
     target: &Path,
     write: impl FnOnce(&mut BufWriter<File>) -> Result<(), E>,
 ) -> Result<(), E> {
+    if let Ok(metadata) = std::fs::metadata(target) {
+        if !metadata.is_file() && !metadata.is_dir() {
+            let file = std::fs::OpenOptions::new().write(true).open(target)?;
+            let mut writer = BufWriter::new(file);
+            write(&mut writer)?;
+            writer.flush()?;
+            return Ok(());
+        }
+    }
     let mut guard = TemporaryGuard::new(temporary_path(target));
     let file = File::create(&guard.path)?;
     let mut writer = BufWriter::new(file);
@@ -112,5 +124,21 @@ mod tests {
         assert!(!temporary_path(&target).exists());
         assert_eq!(std::fs::read(&target).expect("kept"), b"new");
         std::fs::remove_dir_all(&directory).expect("cleanup");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_device_target_is_written_in_place_not_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        let null = Path::new("/dev/null");
+        let is_device =
+            |p: &Path| std::fs::metadata(p).is_ok_and(|m| m.file_type().is_char_device());
+        if !is_device(null) {
+            return; // nothing to protect on a machine whose /dev/null is not a device
+        }
+        write_atomically::<io::Error>(null, |w| w.write_all(b"discarded"))
+            .expect("write to /dev/null");
+        assert!(is_device(null), "/dev/null must stay a character device");
+        assert!(!temporary_path(null).exists());
     }
 }
