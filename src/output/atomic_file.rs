@@ -72,14 +72,15 @@ pub fn write_atomically<E: From<io::Error>>(
     target: &Path,
     write: impl FnOnce(&mut BufWriter<File>) -> Result<(), E>,
 ) -> Result<(), E> {
-    if let Ok(metadata) = std::fs::metadata(target) {
-        if !metadata.is_file() && !metadata.is_dir() {
-            let file = std::fs::OpenOptions::new().write(true).open(target)?;
-            let mut writer = BufWriter::new(file);
-            write(&mut writer)?;
-            writer.flush()?;
-            return Ok(());
-        }
+    if let Ok(metadata) = std::fs::metadata(target)
+        && !metadata.is_file()
+        && !metadata.is_dir()
+    {
+        let file = std::fs::OpenOptions::new().write(true).open(target)?;
+        let mut writer = BufWriter::new(file);
+        write(&mut writer)?;
+        writer.flush()?;
+        return Ok(());
     }
     let mut guard = TemporaryGuard::new(temporary_path(target));
     let file = File::create(&guard.path)?;
