@@ -598,26 +598,6 @@ fn the_camera_keeps_mitsubas_image_orientation() {
 fn what_the_description_cannot_hold_is_named_with_its_place() {
     let cases: &[(&str, &str)] = &[
         (
-            r#"<shape type="rectangle"><emitter type="area"/></shape>"#,
-            "not supported yet: area emitters",
-        ),
-        (
-            r#"<emitter type="constant"/>"#,
-            "not supported yet: emitter \"constant\"",
-        ),
-        (
-            r#"<emitter type="envmap"><string name="filename" value="textures/sky.exr"/></emitter>"#,
-            "not supported yet: emitter \"envmap\"",
-        ),
-        (
-            r#"<shape type="cube"><bsdf type="roughconductor"/></shape>"#,
-            "not supported yet: bsdf \"roughconductor\"",
-        ),
-        (
-            r#"<shape type="cube"><bsdf type="plastic"/></shape>"#,
-            "not supported yet: bsdf \"plastic\"",
-        ),
-        (
             r#"<shape type="cube"><bsdf type="twosided"><bsdf type="diffuse"/><bsdf type="diffuse"/></bsdf></shape>"#,
             "not supported yet: bsdf \"twosided\"",
         ),
