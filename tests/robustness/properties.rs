@@ -18,12 +18,28 @@ fn unit() -> impl Strategy<Value = Vec3> {
         .prop_map(|(x, y, z)| Vec3::new(x, y, z).normalize())
 }
 
+/// `cases` random cases from a fixed seed, so that `cargo test` is deterministic; setting
+/// `PROPTEST_RNG_SEED` (a number) explores another part of the input space. Failures are not persisted
+/// into the source tree: a failing case is printed, to be added to the tests by hand.
+fn deterministic(cases: u32) -> ProptestConfig {
+    let seed = std::env::var("PROPTEST_RNG_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0x5052_4953_4d00);
+    ProptestConfig {
+        cases,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(seed),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
+}
+
 fn magnitude() -> impl Strategy<Value = f64> {
     (-4.0f64..4.0).prop_map(|e| 10f64.powf(e))
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(512))]
+    #![proptest_config(deterministic(512))]
 
     /// A sphere anywhere within 10⁴ of its size, any radius 10⁻⁴ … 10⁴: hit exactly when the stored ray's
     /// line passes within r of the centre (outside a rim band), at the f64 reference distance, the point on
@@ -160,7 +176,19 @@ proptest! {
         // Away from grazing on either side, where the reverse angle is ill-conditioned.
         if f.reflectance < 1.0 && cos.abs() > 1e-2 && f.cos_theta_t.abs() > 1e-2 {
             let back = fresnel_dielectric(f.cos_theta_t, eta);
-            prop_assert!((back.reflectance - f.reflectance).abs() < 2e-4, "{} vs {}", back.reflectance, f.reflectance);
+            // The reverse evaluation recovers cos θᵢ from the rounded cos θₜ through 1 − η²(1 − cos²θₜ),
+            // which loses about 8·ε·η²/|cos θᵢ| of it near grazing; the reflectance may differ by that
+            // much times its slope there, on top of its own rounding.
+            let h = 1e-3f32;
+            let slope = (fresnel_dielectric(cos.abs() + h, eta).reflectance
+                - fresnel_dielectric((cos.abs() - h).max(0.0), eta).reflectance)
+                .abs()
+                / (2.0 * h);
+            let tolerance = 2e-4 + slope * 8.0 * f32::EPSILON * eta * eta / cos.abs();
+            prop_assert!(
+                (back.reflectance - f.reflectance).abs() < tolerance,
+                "{} vs {} (tolerance {})", back.reflectance, f.reflectance, tolerance
+            );
             prop_assert!((back.cos_theta_t - cos.clamp(-1.0, 1.0)).abs() < 2e-3);
             let round_trip = (1.0 - f.reflectance) * f.eta_ti * f.eta_ti
                 * (1.0 - back.reflectance) * back.eta_ti * back.eta_ti;
@@ -188,7 +216,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(deterministic(24))]
 
     /// A Lambertian plane of any albedo under a directional light from any direction above it returns
     /// exactly `ρ E cos θ / π`, never more than the `ρ E / π` of normal incidence: energy ≤ 1 (the BRDF
