@@ -145,15 +145,6 @@ fn interior_ior(scene: &Scene, object: Option<u32>) -> f32 {
     }
 }
 
-/// Whether a material spawns transmitted rays (and so bounds a medium).
-fn transmits(material: &Material) -> bool {
-    match material {
-        Material::Dielectric(_) => true,
-        Material::Classic(c) => c.pigment.may_be_transparent(),
-        _ => false,
-    }
-}
-
 /// The local frame at a hit, oriented toward the viewer.
 struct HitFrame {
     surface: SurfaceHit,
@@ -318,10 +309,15 @@ impl RayTree {
             recorder.finish(node, background.to_rgb(wavelengths));
             return background;
         };
-        let surface = scene.aggregate.shapes[primitive as usize].surface(ray, &candidate);
         let object_index = scene.primitive_objects[primitive as usize];
         let object = &scene.objects[object_index as usize];
         let material = &scene.materials[object.material as usize];
+        let shape = &scene.aggregate.shapes[primitive as usize];
+        let surface = if material.reads_surface_parameters() {
+            shape.surface(ray, &candidate)
+        } else {
+            shape.surface_geometry(ray, &candidate)
+        };
         let exiting = ray.direction.dot(surface.geometric_normal) > 0.0;
         let geometric_normal = if exiting {
             -surface.geometric_normal
@@ -340,7 +336,8 @@ impl RayTree {
         let mut crossing_count = 0;
         if matches!(material, Material::Dielectric(_) | Material::Classic(_)) {
             crossing_count = 1;
-            if transmits(material)
+            if scene.transmitting_objects > 1
+                && material.spawns_transmission()
                 && let Some((partner, partner_exiting, error)) =
                     coincident_surface(scene, ray, &candidate, &surface, object_index)
             {
@@ -639,6 +636,22 @@ impl RayTree {
                 R::splat(1.0)
             };
         }
+        // An opaque caster anywhere on the segment shadows it whatever the transparent ones do: ask that
+        // first with the cheap any-hit query, then walk through the transparent casters alone.
+        let opaque = |primitive: u32| {
+            scene.primitive_casts_shadows[primitive as usize]
+                && !scene.primitive_transmits_shadows[primitive as usize]
+        };
+        if !describe && scene.aggregate.any_hit(&ray, distance, opaque) {
+            return R::default();
+        }
+        let casts = |primitive: u32| {
+            if describe {
+                scene.primitive_casts_shadows[primitive as usize]
+            } else {
+                scene.primitive_transmits_shadows[primitive as usize]
+            }
+        };
         let mut transmittance = R::splat(1.0);
         let mut remaining = distance;
         // Entry distance into each classic interior the shadow ray is inside (a fixed stack: no allocation
@@ -651,7 +664,8 @@ impl RayTree {
             else {
                 return transmittance;
             };
-            let surface = scene.aggregate.shapes[primitive as usize].surface(&ray, &candidate);
+            let surface =
+                scene.aggregate.shapes[primitive as usize].surface_geometry(&ray, &candidate);
             let object_index = scene.primitive_objects[primitive as usize];
             let object = &scene.objects[object_index as usize];
             let interior = match &scene.materials[object.material as usize] {
@@ -884,10 +898,11 @@ fn coincident_surface(
     let accept = |primitive: u32| {
         let other = scene.primitive_objects[primitive as usize];
         other != object
-            && transmits(&scene.materials[scene.objects[other as usize].material as usize])
+            && scene.materials[scene.objects[other as usize].material as usize]
+                .spawns_transmission()
     };
     let (primitive, other) = scene.aggregate.closest_hit(ray, reach, accept)?;
-    let other_surface = scene.aggregate.shapes[primitive as usize].surface(ray, &other);
+    let other_surface = scene.aggregate.shapes[primitive as usize].surface_geometry(ray, &other);
     let gap = (other_surface.point - surface.point).abs();
     if gap
         .cmpgt(surface.point_error + other_surface.point_error)

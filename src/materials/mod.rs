@@ -68,6 +68,25 @@ pub enum Material {
 }
 
 impl Material {
+    /// Whether the ray tree spawns transmitted rays at this material (so it bounds a medium): dielectrics
+    /// and classic surfaces whose pigment may be transparent.
+    #[must_use]
+    pub fn spawns_transmission(&self) -> bool {
+        match self {
+            Self::Dielectric(_) => true,
+            Self::Classic(c) => c.pigment.may_be_transparent(),
+            _ => false,
+        }
+    }
+
+    /// Whether shading reads the surface parameterisation (`uv`, `∂p/∂u`) of a hit: Mitsuba's BSDFs do
+    /// (textures, anisotropic frames); classic, Lambertian, conductor and dielectric materials evaluate their
+    /// textures at the 3-D texture point and need only the geometry.
+    #[must_use]
+    pub fn reads_surface_parameters(&self) -> bool {
+        matches!(self, Self::Bsdf(_))
+    }
+
     /// Whether a shadow ray may pass through this material: filtered classic surfaces, and index-matched
     /// (IOR 1) dielectrics, which light crosses undeflected (other dielectrics cast a full shadow: the ray
     /// tree does not follow light refracted toward a light).

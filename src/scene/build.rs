@@ -177,6 +177,17 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
         .iter()
         .map(|&o| objects[o as usize].casts_shadows)
         .collect();
+    let primitive_transmits_shadows = primitive_objects
+        .iter()
+        .map(|&o| {
+            let object = &objects[o as usize];
+            object.casts_shadows && materials[object.material as usize].may_transmit_shadows()
+        })
+        .collect();
+    let transmitting_objects = objects
+        .iter()
+        .filter(|o| materials[o.material as usize].spawns_transmission())
+        .count();
     let scene_error = |message: String| SceneError::Scene {
         path: description.source.clone(),
         message,
@@ -239,6 +250,8 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
         ambient_light: description.ambient_light,
         settings,
         has_transmitting_shadow_casters,
+        primitive_transmits_shadows,
+        transmitting_objects,
         source: description.source.display().to_string(),
     })
 }

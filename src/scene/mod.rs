@@ -87,6 +87,13 @@ pub struct Scene {
     pub settings: RenderSettings,
     /// Whether some shadow caster lets light through (filtered shadows need the slower shadow query).
     pub has_transmitting_shadow_casters: bool,
+    /// For each primitive, whether it casts shadows and may let light through them
+    /// ([`Material::may_transmit_shadows`]): a shadow ray first asks whether any opaque caster blocks it, and
+    /// walks through these only when none does.
+    pub primitive_transmits_shadows: Vec<bool>,
+    /// Objects whose material spawns transmitted rays ([`Material::spawns_transmission`]): with fewer than
+    /// two, no hit can be on two coincident transmitting surfaces, and the ray tree skips that query.
+    pub transmitting_objects: usize,
     /// The file the scene came from.
     pub source: String,
 }

@@ -152,6 +152,17 @@ impl Shape {
         }
     }
 
+    /// The hit's geometry (distance, point, error bound, normals) for shading that does not read the
+    /// parameterisation: `uv` and `dpdu` may be left zero where computing them costs (spheres).
+    #[inline]
+    #[must_use]
+    pub fn surface_geometry(&self, ray: &Ray, candidate: &Candidate) -> SurfaceHit {
+        match self {
+            Self::Sphere(s) => s.surface_geometry(ray, candidate),
+            _ => self.surface(ray, candidate),
+        }
+    }
+
     /// World-space surface area of the shapes that can be sampled (spheres and ellipsoids, discs, triangles,
     /// boxes); `None` for planes, cylinders and cones, which cannot carry area lights.
     #[must_use]

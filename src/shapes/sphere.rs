@@ -315,9 +315,22 @@ impl Sphere {
         })
     }
 
-    /// Surface geometry at an accepted candidate; the point is re-projected onto the sphere.
+    /// Surface geometry and parameterisation at an accepted candidate; the point is re-projected onto the
+    /// sphere.
     #[must_use]
     pub fn surface(&self, ray: &Ray, candidate: &Candidate) -> SurfaceHit {
+        self.surface_at(ray, candidate, true)
+    }
+
+    /// [`Sphere::surface`] without `uv` and `dpdu` (left zero): the spherical coordinates cost two `atan2`
+    /// and a `hypot`, which shading that reads only the geometry does not need.
+    #[must_use]
+    pub fn surface_geometry(&self, ray: &Ray, candidate: &Candidate) -> SurfaceHit {
+        self.surface_at(ray, candidate, false)
+    }
+
+    #[inline]
+    fn surface_at(&self, ray: &Ray, candidate: &Candidate, parametric: bool) -> SurfaceHit {
         let (origin, direction) = self.local_ray(ray);
         let local = origin + candidate.t_precise * direction;
         let length = local.length();
@@ -351,9 +364,14 @@ impl Sphere {
                 (point, error, normal)
             }
         };
-        let frame_normal = match &self.rotation {
-            Some(r) if self.transform.is_none() => r.mul_vec3(object_normal),
-            _ => object_normal,
+        let (uv, dpdu) = if parametric {
+            let frame_normal = match &self.rotation {
+                Some(r) if self.transform.is_none() => r.mul_vec3(object_normal),
+                _ => object_normal,
+            };
+            (sphere_uv(frame_normal), self.dpdu(object_normal))
+        } else {
+            (Vec2::ZERO, Vec3::ZERO)
         };
         SurfaceHit {
             t: candidate.t,
@@ -361,8 +379,8 @@ impl Sphere {
             point_error,
             geometric_normal: normal,
             shading_normal: normal,
-            uv: sphere_uv(frame_normal),
-            dpdu: self.dpdu(object_normal),
+            uv,
+            dpdu,
         }
     }
 }
