@@ -7,40 +7,58 @@
 //!   include/mitsuba/render/sensor.h maps camera +x to screen x = 0). prism's camera has `right =
 //!   forward × up`, which is local −x: the same image. The field of view becomes Mitsuba's horizontal one
 //!   (`parse_fov`), prism's `FovAxis::Horizontal`. Like Mitsuba, a camera transform with scale is refused;
-//!   a mirroring one is not supported yet;
-//! - `hdrfilm` width/height with a `box` filter (prism's film is box-filtered); `sample_count` and `seed`;
-//! - `path` integrator `max_depth`: Mitsuba counts path vertices with the emitter's (2 is direct
-//!   lighting), prism counts rays along a branch with lighting at every hit (1 is direct lighting), so
-//!   prism's depth is Mitsuba's minus 1; unlimited (−1) becomes [`UNLIMITED_DEPTH`]. The weight cutoff is 0:
-//!   Mitsuba has none;
-//! - `point` emitters: intensity in W/sr with inverse-square falloff; `directional`: irradiance along its
-//!   direction, from infinity;
-//! - shapes: `sphere` (Mitsuba's world sphere: centre `to_world·center`, radius `radius·|to_world·x̂|`), `rectangle` and `cube` as Mitsuba's triangle
-//!   meshes ([`super::geometry`]), `disk` as prism's disc (unit radius, normal +z, under `to_world`), `obj`
-//!   and `ply` meshes (`flip_tex_coords`, `face_normals`, `flip_normals` as Mitsuba applies them);
-//! - BSDFs: `diffuse` with a constant reflectance → Lambertian (prism's is lit from both sides where
-//!   Mitsuba's is black from behind; `twosided` diffuse is exactly Lambertian), `conductor` → prism's
-//!   conductor (eta 0, k 1 with a `specular_reflectance` → constant reflectance; other eta/k with
-//!   specular_reflectance 1 → exact complex Fresnel), `dielectric` with unit specular factors → prism's
-//!   dielectric with ior = int_ior/ext_ior; a shape without a BSDF gets Mitsuba's default, diffuse 0.5.
+//!   a mirroring one, a crop window, `sample_border`, a principal point offset and clip planes other than
+//!   the defaults are not supported yet;
+//! - `hdrfilm` width/height with its `rfilter`: `box`, `tent` (radius 1) or `gaussian` (Mitsuba's default,
+//!   σ 0.5), prism's reconstruction filters having Mitsuba's definitions; `sample_count` and `seed`;
+//! - `path` integrator: `max_depth` (Mitsuba counts path vertices with the emitter's, 2 being direct
+//!   lighting; prism counts rays along a branch with lighting at every hit, 1 being direct lighting, so
+//!   prism's depth is Mitsuba's minus 1; unlimited (−1) becomes [`UNLIMITED_DEPTH`]), `rr_depth` and
+//!   `hide_emitters` for prism's path tracer. The weight cutoff is 0: Mitsuba has none;
+//! - emitters: `point` (intensity in W/sr, inverse-square falloff), `directional` (irradiance along its
+//!   direction, from infinity), `constant` (uniform radiance from every direction), `envmap` (an EXR
+//!   environment with `scale` and `to_world`), and `area` on a shape with a constant `radiance`;
+//! - shapes: `sphere` (Mitsuba's world sphere: centre `to_world·center`, radius `radius·|to_world·x̂|`),
+//!   `rectangle` and `cube` as Mitsuba's
+//!   triangle meshes with their uv ([`super::geometry`]), `disk` as prism's disc (unit radius, normal +z,
+//!   under `to_world`), `obj` and `ply` meshes (`flip_tex_coords`, `face_normals`, `flip_normals` as
+//!   Mitsuba applies them);
+//! - BSDFs, all nine plugins the reader knows with Mitsuba's semantics (src/bsdfs/*.cpp, prism's
+//!   [`crate::bsdf`]): `diffuse`, `conductor`, `roughconductor`, `dielectric`, `roughdielectric`,
+//!   `thindielectric` (delta reflection of the slab's summed inter-reflections, straight-through
+//!   transmission), `plastic`, `roughplastic`, and `twosided` around one BSDF (both sides) or two (front,
+//!   back; the back one sees the mirrored frame), with `allow_transmission`. Untextured `diffuse`,
+//!   `conductor` (a preset, or a plain reflectance) and `dielectric` (unit factors) become prism's own
+//!   materials, which prism's ray tree also traces recursively; the rest become [`Material::Bsdf`] (the
+//!   ray tree lights those directly only). A shape without a BSDF gets Mitsuba's default, diffuse 0.5;
+//! - textures as any colour parameter a BSDF takes as a [`Texture2d`] (reflectances, specular factors):
+//!   `checkerboard` with constant `color0`/`color1` and `to_uv`, and `bitmap` (PNG sRGB-decoded unless
+//!   `raw`, EXR linear; `filter_type`, `wrap_mode`, `to_uv`; the image's top row at v = 0), looked up as
+//!   src/textures/checkerboard.cpp and bitmap.cpp do (see [`crate::bsdf::texture`]). A file is read once
+//!   for all the BSDFs that use it. Still errors: textured roughness, eta/k, emitter radiance, and
+//!   checkerboards of textures.
 //!
 //! Kept in the tree without an effect on the converted scene, because they do not change the expected
-//! image prism computes: `rr_depth` (Russian roulette is unbiased), `hide_emitters` (no emitter prism
-//! converts is visible), `sampling_weight`, the sampler type and `jitter` (prism always stratifies), and the
-//! film's pixel, component and file formats (prism writes its own EXR; a pixel format other than rgb/rgba
-//! gets a warning).
+//! image prism computes: `sampling_weight` and the envmap's `mis_compensation` (they change how lights are
+//! sampled, not what they emit), the sampler type and `jitter` (prism always stratifies), a bitmap's
+//! `accel` and storage `format` (other than `uint8`, refused), and the film's pixel, component and file
+//! formats (prism writes its own EXR; a pixel format other than rgb/rgba gets a warning).
 
-use glam::{DAffine3, DMat4, DVec3, Vec3};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::{Affine2, DAffine3, DMat3, DMat4, DVec3, Vec3};
 
 use super::geometry;
 use super::ply;
 use super::reader::Located;
 use super::scene::{
     Bsdf, BsdfKind, ColorParam, Distribution, EmitterKind, FilterKind, FloatParam, MitsubaScene,
-    Roughness, Sensor, Shape, ShapeKind,
+    Roughness, Sensor, Shape, ShapeKind, TextureKind,
 };
 use super::xml::Location;
-use crate::bsdf::{Bsdf as BsdfModel, Texture2d};
+use crate::bsdf::{Bsdf as BsdfModel, FilterType, RgbImage, Texture2d, TextureError, WrapMode};
 use crate::camera::FovAxis;
 use crate::lights::{Attenuation, DirectionalLight, Light, PointLight};
 use crate::materials::{
@@ -184,6 +202,7 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
     }
     let mut materials = Vec::new();
     let mut objects = Vec::new();
+    let mut images = Images::default();
     for shape in &scene.shapes {
         let emission = match shape.emitter.as_ref().map(|e| (&e.kind, e.at)) {
             None => None,
@@ -204,7 +223,7 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
             None => Material::Lambertian(Lambertian {
                 albedo: Texture::Solid(SurfaceColor::opaque(Rgb::new(0.5, 0.5, 0.5))),
             }),
-            Some(bsdf) => material(bsdf).map_err(at_scene)?,
+            Some(bsdf) => material(bsdf, &mut images).map_err(at_scene)?,
         };
         let name = shape
             .id
@@ -316,63 +335,140 @@ fn constant(param: &ColorParam, what: &str, at: Location) -> Result<Rgb, Located
     }
 }
 
-fn material(bsdf: &Bsdf) -> Result<Material, Located> {
-    let at = bsdf.at;
-    match &bsdf.kind {
-        BsdfKind::Diffuse { reflectance } => Ok(Material::Lambertian(Lambertian {
-            albedo: Texture::Solid(SurfaceColor::opaque(constant(
-                reflectance,
-                "diffuse reflectance",
-                at,
-            )?)),
-        })),
-        BsdfKind::TwoSided { front, back: None }
-            if matches!(front.kind, BsdfKind::Diffuse { .. }) =>
-        {
-            material(front)
+/// Bitmaps read so far, by file and `raw`: a texture that several BSDFs reference (or one BSDF twice) is
+/// read once and its texels shared.
+#[derive(Debug, Default)]
+struct Images {
+    loaded: HashMap<(PathBuf, bool), Arc<RgbImage>>,
+}
+
+impl Images {
+    /// The image of `filename`, read on first use.
+    fn get(&mut self, filename: &Path, raw: bool) -> Result<Arc<RgbImage>, TextureError> {
+        let key = (filename.to_path_buf(), raw);
+        if let Some(image) = self.loaded.get(&key) {
+            return Ok(Arc::clone(image));
         }
-        BsdfKind::Conductor {
-            eta,
-            k,
-            specular_reflectance,
-            ..
+        let image = Arc::new(RgbImage::load(filename, raw)?);
+        self.loaded.insert(key, Arc::clone(&image));
+        Ok(image)
+    }
+}
+
+/// A `to_uv` map (3×3, affine) as the texture's 2-D affine map.
+fn uv_map(m: &DMat3) -> Affine2 {
+    Affine2::from_mat3(m.as_mat3())
+}
+
+/// A colour parameter as a BSDF texture: constants as they are, `checkerboard` with constant colours and
+/// `bitmap` as prism's [`Texture2d`] (whose lookups follow src/textures/checkerboard.cpp and bitmap.cpp).
+/// A checkerboard of textures stays an error at the nested texture.
+fn texture(param: &ColorParam, images: &mut Images) -> Result<Texture2d, Located> {
+    let texture = match param {
+        ColorParam::Value(c) => return Ok(Texture2d::Constant(*c)),
+        ColorParam::Texture(texture) => texture,
+    };
+    match &texture.kind {
+        TextureKind::Checkerboard {
+            color0,
+            color1,
+            to_uv,
+        } => Ok(Texture2d::Checkerboard {
+            color0: constant(color0, "checkerboard color0", texture.at)?,
+            color1: constant(color1, "checkerboard color1", texture.at)?,
+            to_uv: uv_map(to_uv),
+        }),
+        TextureKind::Bitmap {
+            filename,
+            filter_type,
+            wrap_mode,
+            raw,
+            to_uv,
         } => {
-            let (eta, k) = (constant(eta, "eta", at)?, constant(k, "k", at)?);
-            let s = constant(specular_reflectance, "specular_reflectance", at)?;
-            let fresnel = if eta == Rgb::new(0.0, 0.0, 0.0) && k == Rgb::new(1.0, 1.0, 1.0) {
-                ConductorFresnel::Constant(s)
-            } else if s == Rgb::new(1.0, 1.0, 1.0) {
-                ConductorFresnel::Complex { eta, k }
+            let filter = FilterType::from_name(filter_type).ok_or_else(|| {
+                (
+                    texture.at,
+                    format!("invalid filter_type \"{filter_type}\": expected bilinear or nearest"),
+                )
+            })?;
+            let wrap = WrapMode::from_name(wrap_mode).ok_or_else(|| {
+                (
+                    texture.at,
+                    format!("invalid wrap_mode \"{wrap_mode}\": expected repeat, mirror or clamp"),
+                )
+            })?;
+            let image = images
+                .get(filename, *raw)
+                .map_err(|e| (texture.at, e.to_string()))?;
+            Ok(Texture2d::Bitmap {
+                image,
+                filter,
+                wrap,
+                to_uv: uv_map(to_uv),
+            })
+        }
+    }
+}
+
+/// The scene material of a Mitsuba BSDF. Untextured `diffuse`, `conductor` (a preset or a plain
+/// reflectance) and `dielectric` (unit factors) become prism's own materials, which both integrators
+/// render; everything else becomes the Mitsuba BSDF itself ([`Material::Bsdf`], path tracer only).
+fn material(bsdf: &Bsdf, images: &mut Images) -> Result<Material, Located> {
+    let one = Rgb::new(1.0, 1.0, 1.0);
+    match &bsdf.kind {
+        BsdfKind::Diffuse {
+            reflectance: ColorParam::Value(reflectance),
+        } => Ok(Material::Lambertian(Lambertian {
+            albedo: Texture::Solid(SurfaceColor::opaque(*reflectance)),
+        })),
+        BsdfKind::Conductor {
+            eta: ColorParam::Value(eta),
+            k: ColorParam::Value(k),
+            specular_reflectance: ColorParam::Value(s),
+            ..
+        } if (*eta == Rgb::BLACK && *k == one) || *s == one => {
+            let fresnel = if *eta == Rgb::BLACK && *k == one {
+                ConductorFresnel::Constant(*s)
             } else {
-                return Err(not_supported(
-                    at,
-                    "a conductor with both an index (eta/k) and a specular_reflectance",
-                ));
+                ConductorFresnel::Complex { eta: *eta, k: *k }
             };
             Ok(Material::Conductor(Conductor { fresnel }))
         }
         BsdfKind::Dielectric {
             int_ior,
             ext_ior,
+            specular_reflectance: ColorParam::Value(r),
+            specular_transmittance: ColorParam::Value(t),
+        } if *r == one && *t == one => Ok(Material::Dielectric(Dielectric {
+            interior: Interior {
+                ior: int_ior / ext_ior,
+                ..Interior::default()
+            },
+        })),
+        _ => Ok(Material::Bsdf(Box::new(bsdf_model(bsdf, images)?))),
+    }
+}
+
+/// A Mitsuba BSDF as prism's BSDF of the same plugin, every colour parameter as a [`Texture2d`].
+fn bsdf_model(bsdf: &Bsdf, images: &mut Images) -> Result<BsdfModel, Located> {
+    let at = bsdf.at;
+    let built = match &bsdf.kind {
+        BsdfKind::Diffuse { reflectance } => Ok(BsdfModel::Diffuse(crate::bsdf::Diffuse::new(
+            texture(reflectance, images)?,
+        ))),
+        // src/bsdfs/conductor.cpp: the Fresnel term of (eta, k) times specular_reflectance.
+        BsdfKind::Conductor {
+            eta,
+            k,
             specular_reflectance,
-            specular_transmittance,
-        } => {
-            let one = Rgb::new(1.0, 1.0, 1.0);
-            if constant(specular_reflectance, "specular_reflectance", at)? != one
-                || constant(specular_transmittance, "specular_transmittance", at)? != one
-            {
-                return Err(not_supported(
-                    at,
-                    "a dielectric with specular_reflectance or specular_transmittance other than 1",
-                ));
-            }
-            Ok(Material::Dielectric(Dielectric {
-                interior: Interior {
-                    ior: int_ior / ext_ior,
-                    ..Interior::default()
-                },
-            }))
-        }
+            ..
+        } => Ok(BsdfModel::Conductor(crate::bsdf::Conductor::new(
+            crate::bsdf::ConductorParameters {
+                eta: constant(eta, "eta", at)?,
+                k: constant(k, "k", at)?,
+                specular_reflectance: texture(specular_reflectance, images)?,
+            },
+        ))),
         BsdfKind::RoughConductor {
             roughness,
             eta,
@@ -383,22 +479,28 @@ fn material(bsdf: &Bsdf) -> Result<Material, Located> {
             let conductor = crate::bsdf::ConductorParameters {
                 eta: constant(eta, "eta", at)?,
                 k: constant(k, "k", at)?,
-                specular_reflectance: Texture2d::Constant(constant(
-                    specular_reflectance,
-                    "specular_reflectance",
-                    at,
-                )?),
+                specular_reflectance: texture(specular_reflectance, images)?,
             };
             let microfacet = microfacet(roughness, at)?;
-            bsdf_material(
-                crate::bsdf::RoughConductor::new(crate::bsdf::RoughConductorParameters {
-                    conductor,
-                    microfacet,
-                })
-                .map(BsdfModel::RoughConductor),
-                at,
-            )
+            crate::bsdf::RoughConductor::new(crate::bsdf::RoughConductorParameters {
+                conductor,
+                microfacet,
+            })
+            .map(BsdfModel::RoughConductor)
         }
+        BsdfKind::Dielectric {
+            int_ior,
+            ext_ior,
+            specular_reflectance,
+            specular_transmittance,
+        } => crate::bsdf::Dielectric::new(dielectric_parameters(
+            *int_ior,
+            *ext_ior,
+            specular_reflectance,
+            specular_transmittance,
+            images,
+        )?)
+        .map(BsdfModel::Dielectric),
         BsdfKind::RoughDielectric {
             roughness,
             int_ior,
@@ -406,48 +508,49 @@ fn material(bsdf: &Bsdf) -> Result<Material, Located> {
             specular_reflectance,
             specular_transmittance,
         } => {
-            let dielectric = crate::bsdf::DielectricParameters {
-                int_ior: *int_ior,
-                ext_ior: *ext_ior,
-                specular_reflectance: Texture2d::Constant(constant(
-                    specular_reflectance,
-                    "specular_reflectance",
-                    at,
-                )?),
-                specular_transmittance: Texture2d::Constant(constant(
-                    specular_transmittance,
-                    "specular_transmittance",
-                    at,
-                )?),
-            };
+            let dielectric = dielectric_parameters(
+                *int_ior,
+                *ext_ior,
+                specular_reflectance,
+                specular_transmittance,
+                images,
+            )?;
             let microfacet = microfacet(roughness, at)?;
-            bsdf_material(
-                crate::bsdf::RoughDielectric::new(crate::bsdf::RoughDielectricParameters {
-                    dielectric,
-                    microfacet,
-                })
-                .map(BsdfModel::RoughDielectric),
-                at,
-            )
+            crate::bsdf::RoughDielectric::new(crate::bsdf::RoughDielectricParameters {
+                dielectric,
+                microfacet,
+            })
+            .map(BsdfModel::RoughDielectric)
         }
+        // src/bsdfs/thindielectric.cpp: delta reflection R′ = R + T²R/(1 − R²) and straight-through
+        // transmission 1 − R′, each times its factor.
+        BsdfKind::ThinDielectric {
+            int_ior,
+            ext_ior,
+            specular_reflectance,
+            specular_transmittance,
+        } => crate::bsdf::ThinDielectric::new(crate::bsdf::ThinDielectricParameters {
+            int_ior: *int_ior,
+            ext_ior: *ext_ior,
+            specular_reflectance: texture(specular_reflectance, images)?,
+            specular_transmittance: texture(specular_transmittance, images)?,
+        })
+        .map(BsdfModel::ThinDielectric),
         BsdfKind::Plastic {
             int_ior,
             ext_ior,
             diffuse_reflectance,
             specular_reflectance,
             nonlinear,
-        } => bsdf_material(
-            crate::bsdf::Plastic::new(plastic_parameters(
-                *int_ior,
-                *ext_ior,
-                diffuse_reflectance,
-                specular_reflectance,
-                *nonlinear,
-                at,
-            )?)
-            .map(BsdfModel::Plastic),
-            at,
-        ),
+        } => crate::bsdf::Plastic::new(plastic_parameters(
+            *int_ior,
+            *ext_ior,
+            diffuse_reflectance,
+            specular_reflectance,
+            *nonlinear,
+            images,
+        )?)
+        .map(BsdfModel::Plastic),
         BsdfKind::RoughPlastic {
             roughness,
             int_ior,
@@ -462,30 +565,32 @@ fn material(bsdf: &Bsdf) -> Result<Material, Located> {
                 diffuse_reflectance,
                 specular_reflectance,
                 *nonlinear,
-                at,
+                images,
             )?;
             let microfacet = microfacet(roughness, at)?;
-            bsdf_material(
-                crate::bsdf::RoughPlastic::new(crate::bsdf::RoughPlasticParameters {
-                    plastic,
-                    microfacet,
-                })
-                .map(|b| BsdfModel::RoughPlastic(Box::new(b))),
-                at,
-            )
+            crate::bsdf::RoughPlastic::new(crate::bsdf::RoughPlasticParameters {
+                plastic,
+                microfacet,
+            })
+            .map(|b| BsdfModel::RoughPlastic(Box::new(b)))
         }
-        other => Err(not_supported(at, format!("bsdf \"{}\"", other.plugin()))),
-    }
-}
-
-/// A BSDF built by the BSDF library, or its parameter error at `at`.
-fn bsdf_material(
-    built: Result<BsdfModel, crate::bsdf::BsdfError>,
-    at: Location,
-) -> Result<Material, Located> {
-    built
-        .map(|b| Material::Bsdf(Box::new(b)))
-        .map_err(|e| (at, e.to_string()))
+        // src/bsdfs/twosided.cpp: the front BSDF seen from the side of the normal, the back one (or the
+        // front again) from the other side with the local frame mirrored (z ↦ −z).
+        BsdfKind::TwoSided {
+            front,
+            back,
+            allow_transmission,
+        } => {
+            let front_model = bsdf_model(front, images)?;
+            let back_model = match back {
+                Some(back) => Some(bsdf_model(back, images)?),
+                None => None,
+            };
+            crate::bsdf::TwoSided::new(front_model, back_model, *allow_transmission)
+                .map(|b| BsdfModel::TwoSided(Box::new(b)))
+        }
+    };
+    built.map_err(|e| (at, e.to_string()))
 }
 
 /// Microfacet parameters with constant roughness.
@@ -511,28 +616,36 @@ fn microfacet(
     })
 }
 
-/// Plastic parameters with constant reflectances.
+/// Dielectric parameters with textured factors.
+fn dielectric_parameters(
+    int_ior: f32,
+    ext_ior: f32,
+    specular_reflectance: &ColorParam,
+    specular_transmittance: &ColorParam,
+    images: &mut Images,
+) -> Result<crate::bsdf::DielectricParameters, Located> {
+    Ok(crate::bsdf::DielectricParameters {
+        int_ior,
+        ext_ior,
+        specular_reflectance: texture(specular_reflectance, images)?,
+        specular_transmittance: texture(specular_transmittance, images)?,
+    })
+}
+
+/// Plastic parameters with textured reflectances.
 fn plastic_parameters(
     int_ior: f32,
     ext_ior: f32,
     diffuse_reflectance: &ColorParam,
     specular_reflectance: &ColorParam,
     nonlinear: bool,
-    at: Location,
+    images: &mut Images,
 ) -> Result<crate::bsdf::PlasticParameters, Located> {
     Ok(crate::bsdf::PlasticParameters {
         int_ior,
         ext_ior,
-        diffuse_reflectance: Texture2d::Constant(constant(
-            diffuse_reflectance,
-            "diffuse_reflectance",
-            at,
-        )?),
-        specular_reflectance: Texture2d::Constant(constant(
-            specular_reflectance,
-            "specular_reflectance",
-            at,
-        )?),
+        diffuse_reflectance: texture(diffuse_reflectance, images)?,
+        specular_reflectance: texture(specular_reflectance, images)?,
         nonlinear,
     })
 }

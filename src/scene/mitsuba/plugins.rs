@@ -667,6 +667,9 @@ impl<'a> Context<'a> {
                 }
             }
             "twosided" => {
+                // src/bsdfs/twosided.cpp: nested BSDFs with a transmission lobe are refused unless
+                // `allow_transmission` (checked when the BSDF is built, see convert.rs).
+                let allow_transmission = p.boolean("allow_transmission", false)?;
                 let mut nested = Vec::new();
                 for property in p.remaining_objects() {
                     nested.push(self.bsdf(self.object(property)?)?);
@@ -686,6 +689,7 @@ impl<'a> Context<'a> {
                         BsdfKind::TwoSided {
                             front: Box::new(front),
                             back: back.map(Box::new),
+                            allow_transmission,
                         }
                     }
                     _ => {
@@ -832,9 +836,21 @@ impl<'a> Context<'a> {
                 let filter_type = p.choice("filter_type", "bilinear", &["bilinear", "nearest"])?;
                 let wrap_mode = p.choice("wrap_mode", "repeat", &["repeat", "mirror", "clamp"])?;
                 let raw = p.boolean("raw", false)?;
-                // Performance hints and the file's pixel format choice do not change what is looked up.
+                // Performance hints and the storage precision do not change what is looked up beyond
+                // rounding (src/textures/bitmap.cpp: `auto` keeps 8-bit files as 8-bit, 16-bit ones as
+                // half floats; "fp16" is its old name for "float16"). `uint8` would quantise deeper files.
                 let _ = p.boolean("accel", true)?;
-                let _ = p.choice("format", "auto", &["auto", "variant", "float32", "float16"])?;
+                let format = p.choice(
+                    "format",
+                    "auto",
+                    &["auto", "variant", "float16", "fp16", "uint8"],
+                )?;
+                if format == "uint8" {
+                    return Err((
+                        p.at("format"),
+                        "not supported yet: a bitmap with format \"uint8\" (prism stores texels as floats; \"auto\" already keeps 8-bit files exact)".to_owned(),
+                    ));
+                }
                 TextureKind::Bitmap {
                     filename,
                     filter_type,

@@ -362,6 +362,8 @@ pub enum BsdfKind {
         front: Box<Bsdf>,
         /// The back BSDF when it differs.
         back: Option<Box<Bsdf>>,
+        /// `allow_transmission` (default false): nested BSDFs may transmit.
+        allow_transmission: bool,
     },
 }
 

@@ -9,6 +9,7 @@ use super::scene::{
     IntegratorKind, MitsubaScene, ShapeKind, TextureKind,
 };
 use super::{parse, parse_tree};
+use crate::bsdf::{Bsdf as BsdfModel, BsdfContext, FilterType, Texture2d, WrapMode};
 use crate::lights::Light;
 use crate::materials::{ConductorFresnel, Material};
 use crate::radiance::Rgb;
@@ -315,7 +316,7 @@ fn every_bsdf_with_its_parameters() {
         matches!(diffuse_reflectance, ColorParam::Texture(t) if t.id.as_deref() == Some("checks"))
     );
     assert!(*nonlinear && roughness.alpha_u == roughness.alpha_v);
-    let BsdfKind::TwoSided { front, back } = &s.bsdfs[4].kind else {
+    let BsdfKind::TwoSided { front, back, .. } = &s.bsdfs[4].kind else {
         panic!("twosided")
     };
     assert!(matches!(front.kind, BsdfKind::Diffuse { .. }));
@@ -522,7 +523,10 @@ fn conversion_to_the_description() {
     );
     assert!(matches!(material(3), Material::Dielectric(g) if g.interior.ior == 1.2));
     assert!(matches!(d.objects[3].shape, ShapeDescription::Disc { radius, .. } if radius == 1.0));
-    assert!(matches!(material(4), Material::Lambertian(_)));
+    // twosided keeps Mitsuba's two-sided model (a plain diffuse is black from behind in the path tracer).
+    assert!(
+        matches!(material(4), Material::Bsdf(b) if matches!(b.as_ref(), BsdfModel::TwoSided(t) if t.front() == t.back()))
+    );
     assert!(
         matches!(material(5), Material::Lambertian(_)),
         "no BSDF: Mitsuba's diffuse 0.5"
@@ -598,36 +602,20 @@ fn the_camera_keeps_mitsubas_image_orientation() {
 fn what_the_description_cannot_hold_is_named_with_its_place() {
     let cases: &[(&str, &str)] = &[
         (
-            r#"<shape type="rectangle"><emitter type="area"/></shape>"#,
-            "not supported yet: area emitters",
+            r#"<shape type="rectangle"><emitter type="area"><texture name="radiance" type="checkerboard"/></emitter></shape>"#,
+            "not supported yet: a textured or non-area emitter",
         ),
         (
-            r#"<emitter type="constant"/>"#,
-            "not supported yet: emitter \"constant\"",
+            r#"<shape type="cube"><bsdf type="roughconductor"><texture name="alpha" type="checkerboard"/></bsdf></shape>"#,
+            "not supported yet: a texture as alpha_u",
         ),
         (
-            r#"<emitter type="envmap"><string name="filename" value="textures/sky.exr"/></emitter>"#,
-            "not supported yet: emitter \"envmap\"",
+            r#"<shape type="cube"><bsdf type="diffuse"><texture name="reflectance" type="checkerboard"><texture name="color0" type="checkerboard"/></texture></bsdf></shape>"#,
+            "not supported yet: a texture as checkerboard color0",
         ),
         (
-            r#"<shape type="cube"><bsdf type="roughconductor"/></shape>"#,
-            "not supported yet: bsdf \"roughconductor\"",
-        ),
-        (
-            r#"<shape type="cube"><bsdf type="plastic"/></shape>"#,
-            "not supported yet: bsdf \"plastic\"",
-        ),
-        (
-            r#"<shape type="cube"><bsdf type="twosided"><bsdf type="diffuse"/><bsdf type="diffuse"/></bsdf></shape>"#,
-            "not supported yet: bsdf \"twosided\"",
-        ),
-        (
-            r#"<shape type="cube"><bsdf type="diffuse"><texture name="reflectance" type="checkerboard"/></bsdf></shape>"#,
-            "not supported yet: a texture as diffuse reflectance",
-        ),
-        (
-            r#"<shape type="cube"><bsdf type="dielectric"><rgb name="specular_transmittance" value="0.5"/></bsdf></shape>"#,
-            "not supported yet: a dielectric with",
+            r#"<shape type="cube"><bsdf type="conductor"><texture name="eta" type="checkerboard"/></bsdf></shape>"#,
+            "not supported yet: a texture as eta",
         ),
         (
             r#"<shape type="sphere"><boolean name="flip_normals" value="true"/></shape>"#,
@@ -984,4 +972,248 @@ fn spheres_become_mitsubas_world_spheres() {
             .2
             .contains("flip_normals on a sphere")
     );
+}
+
+/// The converted material's BSDF (scene materials that are Mitsuba BSDFs).
+fn bsdf_of(d: &crate::scene::description::SceneDescription, object: usize) -> &BsdfModel {
+    match &d.materials[d.objects[object].material].1 {
+        Material::Bsdf(bsdf) => bsdf,
+        other => panic!("object {object}: expected a BSDF, got {other:?}"),
+    }
+}
+
+#[test]
+fn thin_dielectric_and_two_sided_convert() {
+    let text = scene(
+        r#"<shape type="rectangle"><bsdf type="thindielectric"><float name="int_ior" value="1.5"/><float name="ext_ior" value="1.0"/><rgb name="specular_transmittance" value="0.8"/></bsdf></shape>
+        <shape type="rectangle"><bsdf type="thindielectric"/></shape>
+        <shape type="rectangle"><bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.8, 0.3, 0.1"/></bsdf></bsdf></shape>
+        <shape type="rectangle"><bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.1"/></bsdf><bsdf type="diffuse"><rgb name="reflectance" value="0.9"/></bsdf></bsdf></shape>
+        <shape type="rectangle"><bsdf type="twosided"><boolean name="allow_transmission" value="true"/><bsdf type="dielectric"/><bsdf type="roughconductor"/></bsdf></shape>"#,
+    );
+    let d = parse(&text, Path::new(PATH)).expect("converts");
+    let ctx = BsdfContext::default();
+    let uv = glam::Vec2::ZERO;
+    let BsdfModel::ThinDielectric(thin) = bsdf_of(&d, 0) else {
+        panic!("thindielectric")
+    };
+    let p = thin.parameters();
+    assert_eq!((p.int_ior, p.ext_ior), (1.5, 1.0));
+    assert_eq!(p.specular_transmittance, Texture2d::grey(0.8));
+    assert_eq!(p.specular_reflectance, Texture2d::grey(1.0));
+    // Normal incidence: R = 0.04, the slab reflects R′ = 2R/(1 + R) and passes 1 − R′ straight through.
+    let through: Rgb = bsdf_of(&d, 0).eval_null_transmission(Vec3::Z, uv, &());
+    assert!(
+        (through.r - 0.8 * (1.0 - 0.08 / 1.04)).abs() < 1e-6,
+        "{through:?}"
+    );
+    // Mitsuba's defaults: bk7 in air.
+    let BsdfModel::ThinDielectric(default) = bsdf_of(&d, 1) else {
+        panic!("thindielectric")
+    };
+    assert_eq!(
+        (default.parameters().int_ior, default.parameters().ext_ior),
+        (1.5046, 1.000277)
+    );
+    // One nested BSDF: the same on both sides, seen from below through the mirrored frame.
+    let BsdfModel::TwoSided(one) = bsdf_of(&d, 2) else {
+        panic!("twosided")
+    };
+    assert_eq!(one.front(), one.back());
+    let below = Vec3::new(0.3, 0.0, -0.9).normalize();
+    let sample = bsdf_of(&d, 2)
+        .sample::<Rgb>(&ctx, below, uv, 0.5, glam::Vec2::new(0.3, 0.6), &())
+        .expect("reflects from behind");
+    assert!(sample.wi.z < 0.0);
+    assert_eq!(sample.weight, Rgb::new(0.8, 0.3, 0.1));
+    // Two: the second from behind.
+    let two = bsdf_of(&d, 3);
+    let BsdfModel::TwoSided(sides) = two else {
+        panic!("twosided")
+    };
+    assert_ne!(sides.front(), sides.back());
+    assert!((two.eval_diffuse_reflectance(Vec3::Z, uv).r - 0.1).abs() < 1e-6);
+    assert!((two.eval_diffuse_reflectance(-Vec3::Z, uv).r - 0.9).abs() < 1e-6);
+    // allow_transmission lets a dielectric in (src/bsdfs/twosided.cpp refuses it otherwise).
+    let BsdfModel::TwoSided(glass) = bsdf_of(&d, 4) else {
+        panic!("twosided")
+    };
+    assert!(matches!(glass.front(), BsdfModel::Dielectric(_)));
+    assert!(matches!(glass.back(), BsdfModel::RoughConductor(_)));
+    let refused = scene(
+        r#"<shape type="rectangle"><bsdf type="twosided"><bsdf type="diffuse"/><bsdf type="thindielectric"/></bsdf></shape>"#,
+    );
+    let (line, column, message) = convert_error(&refused);
+    assert_eq!((line, column), (5, 25), "{message}");
+    assert!(
+        message.contains("twosided can only wrap materials without transmission (thindielectric"),
+        "{message}"
+    );
+}
+
+#[test]
+fn textures_convert_into_bsdf_parameters() {
+    let text = scene(
+        r#"<texture type="bitmap" id="grid"><string name="filename" value="textures/grid.png"/><string name="filter_type" value="nearest"/></texture>
+        <shape type="rectangle"><bsdf type="diffuse"><texture type="checkerboard" name="reflectance"><rgb name="color0" value="0.8, 0.8, 0.75"/><rgb name="color1" value="0.1, 0.1, 0.15"/><transform name="to_uv"><scale x="4" y="4"/></transform></texture></bsdf></shape>
+        <shape type="rectangle"><bsdf type="diffuse"><ref name="reflectance" id="grid"/></bsdf></shape>
+        <shape type="sphere"><bsdf type="plastic"><ref name="diffuse_reflectance" id="grid"/></bsdf></shape>
+        <shape type="rectangle"><bsdf type="conductor"><string name="material" value="Au"/><texture type="checkerboard" name="specular_reflectance"/></bsdf></shape>
+        <shape type="rectangle"><bsdf type="roughplastic"><texture type="bitmap" name="specular_reflectance"><string name="filename" value="textures/grid.png"/><boolean name="raw" value="true"/><string name="wrap_mode" value="mirror"/></texture></bsdf></shape>
+        <shape type="rectangle"><bsdf type="dielectric"><rgb name="specular_transmittance" value="0.5"/></bsdf></shape>
+        <shape type="rectangle"><bsdf type="thindielectric"><texture type="bitmap" name="specular_reflectance"><string name="filename" value="textures/sky.exr"/><string name="wrap_mode" value="clamp"/><transform name="to_uv"><translate x="0.5"/></transform></texture></bsdf></shape>"#,
+    );
+    let d = parse(&text, Path::new(PATH)).expect("converts");
+    // Checkerboard (src/textures/checkerboard.cpp): color0 at uv (0, 0); to_uv = scale 4 makes 8×8 cells.
+    let BsdfModel::Diffuse(floor) = bsdf_of(&d, 0) else {
+        panic!("diffuse")
+    };
+    let checker = floor.reflectance();
+    assert!(matches!(checker, Texture2d::Checkerboard { .. }));
+    assert_eq!(
+        checker.eval(glam::Vec2::new(0.05, 0.05)),
+        Rgb::new(0.8, 0.8, 0.75)
+    );
+    assert_eq!(
+        checker.eval(glam::Vec2::new(0.2, 0.05)),
+        Rgb::new(0.1, 0.1, 0.15)
+    );
+    assert_eq!(
+        checker.eval(glam::Vec2::new(0.2, 0.2)),
+        Rgb::new(0.8, 0.8, 0.75)
+    );
+    // Bitmap: nearest, repeat by default, sRGB-decoded; the image's top row at v = 0 (the grid's white
+    // marker is in its top-left corner).
+    let BsdfModel::Diffuse(card) = bsdf_of(&d, 1) else {
+        panic!("diffuse")
+    };
+    let Texture2d::Bitmap {
+        image,
+        filter,
+        wrap,
+        to_uv,
+    } = card.reflectance()
+    else {
+        panic!("bitmap")
+    };
+    assert_eq!((image.width(), image.height()), (64, 64));
+    assert_eq!(
+        (*filter, *wrap, *to_uv),
+        (
+            FilterType::Nearest,
+            WrapMode::Repeat,
+            glam::Affine2::IDENTITY
+        )
+    );
+    let marker = card.reflectance().eval(glam::Vec2::new(0.001, 0.001));
+    assert_eq!(marker, image.texel(0, 0));
+    assert!(
+        marker.r > 0.9 && marker.g > 0.9 && marker.b > 0.9,
+        "{marker:?}"
+    );
+    // The same file is read once and shared by the BSDFs that reference it.
+    let BsdfModel::Plastic(plastic) = bsdf_of(&d, 2) else {
+        panic!("plastic")
+    };
+    let Texture2d::Bitmap { image: shared, .. } = &plastic.parameters().diffuse_reflectance else {
+        panic!("bitmap")
+    };
+    assert!(std::sync::Arc::ptr_eq(image, shared));
+    // A preset conductor with a textured factor keeps both (conductor.cpp multiplies them).
+    let BsdfModel::Conductor(gold) = bsdf_of(&d, 3) else {
+        panic!("conductor")
+    };
+    assert_ne!(gold.parameters().eta, Rgb::BLACK);
+    assert!(matches!(
+        gold.parameters().specular_reflectance,
+        Texture2d::Checkerboard { color0, color1, .. }
+            if color0 == Rgb::new(0.4, 0.4, 0.4) && color1 == Rgb::new(0.2, 0.2, 0.2)
+    ));
+    // raw: no sRGB decoding; its own (mirror) wrap mode.
+    let BsdfModel::RoughPlastic(rough) = bsdf_of(&d, 4) else {
+        panic!("roughplastic")
+    };
+    let Texture2d::Bitmap {
+        image: raw,
+        wrap,
+        filter,
+        ..
+    } = &rough.parameters().plastic.specular_reflectance
+    else {
+        panic!("bitmap")
+    };
+    assert!(!std::sync::Arc::ptr_eq(image, raw), "raw is another image");
+    assert_eq!((*wrap, *filter), (WrapMode::Mirror, FilterType::Bilinear));
+    let middle = (image.texel(32, 32).g, raw.texel(32, 32).g);
+    assert!(
+        (middle.0 - srgb_to_linear(middle.1)).abs() < 1e-4,
+        "{middle:?}"
+    );
+    // A dielectric with factors is Mitsuba's BSDF rather than prism's plain glass.
+    let BsdfModel::Dielectric(glass) = bsdf_of(&d, 5) else {
+        panic!("dielectric")
+    };
+    assert_eq!(
+        glass.parameters().specular_transmittance,
+        Texture2d::grey(0.5)
+    );
+    // An EXR texture is linear, with its to_uv and clamp.
+    let BsdfModel::ThinDielectric(thin) = bsdf_of(&d, 6) else {
+        panic!("thindielectric")
+    };
+    let Texture2d::Bitmap {
+        image: sky,
+        wrap,
+        to_uv,
+        ..
+    } = &thin.parameters().specular_reflectance
+    else {
+        panic!("bitmap")
+    };
+    assert_eq!(
+        (sky.width(), sky.height(), *wrap),
+        (128, 64, WrapMode::Clamp)
+    );
+    assert_eq!(
+        to_uv.transform_point2(glam::Vec2::ZERO),
+        glam::Vec2::new(0.5, 0.0)
+    );
+}
+
+/// The sRGB transfer function's inverse (IEC 61966-2-1).
+fn srgb_to_linear(value: f32) -> f32 {
+    if value <= 0.040_45 {
+        value / 12.92
+    } else {
+        ((value + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+#[test]
+fn texture_errors_name_the_texture() {
+    let missing = scene(
+        r#"<shape type="rectangle"><bsdf type="diffuse"><texture type="bitmap" name="reflectance"><string name="filename" value="textures/missing.png"/></texture></bsdf></shape>"#,
+    );
+    // A missing file is named at its filename; one that is no image at the texture.
+    let (line, column, message) = convert_error(&missing);
+    assert_eq!((line, column), (5, 88), "{message}");
+    assert!(message.contains("missing.png"), "{message}");
+    let not_an_image = missing.replace("textures/missing.png", "meshes/wedge.ply");
+    let (line, column, message) = convert_error(&not_an_image);
+    assert_eq!((line, column), (5, 46), "{message}");
+    assert!(message.contains("unsupported texture format"), "{message}");
+    let uint8 = scene(
+        r#"<shape type="rectangle"><bsdf type="diffuse"><texture type="bitmap" name="reflectance"><string name="filename" value="textures/grid.png"/><string name="format" value="uint8"/></texture></bsdf></shape>"#,
+    );
+    let (line, _, message) = convert_error(&uint8);
+    assert_eq!(line, 5);
+    assert!(
+        message.contains("not supported yet: a bitmap with format \"uint8\""),
+        "{message}"
+    );
+    // Mitsuba's other storage formats only change rounding: accepted.
+    for format in ["auto", "variant", "float16", "fp16"] {
+        let text = uint8.replace("uint8", format);
+        parse(&text, Path::new(PATH)).unwrap_or_else(|e| panic!("{format}: {e}"));
+    }
 }
