@@ -18,8 +18,9 @@
 //! - emitters: `point` (intensity in W/sr, inverse-square falloff), `directional` (irradiance along its
 //!   direction, from infinity), `constant` (uniform radiance from every direction), `envmap` (an EXR
 //!   environment with `scale` and `to_world`), and `area` on a shape with a constant `radiance`;
-//! - shapes: `sphere` (Mitsuba's world sphere: centre `to_world·center`, radius `radius·|to_world·x̂|`),
-//!   `rectangle` and `cube` as Mitsuba's
+//! - shapes: `sphere` (Mitsuba's world sphere: centre `to_world·center`, radius `radius·|to_world·x̂|`,
+//!   kept as the unit sphere under a similarity `to_world` so that its uv — `(φ/2π, θ/π)` of the
+//!   object-space direction, src/shapes/sphere.cpp — turns with it), `rectangle` and `cube` as Mitsuba's
 //!   triangle meshes with their uv ([`super::geometry`]), `disk` as prism's disc (unit radius, normal +z,
 //!   under `to_world`), `obj` and `ply` meshes (`flip_tex_coords`, `face_normals`, `flip_normals` as
 //!   Mitsuba applies them);
@@ -718,14 +719,39 @@ fn shape_description(
                     shape.at.line, shape.at.column
                 ));
             }
-            return Ok((
-                ShapeDescription::Sphere {
-                    center: m.transform_point3(DVec3::ZERO),
-                    radius: world_radius,
-                },
-                Transform::IDENTITY,
-                warning,
-            ));
+            let center = m.transform_point3(DVec3::ZERO);
+            // The uv parameterisation is that of the object-space direction `to_object·p`
+            // (sphere.cpp, `compute_surface_interaction`): a rotation in `to_world` turns the poles and the
+            // seam with the sphere. A similarity keeps it as the unit sphere under `m`, its rotation
+            // re-orthonormalised (prism's sphere keeps an exact rotation for its uv).
+            let transform = if similar {
+                rotation_of(linear * (1.0 / world_radius)).and_then(|rotation| {
+                    Transform::from_world_from_object(DAffine3::from_mat3_translation(
+                        rotation * world_radius,
+                        center,
+                    ))
+                })
+            } else {
+                None
+            };
+            return Ok(match transform {
+                Some(transform) => (
+                    ShapeDescription::Sphere {
+                        center: DVec3::ZERO,
+                        radius: 1.0,
+                    },
+                    transform,
+                    warning,
+                ),
+                None => (
+                    ShapeDescription::Sphere {
+                        center,
+                        radius: world_radius,
+                    },
+                    Transform::IDENTITY,
+                    warning,
+                ),
+            });
         }
         ShapeKind::Disk => {
             if shape.flip_normals {
@@ -781,6 +807,15 @@ fn shape_description(
         return Err(at_scene((shape.at, problem)));
     }
     Ok((description, transform, warning))
+}
+
+/// The rotation closest to `m` (Gram–Schmidt on its columns), for a matrix that is a rotation up to
+/// rounding; `None` when degenerate or mirroring.
+fn rotation_of(m: DMat3) -> Option<DMat3> {
+    let x = m.x_axis.try_normalize()?;
+    let y = (m.y_axis - x * x.dot(m.y_axis)).try_normalize()?;
+    let z = x.cross(y);
+    (z.dot(m.z_axis) > 0.0).then(|| DMat3::from_cols(x, y, z))
 }
 
 /// Mitsuba's mesh options: `face_normals` drops the file's normals (flat shading), `flip_tex_coords`

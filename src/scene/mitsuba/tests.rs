@@ -949,12 +949,19 @@ fn spheres_become_mitsubas_world_spheres() {
     let d = parse(&text, Path::new(PATH)).expect("converts");
     // to_world · translate(center) · scale(radius): the centre (1, 0, 0) turns to (0, 0, −1), doubles and
     // rises by 3; the radius doubles.
+    // A similarity stays the unit sphere under the whole map, so that the uv turns with it.
     let ShapeDescription::Sphere { center, radius } = d.objects[0].shape else {
         panic!("sphere")
     };
-    assert!(close(center, DVec3::new(0.0, 3.0, -2.0)), "{center}");
-    assert!((radius - 1.0).abs() < 1e-12);
-    assert_eq!(d.objects[0].transform, crate::math::Transform::IDENTITY);
+    let transform = &d.objects[0].transform;
+    let sphere = crate::shapes::Sphere::new(center, radius, transform);
+    assert!(
+        close(sphere.center, DVec3::new(0.0, 3.0, -2.0)),
+        "{}",
+        sphere.center
+    );
+    assert!((sphere.radius - 1.0).abs() < 1e-12);
+    assert!(sphere.transform.is_none(), "a sphere, not an ellipsoid");
     // Mitsuba renders a sphere (and warns) where to_world is not a similarity.
     assert!(
         matches!(d.objects[1].shape, ShapeDescription::Sphere { radius, .. } if (radius - 1.0).abs() < 1e-12)
@@ -1216,4 +1223,37 @@ fn texture_errors_name_the_texture() {
         let text = uint8.replace("uint8", format);
         parse(&text, Path::new(PATH)).unwrap_or_else(|e| panic!("{format}: {e}"));
     }
+}
+
+#[test]
+fn a_turned_sphere_turns_its_uv() {
+    // rotate y 90° maps the object's +z pole to world +x: v = 0 there, v = ½ at world ±y.
+    let text = scene(
+        r#"<shape type="sphere"><float name="radius" value="0.5"/><transform name="to_world"><rotate y="1" angle="90"/><scale value="2"/><translate y="3"/></transform></shape>"#,
+    );
+    let d = parse(&text, Path::new(PATH)).expect("converts");
+    let ShapeDescription::Sphere { center, radius } = d.objects[0].shape else {
+        panic!("sphere")
+    };
+    let sphere = crate::shapes::Sphere::new(center, radius, &d.objects[0].transform);
+    let world_center = Vec3::new(0.0, 3.0, 0.0);
+    let hit = |direction: Vec3| {
+        let origin = world_center + direction * 10.0;
+        let ray = crate::math::Ray::new(origin, -direction);
+        let candidate = sphere.intersect(&ray, f32::INFINITY).expect("hits");
+        sphere.surface(&ray, &candidate).uv
+    };
+    let pole = hit(Vec3::X);
+    assert!(pole.y.abs() < 1e-4, "{pole}");
+    let other_pole = hit(-Vec3::X);
+    assert!((other_pole.y - 1.0).abs() < 1e-4, "{other_pole}");
+    // Object +x is world −z (φ = 0), object +y stays +y (φ = ¼).
+    let seam = hit(-Vec3::Z);
+    assert!(seam.x.abs() < 1e-4 || (seam.x - 1.0).abs() < 1e-4, "{seam}");
+    assert!((seam.y - 0.5).abs() < 1e-4, "{seam}");
+    let quarter = hit(Vec3::Y);
+    assert!(
+        (quarter - glam::Vec2::new(0.25, 0.5)).length() < 1e-4,
+        "{quarter}"
+    );
 }
