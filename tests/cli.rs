@@ -516,19 +516,48 @@ fn mitsuba_scenes_render_or_name_what_is_not_supported() {
         String::from_utf8_lossy(&output.stderr)
     );
     assert!(out.is_file());
+    // Glass (thindielectric, twosided) and textures render.
+    for name in ["glass", "textures"] {
+        let out = dir.join(format!("{name}.exr"));
+        let scene = format!("scenes/mitsuba/{name}.xml");
+        let output = prism(&[
+            "render",
+            &scene,
+            "-o",
+            out.to_str().expect("utf-8"),
+            "--spp",
+            "1",
+            "--width",
+            "32",
+            "--height",
+            "24",
+            "-q",
+        ]);
+        assert!(
+            output.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        assert!(out.is_file());
+    }
     // What the importer does not convert yet is named with its place, and nothing is written.
-    let out = dir.join("glass.exr");
+    let rough = dir.join("rough.xml");
+    std::fs::write(
+        &rough,
+        "<scene version=\"3.0.0\">\n  <sensor type=\"perspective\"/>\n  <shape type=\"cube\"><bsdf type=\"roughconductor\">\n    <texture name=\"alpha\" type=\"checkerboard\"/></bsdf></shape>\n</scene>\n",
+    )
+    .expect("write");
+    let out = dir.join("rough.exr");
     let output = prism(&[
         "render",
-        "scenes/mitsuba/glass.xml",
+        rough.to_str().expect("utf-8"),
         "-o",
         out.to_str().expect("utf-8"),
     ]);
     assert!(!output.status.success());
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(
-        stderr
-            .contains("scenes/mitsuba/glass.xml:79:9: not supported yet: bsdf \"thindielectric\""),
+        stderr.contains("rough.xml:4:5: not supported yet: a texture as alpha_u (at 3:22)"),
         "{stderr}"
     );
     assert!(!out.exists());

@@ -26,6 +26,8 @@ const CHECKED: &[&str] = &[
     "cornell-box",
     "interreflection",
     "envmap",
+    "glass",
+    "textures",
 ];
 /// Samples per pixel for prism's side.
 const SAMPLES_PER_PIXEL: u32 = 32;
