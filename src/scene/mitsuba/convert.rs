@@ -22,7 +22,8 @@
 //!   Mitsuba's is black from behind; `twosided` diffuse is exactly Lambertian), `conductor` → prism's
 //!   conductor (eta 0, k 1 with a `specular_reflectance` → constant reflectance; other eta/k with
 //!   specular_reflectance 1 → exact complex Fresnel), `dielectric` with unit specular factors → prism's
-//!   dielectric with ior = int_ior/ext_ior; a shape without a BSDF gets Mitsuba's default, diffuse 0.5.
+//!   dielectric with ior = int_ior/ext_ior; a shape without a BSDF gets Mitsuba's default, diffuse 0.5
+//!   (black, reflectance 0, on a shape with an area emitter).
 //!
 //! Kept in the tree without an effect on the converted scene, because they do not change the expected
 //! image prism computes: `rr_depth` (Russian roulette is unbiased), `hide_emitters` (no emitter prism
@@ -201,9 +202,7 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
             }
         };
         let material = match &shape.bsdf {
-            None => Material::Lambertian(Lambertian {
-                albedo: Texture::Solid(SurfaceColor::opaque(Rgb::new(0.5, 0.5, 0.5))),
-            }),
+            None => default_material(emission.is_some()),
             Some(bsdf) => material(bsdf).map_err(at_scene)?,
         };
         let name = shape
@@ -314,6 +313,20 @@ fn constant(param: &ColorParam, what: &str, at: Location) -> Result<Rgb, Located
             format!("a texture as {what} (at {at})"),
         )),
     }
+}
+
+/// The material of a shape without a BSDF, as Mitsuba 3 gives it (`Shape::Shape` in
+/// `src/render/shape.cpp`): a `diffuse` BSDF, of reflectance 0.5, or 0 when the shape carries an emitter (an
+/// area light reflects nothing unless its BSDF is given).
+fn default_material(emitter: bool) -> Material {
+    let reflectance = if emitter { 0.0 } else { 0.5 };
+    Material::Lambertian(Lambertian {
+        albedo: Texture::Solid(SurfaceColor::opaque(Rgb::new(
+            reflectance,
+            reflectance,
+            reflectance,
+        ))),
+    })
 }
 
 fn material(bsdf: &Bsdf) -> Result<Material, Located> {

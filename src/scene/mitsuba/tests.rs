@@ -985,3 +985,34 @@ fn spheres_become_mitsubas_world_spheres() {
             .contains("flip_normals on a sphere")
     );
 }
+
+#[test]
+fn a_shape_without_a_bsdf_gets_mitsubas_default_black_when_it_emits() {
+    // Mitsuba 3 (`Shape::Shape`, src/render/shape.cpp) gives a shape without a BSDF a diffuse of reflectance
+    // 0.5, and of reflectance 0 when it carries an area emitter: its area lights reflect nothing. A grey
+    // default there brightened every scene with a light that other lights shine on by 1–2 %.
+    let text = scene(
+        r#"<shape type="rectangle" id="lamp"><emitter type="area"><rgb name="radiance" value="1"/></emitter></shape>
+        <shape type="sphere" id="ball"/>"#,
+    );
+    let d = parse(&text, Path::new(PATH)).expect("converts");
+    let diffuse = |reflectance: f32| {
+        Material::Lambertian(crate::materials::Lambertian {
+            albedo: crate::materials::Texture::Solid(crate::materials::SurfaceColor::opaque(
+                Rgb::new(reflectance, reflectance, reflectance),
+            )),
+        })
+    };
+    let material = |i: usize| &d.materials[d.objects[i].material].1;
+    assert!(d.objects[0].emission.is_some());
+    assert_eq!(
+        material(0),
+        &diffuse(0.0),
+        "an emitter's default BSDF is black"
+    );
+    assert_eq!(
+        material(1),
+        &diffuse(0.5),
+        "any other shape's is diffuse 0.5"
+    );
+}
