@@ -26,6 +26,10 @@ const CHECKED: &[&str] = &[
     "cornell-box",
     "interreflection",
     "envmap",
+    "soft-shadows",
+    "rough-conductors",
+    "rough-dielectrics",
+    "plastic",
 ];
 /// Samples per pixel for prism's side.
 const SAMPLES_PER_PIXEL: u32 = 32;
