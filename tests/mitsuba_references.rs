@@ -28,6 +28,10 @@ const CHECKED: &[&str] = &[
     "envmap",
     "glass",
     "textures",
+    "soft-shadows",
+    "rough-conductors",
+    "rough-dielectrics",
+    "plastic",
 ];
 /// Samples per pixel for prism's side.
 const SAMPLES_PER_PIXEL: u32 = 32;

@@ -31,7 +31,8 @@
 //!   back; the back one sees the mirrored frame), with `allow_transmission`. Untextured `diffuse`,
 //!   `conductor` (a preset, or a plain reflectance) and `dielectric` (unit factors) become prism's own
 //!   materials, which prism's ray tree also traces recursively; the rest become [`Material::Bsdf`] (the
-//!   ray tree lights those directly only). A shape without a BSDF gets Mitsuba's default, diffuse 0.5;
+//!   ray tree lights those directly only). A shape without a BSDF gets Mitsuba's default, diffuse 0.5 (black, reflectance 0, on a shape with an area
+//!   emitter: `Shape::Shape`, src/render/shape.cpp);
 //! - textures as any colour parameter a BSDF takes as a [`Texture2d`] (reflectances, specular factors):
 //!   `checkerboard` with constant `color0`/`color1` and `to_uv`, and `bitmap` (PNG sRGB-decoded unless
 //!   `raw`, EXR linear; `filter_type`, `wrap_mode`, `to_uv`; the image's top row at v = 0), looked up as
@@ -221,9 +222,7 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
             }
         };
         let material = match &shape.bsdf {
-            None => Material::Lambertian(Lambertian {
-                albedo: Texture::Solid(SurfaceColor::opaque(Rgb::new(0.5, 0.5, 0.5))),
-            }),
+            None => default_material(emission.is_some()),
             Some(bsdf) => material(bsdf, &mut images).map_err(at_scene)?,
         };
         let name = shape
@@ -334,6 +333,20 @@ fn constant(param: &ColorParam, what: &str, at: Location) -> Result<Rgb, Located
             format!("a texture as {what} (at {at})"),
         )),
     }
+}
+
+/// The material of a shape without a BSDF, as Mitsuba 3 gives it (`Shape::Shape` in
+/// `src/render/shape.cpp`): a `diffuse` BSDF, of reflectance 0.5, or 0 when the shape carries an emitter (an
+/// area light reflects nothing unless its BSDF is given).
+fn default_material(emitter: bool) -> Material {
+    let reflectance = if emitter { 0.0 } else { 0.5 };
+    Material::Lambertian(Lambertian {
+        albedo: Texture::Solid(SurfaceColor::opaque(Rgb::new(
+            reflectance,
+            reflectance,
+            reflectance,
+        ))),
+    })
 }
 
 /// Bitmaps read so far, by file and `raw`: a texture that several BSDFs reference (or one BSDF twice) is
