@@ -240,7 +240,7 @@ impl MicrofacetDistribution {
         } else {
             let ratio = self.alpha_v / self.alpha_u;
             let tmp = ratio * (2.0 * PI * u.y).tan();
-            let cos_phi = mulsign(1.0 / tmp.mul_add(tmp, 1.0).sqrt(), (u.y - 0.5).abs() - 0.25);
+            let cos_phi = mulsign(1.0 / (tmp * tmp + 1.0).sqrt(), (u.y - 0.5).abs() - 0.25);
             let sin_phi = cos_phi * tmp;
             let alpha_2 =
                 1.0 / ((cos_phi / self.alpha_u).powi(2) + (sin_phi / self.alpha_v).powi(2));

@@ -75,18 +75,11 @@ impl Triangle {
         p1t.y += shear_y * p1t.z;
         p2t.x += shear_x * p2t.z;
         p2t.y += shear_y * p2t.z;
-        // Edge functions; recomputed in double precision when one is exactly zero (the ray meets an edge).
-        let mut e0 = difference_of_products(p1t.x, p2t.y, p1t.y, p2t.x);
-        let mut e1 = difference_of_products(p2t.x, p0t.y, p2t.y, p0t.x);
-        let mut e2 = difference_of_products(p0t.x, p1t.y, p0t.y, p1t.x);
-        if e0 == 0.0 || e1 == 0.0 || e2 == 0.0 {
-            let wide = |a: f32, b: f32, c: f32, d: f32| {
-                (f64::from(a) * f64::from(b) - f64::from(c) * f64::from(d)) as f32
-            };
-            e0 = wide(p1t.x, p2t.y, p1t.y, p2t.x);
-            e1 = wide(p2t.x, p0t.y, p2t.y, p0t.x);
-            e2 = wide(p0t.x, p1t.y, p0t.y, p1t.x);
-        }
+        // Edge functions, each with exact products (so an edge the ray meets gives exactly zero on both
+        // triangles sharing it: pbrt-v4 recomputes in double precision only then; here it always is).
+        let e0 = difference_of_products(p1t.x, p2t.y, p1t.y, p2t.x);
+        let e1 = difference_of_products(p2t.x, p0t.y, p2t.y, p0t.x);
+        let e2 = difference_of_products(p0t.x, p1t.y, p0t.y, p1t.x);
         if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
             return None;
         }
@@ -213,14 +206,15 @@ impl Triangle {
     }
 }
 
-/// `a·b − c·d` with one rounding of the larger product compensated by FMA (Kahan's algorithm).
+/// `a·b − c·d`, correctly rounded but for the double rounding f64 → f32: the products of two f32 are exact
+/// in f64 (24 + 24 significant bits ≤ 53), so only the difference rounds (at 2⁻⁵³) before the final
+/// rounding to f32. At least as accurate as Kahan's FMA algorithm (pbrt-v4 `DifferenceOfProducts`, 1.5 ulp),
+/// and fast without a hardware FMA, which the baseline x86-64 target lacks (`f32::mul_add` then calls a
+/// software routine).
 #[inline]
 #[must_use]
 fn difference_of_products(a: f32, b: f32, c: f32, d: f32) -> f32 {
-    let cd = c * d;
-    let difference = a.mul_add(b, -cd);
-    let error = (-c).mul_add(d, cd);
-    difference + error
+    (f64::from(a) * f64::from(b) - f64::from(c) * f64::from(d)) as f32
 }
 
 #[cfg(test)]
