@@ -11,7 +11,7 @@
 //!   the defaults are not supported yet;
 //! - `hdrfilm` width/height with its `rfilter`: `box`, `tent` (radius 1) or `gaussian` (Mitsuba's default,
 //!   σ 0.5), prism's reconstruction filters having Mitsuba's definitions; `sample_count` and `seed`;
-//! - `path` integrator: `max_depth` (Mitsuba counts path vertices with the emitter's, 2 being direct
+//! - `path` integrator, and `direct` as `path` with max_depth 2 (the same expected image): `max_depth` (Mitsuba counts path vertices with the emitter's, 2 being direct
 //!   lighting; prism counts rays along a branch with lighting at every hit, 1 being direct lighting, so
 //!   prism's depth is Mitsuba's minus 1; unlimited (−1) becomes [`UNLIMITED_DEPTH`]), `rr_depth` and
 //!   `hide_emitters` for prism's path tracer. The weight cutoff is 0: Mitsuba has none;
@@ -126,14 +126,12 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
     }
     let mut warnings = Vec::new();
     if let Some(integrator) = &scene.integrator {
+        // `direct` (src/integrators/direct.cpp) estimates the directly visible emitters plus one bounce of
+        // emitter and BSDF samples combined by MIS, as `path` with max_depth 2 does (the reader sets that
+        // depth): the same expected image. Its `emitter_samples`/`bsdf_samples` split only changes the noise,
+        // so prism's one sample of each per camera sample stands for it.
         match integrator.kind {
-            super::scene::IntegratorKind::Path => {}
-            super::scene::IntegratorKind::Direct { .. } => {
-                return Err(at_scene(not_supported(
-                    integrator.at,
-                    "integrator \"direct\"",
-                )));
-            }
+            super::scene::IntegratorKind::Path | super::scene::IntegratorKind::Direct { .. } => {}
         }
         settings.max_depth = match integrator.max_depth {
             -1 => UNLIMITED_DEPTH,

@@ -622,10 +622,6 @@ fn what_the_description_cannot_hold_is_named_with_its_place() {
             "not supported yet: flip_normals on a sphere",
         ),
         (
-            r#"<integrator type="direct"/>"#,
-            "not supported yet: integrator \"direct\"",
-        ),
-        (
             r#"<integrator type="path"><integer name="max_depth" value="1"/></integrator>"#,
             "not supported yet: max_depth 1",
         ),
@@ -1287,4 +1283,23 @@ fn a_shape_without_a_bsdf_gets_mitsubas_default_black_when_it_emits() {
         &diffuse(0.5),
         "any other shape's is diffuse 0.5"
     );
+}
+
+#[test]
+fn the_direct_integrator_is_the_path_tracer_at_direct_lighting_depth() {
+    let text = scene(
+        r#"<integrator type="direct"><integer name="emitter_samples" value="4"/></integrator>"#,
+    );
+    let d = parse(&text, Path::new(PATH)).expect("converts");
+    assert_eq!(
+        d.settings.integrator,
+        crate::scene::description::IntegratorKind::Path
+    );
+    // Mitsuba's depth 2 (direct lighting) is prism's 1.
+    assert_eq!(d.settings.max_depth, 1);
+    let text = scene(
+        r#"<integrator type="direct"><integer name="bsdf_samples" value="-1"/></integrator>"#,
+    );
+    let (line, _, message) = convert_error(&text);
+    assert_eq!(line, 5, "{message}");
 }
