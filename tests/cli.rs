@@ -237,6 +237,31 @@ fn render_exr(dir: &Path, name: &str, scene: &str, size: (u32, u32), extra: &[&s
     exr
 }
 
+/// Renders the scene file `scene` at `size` with one sample per pixel into `out`, asserting success and that
+/// the image was written.
+fn render_file(scene: &str, out: &Path, size: (u32, u32)) {
+    let (width, height) = (size.0.to_string(), size.1.to_string());
+    let output = prism(&[
+        "render",
+        scene,
+        "-o",
+        out.to_str().expect("utf-8"),
+        "--spp",
+        "1",
+        "--width",
+        &width,
+        "--height",
+        &height,
+        "-q",
+    ]);
+    assert!(
+        output.status.success(),
+        "{scene}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(out.is_file(), "{scene}");
+}
+
 /// The number after `"key": ` in `json`.
 fn json_value(json: &str, key: &str) -> f64 {
     let needle = format!("\"{key}\": ");
@@ -476,69 +501,15 @@ fn povray_scenes_render_and_export() {
 fn mitsuba_scenes_render_or_name_what_is_not_supported() {
     let dir = scratch("mitsuba");
     let out = dir.join("exact.exr");
-    let output = prism(&[
-        "render",
-        "scenes/mitsuba/ray-tree-exact.xml",
-        "-o",
-        out.to_str().expect("utf-8"),
-        "--spp",
-        "1",
-        "--width",
-        "40",
-        "--height",
-        "30",
-        "-q",
-    ]);
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    assert!(out.is_file());
+    render_file("scenes/mitsuba/ray-tree-exact.xml", &out, (40, 30));
     // The Cornell box (area light) renders with the path tracer.
     let out = dir.join("cornell.exr");
-    let output = prism(&[
-        "render",
-        "scenes/mitsuba/cornell-box.xml",
-        "-o",
-        out.to_str().expect("utf-8"),
-        "--spp",
-        "1",
-        "--width",
-        "32",
-        "--height",
-        "32",
-        "-q",
-    ]);
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    assert!(out.is_file());
+    render_file("scenes/mitsuba/cornell-box.xml", &out, (32, 32));
     // Glass (thindielectric, twosided) and textures render.
     for name in ["glass", "textures"] {
         let out = dir.join(format!("{name}.exr"));
         let scene = format!("scenes/mitsuba/{name}.xml");
-        let output = prism(&[
-            "render",
-            &scene,
-            "-o",
-            out.to_str().expect("utf-8"),
-            "--spp",
-            "1",
-            "--width",
-            "32",
-            "--height",
-            "24",
-            "-q",
-        ]);
-        assert!(
-            output.status.success(),
-            "{name}: {}",
-            String::from_utf8_lossy(&output.stderr)
-        );
-        assert!(out.is_file());
+        render_file(&scene, &out, (32, 24));
     }
     // What the importer does not convert yet is named with its place, and nothing is written.
     let rough = dir.join("rough.xml");
