@@ -193,7 +193,7 @@ pub(super) fn pearson(observed: &[f64], expected: &[f64], threshold: f64) -> (f6
 }
 
 /// `P(χ²_dof ≥ statistic)`: the regularised upper incomplete gamma function `Q(dof/2, statistic/2)`.
-pub(super) fn chi_square_survival(dof: usize, statistic: f64) -> f64 {
+pub(crate) fn chi_square_survival(dof: usize, statistic: f64) -> f64 {
     if dof == 0 {
         return f64::NAN;
     }

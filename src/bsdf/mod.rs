@@ -39,7 +39,7 @@ pub mod two_sided;
 pub mod warp;
 
 #[cfg(test)]
-mod chi_square;
+pub(crate) mod chi_square;
 #[cfg(test)]
 mod mitsuba_values;
 

@@ -19,76 +19,8 @@ use crate::shapes::{Cuboid, Disc, Sphere, Triangle};
 // ---------------------------------------------------------------------------------------------------------
 // Chi-square machinery.
 
-/// `ln Γ(x)` for `x > 0` (Lanczos, g = 7, n = 9).
-fn ln_gamma(x: f64) -> f64 {
-    const COEFFICIENTS: [f64; 9] = [
-        0.999_999_999_999_809_9,
-        676.520_368_121_885_1,
-        -1_259.139_216_722_402_8,
-        771.323_428_777_653_1,
-        -176.615_029_162_140_6,
-        12.507_343_278_686_905,
-        -0.138_571_095_265_720_12,
-        9.984_369_578_019_572e-6,
-        1.505_632_735_149_311_6e-7,
-    ];
-    if x < 0.5 {
-        return (PI64 / (PI64 * x).sin()).ln() - ln_gamma(1.0 - x);
-    }
-    let x = x - 1.0;
-    let mut sum = COEFFICIENTS[0];
-    for (i, &c) in COEFFICIENTS.iter().enumerate().skip(1) {
-        sum += c / (x + i as f64);
-    }
-    let t = x + 7.5;
-    0.5 * (2.0 * PI64).ln() + (x + 0.5) * t.ln() - t + sum.ln()
-}
-
-/// The regularised upper incomplete gamma function `Q(a, x)` (series below `a + 1`, Lentz's continued
-/// fraction above, as Numerical Recipes' `gammq`).
-fn gamma_q(a: f64, x: f64) -> f64 {
-    if x <= 0.0 {
-        return 1.0;
-    }
-    let log_prefactor = -x + a * x.ln() - ln_gamma(a);
-    if x < a + 1.0 {
-        let (mut term, mut sum, mut n) = (1.0 / a, 1.0 / a, a);
-        for _ in 0..10_000 {
-            n += 1.0;
-            term *= x / n;
-            sum += term;
-            if term.abs() < sum.abs() * 1e-15 {
-                break;
-            }
-        }
-        1.0 - sum * log_prefactor.exp()
-    } else {
-        let tiny = 1e-300;
-        let mut b = x + 1.0 - a;
-        let mut c = 1.0 / tiny;
-        let mut d = 1.0 / b;
-        let mut h = d;
-        for i in 1..10_000 {
-            let an = -(i as f64) * (i as f64 - a);
-            b += 2.0;
-            d = an * d + b;
-            if d.abs() < tiny {
-                d = tiny;
-            }
-            c = b + an / c;
-            if c.abs() < tiny {
-                c = tiny;
-            }
-            d = 1.0 / d;
-            let delta = d * c;
-            h *= delta;
-            if (delta - 1.0).abs() < 1e-15 {
-                break;
-            }
-        }
-        log_prefactor.exp() * h
-    }
-}
+// The chi-square distribution is the BSDF tests' ([`crate::bsdf::chi_square::chi_square_survival`]).
+use crate::bsdf::chi_square::chi_square_survival;
 
 /// Bins of the sphere of directions in a frame with `axis` as z: equal-area rings in `z = cos θ` times equal
 /// sectors in `φ`.
@@ -285,7 +217,7 @@ fn chi2(observed: &[u64], expected: &[f64]) -> Chi2 {
     }
     let degrees_of_freedom = cells.saturating_sub(1).max(1);
     Chi2 {
-        p_value: gamma_q(degrees_of_freedom as f64 / 2.0, statistic / 2.0),
+        p_value: chi_square_survival(degrees_of_freedom, statistic),
         statistic,
         degrees_of_freedom,
         impossible,
@@ -647,11 +579,10 @@ fn chi2_rejects_a_mismatched_density() {
 fn chi2_p_values_of_known_statistics() {
     // χ² with 1 degree of freedom: P(X > 3.841) = 0.05; with 10: P(X > 18.307) = 0.05; with 500:
     // P(X > 553.127) = 0.05 (standard tables).
-    for (x, dof) in [(3.841_458_8, 1.0), (18.307_038, 10.0), (553.126_8, 500.0)] {
-        let p = gamma_q(dof / 2.0, x / 2.0);
+    for (x, dof) in [(3.841_458_8, 1), (18.307_038, 10), (553.126_8, 500)] {
+        let p = chi_square_survival(dof, x);
         assert!((p - 0.05).abs() < 1e-4, "dof {dof}: {p}");
     }
-    assert!((ln_gamma(5.0) - 24f64.ln()).abs() < 1e-12);
 }
 
 // ---------------------------------------------------------------------------------------------------------
