@@ -4,7 +4,8 @@
      delta lights (point, directional), so no light path can pass through glass to a diffuse surface in
      either integrator: shadows of glass are black, and no caustics exist. The point light's intensity is a
      uniform spectrum, which Mitsuba's RGB variants turn into 60 x xyz_to_srgb(1, 1, 1) (a slightly purple
-     grey) for emitters. -->
+     grey) for emitters. The cube floats 0.01 above the floor: a face lying in the floor's plane would make
+     which of two coincident surfaces a ray inside the cube meets up to each renderer's intersector. -->
 <scene version="3.0.0">
     <default name="spp" value="64"/>
     <integrator type="path">
@@ -63,7 +64,7 @@
         <transform name="to_world">
             <scale value="0.55"/>
             <rotate y="1" angle="35"/>
-            <translate x="0.6" y="0.55" z="-0.6"/>
+            <translate x="0.6" y="0.56" z="-0.6"/>
         </transform>
         <bsdf type="dielectric">
             <float name="int_ior" value="1.33"/>
