@@ -135,13 +135,11 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
         }
         settings.max_depth = match integrator.max_depth {
             -1 => UNLIMITED_DEPTH,
-            depth if depth >= 2 => (depth - 1) as u32,
+            depth if depth >= 1 => (depth - 1) as u32,
             depth => {
                 return Err(at_scene(not_supported(
                     integrator.at,
-                    format!(
-                        "max_depth {depth} (prism's ray tree always lights the first hit; use max_depth ≥ 2)"
-                    ),
+                    format!("max_depth {depth} (an image with nothing in it; use max_depth ≥ 1)"),
                 )));
             }
         };

@@ -622,8 +622,8 @@ fn what_the_description_cannot_hold_is_named_with_its_place() {
             "not supported yet: flip_normals on a sphere",
         ),
         (
-            r#"<integrator type="path"><integer name="max_depth" value="1"/></integrator>"#,
-            "not supported yet: max_depth 1",
+            r#"<integrator type="path"><integer name="max_depth" value="0"/></integrator>"#,
+            "not supported yet: max_depth 0",
         ),
     ];
     for (body, expected) in cases {
@@ -1302,4 +1302,19 @@ fn the_direct_integrator_is_the_path_tracer_at_direct_lighting_depth() {
     );
     let (line, _, message) = convert_error(&text);
     assert_eq!(line, 5, "{message}");
+}
+
+#[test]
+fn max_depth_one_sees_only_the_emitters() {
+    let text =
+        scene(r#"<integrator type="path"><integer name="max_depth" value="1"/></integrator>"#);
+    let d = parse(&text, Path::new(PATH)).expect("converts");
+    assert_eq!(d.settings.max_depth, 0);
+    // The path tracer then follows only the camera segment (Mitsuba's depth 1).
+    let built = crate::scene::build::build(&d, crate::accel::Traversal::Bvh).expect("builds");
+    let integrator = crate::integrators::Integrator::for_scene(&built);
+    assert!(
+        matches!(integrator, crate::integrators::Integrator::Path(ref p) if p.max_depth == Some(1)),
+        "{integrator:?}"
+    );
 }
