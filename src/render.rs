@@ -14,7 +14,7 @@ use thiserror::Error;
 use glam::Vec2;
 
 use crate::film::{FilmSample, FrameBuffer, PixelSums};
-use crate::integrators::{Integrator, NoRecord, Recorder, TraceTree};
+use crate::integrators::{CountRays, Integrator, NoRecord, RayCounts, Recorder, TraceTree};
 use crate::math::sampling::{pixel_pattern, sample_rng, stratified_sample};
 use crate::radiance::{Radiance, Rgb};
 use crate::reconstruction_filter::ReconstructionFilter;
@@ -207,12 +207,47 @@ impl Splats {
     }
 }
 
+/// What a render tile's recorder contributes to the render's ray counts: nothing for [`NoRecord`].
+trait TileCounts: Recorder + Default + Send {
+    fn add_to(&self, total: &mut RayCounts);
+}
+
+impl TileCounts for NoRecord {
+    #[inline(always)]
+    fn add_to(&self, _total: &mut RayCounts) {}
+}
+
+impl TileCounts for CountRays {
+    fn add_to(&self, total: &mut RayCounts) {
+        total.add(&self.counts);
+    }
+}
+
 /// Renders the scene with radiance variant `R`.
 pub fn render<R: Radiance>(
     scene: &Scene,
     integrator: &Integrator,
     options: &RenderOptions,
 ) -> Result<RenderResult, RenderError> {
+    render_with::<R, NoRecord>(scene, integrator, options).map(|(result, _)| result)
+}
+
+/// [`render`] that also counts the rays of each kind and the BVH nodes tested (`prism render --stats`): each
+/// tile keeps plain integers, summed when the tiles merge (tiles never share a counter). The image is the
+/// same as [`render`]'s.
+pub fn render_counted<R: Radiance>(
+    scene: &Scene,
+    integrator: &Integrator,
+    options: &RenderOptions,
+) -> Result<(RenderResult, RayCounts), RenderError> {
+    render_with::<R, CountRays>(scene, integrator, options)
+}
+
+fn render_with<R: Radiance, T: TileCounts>(
+    scene: &Scene,
+    integrator: &Integrator,
+    options: &RenderOptions,
+) -> Result<(RenderResult, RayCounts), RenderError> {
     let threads = options
         .threads
         .unwrap_or_else(rayon::current_num_threads)
@@ -252,8 +287,8 @@ pub fn render<R: Radiance>(
     };
     let start = Instant::now();
     let filter = scene.settings.filter;
-    type TileResult = (Vec<PixelSums>, Option<Splats>);
-    let rendered: Vec<Option<TileResult>> = pool.install(|| {
+    type TileResult<T> = (Vec<PixelSums>, Option<Splats>, T);
+    let rendered: Vec<Option<TileResult<T>>> = pool.install(|| {
         tiles
             .par_iter()
             .map(|tile| {
@@ -264,18 +299,19 @@ pub fn render<R: Radiance>(
                     Vec::with_capacity(((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize);
                 let mut splats = (!filter.is_box()).then(|| Splats::new(tile, filter.radius()));
                 let mut tile_non_finite = 0u64;
+                let mut recorder = T::default();
                 for y in tile.y0..tile.y1 {
                     for x in tile.x0..tile.x1 {
                         let mut pixel = PixelSums::default();
                         for index in 0..spp {
-                            let (mut sample, offset) = sample_pixel_at::<R, NoRecord>(
+                            let (mut sample, offset) = sample_pixel_at::<R, T>(
                                 scene,
                                 integrator,
                                 x,
                                 y,
                                 index,
                                 spp,
-                                &mut NoRecord,
+                                &mut recorder,
                             );
                             if !sample.radiance.is_finite() {
                                 tile_non_finite += 1;
@@ -297,7 +333,7 @@ pub fn render<R: Radiance>(
                 }
                 non_finite.fetch_add(tile_non_finite, Ordering::Relaxed);
                 progress.inc(sums.len() as u64);
-                Some((sums, splats))
+                Some((sums, splats, recorder))
             })
             .collect()
     });
@@ -307,12 +343,14 @@ pub fn render<R: Radiance>(
     let mut filtered =
         (!filter.is_box()).then(|| vec![([0.0f64; 3], 0.0f64); (width * height) as usize]);
     let mut tiles_completed = 0;
+    let mut counts = RayCounts::default();
     // Tiles merge in a fixed order, so filtered images are as deterministic as box-filtered ones.
     for (tile, result) in tiles.iter().zip(rendered) {
-        let Some((sums, splats)) = result else {
+        let Some((sums, splats, recorder)) = result else {
             continue;
         };
         tiles_completed += 1;
+        recorder.add_to(&mut counts);
         let mut k = 0;
         for y in tile.y0..tile.y1 {
             for x in tile.x0..tile.x1 {
@@ -341,16 +379,19 @@ pub fn render<R: Radiance>(
     if let Some(filtered) = filtered {
         framebuffer.replace_radiance(&filtered);
     }
-    Ok(RenderResult {
-        framebuffer,
-        stats: RenderStats {
-            non_finite_samples: non_finite.into_inner(),
-            elapsed,
-            tiles_completed,
-            tiles_total: tiles.len(),
-            threads,
+    Ok((
+        RenderResult {
+            framebuffer,
+            stats: RenderStats {
+                non_finite_samples: non_finite.into_inner(),
+                elapsed,
+                tiles_completed,
+                tiles_total: tiles.len(),
+                threads,
+            },
         },
-    })
+        counts,
+    ))
 }
 
 /// The recorded ray tree of one camera sample of one pixel (for `prism trace`).

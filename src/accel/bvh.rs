@@ -3,6 +3,7 @@
 
 use glam::Vec3;
 
+use super::{NoNodeCount, NodeCounter};
 use crate::math::{Bounds3, Ray};
 
 /// Number of SAH bins per split.
@@ -126,11 +127,19 @@ impl Bvh {
 
     /// Visits leaves front to back along the ray; `visit(primitive, t_max)` returns the new `t_max`.
     #[inline]
-    pub fn traverse_closest(
+    pub fn traverse_closest(&self, ray: &Ray, t_max: f32, visit: impl FnMut(u32, f32) -> f32) {
+        self.traverse_closest_counted(ray, t_max, visit, &mut NoNodeCount);
+    }
+
+    /// [`Bvh::traverse_closest`] telling `counter` of every node it tests (`--stats`; [`NoNodeCount`]
+    /// compiles the counting away).
+    #[inline]
+    pub fn traverse_closest_counted(
         &self,
         ray: &Ray,
         mut t_max: f32,
         mut visit: impl FnMut(u32, f32) -> f32,
+        counter: &mut impl NodeCounter,
     ) {
         if self.nodes.is_empty() {
             return;
@@ -146,6 +155,7 @@ impl Bvh {
         let mut current = 0u32;
         loop {
             let node = &self.nodes[current as usize];
+            counter.visit_node();
             if node.bounds.hit_by(ray.origin, inverse_direction, t_max) {
                 if node.primitive_count > 0 {
                     let first = node.offset as usize;
@@ -176,16 +186,33 @@ impl Bvh {
 
     /// Whether `test(primitive)` holds for some primitive whose bounds the ray meets before `t_max`.
     #[inline]
-    pub fn traverse_any(&self, ray: &Ray, t_max: f32, mut test: impl FnMut(u32) -> bool) -> bool {
+    pub fn traverse_any(&self, ray: &Ray, t_max: f32, test: impl FnMut(u32) -> bool) -> bool {
+        self.traverse_any_counted(ray, t_max, test, &mut NoNodeCount)
+    }
+
+    /// [`Bvh::traverse_any`] telling `counter` of every node it tests.
+    #[inline]
+    pub fn traverse_any_counted(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        mut test: impl FnMut(u32) -> bool,
+        counter: &mut impl NodeCounter,
+    ) -> bool {
         let mut found = false;
-        self.traverse_closest(ray, t_max, |primitive, limit| {
-            if !found && test(primitive) {
-                found = true;
-                // A negative limit prunes every remaining node.
-                return -1.0;
-            }
-            limit
-        });
+        self.traverse_closest_counted(
+            ray,
+            t_max,
+            |primitive, limit| {
+                if !found && test(primitive) {
+                    found = true;
+                    // A negative limit prunes every remaining node.
+                    return -1.0;
+                }
+                limit
+            },
+            counter,
+        );
         found
     }
 }

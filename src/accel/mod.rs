@@ -8,6 +8,22 @@ use crate::shapes::{Candidate, Shape};
 
 pub use bvh::Bvh;
 
+/// Told of every BVH node a traversal tests, for `prism render --stats`. Traversal is generic over it, so
+/// [`NoNodeCount`] costs nothing: plain renders run the same code as before counters existed.
+pub trait NodeCounter {
+    /// One more node tested against the ray.
+    fn visit_node(&mut self);
+}
+
+/// Counts nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoNodeCount;
+
+impl NodeCounter for NoNodeCount {
+    #[inline(always)]
+    fn visit_node(&mut self) {}
+}
+
 /// How [`Aggregate`] searches its primitives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Traversal {
@@ -75,6 +91,18 @@ impl Aggregate {
         t_max: f32,
         accept: impl Fn(u32) -> bool,
     ) -> Option<(u32, Candidate)> {
+        self.closest_hit_counted(ray, t_max, accept, &mut NoNodeCount)
+    }
+
+    /// [`Aggregate::closest_hit`] telling `counter` of every BVH node it tests.
+    #[inline]
+    pub fn closest_hit_counted(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        accept: impl Fn(u32) -> bool,
+        counter: &mut impl NodeCounter,
+    ) -> Option<(u32, Candidate)> {
         let mut best: Option<(u32, Candidate)> = None;
         let mut test = |index: u32, t_limit: f32| -> f32 {
             if accept(index)
@@ -92,7 +120,8 @@ impl Aggregate {
         }
         match self.traversal {
             Traversal::Bvh => {
-                self.bvh.traverse_closest(ray, t_limit, &mut test);
+                self.bvh
+                    .traverse_closest_counted(ray, t_limit, &mut test, counter);
             }
             Traversal::BruteForce => {
                 for &index in &self.bounded {
@@ -106,6 +135,18 @@ impl Aggregate {
     /// Whether any primitive that `accept` admits is hit with `0 < t < t_max` (shadow rays).
     #[inline]
     pub fn any_hit(&self, ray: &Ray, t_max: f32, accept: impl Fn(u32) -> bool) -> bool {
+        self.any_hit_counted(ray, t_max, accept, &mut NoNodeCount)
+    }
+
+    /// [`Aggregate::any_hit`] telling `counter` of every BVH node it tests.
+    #[inline]
+    pub fn any_hit_counted(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        accept: impl Fn(u32) -> bool,
+        counter: &mut impl NodeCounter,
+    ) -> bool {
         let test = |index: u32| {
             accept(index) && self.shapes[index as usize].intersect(ray, t_max).is_some()
         };
@@ -113,7 +154,7 @@ impl Aggregate {
             return true;
         }
         match self.traversal {
-            Traversal::Bvh => self.bvh.traverse_any(ray, t_max, test),
+            Traversal::Bvh => self.bvh.traverse_any_counted(ray, t_max, test, counter),
             Traversal::BruteForce => self.bounded.iter().any(|&index| test(index)),
         }
     }

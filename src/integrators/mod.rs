@@ -2,6 +2,7 @@
 //! and monomorphized per variant: the recursive ray tree and the path tracer. No I/O here.
 
 pub mod path;
+pub mod ray_counts;
 pub mod ray_tree;
 pub mod trace_record;
 
@@ -13,6 +14,7 @@ use crate::scene::Scene;
 use crate::scene::description::IntegratorKind;
 
 pub use path::PathTracer;
+pub use ray_counts::{CountRays, RayCounts, RayKind};
 pub use ray_tree::RayTree;
 pub use trace_record::{NoRecord, Recorder, TraceNode, TraceTree};
 
@@ -64,6 +66,7 @@ impl Integrator {
         rng: &mut Pcg32,
         recorder: &mut T,
     ) -> (R, FilmSample) {
+        recorder.count_ray(RayKind::Primary);
         match self {
             Self::RayTree(tree) => tree.sample::<R, T>(scene, ray, wavelengths, recorder),
             Self::Path(path) => path.sample::<R, T>(scene, ray, wavelengths, rng, recorder),

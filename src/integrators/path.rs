@@ -11,6 +11,7 @@ use std::borrow::Cow;
 
 use glam::Vec3;
 
+use super::ray_counts::RayKind;
 use super::trace_record::Recorder;
 use crate::bsdf::{
     Bsdf, BsdfContext, Conductor, ConductorParameters, Dielectric, DielectricParameters, Diffuse,
@@ -100,7 +101,7 @@ impl PathTracer {
         camera_ray: &Ray,
         wavelengths: &R::Wavelengths,
         rng: &mut Pcg32,
-        _recorder: &mut T,
+        recorder: &mut T,
     ) -> (R, FilmSample) {
         let ctx = BsdfContext::new(TransportMode::Radiance);
         let mut result = R::default();
@@ -116,7 +117,7 @@ impl PathTracer {
         loop {
             let hit = scene
                 .aggregate
-                .closest_hit(&ray, f32::INFINITY, |_| true)
+                .closest_hit_counted(&ray, f32::INFINITY, |_| true, &mut *recorder)
                 .map(|(primitive, candidate)| {
                     (
                         primitive,
@@ -202,7 +203,7 @@ impl PathTracer {
                     let wi_local = frame.to_local(sample.wi);
                     let (f, bsdf_pdf) =
                         bsdf.eval_pdf::<R>(&ctx, wo, wi_local, surface.uv, wavelengths);
-                    if !f.is_black() && self.unoccluded(scene, &here, &sample) {
+                    if !f.is_black() && self.unoccluded(scene, &here, &sample, recorder) {
                         let light_pdf = sample.pdf * pick_probability;
                         let weight = if sample.delta {
                             1.0
@@ -224,6 +225,13 @@ impl PathTracer {
                 break;
             };
             let wi = frame.to_world(sample.wi);
+            recorder.count_ray(RayKind::PathBounce);
+            // A bounce to the other side of the surface is a transmission (refraction).
+            recorder.count_ray(if sample.wi.z * wo.z < 0.0 {
+                RayKind::Refracted
+            } else {
+                RayKind::Reflected
+            });
             throughput *= sample.weight;
             eta *= sample.eta;
             previous_point = surface.point;
@@ -259,24 +267,30 @@ impl PathTracer {
     }
 
     /// Whether nothing blocks the way from `here` to the light sample.
-    fn unoccluded(
+    fn unoccluded<T: Recorder>(
         &self,
         scene: &Scene,
         here: &SurfacePoint,
         sample: &crate::lights::LightSampleLi,
+        recorder: &mut T,
     ) -> bool {
         if !sample.casts_shadows {
             return true;
         }
+        recorder.count_ray(RayKind::Shadow);
         let casts = |p: u32| scene.primitive_casts_shadows[p as usize];
         match sample.target {
             Some(target) => match Ray::spawn_to(*here, target) {
-                Some((ray, t_max)) => !scene.aggregate.any_hit(&ray, t_max, casts),
+                Some((ray, t_max)) => !scene
+                    .aggregate
+                    .any_hit_counted(&ray, t_max, casts, recorder),
                 None => false,
             },
             None => {
                 let ray = Ray::spawn(here.point, here.error, here.normal, sample.wi);
-                !scene.aggregate.any_hit(&ray, sample.distance, casts)
+                !scene
+                    .aggregate
+                    .any_hit_counted(&ray, sample.distance, casts, recorder)
             }
         }
     }

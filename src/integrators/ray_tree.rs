@@ -26,7 +26,9 @@
 
 use glam::Vec3;
 
+use super::ray_counts::RayKind;
 use super::trace_record::{NodeKind, Recorder, TraceNode};
+use crate::accel::NodeCounter;
 use crate::film::{FilmSample, FirstHit};
 use crate::lights::Light;
 use crate::materials::classic::{ShadingFrame, povray_greyscale};
@@ -285,6 +287,7 @@ impl RayTree {
             }
             return R::default();
         }
+        recorder.count_ray(kind.into());
         self.trace::<R, T>(scene, &ray, branch, wavelengths, recorder, &mut None)
     }
 
@@ -303,7 +306,9 @@ impl RayTree {
             0
         };
         let Some((primitive, candidate)) =
-            scene.aggregate.closest_hit(ray, f32::INFINITY, |_| true)
+            scene
+                .aggregate
+                .closest_hit_counted(ray, f32::INFINITY, |_| true, recorder)
         else {
             let background = R::from_rgb(scene.escaped_radiance(ray.direction), wavelengths);
             recorder.finish(node, background.to_rgb(wavelengths));
@@ -339,7 +344,7 @@ impl RayTree {
             if scene.transmitting_objects > 1
                 && material.spawns_transmission()
                 && let Some((partner, partner_exiting, error)) =
-                    coincident_surface(scene, ray, &candidate, &surface, object_index)
+                    coincident_surface(scene, ray, &candidate, &surface, object_index, recorder)
             {
                 crossings[1] = (partner, partner_exiting);
                 crossing_count = 2;
@@ -572,6 +577,7 @@ impl RayTree {
                 Some(position) => Ray::spawn_to_point(point, error, normal, position),
                 None => (Ray::spawn(point, error, normal, sample.wi), sample.distance),
             };
+            recorder.count_ray(RayKind::Shadow);
             transmittance = self.shadow_transmittance::<R>(
                 scene,
                 shadow,
@@ -579,6 +585,7 @@ impl RayTree {
                 wavelengths,
                 &mut blocker,
                 T::ENABLED,
+                recorder,
             );
             arriving *= transmittance;
         }
@@ -616,6 +623,10 @@ impl RayTree {
     /// Fraction of light passing from the shadow ray's origin to `distance` along it: 0 behind an opaque
     /// shadow caster; through transparent classic surfaces, filtered by `P·f + t` at every crossing and
     /// faded inside them (POV-Ray's filtered shadows; shadow rays are not refracted).
+    // Kept out of line, as before shadow rays were counted (inlining it into `light_arriving` costs ~1 %
+    // more instructions on scenes/whitted.toml).
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
     fn shadow_transmittance<R: Radiance>(
         &self,
         scene: &Scene,
@@ -624,10 +635,14 @@ impl RayTree {
         wavelengths: &R::Wavelengths,
         blocker: &mut String,
         describe: bool,
+        counter: &mut impl NodeCounter,
     ) -> R {
         let casts = |primitive: u32| scene.primitive_casts_shadows[primitive as usize];
         if !scene.has_transmitting_shadow_casters {
-            return if scene.aggregate.any_hit(&ray, distance, casts) {
+            return if scene
+                .aggregate
+                .any_hit_counted(&ray, distance, casts, counter)
+            {
                 if describe {
                     *blocker = "blocked".to_owned();
                 }
@@ -642,7 +657,11 @@ impl RayTree {
             scene.primitive_casts_shadows[primitive as usize]
                 && !scene.primitive_transmits_shadows[primitive as usize]
         };
-        if !describe && scene.aggregate.any_hit(&ray, distance, opaque) {
+        if !describe
+            && scene
+                .aggregate
+                .any_hit_counted(&ray, distance, opaque, counter)
+        {
             return R::default();
         }
         let casts = |primitive: u32| {
@@ -660,7 +679,9 @@ impl RayTree {
         let mut inside_count = 0usize;
         let mut travelled = 0.0f32;
         for _ in 0..1024 {
-            let Some((primitive, candidate)) = scene.aggregate.closest_hit(&ray, remaining, casts)
+            let Some((primitive, candidate)) = scene
+                .aggregate
+                .closest_hit_counted(&ray, remaining, casts, counter)
             else {
                 return transmittance;
             };
@@ -887,6 +908,7 @@ fn coincident_surface(
     candidate: &crate::shapes::Candidate,
     surface: &SurfaceHit,
     object: u32,
+    counter: &mut impl NodeCounter,
 ) -> Option<(u32, bool, Vec3)> {
     let cos = ray.direction.dot(surface.geometric_normal).abs();
     if !(cos > 0.0) {
@@ -901,7 +923,9 @@ fn coincident_surface(
             && scene.materials[scene.objects[other as usize].material as usize]
                 .spawns_transmission()
     };
-    let (primitive, other) = scene.aggregate.closest_hit(ray, reach, accept)?;
+    let (primitive, other) = scene
+        .aggregate
+        .closest_hit_counted(ray, reach, accept, counter)?;
     let other_surface = scene.aggregate.shapes[primitive as usize].surface_geometry(ray, &other);
     let gap = (other_surface.point - surface.point).abs();
     if gap

@@ -5,6 +5,8 @@ use std::fmt::Write as _;
 
 use glam::Vec3;
 
+use super::ray_counts::RayKind;
+use crate::accel::NodeCounter;
 use crate::radiance::Rgb;
 
 /// Kind of a ray-tree node.
@@ -65,8 +67,9 @@ pub struct TraceNode {
     pub contribution: Rgb,
 }
 
-/// Receives ray-tree nodes as the integrator creates them.
-pub trait Recorder {
+/// Receives ray-tree nodes as the integrator creates them, and (as a [`NodeCounter`], and through
+/// [`Recorder::count_ray`]) the rays and BVH nodes it spends; both are no-ops unless a recorder counts.
+pub trait Recorder: NodeCounter {
     /// Whether nodes are recorded at all (lets the compiler drop the bookkeeping).
     const ENABLED: bool;
     /// Adds a node; returns its index.
@@ -75,11 +78,20 @@ pub trait Recorder {
     fn finish(&mut self, index: usize, radiance: Rgb);
     /// Edits a node already pushed (to fill in what is known only after shading).
     fn annotate(&mut self, index: usize, edit: impl FnOnce(&mut TraceNode));
+    /// Counts one ray the integrator spawns (a no-op unless the recorder counts, see
+    /// [`super::CountRays`]).
+    #[inline(always)]
+    fn count_ray(&mut self, _kind: RayKind) {}
 }
 
 /// Records nothing.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct NoRecord;
+
+impl NodeCounter for NoRecord {
+    #[inline(always)]
+    fn visit_node(&mut self) {}
+}
 
 impl Recorder for NoRecord {
     const ENABLED: bool = false;
@@ -98,6 +110,11 @@ impl Recorder for NoRecord {
 pub struct TraceTree {
     /// Nodes in creation order (parents before children).
     pub nodes: Vec<TraceNode>,
+}
+
+impl NodeCounter for TraceTree {
+    #[inline(always)]
+    fn visit_node(&mut self) {}
 }
 
 impl Recorder for TraceTree {
