@@ -1,9 +1,10 @@
-//! The `prism` command line: `render`, `tonemap`, `trace` and `compare`.
+//! The `prism` command line: `render`, `info`, `tonemap`, `trace` and `compare`.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -11,13 +12,15 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use prism::accel::Traversal;
 use prism::compare::report::significant;
 use prism::compare::{CompareOptions, compare, heatmap, json_report, text_report};
-use prism::integrators::Integrator;
+use prism::integrators::{Integrator, RayCounts};
 use prism::output::exr_read::read_rgba;
 use prism::output::exr_write::{ExrMetadata, Precision, write_exr};
+use prism::plan::{Plan, integrator_name, plan_json, plan_summary_json};
 use prism::radiance::Rgb;
 use prism::reconstruction_filter::ReconstructionFilter;
-use prism::render::{RenderOptions, render, trace_pixel};
+use prism::render::{RenderOptions, render, render_counted, trace_pixel};
 use prism::scene::{SceneDescription, build::build, load_description};
+use prism::stats::{PhaseTimes, RenderReport, stats_json, stats_text};
 use prism::tonemap::png_write::write_png;
 use prism::tonemap::{BitDepth, LdrImage, Operator, TonemapOptions, tonemap};
 
@@ -42,6 +45,19 @@ enum Command {
     Compare(CompareArgs),
     /// Write a scene in another scene format (POV-Ray SDL).
     Export(ExportArgs),
+    /// Print the effects a scene calls for and the render plan chosen for it, with reasons.
+    Info(InfoArgs),
+}
+
+#[derive(Args)]
+struct InfoArgs {
+    /// Scene file (.toml, .pov or .xml).
+    scene: PathBuf,
+    /// Print the plan as JSON.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    overrides: Overrides,
 }
 
 /// Reconstruction filters selectable on the command line.
@@ -160,6 +176,12 @@ struct RenderArgs {
     /// Test every primitive instead of traversing the BVH (for checking the BVH; slow).
     #[arg(long, hide = true)]
     brute_force: bool,
+    /// Print rays per kind, BVH nodes visited and seconds per phase.
+    #[arg(long)]
+    stats: bool,
+    /// Write the --stats counters and times as JSON to FILE (atomically).
+    #[arg(long, value_name = "FILE")]
+    stats_json: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -269,6 +291,7 @@ fn main() -> ExitCode {
         Command::Trace(args) => run_trace(&args).map(|()| ExitCode::SUCCESS),
         Command::Compare(args) => run_compare(&args),
         Command::Export(args) => run_export(&args).map(|()| ExitCode::SUCCESS),
+        Command::Info(args) => run_info(&args).map(|()| ExitCode::SUCCESS),
     };
     match result {
         Ok(code) => code,
@@ -328,6 +351,7 @@ fn load_scene(path: &Path, overrides: &Overrides) -> Result<SceneDescription> {
             IntegratorName::Whitted => prism::scene::description::IntegratorKind::RayTree,
             IntegratorName::Path => prism::scene::description::IntegratorKind::Path,
         };
+        settings.integrator_choice = prism::scene::description::IntegratorChoice::CommandLine;
     }
     if settings.integrator == prism::scene::description::IntegratorKind::Path
         && description
@@ -348,14 +372,22 @@ fn load_scene(path: &Path, overrides: &Overrides) -> Result<SceneDescription> {
 }
 
 fn run_render(args: RenderArgs) -> Result<ExitCode> {
+    let started = Instant::now();
     let description = load_scene(&args.scene, &args.overrides)?;
+    let load_time = started.elapsed();
+    let started = Instant::now();
     let traversal = if args.brute_force {
         Traversal::BruteForce
     } else {
         Traversal::Bvh
     };
-    let scene = build(&description, traversal)?;
+    let mut scene = build(&description, traversal)?;
+    let plan = prism::plan::apply(&mut scene);
+    for warning in plan.warnings() {
+        eprintln!("warning: {warning}");
+    }
     let integrator = Integrator::for_scene(&scene);
+    let build_time = started.elapsed();
     let output = args.output.clone().unwrap_or_else(|| {
         PathBuf::from(
             args.scene
@@ -402,7 +434,15 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         progress: !args.quiet,
         cancel: Some(Arc::clone(&cancel)),
     };
-    let result = render::<Rgb>(&scene, &integrator, &options)?;
+    let counting = args.stats || args.stats_json.is_some();
+    let (result, counts) = if counting {
+        render_counted::<Rgb>(&scene, &integrator, &options)?
+    } else {
+        (
+            render::<Rgb>(&scene, &integrator, &options)?,
+            RayCounts::default(),
+        )
+    };
     let stats = &result.stats;
     let camera = &scene.camera;
     let metadata = ExrMetadata {
@@ -421,13 +461,42 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         world_to_ndc: camera.world_to_ndc(),
         vertical_fov_degrees: 2.0 * camera.tan_half_height.atan().to_degrees(),
         horizontal_fov_degrees: 2.0 * camera.tan_half_width.atan().to_degrees(),
+        text_attributes: vec![
+            ("prismPlan".to_owned(), plan_summary_json(&plan)),
+            ("prismEffects".to_owned(), plan.effect_names().join(",")),
+        ],
     };
     let precision = if args.half {
         Precision::Half
     } else {
         Precision::Float
     };
+    let started = Instant::now();
     let report = write_exr(&output, &result.framebuffer, &metadata, precision)?;
+    let write_time = started.elapsed();
+    if counting {
+        let run = RenderReport {
+            counts,
+            times: PhaseTimes {
+                load: load_time,
+                build: build_time,
+                render: stats.elapsed,
+                write: write_time,
+            },
+            integrator: integrator_name(scene.settings.integrator).to_owned(),
+            plan_json: plan_summary_json(&plan),
+        };
+        if args.stats {
+            eprint!("{}", stats_text(&run));
+        }
+        if let Some(path) = &args.stats_json {
+            let text = stats_json(&run);
+            prism::output::atomic_file::write_atomically::<std::io::Error>(path, |w| {
+                std::io::Write::write_all(w, text.as_bytes())
+            })
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        }
+    }
     if !args.quiet {
         eprintln!(
             "wrote {} in {:.3} s ({} threads){}",
@@ -542,6 +611,41 @@ fn run_trace(args: &TraceArgs) -> Result<()> {
     print!("{}", tree.render_text());
     let r = sample.radiance;
     println!("sample radiance ({:.6}, {:.6}, {:.6})", r.r, r.g, r.b);
+    Ok(())
+}
+
+fn run_info(args: &InfoArgs) -> Result<()> {
+    let description = load_scene(&args.scene, &args.overrides)?;
+    let scene = build(&description, Traversal::Bvh)?;
+    let plan = Plan::for_scene(&scene);
+    if args.json {
+        print!("{}", plan_json(&plan));
+        return Ok(());
+    }
+    println!("{}", args.scene.display());
+    println!("effects:");
+    if plan.effects.is_empty() {
+        println!("  (none)");
+    }
+    for effect in &plan.effects {
+        println!("  {}: {}", effect.effect.name(), effect.sources.join("; "));
+    }
+    println!("plan:");
+    println!(
+        "  integrator: {} (chosen by the {})",
+        integrator_name(plan.integrator),
+        prism::plan::choose::choice_name(plan.chosen_by)
+    );
+    println!("  radiance: {}", plan.radiance.name());
+    let rays: Vec<&str> = plan.rays.iter().map(|k| k.name()).collect();
+    println!("  rays: {}", rays.join(", "));
+    println!("reasons:");
+    for reason in &plan.reasons {
+        println!("  - {reason}");
+    }
+    for warning in plan.warnings() {
+        println!("warning: {warning}");
+    }
     Ok(())
 }
 

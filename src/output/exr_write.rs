@@ -59,6 +59,8 @@ pub struct ExrMetadata {
     pub vertical_fov_degrees: f32,
     /// Horizontal field of view in degrees.
     pub horizontal_fov_degrees: f32,
+    /// Further text attributes, written as they are (the render plan: `prismPlan`, `prismEffects`).
+    pub text_attributes: Vec<(String, String)>,
 }
 
 /// Errors writing an EXR.
@@ -164,6 +166,12 @@ pub fn write_exr(
     ]
     .into_iter()
     .map(|(name, value)| (Text::from(name), value))
+    .chain(
+        metadata
+            .text_attributes
+            .iter()
+            .map(|(name, value)| (Text::from(name.as_str()), text(value))),
+    )
     .collect();
     let layer_attributes = LayerAttributes {
         software_name: Some(Text::from(concat!("prism ", env!("CARGO_PKG_VERSION")))),

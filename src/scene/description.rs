@@ -33,6 +33,9 @@ pub struct RenderSettings {
     pub filter: ReconstructionFilter,
     /// Which integrator renders the scene.
     pub integrator: IntegratorKind,
+    /// Who chose `integrator`: a front-end's default the render plan may replace
+    /// ([`crate::plan`]), or the scene file or the command line, whose choice stands.
+    pub integrator_choice: IntegratorChoice,
     /// Path depth from which the path tracer applies Russian roulette (Mitsuba's `rr_depth`, default 5).
     pub rr_depth: u32,
     /// Whether the path tracer hides emitters the camera sees directly (Mitsuba's `hide_emitters`).
@@ -47,6 +50,19 @@ pub enum IntegratorKind {
     RayTree,
     /// Path tracing (Mitsuba's `path`).
     Path,
+}
+
+/// Who chose [`RenderSettings::integrator`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum IntegratorChoice {
+    /// The front-end's default (TOML and POV-Ray: the ray tree; Mitsuba: the path tracer, Mitsuba's
+    /// `<integrator>` naming the image to compute rather than prism's algorithm): the render plan chooses.
+    #[default]
+    FrontEndDefault,
+    /// The scene file named prism's integrator (TOML `integrator = "whitted" | "path"`).
+    Scene,
+    /// `--integrator` on the command line.
+    CommandLine,
 }
 
 impl RenderSettings {
@@ -90,6 +106,7 @@ impl Default for RenderSettings {
             seed: 0,
             filter: ReconstructionFilter::Box,
             integrator: IntegratorKind::RayTree,
+            integrator_choice: IntegratorChoice::FrontEndDefault,
             rr_depth: 5,
             hide_emitters: false,
         }

@@ -779,6 +779,7 @@ impl SceneFile {
                 IntegratorEntry::Whitted => crate::scene::description::IntegratorKind::RayTree,
                 IntegratorEntry::Path => crate::scene::description::IntegratorKind::Path,
             };
+            settings.integrator_choice = crate::scene::description::IntegratorChoice::Scene;
         }
         let camera_description = CameraDescription {
             position: camera.position.vec3(),

@@ -110,6 +110,9 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
         cutoff: 0.0,
         max_depth: UNLIMITED_DEPTH,
         integrator: crate::scene::description::IntegratorKind::Path,
+        // Mitsuba's `<integrator>` states the image (light transport to `max_depth`), not prism's algorithm:
+        // the render plan may take the ray tree where it computes the same image.
+        integrator_choice: crate::scene::description::IntegratorChoice::FrontEndDefault,
         rr_depth: 5,
         hide_emitters: false,
         // Mitsuba's filters, Gaussian by default (prism's definitions follow Mitsuba's).
