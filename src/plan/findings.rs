@@ -519,3 +519,36 @@ pub fn dispersion_sources(_scene: &Scene) -> Vec<Finding> {
 pub fn spectral_sources(_scene: &Scene) -> Vec<Finding> {
     Vec::new()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes::Triangle;
+    use glam::Vec3;
+
+    fn triangle(a: Vec3, b: Vec3, c: Vec3) -> Shape {
+        Shape::Triangle(Triangle {
+            vertices: [a, b, c],
+            normals: None,
+            uvs: None,
+        })
+    }
+
+    #[test]
+    fn coplanar_triangles_are_flat_and_a_fold_is_not() {
+        let square = [
+            triangle(Vec3::ZERO, Vec3::X, Vec3::new(1.0, 0.0, 1.0)),
+            triangle(Vec3::ZERO, Vec3::new(1.0, 0.0, 1.0), Vec3::Z),
+        ];
+        assert!(flat(&square.iter().collect::<Vec<_>>()));
+        let folded = [
+            triangle(Vec3::ZERO, Vec3::X, Vec3::new(1.0, 0.0, 1.0)),
+            triangle(
+                Vec3::ZERO,
+                Vec3::new(1.0, 0.0, 1.0),
+                Vec3::new(0.0, 1.0, 1.0),
+            ),
+        ];
+        assert!(!flat(&folded.iter().collect::<Vec<_>>()));
+    }
+}
