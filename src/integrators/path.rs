@@ -141,7 +141,7 @@ impl PathTracer {
                             );
                         power_heuristic(previous_bsdf_pdf, light_pdf)
                     };
-                    result += throughput * R::from_rgb(radiance, wavelengths) * weight;
+                    result += throughput * R::from_rgb_illuminant(radiance, wavelengths) * weight;
                 }
                 break;
             };
@@ -167,7 +167,7 @@ impl PathTracer {
                         );
                     power_heuristic(previous_bsdf_pdf, light_pdf)
                 };
-                result += throughput * R::from_rgb(radiance, wavelengths) * weight;
+                result += throughput * R::from_rgb_illuminant(radiance, wavelengths) * weight;
             }
             let bsdf = bsdf_at(scene, primitive, surface.point);
             if depth == 0 {
@@ -211,7 +211,7 @@ impl PathTracer {
                         };
                         result += throughput
                             * f
-                            * R::from_rgb(sample.radiance, wavelengths)
+                            * R::from_rgb_illuminant(sample.radiance, wavelengths)
                             * (weight / light_pdf);
                     }
                 }

@@ -305,7 +305,8 @@ impl RayTree {
         let Some((primitive, candidate)) =
             scene.aggregate.closest_hit(ray, f32::INFINITY, |_| true)
         else {
-            let background = R::from_rgb(scene.escaped_radiance(ray.direction), wavelengths);
+            let background =
+                R::from_rgb_illuminant(scene.escaped_radiance(ray.direction), wavelengths);
             recorder.finish(node, background.to_rgb(wavelengths));
             return background;
         };
@@ -512,7 +513,7 @@ impl RayTree {
                 if T::ENABLED {
                     recorder.annotate(node, |n| n.local += emitted);
                 }
-                radiance + R::from_rgb(emitted, wavelengths)
+                radiance + R::from_rgb_illuminant(emitted, wavelengths)
             }
             _ => radiance,
         };
@@ -557,7 +558,7 @@ impl RayTree {
         {
             return None;
         }
-        let mut arriving = R::from_rgb(sample.arriving(), wavelengths);
+        let mut arriving = R::from_rgb_illuminant(sample.arriving(), wavelengths);
         let mut transmittance = R::splat(1.0);
         let mut blocker = String::new();
         if sample.casts_shadows {
@@ -752,7 +753,7 @@ impl RayTree {
             normal: frame.shading_normal,
         };
         let mut local = material.ambient_and_emission(color, scene.ambient_light);
-        let mut radiance = R::default();
+        let mut radiance = R::from_rgb_illuminant(local, wavelengths);
         for (light_index, light) in scene.lights.iter().enumerate() {
             if let Some((wi, arriving)) = self.light_arriving::<R, T>(
                 scene,
@@ -763,21 +764,18 @@ impl RayTree {
                 wavelengths,
                 recorder,
             ) {
-                // Highlights need the light's colour; in the RGB variant this is exact, spectral variants
-                // evaluate the same expression per wavelength through `from_rgb`.
+                // `direct` is linear in the light's colour, channel by channel: its factor for white
+                // light times the arriving light is exact in RGB and evaluates per wavelength in spectral
+                // variants (the arriving light stays an illuminant spectrum).
                 let highlights = light.casts_shadows();
-                if let Some(c) = material.direct(
-                    color,
-                    &shading,
-                    wi,
-                    arriving.to_rgb(wavelengths),
-                    highlights,
-                ) {
-                    local += c;
+                if let Some(factor) = material.direct(color, &shading, wi, Rgb::WHITE, highlights) {
+                    radiance += R::from_rgb(factor, wavelengths) * arriving;
+                    if T::ENABLED {
+                        local += factor * arriving.to_rgb(wavelengths);
+                    }
                 }
             }
         }
-        radiance += R::from_rgb(local, wavelengths);
         if T::ENABLED {
             recorder.annotate(node, |n| n.local = local);
         }

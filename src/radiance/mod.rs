@@ -1,12 +1,15 @@
-//! Radiance types. The integrators are generic over [`Radiance`] and monomorphized once per variant: [`Rgb`]
-//! now; the sampled-spectrum type joins with spectral transport and reuses every integrator unchanged.
+//! Radiance types. The integrators are generic over [`Radiance`] and monomorphized once per variant:
+//! [`Rgb`], and [`SampledSpectrum`] (spectral transport at four hero wavelengths, [`spectral`]), which
+//! reuses every integrator unchanged.
 
 pub mod rgb;
+pub mod spectral;
 
 use std::fmt::Debug;
 use std::ops::{Add, AddAssign, Mul, MulAssign};
 
 pub use rgb::Rgb;
+pub use spectral::{SampledSpectrum, SampledWavelengths};
 
 /// A quantity carried along rays: radiance, throughput or reflectance, in one colour representation.
 pub trait Radiance:
@@ -32,8 +35,13 @@ pub trait Radiance:
     /// Wavelengths for one camera sample, from a uniform number.
     fn sample_wavelengths(u: f32) -> Self::Wavelengths;
 
-    /// The value of scene colour `rgb` (linear Rec.709) at the sample's wavelengths.
+    /// The value of scene colour `rgb` (linear Rec.709) at the sample's wavelengths, as a reflectance,
+    /// transmittance or other factor: white (1, 1, 1) is 1 at every wavelength.
     fn from_rgb(rgb: Rgb, wavelengths: &Self::Wavelengths) -> Self;
+
+    /// The value of emitted colour `rgb` (radiance, light intensity, background) at the sample's
+    /// wavelengths: white (1, 1, 1) is D65 light that the film records as (1, 1, 1).
+    fn from_rgb_illuminant(rgb: Rgb, wavelengths: &Self::Wavelengths) -> Self;
 
     /// The sample's contribution to the film, in linear Rec.709.
     fn to_rgb(self, wavelengths: &Self::Wavelengths) -> Rgb;

@@ -137,6 +137,11 @@ impl Radiance for Rgb {
     }
 
     #[inline]
+    fn from_rgb_illuminant(rgb: Rgb, _wavelengths: &()) -> Self {
+        rgb
+    }
+
+    #[inline]
     fn to_rgb(self, _wavelengths: &()) -> Rgb {
         self
     }

@@ -1,0 +1,20 @@
+//! Spectral transport: the [`SampledSpectrum`] radiance variant, which carries values at four hero
+//! wavelengths per camera sample, and the spectral data it needs.
+//!
+//! - [`wavelengths`]: the hero wavelengths and their importance sampling over the visible range.
+//! - [`sampled_spectrum`]: the variant itself ([`crate::radiance::Radiance`]), its film conversion through CIE XYZ.
+//! - [`rgb_upsampling`]: scene colours as smooth spectra (Jakob & Hanika 2019); illuminants are that
+//!   spectrum times D65.
+//! - [`blackbody`]: Planck's law as Mitsuba 3 evaluates it.
+//! - [`cie`]: colour-matching functions, standard illuminants D65 and A, XYZ → Rec.709; their data in
+//!   the generated `cie_tables` (tools/make-spectral-tables).
+
+pub mod blackbody;
+pub mod cie;
+mod cie_tables;
+pub mod rgb_upsampling;
+pub mod sampled_spectrum;
+pub mod wavelengths;
+
+pub use sampled_spectrum::SampledSpectrum;
+pub use wavelengths::{SampledWavelengths, WAVELENGTH_SAMPLES};

@@ -1,0 +1,216 @@
+//! Linear Rec.709 colours as smooth spectra, after Jakob & Hanika 2019, "A Low-Dimensional Function Space
+//! for Efficient Spectral Upsampling": a reflectance is `S(c₀t² + c₁t + c₂)`, a sigmoid of a quadratic in
+//! the normalised wavelength `t = (λ − 360 nm)/(470 nm)`, with coefficients interpolated from a table fitted
+//! offline so that the spectrum under D65 has the colour asked for. The table,
+//! `rec709_to_spectrum.bin`, is written by tools/make-rgb-to-spectrum (which documents the fit and the file
+//! layout) and embedded in the binary.
+//!
+//! Colours with a component above 1 (bright emitters, highlight factors, absorption coefficients) are
+//! upsampled at half their largest component and scaled back, since a reflectance cannot exceed 1; greys are
+//! exactly constant spectra.
+
+use std::sync::LazyLock;
+
+use super::cie::{WAVELENGTH_MAX_NM, WAVELENGTH_MIN_NM};
+use crate::radiance::Rgb;
+
+/// The fitted table (see tools/make-rgb-to-spectrum). sha256
+/// `7fd325eb08a7202de6967f55521acf61c7cef2392351e89429e9af15921783e6` (1 179 788 bytes: 32 nodes per axis;
+/// worst fit ΔE*ab 0.005)..
+static TABLE_BYTES: &[u8] = include_bytes!("rec709_to_spectrum.bin");
+
+/// The table's first eight bytes.
+const TABLE_MAGIC: &[u8; 8] = b"PRSMR2S1";
+
+/// The decoded coefficient table.
+struct CoefficientTable {
+    /// Nodes per axis.
+    resolution: usize,
+    /// Nodes of the largest component's value, increasing from 0 to 1.
+    scale_nodes: Vec<f32>,
+    /// `[channel][scale node][y node][x node][coefficient]`, flattened.
+    coefficients: Vec<[f32; 3]>,
+}
+
+impl CoefficientTable {
+    /// Decodes the embedded table; the layout is fixed by tools/make-rgb-to-spectrum.
+    fn decode(bytes: &[u8]) -> Option<Self> {
+        let rest = bytes.strip_prefix(TABLE_MAGIC)?;
+        let (resolution_bytes, rest) = rest.split_at_checked(4)?;
+        let resolution = u32::from_le_bytes(resolution_bytes.try_into().ok()?) as usize;
+        if resolution < 2 {
+            return None;
+        }
+        let floats: Vec<f32> = rest
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect();
+        let cells = 3 * resolution * resolution * resolution;
+        if floats.len() != resolution + 3 * cells {
+            return None;
+        }
+        let (scale_nodes, coefficients) = floats.split_at(resolution);
+        Some(Self {
+            resolution,
+            scale_nodes: scale_nodes.to_vec(),
+            coefficients: coefficients
+                .chunks_exact(3)
+                .map(|c| [c[0], c[1], c[2]])
+                .collect(),
+        })
+    }
+
+    /// Trilinearly interpolated coefficients for a colour with components in [0, 1], not all equal.
+    fn lookup(&self, rgb: [f32; 3]) -> [f32; 3] {
+        // Step 1: the largest component picks the sub-table; the others, relative to it, are x and y
+        // (the paper's section 5 parameterisation).
+        let channel = if rgb[0] >= rgb[1] && rgb[0] >= rgb[2] {
+            0
+        } else if rgb[1] >= rgb[2] {
+            1
+        } else {
+            2
+        };
+        let scale = rgb[channel];
+        let x = rgb[(channel + 1) % 3] / scale;
+        let y = rgb[(channel + 2) % 3] / scale;
+        // Step 2: cells and weights along each axis (x and y uniform, the scale on its own nodes).
+        let last = self.resolution - 1;
+        let uniform = |v: f32| {
+            let f = v.clamp(0.0, 1.0) * last as f32;
+            let i = (f as usize).min(last - 1);
+            (i, f - i as f32)
+        };
+        let (xi, xt) = uniform(x);
+        let (yi, yt) = uniform(y);
+        let zi = self
+            .scale_nodes
+            .partition_point(|&node| node <= scale)
+            .saturating_sub(1)
+            .min(last - 1);
+        let (z0, z1) = (self.scale_nodes[zi], self.scale_nodes[zi + 1]);
+        let zt = ((scale - z0) / (z1 - z0)).clamp(0.0, 1.0);
+        // Step 3: trilinear interpolation of the coefficients.
+        let r = self.resolution;
+        let at =
+            |z: usize, y: usize, x: usize| self.coefficients[((channel * r + z) * r + y) * r + x];
+        let mut result = [0.0f32; 3];
+        for (dz, wz) in [(0, 1.0 - zt), (1, zt)] {
+            for (dy, wy) in [(0, 1.0 - yt), (1, yt)] {
+                for (dx, wx) in [(0, 1.0 - xt), (1, xt)] {
+                    let w = wz * wy * wx;
+                    let c = at(zi + dz, yi + dy, xi + dx);
+                    for k in 0..3 {
+                        result[k] += w * c[k];
+                    }
+                }
+            }
+        }
+        result
+    }
+}
+
+static TABLE: LazyLock<CoefficientTable> = LazyLock::new(|| {
+    CoefficientTable::decode(TABLE_BYTES).expect(
+        "the embedded table is written by tools/make-rgb-to-spectrum in the layout decoded here",
+    )
+});
+
+/// The sigmoid `S(x) = 1/2 + x / (2√(1 + x²))` mapping the real line onto (0, 1) (Jakob & Hanika eq. 3).
+#[inline]
+fn sigmoid(x: f32) -> f32 {
+    if !x.is_finite() || x.abs() > 1e9 {
+        return if x > 0.0 { 1.0 } else { 0.0 };
+    }
+    0.5 + 0.5 * x / (1.0 + x * x).sqrt()
+}
+
+/// A colour as a spectrum: `scale · S(c₀t² + c₁t + c₂)`, or the constant `scale` for greys.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RgbSpectrum {
+    /// `c₀, c₁, c₂` in the normalised wavelength `t`; `None` for a constant spectrum.
+    coefficients: Option<[f32; 3]>,
+    /// Factor on the sigmoid (1 for reflectances, twice the largest component for brighter colours).
+    scale: f32,
+}
+
+impl RgbSpectrum {
+    /// The spectrum of a linear Rec.709 colour; negative components are taken as 0.
+    #[must_use]
+    pub fn new(rgb: Rgb) -> Self {
+        let rgb = rgb.to_array().map(|c| c.max(0.0));
+        // Greys (white and black included) are flat: exact, and no table lookup.
+        if rgb[0] == rgb[1] && rgb[1] == rgb[2] {
+            return Self {
+                coefficients: None,
+                scale: rgb[0],
+            };
+        }
+        let largest = rgb[0].max(rgb[1]).max(rgb[2]);
+        // A colour brighter than any reflectance is fitted at half its largest component (well inside the
+        // reflectance gamut) and scaled back up.
+        let scale = if largest <= 1.0 { 1.0 } else { 2.0 * largest };
+        Self {
+            coefficients: Some(TABLE.lookup(rgb.map(|c| c / scale))),
+            scale,
+        }
+    }
+
+    /// The spectrum's value at `wavelength_nm`.
+    #[inline]
+    #[must_use]
+    pub fn evaluate(&self, wavelength_nm: f32) -> f32 {
+        match self.coefficients {
+            None => self.scale,
+            Some([c0, c1, c2]) => {
+                let t =
+                    (wavelength_nm - WAVELENGTH_MIN_NM) / (WAVELENGTH_MAX_NM - WAVELENGTH_MIN_NM);
+                self.scale * sigmoid((c0 * t + c1) * t + c2)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_embedded_table_decodes() {
+        let table = CoefficientTable::decode(TABLE_BYTES).expect("valid table");
+        assert!(table.resolution >= 16);
+        assert_eq!(table.scale_nodes.first(), Some(&0.0));
+        assert_eq!(table.scale_nodes.last(), Some(&1.0));
+        assert!(table.scale_nodes.windows(2).all(|w| w[0] < w[1]));
+        assert!(table.coefficients.iter().flatten().all(|c| c.is_finite()));
+    }
+
+    #[test]
+    fn a_truncated_table_is_rejected() {
+        assert!(CoefficientTable::decode(&TABLE_BYTES[..TABLE_BYTES.len() - 4]).is_none());
+        assert!(CoefficientTable::decode(b"PRSMR2S0").is_none());
+    }
+
+    #[test]
+    fn greys_are_flat_and_reflectances_stay_in_range() {
+        let grey = RgbSpectrum::new(Rgb::new(0.4, 0.4, 0.4));
+        assert_eq!(grey.evaluate(400.0), 0.4);
+        assert_eq!(grey.evaluate(700.0), 0.4);
+        let red = RgbSpectrum::new(Rgb::new(0.9, 0.1, 0.05));
+        for w in (360..=830).step_by(10) {
+            let v = red.evaluate(w as f32);
+            assert!((0.0..=1.0).contains(&v), "{w} nm: {v}");
+        }
+        // Red reflects long wavelengths, not short ones.
+        assert!(red.evaluate(650.0) > 0.8 && red.evaluate(450.0) < 0.2);
+    }
+
+    #[test]
+    fn bright_colours_scale_back_up() {
+        let bright = RgbSpectrum::new(Rgb::new(4.0, 2.0, 1.0));
+        let dim = RgbSpectrum::new(Rgb::new(0.5, 0.25, 0.125));
+        for w in [450.0, 550.0, 650.0] {
+            assert!((bright.evaluate(w) - 8.0 * dim.evaluate(w)).abs() < 1e-3 * bright.evaluate(w));
+        }
+    }
+}

@@ -1,0 +1,169 @@
+//! The wavelengths one camera sample carries: four hero wavelengths (Wilkie et al. 2014, "Hero Wavelength
+//! Spectral Sampling"), importance-sampled over the visible range with the density of Radziszewski, Boryczko
+//! and Alda 2009, "An improved technique for full spectral rendering", as pbrt-v4 does.
+
+use super::cie::{WAVELENGTH_MAX_NM, WAVELENGTH_MIN_NM};
+
+/// Wavelengths per sample, and so components of a [`super::SampledSpectrum`].
+pub const WAVELENGTH_SAMPLES: usize = 4;
+
+/// Centre of the visible-range density, nm (Radziszewski et al.: `sech²(a(λ − 538 nm))`).
+const VISIBLE_CENTRE_NM: f32 = 538.0;
+/// Its inverse width, 1/nm.
+const VISIBLE_RATE_PER_NM: f32 = 0.0072;
+
+/// `tanh(a(λ − μ))` at the ends of the range: the density's CDF is linear in it.
+#[inline]
+fn visible_tanh_range() -> (f32, f32) {
+    (
+        (VISIBLE_RATE_PER_NM * (WAVELENGTH_MIN_NM - VISIBLE_CENTRE_NM)).tanh(),
+        (VISIBLE_RATE_PER_NM * (WAVELENGTH_MAX_NM - VISIBLE_CENTRE_NM)).tanh(),
+    )
+}
+
+/// Density (per nm) of [`sample_visible_wavelength`]: `a·sech²(a(λ − μ)) / (tanh(a(λ_max − μ)) −
+/// tanh(a(λ_min − μ)))` on 360–830 nm, zero outside. It follows the product of the colour-matching functions
+/// with a typical illuminant, so the film's estimate of XYZ has low variance.
+#[inline]
+#[must_use]
+pub fn visible_wavelength_pdf(wavelength_nm: f32) -> f32 {
+    if !(WAVELENGTH_MIN_NM..=WAVELENGTH_MAX_NM).contains(&wavelength_nm) {
+        return 0.0;
+    }
+    let (low, high) = visible_tanh_range();
+    let cosh = (VISIBLE_RATE_PER_NM * (wavelength_nm - VISIBLE_CENTRE_NM)).cosh();
+    VISIBLE_RATE_PER_NM / ((high - low) * cosh * cosh)
+}
+
+/// A wavelength (nm) drawn from [`visible_wavelength_pdf`] by inverting its CDF at `u ∈ [0, 1)`:
+/// `λ = μ + atanh(tanh(a(λ_min − μ)) + u·(tanh(a(λ_max − μ)) − tanh(a(λ_min − μ)))) / a`.
+#[inline]
+#[must_use]
+pub fn sample_visible_wavelength(u: f32) -> f32 {
+    let (low, high) = visible_tanh_range();
+    let wavelength_nm = VISIBLE_CENTRE_NM + (low + u * (high - low)).atanh() / VISIBLE_RATE_PER_NM;
+    wavelength_nm.clamp(WAVELENGTH_MIN_NM, WAVELENGTH_MAX_NM)
+}
+
+/// The hero wavelengths of one sample and the density each was drawn with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SampledWavelengths {
+    wavelength_nm: [f32; WAVELENGTH_SAMPLES],
+    pdf_per_nm: [f32; WAVELENGTH_SAMPLES],
+}
+
+impl SampledWavelengths {
+    /// Four wavelengths from one uniform number: the `i`-th is drawn at `u + i/4` (wrapped into [0, 1)), so
+    /// they are stratified over the visible density (Wilkie et al.'s rotation in primary sample space).
+    #[must_use]
+    pub fn sample_visible(u: f32) -> Self {
+        let mut wavelength_nm = [0.0; WAVELENGTH_SAMPLES];
+        let mut pdf_per_nm = [0.0; WAVELENGTH_SAMPLES];
+        for i in 0..WAVELENGTH_SAMPLES {
+            let mut shifted = u + i as f32 / WAVELENGTH_SAMPLES as f32;
+            if shifted >= 1.0 {
+                shifted -= 1.0;
+            }
+            wavelength_nm[i] = sample_visible_wavelength(shifted);
+            pdf_per_nm[i] = visible_wavelength_pdf(wavelength_nm[i]);
+        }
+        Self {
+            wavelength_nm,
+            pdf_per_nm,
+        }
+    }
+
+    /// The wavelengths, nm.
+    #[inline]
+    #[must_use]
+    pub fn wavelength_nm(&self) -> [f32; WAVELENGTH_SAMPLES] {
+        self.wavelength_nm
+    }
+
+    /// The density each wavelength was drawn with, per nm (0 for a terminated secondary wavelength).
+    #[inline]
+    #[must_use]
+    pub fn pdf_per_nm(&self) -> [f32; WAVELENGTH_SAMPLES] {
+        self.pdf_per_nm
+    }
+
+    /// Keeps only the first (hero) wavelength, for a wavelength-dependent event such as a dispersive
+    /// refraction that the others cannot follow. The hero's density is divided by the number of wavelengths,
+    /// so that the film's average over them stays unbiased with the others' contributions dropped.
+    pub fn terminate_secondary(&mut self) {
+        if self.secondary_terminated() {
+            return;
+        }
+        for pdf in &mut self.pdf_per_nm[1..] {
+            *pdf = 0.0;
+        }
+        self.pdf_per_nm[0] /= WAVELENGTH_SAMPLES as f32;
+    }
+
+    /// Whether [`Self::terminate_secondary`] has been called.
+    #[inline]
+    #[must_use]
+    pub fn secondary_terminated(&self) -> bool {
+        self.pdf_per_nm[1..].iter().all(|&pdf| pdf == 0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_visible_density_integrates_to_one() {
+        let steps = 47_000;
+        let step_nm = (WAVELENGTH_MAX_NM - WAVELENGTH_MIN_NM) / steps as f32;
+        let total: f64 = (0..steps)
+            .map(|i| {
+                f64::from(visible_wavelength_pdf(
+                    WAVELENGTH_MIN_NM + (i as f32 + 0.5) * step_nm,
+                )) * f64::from(step_nm)
+            })
+            .sum();
+        assert!((total - 1.0).abs() < 1e-4, "{total}");
+    }
+
+    #[test]
+    fn sampling_inverts_the_cdf() {
+        // The CDF at the sampled wavelength, integrated numerically, is the uniform number it came from.
+        for u in [0.0, 0.1, 0.25, 0.5, 0.9, 0.999] {
+            let wavelength_nm = sample_visible_wavelength(u);
+            let steps = 20_000;
+            let step_nm = (wavelength_nm - WAVELENGTH_MIN_NM) / steps as f32;
+            let cdf: f64 = (0..steps)
+                .map(|i| {
+                    f64::from(visible_wavelength_pdf(
+                        WAVELENGTH_MIN_NM + (i as f32 + 0.5) * step_nm,
+                    )) * f64::from(step_nm)
+                })
+                .sum();
+            assert!((cdf - f64::from(u)).abs() < 1e-4, "u {u}: cdf {cdf}");
+        }
+    }
+
+    #[test]
+    fn hero_wavelengths_are_stratified_and_in_range() {
+        let w = SampledWavelengths::sample_visible(0.3);
+        let expected = [0.3, 0.55, 0.8, 0.05].map(sample_visible_wavelength);
+        for (a, b) in w.wavelength_nm().iter().zip(expected) {
+            assert!((a - b).abs() < 1e-3);
+            assert!((WAVELENGTH_MIN_NM..=WAVELENGTH_MAX_NM).contains(a));
+        }
+        assert!(w.pdf_per_nm().iter().all(|&p| p > 0.0));
+    }
+
+    #[test]
+    fn terminating_keeps_the_hero_at_a_quarter_density() {
+        let mut w = SampledWavelengths::sample_visible(0.7);
+        let hero_pdf = w.pdf_per_nm()[0];
+        assert!(!w.secondary_terminated());
+        w.terminate_secondary();
+        assert!(w.secondary_terminated());
+        assert_eq!(w.pdf_per_nm()[0], hero_pdf / 4.0);
+        w.terminate_secondary();
+        assert_eq!(w.pdf_per_nm()[0], hero_pdf / 4.0);
+    }
+}
