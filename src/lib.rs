@@ -12,6 +12,7 @@ pub mod materials;
 pub mod math;
 pub mod output;
 pub mod radiance;
+pub mod radiance_mode;
 pub mod reconstruction_filter;
 pub mod render;
 pub mod scene;

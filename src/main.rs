@@ -15,8 +15,9 @@ use prism::integrators::Integrator;
 use prism::output::exr_read::read_rgba;
 use prism::output::exr_write::{ExrMetadata, Precision, write_exr};
 use prism::radiance::Rgb;
+use prism::radiance_mode::RadianceMode;
 use prism::reconstruction_filter::ReconstructionFilter;
-use prism::render::{RenderOptions, render, trace_pixel};
+use prism::render::{RenderOptions, trace_pixel};
 use prism::scene::{SceneDescription, build::build, load_description};
 use prism::tonemap::png_write::write_png;
 use prism::tonemap::{BitDepth, LdrImage, Operator, TonemapOptions, tonemap};
@@ -160,6 +161,20 @@ struct RenderArgs {
     /// Test every primitive instead of traversing the BVH (for checking the BVH; slow).
     #[arg(long, hide = true)]
     brute_force: bool,
+    /// Spectral transport (four hero wavelengths per sample, filmed through CIE XYZ) on or off; by default
+    /// the scene decides (spectral only for scenes with wavelength-dependent data; today every scene
+    /// renders in RGB).
+    #[arg(long, value_enum, value_name = "on|off")]
+    spectral: Option<Switch>,
+}
+
+/// An on/off command-line value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Switch {
+    /// Forced on.
+    On,
+    /// Forced off.
+    Off,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -356,6 +371,11 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
     };
     let scene = build(&description, traversal)?;
     let integrator = Integrator::for_scene(&scene);
+    let mode = match args.spectral {
+        Some(Switch::On) => RadianceMode::Spectral,
+        Some(Switch::Off) => RadianceMode::Rgb,
+        None => RadianceMode::scene_default(&scene),
+    };
     let output = args.output.clone().unwrap_or_else(|| {
         PathBuf::from(
             args.scene
@@ -387,14 +407,15 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
     let settings = &scene.settings;
     if !args.quiet {
         eprintln!(
-            "rendering {} at {}×{}, {} spp, max depth {}, {} primitives ({} BVH nodes)",
+            "rendering {} at {}×{}, {} spp, max depth {}, {} primitives ({} BVH nodes), {} radiance",
             args.scene.display(),
             settings.width,
             settings.height,
             settings.samples_per_pixel,
             settings.max_depth,
             scene.aggregate.shapes.len(),
-            scene.aggregate.bvh().node_count()
+            scene.aggregate.bvh().node_count(),
+            mode.name()
         );
     }
     let options = RenderOptions {
@@ -402,7 +423,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         progress: !args.quiet,
         cancel: Some(Arc::clone(&cancel)),
     };
-    let result = render::<Rgb>(&scene, &integrator, &options)?;
+    let result = mode.render(&scene, &integrator, &options)?;
     let stats = &result.stats;
     let camera = &scene.camera;
     let metadata = ExrMetadata {
@@ -413,6 +434,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         seed: settings.seed,
         filter: settings.filter.name().to_owned(),
         integrator: integrator.name().to_owned(),
+        radiance_mode: mode.name().to_owned(),
         render_time_seconds: stats.elapsed.as_secs_f64(),
         threads: stats.threads,
         complete: stats.complete(),

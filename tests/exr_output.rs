@@ -35,6 +35,7 @@ fn metadata() -> ExrMetadata {
         seed: 42,
         filter: "box".to_owned(),
         integrator: "ray_tree".to_owned(),
+        radiance_mode: "rgb".to_owned(),
         render_time_seconds: 1.25,
         threads: 2,
         complete: true,

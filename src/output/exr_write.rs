@@ -43,6 +43,9 @@ pub struct ExrMetadata {
     pub filter: String,
     /// Integrator name.
     pub integrator: String,
+    /// Radiance variant the image was rendered with (`rgb` or `spectral`,
+    /// [`crate::radiance_mode::RadianceMode::name`]).
+    pub radiance_mode: String,
     /// Wall-clock render time.
     pub render_time_seconds: f64,
     /// Threads used.
@@ -148,6 +151,7 @@ pub fn write_exr(
         ("prismSeed", text(&metadata.seed.to_string())),
         ("prismFilter", text(&metadata.filter)),
         ("prismIntegrator", text(&metadata.integrator)),
+        ("prismRadianceMode", text(&metadata.radiance_mode)),
         ("prismThreads", AttributeValue::I32(metadata.threads as i32)),
         (
             "prismComplete",

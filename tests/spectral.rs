@@ -1,0 +1,192 @@
+//! Spectral transport through the whole pipeline: a non-dispersive scene renders the same in RGB and
+//! spectral mode within noise (the ray tree on scenes/whitted.toml, the path tracer on a Mitsuba scene), a
+//! spectral white furnace is 1 everywhere, and `prism render --spectral on` records its mode in the EXR.
+
+use std::path::{Path, PathBuf};
+
+use prism::accel::Traversal;
+use prism::compare::{CompareOptions, Comparison, compare};
+use prism::film::FrameBuffer;
+use prism::integrators::Integrator;
+use prism::output::exr_read::LinearImage;
+use prism::radiance_mode::RadianceMode;
+use prism::render::RenderOptions;
+use prism::scene::{SceneDescription, build::build, load_description};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn load(path: &Path, width: u32, height: u32, spp: u32) -> SceneDescription {
+    let mut description = load_description(path).unwrap_or_else(|e| panic!("{e}"));
+    description.settings.width = width;
+    description.settings.height = height;
+    description.settings.samples_per_pixel = spp;
+    description
+}
+
+fn render(description: &SceneDescription, mode: RadianceMode) -> FrameBuffer {
+    let scene = build(description, Traversal::Bvh).expect("scene builds");
+    let options = RenderOptions {
+        threads: None,
+        progress: false,
+        cancel: None,
+    };
+    let result = mode
+        .render(&scene, &Integrator::for_scene(&scene), &options)
+        .expect("renders");
+    assert!(result.stats.complete());
+    assert_eq!(result.stats.non_finite_samples, 0);
+    result.framebuffer
+}
+
+fn image(fb: &FrameBuffer) -> LinearImage {
+    let (width, height) = (fb.width, fb.height);
+    LinearImage {
+        width,
+        height,
+        pixels: (0..height)
+            .flat_map(|y| (0..width).map(move |x| (x, y)))
+            .map(|(x, y)| {
+                let c = fb.radiance(x, y);
+                [c.r, c.g, c.b, 1.0]
+            })
+            .collect(),
+    }
+}
+
+/// Spectral against RGB after 4×4 box downsampling (the spectral image's colour noise averages out).
+fn spectral_against_rgb(description: &SceneDescription) -> Comparison {
+    let rgb = image(&render(description, RadianceMode::Rgb));
+    let spectral = image(&render(description, RadianceMode::Spectral));
+    let options = CompareOptions {
+        downsample: 4,
+        ..CompareOptions::default()
+    };
+    compare(&spectral, &rgb, &options).expect("comparable")
+}
+
+fn assert_same_within_noise(name: &str, comparison: &Comparison, max_relmae: f64, max_bias: f64) {
+    eprintln!(
+        "{name}: spectral vs RGB relMAE {:.4}, channel ratios {:?}",
+        comparison.relative_mean_absolute_error, comparison.channel_mean_ratios
+    );
+    assert!(
+        comparison.relative_mean_absolute_error < max_relmae,
+        "{name}: relMAE {}",
+        comparison.relative_mean_absolute_error
+    );
+    for ratio in comparison.channel_mean_ratios {
+        let ratio = ratio.expect("the RGB image is not black");
+        assert!(
+            (ratio - 1.0).abs() < max_bias,
+            "{name}: channel ratios {:?}",
+            comparison.channel_mean_ratios
+        );
+    }
+}
+
+#[test]
+fn the_whitted_scene_renders_the_same_in_rgb_and_spectral_mode() {
+    // Single-bounce colours (the red checker, the blue plastic) round-trip through upsampling to ~1e-3;
+    // what is left is the four-wavelength colour noise (measured: relMAE 0.017, ratios within 0.4 %).
+    let description = load(&root().join("scenes/whitted.toml"), 96, 72, 16);
+    let comparison = spectral_against_rgb(&description);
+    assert_same_within_noise("whitted", &comparison, 0.03, 0.01);
+}
+
+#[test]
+fn a_mitsuba_scene_through_the_path_tracer_renders_the_same_in_both_modes() {
+    // The Cornell box's colour bleeding multiplies reflectance spectra, which differs slightly from
+    // multiplying their RGB (measured: relMAE 0.022 against 0.016 between two RGB seeds, ratios 0.991 to
+    // 0.995); the bar allows that physical difference, not a tint.
+    let description = load(&root().join("scenes/mitsuba/cornell-box.xml"), 64, 64, 64);
+    let comparison = spectral_against_rgb(&description);
+    assert_same_within_noise("cornell-box", &comparison, 0.035, 0.015);
+}
+
+#[test]
+fn the_spectral_white_furnace_is_one_everywhere() {
+    // An albedo-1 diffuse sphere under a uniform white environment: every pixel, sphere or sky, is 1 in
+    // every channel (white light is D65 spectrally and films as (1, 1, 1); a grey reflectance is flat).
+    // A tint would show in the mean (measured: within 1.2e-3 of 1 in every channel).
+    let directory = std::env::temp_dir().join(format!("prism-furnace-{}", std::process::id()));
+    std::fs::create_dir_all(&directory).expect("temporary directory");
+    let path = directory.join("furnace.xml");
+    std::fs::write(
+        &path,
+        r#"<scene version="3.0.0">
+    <integrator type="path"><integer name="max_depth" value="-1"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="30"/>
+        <transform name="to_world"><lookat origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
+        <film type="hdrfilm">
+            <integer name="width" value="32"/><integer name="height" value="32"/>
+            <rfilter type="box"/>
+        </film>
+    </sensor>
+    <emitter type="constant"><rgb name="radiance" value="1, 1, 1"/></emitter>
+    <shape type="sphere">
+        <float name="radius" value="1"/>
+        <bsdf type="diffuse"><rgb name="reflectance" value="1, 1, 1"/></bsdf>
+    </shape>
+</scene>
+"#,
+    )
+    .expect("scene written");
+    let description = load(&path, 32, 32, 256);
+    let _ = std::fs::remove_dir_all(&directory);
+    let fb = render(&description, RadianceMode::Spectral);
+    let mut sum = [0.0f64; 3];
+    let mut worst = 0.0f32;
+    for y in 0..32 {
+        for x in 0..32 {
+            let c = fb.radiance(x, y);
+            for (s, v) in sum.iter_mut().zip(c.to_array()) {
+                *s += f64::from(v);
+                worst = worst.max((v - 1.0).abs());
+            }
+        }
+    }
+    let mean = sum.map(|s| s / 1024.0);
+    eprintln!("furnace: mean {mean:?}, worst pixel |L − 1| {worst}");
+    for m in mean {
+        assert!((m - 1.0).abs() < 2e-3, "mean {mean:?}");
+    }
+    // Each sample's four wavelengths estimate the colour with noise (measured worst pixel at 256 spp: 0.14).
+    assert!(worst < 0.2, "a pixel is {worst} from 1");
+}
+
+#[test]
+fn the_exr_records_the_radiance_mode() {
+    let directory = std::env::temp_dir().join(format!("prism-mode-{}", std::process::id()));
+    std::fs::create_dir_all(&directory).expect("temporary directory");
+    for (flag, name) in [("on", "spectral"), ("off", "rgb")] {
+        let output = directory.join(format!("{flag}.exr"));
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_prism"))
+            .args([
+                "render", "--quiet", "--width", "16", "--height", "12", "--spp", "1",
+            ])
+            .arg(root().join("scenes/whitted.toml"))
+            .args(["--spectral", flag, "-o"])
+            .arg(&output)
+            .status()
+            .expect("prism runs");
+        assert!(status.success());
+        let bytes = std::fs::read(&output).expect("EXR written");
+        let attribute = b"prismRadianceMode";
+        let at = bytes
+            .windows(attribute.len())
+            .position(|w| w == attribute)
+            .expect("the attribute is written");
+        // name\0 type\0 size (i32) value: the value follows within a few dozen bytes.
+        let tail = &bytes[at..(at + 64).min(bytes.len())];
+        assert!(
+            tail.windows(name.len()).any(|w| w == name.as_bytes()),
+            "--spectral {flag}: {:?}",
+            String::from_utf8_lossy(tail)
+        );
+    }
+    let _ = std::fs::remove_dir_all(&directory);
+}
