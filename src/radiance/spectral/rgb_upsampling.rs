@@ -160,13 +160,18 @@ impl RgbSpectrum {
     #[inline]
     #[must_use]
     pub fn evaluate(&self, wavelength_nm: f32) -> f32 {
+        self.evaluate_normalised(
+            (wavelength_nm - WAVELENGTH_MIN_NM) / (WAVELENGTH_MAX_NM - WAVELENGTH_MIN_NM),
+        )
+    }
+
+    /// The spectrum's value at normalised wavelength `t = (λ − 360 nm)/(470 nm)`.
+    #[inline]
+    #[must_use]
+    pub fn evaluate_normalised(&self, t: f32) -> f32 {
         match self.coefficients {
             None => self.scale,
-            Some([c0, c1, c2]) => {
-                let t =
-                    (wavelength_nm - WAVELENGTH_MIN_NM) / (WAVELENGTH_MAX_NM - WAVELENGTH_MIN_NM);
-                self.scale * sigmoid((c0 * t + c1) * t + c2)
-            }
+            Some([c0, c1, c2]) => self.scale * sigmoid((c0 * t + c1) * t + c2),
         }
     }
 }

@@ -4,7 +4,7 @@
 
 use std::ops::{Add, AddAssign, Mul, MulAssign};
 
-use super::cie::{CIE_Y_INTEGRAL_NM, cie_xyz, d65_normalised, xyz_to_rec709};
+use super::cie::xyz_to_rec709;
 use super::rgb_upsampling::RgbSpectrum;
 use super::wavelengths::{SampledWavelengths, WAVELENGTH_SAMPLES};
 use crate::radiance::{Radiance, Rgb};
@@ -44,19 +44,14 @@ impl SampledSpectrum {
     #[inline]
     #[must_use]
     pub fn to_xyz(self, wavelengths: &SampledWavelengths) -> [f32; 3] {
+        let weights = wavelengths.film_weight();
         let mut xyz = [0.0f32; 3];
-        let (lambda, pdf) = (wavelengths.wavelength_nm(), wavelengths.pdf_per_nm());
-        for i in 0..WAVELENGTH_SAMPLES {
-            if pdf[i] == 0.0 || self.values[i] == 0.0 {
-                continue;
-            }
-            let weight = self.values[i] / pdf[i];
-            let matching = cie_xyz(lambda[i]);
+        for (value, weight) in self.values.iter().zip(weights) {
             for c in 0..3 {
-                xyz[c] += weight * matching[c];
+                xyz[c] += value * weight[c];
             }
         }
-        xyz.map(|v| v / (WAVELENGTH_SAMPLES as f32 * CIE_Y_INTEGRAL_NM))
+        xyz
     }
 }
 
@@ -114,19 +109,28 @@ impl Radiance for SampledSpectrum {
             return Self::splat(rgb.r.max(0.0));
         }
         let spectrum = RgbSpectrum::new(rgb);
-        Self::from_fn(wavelengths, |w| spectrum.evaluate(w))
+        Self::new(
+            wavelengths
+                .normalised()
+                .map(|t| spectrum.evaluate_normalised(t)),
+        )
     }
 
     #[inline]
     fn from_rgb_illuminant(rgb: Rgb, wavelengths: &SampledWavelengths) -> Self {
         // The colour's spectrum times D65 of luminance 1, so (1, 1, 1) light is D65 and films as
         // (1, 1, 1) (pbrt-v4's RGBIlluminantSpectrum makes the same choice for sRGB).
+        let white = Self::new(wavelengths.white_light());
         if rgb.r == rgb.g && rgb.g == rgb.b {
-            let value = rgb.r.max(0.0);
-            return Self::from_fn(wavelengths, |w| value * d65_normalised(w));
+            return white * rgb.r.max(0.0);
         }
         let spectrum = RgbSpectrum::new(rgb);
-        Self::from_fn(wavelengths, |w| spectrum.evaluate(w) * d65_normalised(w))
+        white
+            * Self::new(
+                wavelengths
+                    .normalised()
+                    .map(|t| spectrum.evaluate_normalised(t)),
+            )
     }
 
     #[inline]

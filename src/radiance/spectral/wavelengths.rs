@@ -2,7 +2,9 @@
 //! Spectral Sampling"), importance-sampled over the visible range with the density of Radziszewski, Boryczko
 //! and Alda 2009, "An improved technique for full spectral rendering", as pbrt-v4 does.
 
-use super::cie::{WAVELENGTH_MAX_NM, WAVELENGTH_MIN_NM};
+use super::cie::{
+    CIE_Y_INTEGRAL_NM, WAVELENGTH_MAX_NM, WAVELENGTH_MIN_NM, cie_xyz, d65_normalised,
+};
 
 /// Wavelengths per sample, and so components of a [`super::SampledSpectrum`].
 pub const WAVELENGTH_SAMPLES: usize = 4;
@@ -12,14 +14,10 @@ const VISIBLE_CENTRE_NM: f32 = 538.0;
 /// Its inverse width, 1/nm.
 const VISIBLE_RATE_PER_NM: f32 = 0.0072;
 
-/// `tanh(a(λ − μ))` at the ends of the range: the density's CDF is linear in it.
-#[inline]
-fn visible_tanh_range() -> (f32, f32) {
-    (
-        (VISIBLE_RATE_PER_NM * (WAVELENGTH_MIN_NM - VISIBLE_CENTRE_NM)).tanh(),
-        (VISIBLE_RATE_PER_NM * (WAVELENGTH_MAX_NM - VISIBLE_CENTRE_NM)).tanh(),
-    )
-}
+/// `tanh(a(λ_min − μ))` and `tanh(a(λ_max − μ))`: the density's CDF is linear in `tanh(a(λ − μ))`
+/// between them. Written out (`tanh` is not `const`); a test checks them against the formula.
+const VISIBLE_TANH_MIN: f32 = -0.856_910_6;
+const VISIBLE_TANH_MAX: f32 = 0.970_591_35;
 
 /// Density (per nm) of [`sample_visible_wavelength`]: `a·sech²(a(λ − μ)) / (tanh(a(λ_max − μ)) −
 /// tanh(a(λ_min − μ)))` on 360–830 nm, zero outside. It follows the product of the colour-matching functions
@@ -30,9 +28,20 @@ pub fn visible_wavelength_pdf(wavelength_nm: f32) -> f32 {
     if !(WAVELENGTH_MIN_NM..=WAVELENGTH_MAX_NM).contains(&wavelength_nm) {
         return 0.0;
     }
-    let (low, high) = visible_tanh_range();
-    let cosh = (VISIBLE_RATE_PER_NM * (wavelength_nm - VISIBLE_CENTRE_NM)).cosh();
-    VISIBLE_RATE_PER_NM / ((high - low) * cosh * cosh)
+    let tanh = (VISIBLE_RATE_PER_NM * (wavelength_nm - VISIBLE_CENTRE_NM)).tanh();
+    pdf_from_tanh(tanh)
+}
+
+/// The density at the wavelength whose `tanh(a(λ − μ))` is `tanh`, using `sech² = 1 − tanh²`.
+#[inline]
+fn pdf_from_tanh(tanh: f32) -> f32 {
+    VISIBLE_RATE_PER_NM * (1.0 - tanh * tanh) / (VISIBLE_TANH_MAX - VISIBLE_TANH_MIN)
+}
+
+/// `atanh(v) = ½ ln((1 + v)/(1 − v))`, one logarithm.
+#[inline]
+fn atanh(v: f32) -> f32 {
+    0.5 * ((1.0 + v) / (1.0 - v)).ln()
 }
 
 /// A wavelength (nm) drawn from [`visible_wavelength_pdf`] by inverting its CDF at `u ∈ [0, 1)`:
@@ -40,16 +49,32 @@ pub fn visible_wavelength_pdf(wavelength_nm: f32) -> f32 {
 #[inline]
 #[must_use]
 pub fn sample_visible_wavelength(u: f32) -> f32 {
-    let (low, high) = visible_tanh_range();
-    let wavelength_nm = VISIBLE_CENTRE_NM + (low + u * (high - low)).atanh() / VISIBLE_RATE_PER_NM;
-    wavelength_nm.clamp(WAVELENGTH_MIN_NM, WAVELENGTH_MAX_NM)
+    sample_visible_with_pdf(u).0
 }
 
-/// The hero wavelengths of one sample and the density each was drawn with.
+/// [`sample_visible_wavelength`] and its density, the latter without another transcendental function.
+#[inline]
+fn sample_visible_with_pdf(u: f32) -> (f32, f32) {
+    let tanh = VISIBLE_TANH_MIN + u * (VISIBLE_TANH_MAX - VISIBLE_TANH_MIN);
+    let wavelength_nm = VISIBLE_CENTRE_NM + atanh(tanh) / VISIBLE_RATE_PER_NM;
+    (
+        wavelength_nm.clamp(WAVELENGTH_MIN_NM, WAVELENGTH_MAX_NM),
+        pdf_from_tanh(tanh),
+    )
+}
+
+/// The hero wavelengths of one sample and the density each was drawn with, plus what every spectral
+/// evaluation of the sample needs at them, looked up once per sample rather than once per use.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SampledWavelengths {
     wavelength_nm: [f32; WAVELENGTH_SAMPLES],
     pdf_per_nm: [f32; WAVELENGTH_SAMPLES],
+    /// `(λ − 360 nm)/(470 nm)`, the variable of the RGB-upsampling polynomials.
+    normalised: [f32; WAVELENGTH_SAMPLES],
+    /// D65 of luminance 1 at each wavelength (white light).
+    white_light: [f32; WAVELENGTH_SAMPLES],
+    /// `x̄ȳz̄(λᵢ) / (N p(λᵢ) ∫ȳ)`: the film's Monte Carlo weight of each wavelength's value.
+    film_weight: [[f32; 3]; WAVELENGTH_SAMPLES],
 }
 
 impl SampledWavelengths {
@@ -64,13 +89,53 @@ impl SampledWavelengths {
             if shifted >= 1.0 {
                 shifted -= 1.0;
             }
-            wavelength_nm[i] = sample_visible_wavelength(shifted);
-            pdf_per_nm[i] = visible_wavelength_pdf(wavelength_nm[i]);
+            (wavelength_nm[i], pdf_per_nm[i]) = sample_visible_with_pdf(shifted);
         }
-        Self {
+        let mut wavelengths = Self {
             wavelength_nm,
             pdf_per_nm,
+            normalised: wavelength_nm
+                .map(|w| (w - WAVELENGTH_MIN_NM) / (WAVELENGTH_MAX_NM - WAVELENGTH_MIN_NM)),
+            white_light: wavelength_nm.map(d65_normalised),
+            film_weight: [[0.0; 3]; WAVELENGTH_SAMPLES],
+        };
+        wavelengths.update_film_weights();
+        wavelengths
+    }
+
+    /// Recomputes [`Self::film_weight`] from the densities (a zero density weighs nothing).
+    fn update_film_weights(&mut self) {
+        for i in 0..WAVELENGTH_SAMPLES {
+            let pdf = self.pdf_per_nm[i];
+            self.film_weight[i] = if pdf > 0.0 {
+                let scale = 1.0 / (WAVELENGTH_SAMPLES as f32 * pdf * CIE_Y_INTEGRAL_NM);
+                cie_xyz(self.wavelength_nm[i]).map(|m| m * scale)
+            } else {
+                [0.0; 3]
+            };
         }
+    }
+
+    /// Each wavelength as `(λ − 360 nm)/(470 nm)`.
+    #[inline]
+    #[must_use]
+    pub fn normalised(&self) -> [f32; WAVELENGTH_SAMPLES] {
+        self.normalised
+    }
+
+    /// White light, D65 of luminance 1, at each wavelength.
+    #[inline]
+    #[must_use]
+    pub fn white_light(&self) -> [f32; WAVELENGTH_SAMPLES] {
+        self.white_light
+    }
+
+    /// The film's weight of each wavelength's value: `x̄ȳz̄(λᵢ) / (N p(λᵢ) ∫ȳ)`, so that `Σᵢ Lᵢ wᵢ` is the
+    /// sample's estimate of XYZ (0 for a terminated wavelength).
+    #[inline]
+    #[must_use]
+    pub fn film_weight(&self) -> [[f32; 3]; WAVELENGTH_SAMPLES] {
+        self.film_weight
     }
 
     /// The wavelengths, nm.
@@ -98,6 +163,7 @@ impl SampledWavelengths {
             *pdf = 0.0;
         }
         self.pdf_per_nm[0] /= WAVELENGTH_SAMPLES as f32;
+        self.update_film_weights();
     }
 
     /// Whether [`Self::terminate_secondary`] has been called.
@@ -111,6 +177,17 @@ impl SampledWavelengths {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_written_out_constants_are_the_formula() {
+        let at = |w: f32| (VISIBLE_RATE_PER_NM * (w - VISIBLE_CENTRE_NM)).tanh();
+        assert!((at(WAVELENGTH_MIN_NM) - VISIBLE_TANH_MIN).abs() < 1e-6);
+        assert!((at(WAVELENGTH_MAX_NM) - VISIBLE_TANH_MAX).abs() < 1e-6);
+        for u in [0.01, 0.3, 0.77, 0.99] {
+            let (w, pdf) = sample_visible_with_pdf(u);
+            assert!((pdf - visible_wavelength_pdf(w)).abs() < 1e-5 * pdf);
+        }
+    }
 
     #[test]
     fn the_visible_density_integrates_to_one() {
