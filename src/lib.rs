@@ -13,6 +13,7 @@ pub mod math;
 pub mod output;
 pub mod plan;
 pub mod radiance;
+pub mod radiance_mode;
 pub mod reconstruction_filter;
 pub mod render;
 pub mod scene;

@@ -17,8 +17,9 @@ use prism::output::exr_read::read_rgba;
 use prism::output::exr_write::{ExrMetadata, Precision, write_exr};
 use prism::plan::{Plan, integrator_name, plan_json, plan_summary_json};
 use prism::radiance::Rgb;
+use prism::radiance_mode::RadianceMode;
 use prism::reconstruction_filter::ReconstructionFilter;
-use prism::render::{RenderOptions, render, render_counted, trace_pixel};
+use prism::render::{RenderOptions, trace_pixel};
 use prism::scene::{SceneDescription, build::build, load_description};
 use prism::stats::{PhaseTimes, RenderReport, stats_json, stats_text};
 use prism::tonemap::png_write::write_png;
@@ -182,6 +183,20 @@ struct RenderArgs {
     /// Write the --stats counters and times as JSON to FILE (atomically).
     #[arg(long, value_name = "FILE")]
     stats_json: Option<PathBuf>,
+    /// Spectral transport (four hero wavelengths per sample, filmed through CIE XYZ) on or off; by default
+    /// the scene decides (spectral only for scenes with wavelength-dependent data; today every scene
+    /// renders in RGB).
+    #[arg(long, value_enum, value_name = "on|off")]
+    spectral: Option<Switch>,
+}
+
+/// An on/off command-line value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Switch {
+    /// Forced on.
+    On,
+    /// Forced off.
+    Off,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -388,6 +403,11 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
     }
     let integrator = Integrator::for_scene(&scene);
     let build_time = started.elapsed();
+    let mode = match args.spectral {
+        Some(Switch::On) => RadianceMode::Spectral,
+        Some(Switch::Off) => RadianceMode::Rgb,
+        None => RadianceMode::scene_default(&scene),
+    };
     let output = args.output.clone().unwrap_or_else(|| {
         PathBuf::from(
             args.scene
@@ -419,14 +439,15 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
     let settings = &scene.settings;
     if !args.quiet {
         eprintln!(
-            "rendering {} at {}×{}, {} spp, max depth {}, {} primitives ({} BVH nodes)",
+            "rendering {} at {}×{}, {} spp, max depth {}, {} primitives ({} BVH nodes), {} radiance",
             args.scene.display(),
             settings.width,
             settings.height,
             settings.samples_per_pixel,
             settings.max_depth,
             scene.aggregate.shapes.len(),
-            scene.aggregate.bvh().node_count()
+            scene.aggregate.bvh().node_count(),
+            mode.name()
         );
     }
     let options = RenderOptions {
@@ -436,10 +457,10 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
     };
     let counting = args.stats || args.stats_json.is_some();
     let (result, counts) = if counting {
-        render_counted::<Rgb>(&scene, &integrator, &options)?
+        mode.render_counted(&scene, &integrator, &options)?
     } else {
         (
-            render::<Rgb>(&scene, &integrator, &options)?,
+            mode.render(&scene, &integrator, &options)?,
             RayCounts::default(),
         )
     };
@@ -453,6 +474,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         seed: settings.seed,
         filter: settings.filter.name().to_owned(),
         integrator: integrator.name().to_owned(),
+        radiance_mode: mode.name().to_owned(),
         render_time_seconds: stats.elapsed.as_secs_f64(),
         threads: stats.threads,
         complete: stats.complete(),
