@@ -30,7 +30,13 @@ struct CoefficientTable {
     scale_nodes: Vec<f32>,
     /// `[channel][scale node][y node][x node][coefficient]`, flattened.
     coefficients: Vec<[f32; 3]>,
+    /// For `SCALE_BUCKETS` equal slices of [0, 1], the last scale node at or below the slice's start: the
+    /// search for a value's node starts there and steps up at most a few nodes (the nodes are smooth).
+    scale_bucket_nodes: Vec<u16>,
 }
+
+/// Slices of [0, 1] in the scale-node index (finer than the nodes' densest spacing near 0 and 1).
+const SCALE_BUCKETS: usize = 1024;
 
 impl CoefficientTable {
     /// Decodes the embedded table; the layout is fixed by tools/make-rgb-to-spectrum.
@@ -50,14 +56,42 @@ impl CoefficientTable {
             return None;
         }
         let (scale_nodes, coefficients) = floats.split_at(resolution);
+        if scale_nodes.windows(2).any(|w| !(w[0] < w[1])) {
+            return None;
+        }
+        let scale_bucket_nodes = (0..SCALE_BUCKETS)
+            .map(|bucket| {
+                let start = bucket as f32 / SCALE_BUCKETS as f32;
+                let node = scale_nodes
+                    .partition_point(|&node| node <= start)
+                    .saturating_sub(1)
+                    .min(resolution - 2);
+                node as u16
+            })
+            .collect();
         Some(Self {
             resolution,
+            scale_bucket_nodes,
             scale_nodes: scale_nodes.to_vec(),
             coefficients: coefficients
                 .chunks_exact(3)
                 .map(|c| [c[0], c[1], c[2]])
                 .collect(),
         })
+    }
+
+    /// The last scale node at or below `scale` (at most the second-to-last node): from the first candidate
+    /// of its slice, stepping up.
+    #[inline]
+    fn scale_node(&self, scale: f32) -> usize {
+        let last = self.resolution - 1;
+        let bucket =
+            ((scale.clamp(0.0, 1.0) * SCALE_BUCKETS as f32) as usize).min(SCALE_BUCKETS - 1);
+        let mut node = usize::from(self.scale_bucket_nodes[bucket]);
+        while node + 1 < last && self.scale_nodes[node + 1] <= scale {
+            node += 1;
+        }
+        node
     }
 
     /// Trilinearly interpolated coefficients for a colour with components in [0, 1], not all equal.
@@ -83,26 +117,19 @@ impl CoefficientTable {
         };
         let (xi, xt) = uniform(x);
         let (yi, yt) = uniform(y);
-        let zi = self
-            .scale_nodes
-            .partition_point(|&node| node <= scale)
-            .saturating_sub(1)
-            .min(last - 1);
+        let zi = self.scale_node(scale);
         let (z0, z1) = (self.scale_nodes[zi], self.scale_nodes[zi + 1]);
         let zt = ((scale - z0) / (z1 - z0)).clamp(0.0, 1.0);
         // Step 3: trilinear interpolation of the coefficients.
         let r = self.resolution;
-        let at =
-            |z: usize, y: usize, x: usize| self.coefficients[((channel * r + z) * r + y) * r + x];
+        let base = ((channel * r + zi) * r + yi) * r + xi;
         let mut result = [0.0f32; 3];
-        for (dz, wz) in [(0, 1.0 - zt), (1, zt)] {
-            for (dy, wy) in [(0, 1.0 - yt), (1, yt)] {
-                for (dx, wx) in [(0, 1.0 - xt), (1, xt)] {
-                    let w = wz * wy * wx;
-                    let c = at(zi + dz, yi + dy, xi + dx);
-                    for k in 0..3 {
-                        result[k] += w * c[k];
-                    }
+        for (z_offset, wz) in [(0, 1.0 - zt), (r * r, zt)] {
+            for (y_offset, wy) in [(0, 1.0 - yt), (r, yt)] {
+                let row = &self.coefficients[base + z_offset + y_offset..][..2];
+                let (w0, w1) = (wz * wy * (1.0 - xt), wz * wy * xt);
+                for k in 0..3 {
+                    result[k] += w0 * row[0][k] + w1 * row[1][k];
                 }
             }
         }
@@ -188,6 +215,21 @@ mod tests {
         assert_eq!(table.scale_nodes.last(), Some(&1.0));
         assert!(table.scale_nodes.windows(2).all(|w| w[0] < w[1]));
         assert!(table.coefficients.iter().flatten().all(|c| c.is_finite()));
+    }
+
+    #[test]
+    fn the_scale_node_search_finds_the_node_below() {
+        let table = CoefficientTable::decode(TABLE_BYTES).expect("valid table");
+        let last = table.resolution - 1;
+        for i in 0..=20_000 {
+            let scale = i as f32 / 20_000.0;
+            let expected = table
+                .scale_nodes
+                .partition_point(|&node| node <= scale)
+                .saturating_sub(1)
+                .min(last - 1);
+            assert_eq!(table.scale_node(scale), expected, "scale {scale}");
+        }
     }
 
     #[test]
