@@ -150,3 +150,79 @@ fn lossy_materials_never_create_energy_in_a_white_furnace() {
         );
     }
 }
+
+/// A render of TOML scene text with `integrator` at `samples_per_pixel`: the image mean per channel.
+fn toml_mean(text: &str, integrator: &str, samples_per_pixel: u32) -> [f64; 3] {
+    let text = text.replace("INTEGRATOR", integrator);
+    let mut description =
+        prism::scene::toml_format::parse(&text, Path::new("absorbing-furnace.toml"))
+            .unwrap_or_else(|e| panic!("{e}"));
+    description.settings.samples_per_pixel = samples_per_pixel;
+    let scene = build(&description, Traversal::Bvh).expect("builds");
+    let integrator = Integrator::for_scene(&scene);
+    let options = RenderOptions {
+        threads: None,
+        progress: false,
+        cancel: None,
+    };
+    let fb = render::<Rgb>(&scene, &integrator, &options)
+        .expect("renders")
+        .framebuffer;
+    let count = (fb.width * fb.height) as f64;
+    let mut mean = [0.0; 3];
+    for y in 0..fb.height {
+        for x in 0..fb.width {
+            let c = fb.radiance(x, y);
+            for (total, value) in mean.iter_mut().zip([c.r, c.g, c.b]) {
+                *total += f64::from(value) / count;
+            }
+        }
+    }
+    mean
+}
+
+#[test]
+fn absorbing_glass_darkens_the_furnace_alike_in_both_integrators() {
+    // Under a constant environment with only a dielectric in view, the ray tree's deterministic
+    // reflect/refract split is exact; the path tracer chooses one branch per bounce and must agree in
+    // expectation, Beer–Lambert absorption inside the glass included.
+    let scene = r#"
+        [camera]
+        position = [0.0, 0.0, 4.0]
+        look_at = [0.0, 0.0, 0.0]
+        fov = 32.0
+        width = 24
+        height = 24
+
+        [render]
+        spp = 1
+        max_depth = 24
+        cutoff = 0.0
+        integrator = "INTEGRATOR"
+
+        [environment]
+        radiance = [1.0, 1.0, 1.0]
+
+        [material.green_glass.dielectric]
+        ior = 1.5
+        absorption = [1.2, 0.15, 0.9]
+
+        [[sphere]]
+        center = [0.0, 0.0, 0.0]
+        radius = 1.0
+        material = "green_glass"
+    "#;
+    let tree = toml_mean(scene, "whitted", 16);
+    let path = toml_mean(scene, "path", 256);
+    for channel in 0..3 {
+        assert!(
+            (path[channel] - tree[channel]).abs() < 0.01 * tree[channel],
+            "channel {channel}: path {path:?} vs ray tree {tree:?}"
+        );
+    }
+    // The absorption shows: red and blue darker than green, all below the clear furnace's 1.
+    assert!(
+        tree[0] < tree[1] && tree[2] < tree[1] && tree[1] < 1.0,
+        "{tree:?}"
+    );
+}

@@ -5,7 +5,8 @@
 //! with Mitsuba's continuation probability `min(max(throughput)·η², 0.95)`. `max_depth` has Mitsuba's meaning:
 //! the longest path, in segments, that is followed (1: only emitters seen directly; 2: direct lighting);
 //! `None` is unlimited. Materials are evaluated through [`crate::bsdf::Bsdf`] in the shading frame of the
-//! surface as oriented by the shape (one-sided BSDFs are black from behind, as in Mitsuba).
+//! surface as oriented by the shape (one-sided BSDFs are black from behind, as in Mitsuba). Physical
+//! dielectrics with an absorbing interior attenuate the segments that run inside them (Beer–Lambert).
 
 use std::borrow::Cow;
 
@@ -169,6 +170,18 @@ impl PathTracer {
                     power_heuristic(previous_bsdf_pdf, light_pdf)
                 };
                 result += throughput * R::from_rgb_illuminant(radiance, wavelengths) * weight;
+            }
+            // Beer–Lambert absorption inside a physical dielectric: a segment that ends on the inner side of
+            // such an object's surface ran through its interior (closed objects, not nested in one another;
+            // the ray tree's media stack handles nesting).
+            if ray.direction.dot(surface.geometric_normal) > 0.0
+                && let Material::Dielectric(dielectric) =
+                    &scene.materials[scene.object_of(primitive).material as usize]
+                && dielectric.interior.attenuates()
+            {
+                throughput *= dielectric
+                    .interior
+                    .transmittance::<R>(surface.t, wavelengths);
             }
             let bsdf = bsdf_at(scene, primitive, surface.point);
             if depth == 0 {

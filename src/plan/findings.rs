@@ -247,7 +247,7 @@ fn material_findings(
                     add(Effect::TotalInternalReflection, Support::BOTH);
                 }
                 if dielectric.interior.attenuates() {
-                    add(Effect::Absorption, Support::RAY_TREE);
+                    add(Effect::Absorption, Support::BOTH);
                 }
             }
         }
