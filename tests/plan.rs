@@ -488,3 +488,65 @@ fn the_auto_plan_matches_forced_path_tracing_where_the_ray_tree_is_exact() {
         comparison.relative_mean_absolute_error
     );
 }
+
+#[test]
+fn a_closed_shape_seen_from_inside_calls_for_global_illumination() {
+    // A camera and a light inside a two-sided diffuse dome: every point of it sees the rest, so the ray
+    // tree is not exact there (it missed the 1/(1 − 0.8) interreflection).
+    let dome = |origin: &str| {
+        format!(
+            r#"<scene version="3.0.0">
+    <integrator type="path"><integer name="max_depth" value="-1"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="60"/>
+        <transform name="to_world"><lookat origin="{origin}" target="0, 0, -1" up="0, 1, 0"/></transform>
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
+    </sensor>
+    <emitter type="point"><point name="position" x="0" y="0.5" z="0"/><rgb name="intensity" value="5"/></emitter>
+    <shape type="sphere">
+        <float name="radius" value="3"/>
+        <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.8"/></bsdf></bsdf>
+    </shape>
+</scene>"#
+        )
+    };
+    let path = scratch("dome").join("dome.xml");
+    std::fs::write(&path, dome("0, 0, 0")).expect("scene written");
+    let (_, plan) = scene_at(&path, 8, 8, 1);
+    assert!(
+        plan.effects
+            .iter()
+            .any(|u| u.effect == Effect::GlobalIllumination),
+        "{:?}",
+        plan.effect_names()
+    );
+    assert_eq!(plan.integrator, IntegratorKind::Path);
+}
+
+#[test]
+fn mitsuba_depth_one_shows_only_emitters_in_both_integrators() {
+    // Mitsuba's max_depth 1 is prism's 0: no lighting at all, whichever integrator runs.
+    let path = root().join("scenes/mitsuba/ray-tree-exact.xml");
+    for kind in [IntegratorKind::RayTree, IntegratorKind::Path] {
+        let mut description = load_description(&path).expect("loads");
+        description.settings.max_depth = 0;
+        description.settings.width = 32;
+        description.settings.height = 24;
+        description.settings.samples_per_pixel = 2;
+        description.settings.integrator = kind;
+        let scene = build(&description, Traversal::Bvh).expect("builds");
+        let fb = render::<Rgb>(&scene, &Integrator::for_scene(&scene), &OPTIONS)
+            .expect("renders")
+            .framebuffer;
+        let brightest = fb
+            .red
+            .iter()
+            .chain(&fb.green)
+            .chain(&fb.blue)
+            .fold(0.0f32, |a, &b| a.max(b));
+        assert_eq!(
+            brightest, 0.0,
+            "{kind:?}: a scene of delta lights shows nothing at depth 0"
+        );
+    }
+}

@@ -11,7 +11,7 @@ use std::path::Path;
 
 use prism::accel::Traversal;
 use prism::integrators::Integrator;
-use prism::radiance::Rgb;
+use prism::radiance::{Rgb, SampledSpectrum};
 use prism::render::{RenderOptions, render};
 use prism::scene::build::build;
 use prism::scene::mitsuba;
@@ -151,8 +151,9 @@ fn lossy_materials_never_create_energy_in_a_white_furnace() {
     }
 }
 
-/// A render of TOML scene text with `integrator` at `samples_per_pixel`: the image mean per channel.
-fn toml_mean(text: &str, integrator: &str, samples_per_pixel: u32) -> [f64; 3] {
+/// A render of TOML scene text with `integrator` at `samples_per_pixel`, in RGB or spectral mode: the
+/// image mean per channel.
+fn toml_mean(text: &str, integrator: &str, samples_per_pixel: u32, spectral: bool) -> [f64; 3] {
     let text = text.replace("INTEGRATOR", integrator);
     let mut description =
         prism::scene::toml_format::parse(&text, Path::new("absorbing-furnace.toml"))
@@ -165,9 +166,13 @@ fn toml_mean(text: &str, integrator: &str, samples_per_pixel: u32) -> [f64; 3] {
         progress: false,
         cancel: None,
     };
-    let fb = render::<Rgb>(&scene, &integrator, &options)
-        .expect("renders")
-        .framebuffer;
+    let fb = if spectral {
+        render::<SampledSpectrum>(&scene, &integrator, &options)
+    } else {
+        render::<Rgb>(&scene, &integrator, &options)
+    }
+    .expect("renders")
+    .framebuffer;
     let count = (fb.width * fb.height) as f64;
     let mut mean = [0.0; 3];
     for y in 0..fb.height {
@@ -212,8 +217,8 @@ fn absorbing_glass_darkens_the_furnace_alike_in_both_integrators() {
         radius = 1.0
         material = "green_glass"
     "#;
-    let tree = toml_mean(scene, "whitted", 16);
-    let path = toml_mean(scene, "path", 256);
+    let tree = toml_mean(scene, "whitted", 16, false);
+    let path = toml_mean(scene, "path", 256, false);
     for channel in 0..3 {
         assert!(
             (path[channel] - tree[channel]).abs() < 0.01 * tree[channel],
@@ -225,4 +230,19 @@ fn absorbing_glass_darkens_the_furnace_alike_in_both_integrators() {
         tree[0] < tree[1] && tree[2] < tree[1] && tree[1] < 1.0,
         "{tree:?}"
     );
+    // Spectral transport absorbs too (the coefficient is upsampled, then exponentiated per wavelength; an
+    // upsampled negative optical depth once clamped to 0 and left the glass clear, 1.0 in every channel).
+    // Exponentiating a smooth spectrum is not exponentiating its RGB projection (measured: 0.491 / 0.803 /
+    // 0.567 against RGB's 0.487 / 0.856 / 0.533), so the bar is 10 % and the colour ordering.
+    for integrator in ["whitted", "path"] {
+        let spectral = toml_mean(scene, integrator, 64, true);
+        for channel in 0..3 {
+            assert!(
+                (spectral[channel] - tree[channel]).abs() < 0.1 * tree[channel]
+                    && spectral[0] < spectral[1]
+                    && spectral[2] < spectral[1],
+                "{integrator} channel {channel}: spectral {spectral:?} vs RGB {tree:?}"
+            );
+        }
+    }
 }

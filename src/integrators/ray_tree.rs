@@ -324,6 +324,20 @@ impl RayTree {
         } else {
             shape.surface_geometry(ray, &candidate)
         };
+        // Depth 0 (Mitsuba's `max_depth` 1): only emitters seen directly, no lighting at all.
+        if self.max_depth == 0 {
+            let emitted = match scene.emitted(
+                primitive,
+                surface.point,
+                surface.geometric_normal,
+                -ray.direction,
+            ) {
+                Some((_, emitted, _)) => R::from_rgb_illuminant(emitted, wavelengths),
+                None => R::default(),
+            };
+            recorder.finish(node, emitted.to_rgb(wavelengths));
+            return emitted;
+        }
         let exiting = ray.direction.dot(surface.geometric_normal) > 0.0;
         let geometric_normal = if exiting {
             -surface.geometric_normal

@@ -64,14 +64,14 @@ impl Interior {
         match &self.attenuation {
             InteriorAttenuation::None => R::splat(1.0),
             InteriorAttenuation::Exponential { coefficient } => {
-                let optical_depth = coefficient.map(|sigma| {
-                    if sigma == 0.0 {
-                        0.0
-                    } else {
-                        -(sigma * distance)
-                    }
-                });
-                R::from_rgb(optical_depth, wavelengths).exp()
+                // The (non-negative) coefficient is upsampled, then exponentiated per component: upsampling
+                // the negative optical depth instead would clamp it to 0 in spectral variants. A zero
+                // coefficient stays exactly transparent at any distance (0·∞ would be NaN).
+                let sigma = R::from_rgb(coefficient.map(|c| c.max(0.0)), wavelengths);
+                if sigma.is_black() {
+                    return R::splat(1.0);
+                }
+                (sigma * -distance).exp()
             }
             InteriorAttenuation::Fade {
                 distance: scale,

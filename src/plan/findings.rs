@@ -12,7 +12,8 @@
 //!   no highlights). Only the ray tree renders them.
 //! - **Physical materials**: Lambertian → diffuse; conductor → reflection; dielectric → reflection,
 //!   refraction and total internal reflection (index ≠ 1) or transparency (index 1, which the path tracer
-//!   cannot render), and absorption (an attenuating interior, which only the ray tree renders). Mitsuba's
+//!   cannot render), and absorption (an attenuating interior: both integrators, unless another object may
+//!   lie inside the glass, which only the ray tree's media stack handles). Mitsuba's
 //!   BSDFs by their lobes: delta lobes → reflection/refraction/transparency, rough lobes → glossy, diffuse
 //!   and plastic bases → diffuse, non-constant parameters → textures; the ray tree renders their non-delta
 //!   lobes under delta lights only, so their delta lobes and (with `max_depth ≥ 2`) glossy reflection of
@@ -34,6 +35,8 @@
 //!
 //! Caustics from delta lights through specular surfaces are rendered by neither integrator (as in Mitsuba's
 //! `path`) and are not listed.
+
+use glam::Vec3;
 
 use super::effect::{Effect, Finding, Support};
 use crate::bsdf::{Bsdf, Texture2d};
@@ -60,7 +63,7 @@ pub fn findings(scene: &Scene) -> Vec<Finding> {
                 support,
             });
         };
-        material_findings(material, &context, &mut add);
+        material_findings(scene, material, users, &context, &mut add);
     }
     for (index, light) in scene.lights.iter().enumerate() {
         light_findings(scene, index, light, &context, &mut found);
@@ -194,7 +197,9 @@ fn material_source(scene: &Scene, index: usize, users: &[u32]) -> String {
 }
 
 fn material_findings(
+    scene: &Scene,
     material: &Material,
+    users: &[u32],
     context: &Context,
     add: &mut impl FnMut(Effect, Support),
 ) {
@@ -247,7 +252,15 @@ fn material_findings(
                     add(Effect::TotalInternalReflection, Support::BOTH);
                 }
                 if dielectric.interior.attenuates() {
-                    add(Effect::Absorption, Support::BOTH);
+                    // The path tracer attenuates segments that end on the glass's own inner side; with
+                    // another object possibly inside (its bounds overlapping), only the ray tree's media
+                    // stack attenuates the segments that end on that object.
+                    let support = if users.iter().any(|&object| encloses_others(scene, object)) {
+                        Support::RAY_TREE
+                    } else {
+                        Support::BOTH
+                    };
+                    add(Effect::Absorption, support);
                 }
             }
         }
@@ -465,14 +478,59 @@ fn convex(scene: &Scene, object: u32) -> bool {
         .collect();
     match shapes.as_slice() {
         [] => true,
+        // Open surfaces never see themselves; a closed one does from inside, so it counts only when neither
+        // the camera nor a light can be inside it (within its bounds).
         [single] => match single {
-            Shape::Sphere(_) | Shape::Plane(_) | Shape::Cuboid(_) | Shape::Disc(_) => true,
-            Shape::Triangle(_) => true,
-            Shape::Cylinder(c) => !c.open,
-            Shape::Cone(c) => !c.open,
+            Shape::Plane(_) | Shape::Disc(_) | Shape::Triangle(_) => true,
+            Shape::Sphere(_) | Shape::Cuboid(_) => !viewed_or_lit_from_inside(scene, single),
+            Shape::Cylinder(c) => !c.open && !viewed_or_lit_from_inside(scene, single),
+            Shape::Cone(c) => !c.open && !viewed_or_lit_from_inside(scene, single),
         },
         several => flat(several),
     }
+}
+
+/// Whether the camera or a light (a point light's position, an area light's primitives) lies within the
+/// bounds of a closed shape, so that its inside may be seen or lit.
+fn viewed_or_lit_from_inside(scene: &Scene, shape: &Shape) -> bool {
+    let Some(bounds) = shape.bounds() else {
+        return true;
+    };
+    let within = |p: Vec3| p.cmpge(bounds.min).all() && p.cmple(bounds.max).all();
+    if within(scene.camera.position) {
+        return true;
+    }
+    scene.lights.iter().enumerate().any(|(index, light)| {
+        light.position().is_some_and(within)
+            || scene
+                .emitter_of_primitive
+                .iter()
+                .zip(&scene.aggregate.shapes)
+                .filter(|(emitter, _)| **emitter == Some(index as u32))
+                .filter_map(|(_, s)| s.bounds())
+                .any(|b| within(b.centroid()))
+    })
+}
+
+/// Whether another object's bounded primitives overlap the bounds of `object`'s: something may lie inside
+/// it.
+fn encloses_others(scene: &Scene, object: u32) -> bool {
+    let bounds_of = |wanted: &dyn Fn(u32) -> bool| {
+        scene
+            .primitive_objects
+            .iter()
+            .zip(&scene.aggregate.shapes)
+            .filter(|(o, _)| wanted(**o))
+            .filter_map(|(_, s)| s.bounds())
+            .collect::<Vec<_>>()
+    };
+    let own = bounds_of(&|o| o == object);
+    let others = bounds_of(&|o| o != object);
+    own.iter().any(|a| {
+        others
+            .iter()
+            .any(|b| a.min.cmple(b.max).all() && b.min.cmple(a.max).all())
+    })
 }
 
 /// Whether every shape is a triangle in the plane of the first.

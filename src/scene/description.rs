@@ -24,7 +24,7 @@ pub struct RenderSettings {
     pub samples_per_pixel: u32,
     /// Maximum number of rays along one branch of the ray tree, the primary ray included (POV-Ray's
     /// `max_trace_level`): 1 means no reflected or refracted rays. 0 (only from Mitsuba's `max_depth` 1)
-    /// makes the path tracer return only the emitters seen directly; the ray tree treats it as 1.
+    /// makes both integrators return only the emitters seen directly.
     pub max_depth: u32,
     /// Branches whose weight falls below this are not traced (POV-Ray's `adc_bailout`).
     pub cutoff: f32,
