@@ -2,6 +2,8 @@
 
 use std::fmt::Write;
 
+use crate::output::json_text::json_string;
+
 use super::metrics::{CHANNEL_NAMES, Comparison, PIXEL_ERROR_FLOOR, RELATIVE_MSE_EPSILON};
 
 /// The metrics as aligned `label  value` lines, each metric's definition beside it, ending in a newline.
@@ -203,27 +205,6 @@ fn json_number_f32(value: f32) -> String {
     } else {
         "null".to_owned()
     }
-}
-
-/// A JSON string literal with `"`, `\` and control characters escaped.
-fn json_string(text: &str) -> String {
-    let mut quoted = String::with_capacity(text.len() + 2);
-    quoted.push('"');
-    for character in text.chars() {
-        match character {
-            '"' => quoted.push_str("\\\""),
-            '\\' => quoted.push_str("\\\\"),
-            '\n' => quoted.push_str("\\n"),
-            '\r' => quoted.push_str("\\r"),
-            '\t' => quoted.push_str("\\t"),
-            control if u32::from(control) < 0x20 => {
-                let _ = write!(quoted, "\\u{:04x}", u32::from(control));
-            }
-            other => quoted.push(other),
-        }
-    }
-    quoted.push('"');
-    quoted
 }
 
 #[cfg(test)]

@@ -4,3 +4,4 @@
 pub mod atomic_file;
 pub mod exr_read;
 pub mod exr_write;
+pub mod json_text;
