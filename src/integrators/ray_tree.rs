@@ -788,7 +788,20 @@ impl RayTree {
             normal: frame.shading_normal,
         };
         let mut local = material.ambient_and_emission(color, scene.ambient_light);
-        let mut radiance = R::from_rgb_illuminant(local, wavelengths);
+        let mut pigment_spectrum: Option<R> = None;
+        // Ambient and emission are the pigment times a colour; when that colour is grey (the usual case)
+        // the pigment's spectrum serves here too, times white light.
+        let ambient_factor = material.ambient * scene.ambient_light + material.emission;
+        let mut radiance = if local.is_black() {
+            R::default()
+        } else if ambient_factor.r == ambient_factor.g && ambient_factor.g == ambient_factor.b {
+            let opacity = 1.0 - color.filter - color.transmit;
+            let pigment =
+                *pigment_spectrum.get_or_insert_with(|| R::from_rgb(color.rgb, wavelengths));
+            pigment * R::from_rgb_illuminant(Rgb::WHITE, wavelengths) * (ambient_factor.r * opacity)
+        } else {
+            R::from_rgb_illuminant(local, wavelengths)
+        };
         for (light_index, light) in scene.lights.iter().enumerate() {
             if let Some((wi, arriving)) = self.light_arriving::<R, T>(
                 scene,
@@ -799,14 +812,17 @@ impl RayTree {
                 wavelengths,
                 recorder,
             ) {
-                // `direct` is linear in the light's colour, channel by channel: its factor for white
-                // light times the arriving light is exact in RGB and evaluates per wavelength in spectral
-                // variants (the arriving light stays an illuminant spectrum).
+                // `direct` is linear in the light's colour, channel by channel, and in the pigment: its
+                // weights for white light times the arriving light are exact in RGB and evaluate per
+                // wavelength in spectral variants (the arriving light stays an illuminant spectrum).
                 let highlights = light.casts_shadows();
-                if let Some(factor) = material.direct(color, &shading, wi, Rgb::WHITE, highlights) {
-                    radiance += R::from_rgb(factor, wavelengths) * arriving;
+                if let Some(weights) = material.direct_weights(color, &shading, wi, highlights) {
+                    // The pigment's spectrum is upsampled once per hit, whatever the number of lights.
+                    let pigment = *pigment_spectrum
+                        .get_or_insert_with(|| R::from_rgb(color.rgb, wavelengths));
+                    radiance += (pigment * weights.pigment + R::splat(weights.white)) * arriving;
                     if T::ENABLED {
-                        local += factor * arriving.to_rgb(wavelengths);
+                        local += weights.apply(color.rgb) * arriving.to_rgb(wavelengths);
                     }
                 }
             }

@@ -130,6 +130,24 @@ pub struct ShadingFrame {
     pub normal: Vec3,
 }
 
+/// A light's contribution as `pigment·P + white` (per unit of white light); see
+/// [`ClassicMaterial::direct_weights`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DirectWeights {
+    /// Factor on the pigment colour.
+    pub pigment: f32,
+    /// Factor on white.
+    pub white: f32,
+}
+
+impl DirectWeights {
+    /// The contribution's colour for pigment `pigment`.
+    #[must_use]
+    pub fn apply(self, pigment: Rgb) -> Rgb {
+        pigment * self.pigment + Rgb::new(self.white, self.white, self.white)
+    }
+}
+
 impl ClassicMaterial {
     /// The interior attenuation POV-Ray's `fade_distance`/`fade_power`/`fade_color` describe: exponential
     /// (Beer–Lambert with coefficient `(1 − fade_color)/fade_distance`) when `fade_power ≥ 1000`.
@@ -167,31 +185,51 @@ impl ClassicMaterial {
         light: Rgb,
         highlights: bool,
     ) -> Option<Rgb> {
+        let weights = self.direct_weights(surface, frame, wi, highlights)?;
+        Some(light * weights.apply(surface.rgb))
+    }
+
+    /// [`ClassicMaterial::direct`] for white light as weights of the pigment and of white: every term of
+    /// POV-Ray's model is the pigment times a scalar (diffuse, the metallic share of highlights) or white
+    /// times one (highlights), so a spectral variant needs the pigment's spectrum once per hit, not once
+    /// per light.
+    #[must_use]
+    pub fn direct_weights(
+        &self,
+        surface: &SurfaceColor,
+        frame: &ShadingFrame,
+        wi: Vec3,
+        highlights: bool,
+    ) -> Option<DirectWeights> {
         let cos_light = frame.normal.dot(wi);
         if cos_light < 1e-10 {
             return None;
         }
         let opacity = 1.0 - surface.filter - surface.transmit;
-        let mut color = Rgb::BLACK;
+        let mut weights = DirectWeights {
+            pigment: 0.0,
+            white: 0.0,
+        };
         if self.diffuse > 0.0 {
             let intensity = if self.brilliance == 1.0 {
                 cos_light
             } else {
                 cos_light.powf(self.brilliance)
             };
-            color += surface.rgb * light * (intensity * self.diffuse * opacity);
+            weights.pigment += intensity * self.diffuse * opacity;
         }
         if !highlights {
-            return Some(color);
+            return Some(weights);
         }
-        let tint = |intensity: f32| -> Rgb {
-            if self.metallic > 0.0 {
-                let f = empirical_fresnel(cos_light);
-                let tinted = (surface.rgb - Rgb::WHITE) * (self.metallic * (1.0 - f)) + Rgb::WHITE;
-                light * tinted * intensity
-            } else {
-                light * intensity
-            }
+        // A highlight is white, or with `metallic` tinted toward the pigment: (P − 1)·m(1 − F) + 1.
+        let metallic_share = if self.metallic > 0.0 {
+            self.metallic * (1.0 - empirical_fresnel(cos_light))
+        } else {
+            0.0
+        };
+        let mut add_highlight = |intensity: f32| {
+            weights.pigment += intensity * metallic_share;
+            weights.white += intensity * (1.0 - metallic_share);
         };
         if self.phong > 0.0 {
             let mirrored =
@@ -199,7 +237,7 @@ impl ClassicMaterial {
             let cos = mirrored.dot(wi);
             // POV-Ray skips tiny cosines for large exponents.
             if cos > 0.0 && (self.phong_size < 60.0 || cos > 0.0008) {
-                color += tint(self.phong * cos.powf(self.phong_size));
+                add_highlight(self.phong * cos.powf(self.phong_size));
             }
         }
         if self.specular > 0.0 {
@@ -208,11 +246,11 @@ impl ClassicMaterial {
             if length > 0.0 {
                 let cos = half.dot(frame.normal) / length;
                 if cos > 0.0 {
-                    color += tint(self.specular * cos.powf(1.0 / self.roughness));
+                    add_highlight(self.specular * cos.powf(1.0 / self.roughness));
                 }
             }
         }
-        Some(color)
+        Some(weights)
     }
 
     /// Reflectivity toward the mirror direction and the scalar weight POV-Ray compares with `adc_bailout`.
