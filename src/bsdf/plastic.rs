@@ -94,6 +94,15 @@ pub struct Plastic {
     specular_sampling_weight: f32,
 }
 
+/// Probability of sampling a plastic's coating rather than its base: the coating's reflected share and the
+/// base's transmitted share at the outgoing angle, weighted by the sampling weight (Mitsuba's
+/// `m_specular_sampling_weight`), normalised.
+fn coating_specular_probability(specular_share: f32, diffuse_share: f32, weight: f32) -> f32 {
+    let specular = specular_share * weight;
+    let diffuse = diffuse_share * (1.0 - weight);
+    specular / (specular + diffuse)
+}
+
 impl Plastic {
     /// A smooth plastic.
     ///
@@ -118,9 +127,7 @@ impl Plastic {
 
     /// Probability of sampling the coating's reflection at `f_o = F(θo)`.
     fn specular_probability(&self, f_o: f32) -> f32 {
-        let specular = f_o * self.specular_sampling_weight;
-        let diffuse = (1.0 - f_o) * (1.0 - self.specular_sampling_weight);
-        specular / (specular + diffuse)
+        coating_specular_probability(f_o, 1.0 - f_o, self.specular_sampling_weight)
     }
 
     pub(super) fn eval<R: Radiance>(
@@ -303,9 +310,7 @@ impl RoughPlastic {
     }
 
     fn specular_probability(&self, t_o: f32) -> f32 {
-        let specular = (1.0 - t_o) * self.specular_sampling_weight;
-        let diffuse = t_o * (1.0 - self.specular_sampling_weight);
-        specular / (specular + diffuse)
+        coating_specular_probability(1.0 - t_o, t_o, self.specular_sampling_weight)
     }
 
     pub(super) fn eval<R: Radiance>(
