@@ -16,7 +16,7 @@ use prism::integrators::{Integrator, RayCounts};
 use prism::output::exr_read::read_rgba;
 use prism::output::exr_write::{ExrMetadata, Precision, write_exr};
 use prism::plan::{Plan, integrator_name, plan_json, plan_summary_json};
-use prism::radiance::Rgb;
+use prism::radiance::{Rgb, SampledSpectrum};
 use prism::radiance_mode::RadianceMode;
 use prism::reconstruction_filter::ReconstructionFilter;
 use prism::render::{RenderOptions, trace_pixel};
@@ -184,8 +184,8 @@ struct RenderArgs {
     #[arg(long, value_name = "FILE")]
     stats_json: Option<PathBuf>,
     /// Spectral transport (four hero wavelengths per sample, filmed through CIE XYZ) on or off; by default
-    /// the scene decides (spectral only for scenes with wavelength-dependent data; today every scene
-    /// renders in RGB).
+    /// the render plan decides (spectral only for scenes with wavelength-dependent data: dispersion or
+    /// spectral data).
     #[arg(long, value_enum, value_name = "on|off")]
     spectral: Option<Switch>,
 }
@@ -256,6 +256,9 @@ struct TraceArgs {
     /// Which of the pixel's samples (0-based).
     #[arg(long, default_value_t = 0)]
     sample: u32,
+    /// Trace in spectral radiance (on) or RGB (off); by default as `prism render` would (the plan).
+    #[arg(long, value_enum, value_name = "on|off")]
+    spectral: Option<Switch>,
     #[command(flatten)]
     overrides: Overrides,
 }
@@ -406,8 +409,13 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
     let mode = match args.spectral {
         Some(Switch::On) => RadianceMode::Spectral,
         Some(Switch::Off) => RadianceMode::Rgb,
-        None => RadianceMode::scene_default(&scene),
+        None => RadianceMode::planned(&plan),
     };
+    if mode == RadianceMode::Rgb {
+        for warning in plan.rgb_warnings() {
+            eprintln!("warning: {warning}");
+        }
+    }
     let output = args.output.clone().unwrap_or_else(|| {
         PathBuf::from(
             args.scene
@@ -605,7 +613,8 @@ fn run_tonemap(args: &TonemapArgs) -> Result<()> {
 
 fn run_trace(args: &TraceArgs) -> Result<()> {
     let description = load_scene(&args.scene, &args.overrides)?;
-    let scene = build(&description, Traversal::Bvh)?;
+    let mut scene = build(&description, Traversal::Bvh)?;
+    let plan = prism::plan::apply(&mut scene);
     let (x, y) = args.pixel;
     if x >= scene.settings.width || y >= scene.settings.height {
         bail!(
@@ -622,13 +631,24 @@ fn run_trace(args: &TraceArgs) -> Result<()> {
         );
     }
     let integrator = Integrator::for_scene(&scene);
-    let (tree, sample) = trace_pixel::<Rgb>(&scene, &integrator, x, y, args.sample);
+    let mode = match args.spectral {
+        Some(Switch::On) => RadianceMode::Spectral,
+        Some(Switch::Off) => RadianceMode::Rgb,
+        None => RadianceMode::planned(&plan),
+    };
+    let (tree, sample) = match mode {
+        RadianceMode::Rgb => trace_pixel::<Rgb>(&scene, &integrator, x, y, args.sample),
+        RadianceMode::Spectral => {
+            trace_pixel::<SampledSpectrum>(&scene, &integrator, x, y, args.sample)
+        }
+    };
     println!(
-        "pixel {x},{y} sample {} of {} (max depth {}, cutoff {})",
+        "pixel {x},{y} sample {} of {} (max depth {}, cutoff {}, {} radiance)",
         args.sample,
         scene.settings.samples_per_pixel,
         scene.settings.max_depth,
-        scene.settings.cutoff
+        scene.settings.cutoff,
+        mode.name()
     );
     print!("{}", tree.render_text());
     let r = sample.radiance;

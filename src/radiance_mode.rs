@@ -3,6 +3,7 @@
 
 use crate::integrators::Integrator;
 use crate::integrators::RayCounts;
+use crate::plan::{Plan, RadianceKind};
 use crate::radiance::{Rgb, SampledSpectrum};
 use crate::render::{RenderError, RenderOptions, RenderResult, render, render_counted};
 use crate::scene::Scene;
@@ -17,14 +18,14 @@ pub enum RadianceMode {
 }
 
 impl RadianceMode {
-    /// The mode a scene calls for when the user forces none: spectral only where the scene holds
-    /// wavelength-dependent data (dispersion, measured or tabulated spectra, blackbodies).
-    ///
-    /// No scene front end produces spectral data yet, so this is RGB for every scene today. The planner
-    /// (issue 7) decides here once scenes can hold such data.
+    /// The mode the render plan chose (spectral only where the scene holds wavelength-dependent data:
+    /// dispersion, spectral data; see [`crate::plan::choose`]).
     #[must_use]
-    pub fn scene_default(_scene: &Scene) -> Self {
-        Self::Rgb
+    pub fn planned(plan: &Plan) -> Self {
+        match plan.radiance {
+            RadianceKind::Rgb => Self::Rgb,
+            RadianceKind::Spectral => Self::Spectral,
+        }
     }
 
     /// The name recorded in the EXR's `prismRadianceMode` attribute and accepted by `--spectral`.

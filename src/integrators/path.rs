@@ -56,9 +56,15 @@ pub fn power_heuristic(a: f32, b: f32) -> f32 {
 }
 
 /// The BSDF of a scene material at a hit: scene BSDFs as they are, the TOML front-end's physical materials
-/// translated to their Mitsuba equivalents (their texture evaluated at the point); classic (POV-Ray)
+/// translated to their Mitsuba equivalents (their texture evaluated at the point; a dispersive
+/// dielectric's index at `wavelength_nm`, the one wavelength the path carries); classic (POV-Ray)
 /// materials have none.
-fn bsdf_at<'a>(scene: &'a Scene, primitive: u32, point: Vec3) -> Option<Cow<'a, Bsdf>> {
+fn bsdf_at<'a>(
+    scene: &'a Scene,
+    primitive: u32,
+    point: Vec3,
+    wavelength_nm: Option<f32>,
+) -> Option<Cow<'a, Bsdf>> {
     let object = scene.object_of(primitive);
     match &scene.materials[object.material as usize] {
         Material::Bsdf(bsdf) => Some(Cow::Borrowed(bsdf.as_ref())),
@@ -84,7 +90,8 @@ fn bsdf_at<'a>(scene: &'a Scene, primitive: u32, point: Vec3) -> Option<Cow<'a, 
             Some(Cow::Owned(Bsdf::Conductor(Conductor::new(parameters))))
         }
         Material::Dielectric(dielectric) => Dielectric::new(DielectricParameters {
-            int_ior: dielectric.interior.ior,
+            int_ior: wavelength_nm
+                .map_or(dielectric.interior.ior, |nm| dielectric.interior.ior_at(nm)),
             ext_ior: 1.0,
             ..DielectricParameters::default()
         })
@@ -115,6 +122,9 @@ impl PathTracer {
         let mut previous_bsdf_pdf = 1.0f32;
         let mut previous_bsdf_delta = true;
         let mut depth = 0u32;
+        // The wavelength the path carries alone since a dispersive interface (pbrt-v4's
+        // `TerminateSecondary`: the hero wavelength goes on, weighted by the number of wavelengths).
+        let mut wavelength_nm: Option<f32> = None;
         loop {
             let hit = scene
                 .aggregate
@@ -183,7 +193,16 @@ impl PathTracer {
                     .interior
                     .transmittance::<R>(surface.t, wavelengths);
             }
-            let bsdf = bsdf_at(scene, primitive, surface.point);
+            if R::WAVELENGTH_COUNT > 0
+                && wavelength_nm.is_none()
+                && let Material::Dielectric(dielectric) =
+                    &scene.materials[scene.object_of(primitive).material as usize]
+                && dielectric.interior.is_dispersive()
+            {
+                throughput *= R::single_wavelength(0, R::WAVELENGTH_COUNT as f32);
+                wavelength_nm = R::wavelength_nm(wavelengths, 0);
+            }
+            let bsdf = bsdf_at(scene, primitive, surface.point, wavelength_nm);
             if depth == 0 {
                 first_hit = Some(FirstHit {
                     albedo: bsdf.as_ref().map_or(Rgb::BLACK, |b| b.albedo(surface.uv)),

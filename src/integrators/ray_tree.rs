@@ -33,7 +33,7 @@ use crate::film::{FilmSample, FirstHit};
 use crate::lights::Light;
 use crate::materials::classic::{ShadingFrame, povray_greyscale};
 use crate::materials::fresnel::{fresnel_conductor, fresnel_dielectric, reflect, refract};
-use crate::materials::{ConductorFresnel, Material, SurfaceColor};
+use crate::materials::{ConductorFresnel, Interior, Material, SurfaceColor};
 use crate::math::Ray;
 use crate::math::error_bounds::next_float_up;
 use crate::radiance::{Radiance, Rgb};
@@ -63,6 +63,9 @@ struct Branch {
     parent: Option<usize>,
     /// Factor of this ray's radiance in its parent's sum (for the recorded tree only).
     coefficient: Rgb,
+    /// The one wavelength (index into the sample's) the branch carries after a dispersive split; `None`
+    /// while it carries them all.
+    wavelength: Option<u8>,
 }
 
 /// A child ray about to be traced.
@@ -136,18 +139,34 @@ impl Media {
     }
 }
 
-/// Index of refraction of an object's interior as the ray tree refracts (and, for classic materials,
-/// Fresnel-reflects) with it; 1 outside every object and for Lambertian and conductor materials.
-fn interior_ior(scene: &Scene, object: Option<u32>) -> f32 {
-    let Some(object) = object else { return 1.0 };
-    match &scene.materials[scene.objects[object as usize].material as usize] {
-        Material::Dielectric(d) => d.interior.ior,
-        Material::Classic(c) => c.interior.ior,
-        _ => 1.0,
+/// The interior of an object as the ray tree sees it: dielectrics' and classic materials' (others bound
+/// no medium).
+fn object_interior(scene: &Scene, object: Option<u32>) -> Option<&Interior> {
+    match &scene.materials[scene.objects[object? as usize].material as usize] {
+        Material::Dielectric(d) => Some(&d.interior),
+        Material::Classic(c) => Some(&c.interior),
+        _ => None,
     }
 }
 
+/// Index of refraction of an object's interior as the ray tree refracts (and, for classic materials,
+/// Fresnel-reflects) with it, at `wavelength_nm` when the branch carries one wavelength alone; 1 outside
+/// every object and for Lambertian and conductor materials.
+fn interior_ior(scene: &Scene, object: Option<u32>, wavelength_nm: Option<f32>) -> f32 {
+    match (object_interior(scene, object), wavelength_nm) {
+        (None, _) => 1.0,
+        (Some(interior), None) => interior.ior,
+        (Some(interior), Some(wavelength_nm)) => interior.ior_at(wavelength_nm),
+    }
+}
+
+/// Whether an object's interior has an index that varies with wavelength.
+fn interior_is_dispersive(scene: &Scene, object: Option<u32>) -> bool {
+    object_interior(scene, object).is_some_and(Interior::is_dispersive)
+}
+
 /// The local frame at a hit, oriented toward the viewer.
+#[derive(Clone, Copy)]
 struct HitFrame {
     surface: SurfaceHit,
     /// Geometric normal on the side the ray came from.
@@ -236,6 +255,7 @@ impl RayTree {
             media: Media::default(),
             parent: None,
             coefficient: Rgb::WHITE,
+            wavelength: None,
         };
         let mut first_hit = None;
         let radiance = self.trace::<R, T>(scene, ray, root, wavelengths, recorder, &mut first_hit);
@@ -274,6 +294,7 @@ impl RayTree {
             media,
             parent: Some(node),
             coefficient,
+            wavelength: parent.wavelength,
         };
         if parent.depth >= self.max_depth || weight < self.cutoff || !(weight > 0.0) {
             if T::ENABLED {
@@ -301,7 +322,11 @@ impl RayTree {
         first_hit: &mut Option<FirstHit>,
     ) -> R {
         let node = if T::ENABLED {
-            recorder.push(empty_node(&branch, ray, "background"))
+            let mut record = empty_node(&branch, ray, "background");
+            record.wavelength_nm = branch
+                .wavelength
+                .and_then(|index| R::wavelength_nm(wavelengths, usize::from(index)));
+            recorder.push(record)
         } else {
             0
         };
@@ -368,8 +393,11 @@ impl RayTree {
             }
         }
         let (media_before, media_after) = branch.media.across(&crossings[..crossing_count]);
-        let relative_ior = interior_ior(scene, media_after.innermost())
-            / interior_ior(scene, media_before.innermost());
+        let wavelength_nm = branch
+            .wavelength
+            .and_then(|index| R::wavelength_nm(wavelengths, usize::from(index)));
+        let relative_ior = interior_ior(scene, media_after.innermost(), wavelength_nm)
+            / interior_ior(scene, media_before.innermost(), wavelength_nm);
         let frame = HitFrame {
             surface,
             geometric_normal,
@@ -396,130 +424,66 @@ impl RayTree {
             depth: branch.depth + u32::from(branch.kind != NodeKind::Continued),
             ..branch
         };
-        let radiance = match material {
-            Material::Classic(classic) => {
-                let color = classic.pigment.evaluate(texture_point);
-                if branch.kind == NodeKind::Primary {
-                    *first_hit = Some(FirstHit {
-                        albedo: color.rgb,
-                        normal: frame.shading_normal,
-                        depth: frame.surface.t,
-                    });
-                }
-                self.shade_classic::<R, T>(
-                    scene,
-                    ray,
-                    &branch,
-                    node,
-                    &frame,
-                    classic,
-                    &color,
-                    wavelengths,
-                    recorder,
-                )
+        // A transmitting interface whose index varies with wavelength, met by a branch that still carries
+        // every wavelength: the tree splits deterministically, one branch per wavelength, each refracting
+        // (and Fresnel-weighting) with its own index and carrying its wavelength alone from here on.
+        let splits = if R::WAVELENGTH_COUNT > 0
+            && branch.wavelength.is_none()
+            && material.spawns_transmission()
+            && (interior_is_dispersive(scene, frame.media_before.innermost())
+                || interior_is_dispersive(scene, frame.media_after.innermost()))
+        {
+            R::WAVELENGTH_COUNT
+        } else {
+            0
+        };
+        let radiance = if splits == 0 {
+            self.shade_surface::<R, T>(
+                scene,
+                ray,
+                &branch,
+                node,
+                &frame,
+                material,
+                texture_point,
+                wavelengths,
+                recorder,
+                first_hit,
+            )
+        } else {
+            if T::ENABLED {
+                recorder.annotate(node, |n| {
+                    n.hit
+                        .push_str(&format!(" (dispersive: split into {splits} wavelengths)"));
+                });
             }
-            Material::Bsdf(bsdf) => {
-                // Direct light from the delta lights through the BSDF's non-delta lobes, in the surface's own
-                // orientation (Mitsuba's one-sided BSDFs are black from behind); no recursion.
-                let uv = frame.surface.uv;
-                if branch.kind == NodeKind::Primary {
-                    *first_hit = Some(FirstHit {
-                        albedo: bsdf.albedo(uv),
-                        normal: frame.surface.shading_normal,
-                        depth: frame.surface.t,
-                    });
-                }
-                let shading = crate::bsdf::ShadingFrame::from_normal(frame.surface.shading_normal);
-                let ctx = crate::bsdf::BsdfContext::new(crate::bsdf::TransportMode::Radiance);
-                let wo = shading.to_local(-ray.direction);
-                let mut local = R::default();
-                for (light_index, light) in scene.lights.iter().enumerate() {
-                    if let Some((wi, arriving)) = self.light_arriving::<R, T>(
-                        scene,
-                        &frame,
-                        light,
-                        light_index,
-                        node,
-                        wavelengths,
-                        recorder,
-                    ) {
-                        let f: R = bsdf.eval(&ctx, wo, shading.to_local(wi), uv, wavelengths);
-                        local += f * arriving;
-                    }
-                }
-                local
-            }
-            Material::Lambertian(lambertian) => {
-                let albedo = lambertian.albedo.evaluate(texture_point).rgb;
-                if branch.kind == NodeKind::Primary {
-                    *first_hit = Some(FirstHit {
-                        albedo,
-                        normal: frame.shading_normal,
-                        depth: frame.surface.t,
-                    });
-                }
-                let albedo_over_pi = R::from_rgb(albedo * std::f32::consts::FRAC_1_PI, wavelengths);
-                let mut local = R::default();
-                for (light_index, light) in scene.lights.iter().enumerate() {
-                    if let Some((wi, arriving)) = self.light_arriving::<R, T>(
-                        scene,
-                        &frame,
-                        light,
-                        light_index,
-                        node,
-                        wavelengths,
-                        recorder,
-                    ) {
-                        let cos = frame.shading_normal.dot(wi).max(0.0);
-                        local += albedo_over_pi * arriving * cos;
-                    }
-                }
-                if T::ENABLED {
-                    let l = local.to_rgb(wavelengths);
-                    recorder.annotate(node, |n| n.local = l);
-                }
-                local
-            }
-            Material::Conductor(conductor) => {
-                let cos = (-ray.direction.dot(frame.shading_normal)).clamp(0.0, 1.0);
-                let reflectance = match &conductor.fresnel {
-                    ConductorFresnel::Constant(r) => *r,
-                    ConductorFresnel::Complex { eta, k } => Rgb::new(
-                        fresnel_conductor(cos, eta.r, k.r),
-                        fresnel_conductor(cos, eta.g, k.g),
-                        fresnel_conductor(cos, eta.b, k.b),
-                    ),
+            let mut sum = R::default();
+            for index in 0..splits {
+                let wavelength_nm = R::wavelength_nm(wavelengths, index);
+                let frame = HitFrame {
+                    relative_ior: interior_ior(scene, frame.media_after.innermost(), wavelength_nm)
+                        / interior_ior(scene, frame.media_before.innermost(), wavelength_nm),
+                    ..frame
                 };
-                if branch.kind == NodeKind::Primary {
-                    *first_hit = Some(FirstHit {
-                        albedo: reflectance,
-                        normal: frame.shading_normal,
-                        depth: frame.surface.t,
-                    });
-                }
-                let weight = branch.weight * reflectance.max_value();
-                let spawn = frame.reflected(ray, weight, reflectance);
-                let child = self.child::<R, T>(scene, &branch, node, spawn, wavelengths, recorder);
-                R::from_rgb(reflectance, wavelengths) * child
-            }
-            Material::Dielectric(_) => {
-                if branch.kind == NodeKind::Primary {
-                    *first_hit = Some(FirstHit {
-                        albedo: Rgb::WHITE,
-                        normal: frame.shading_normal,
-                        depth: frame.surface.t,
-                    });
-                }
-                self.shade_dielectric::<R, T>(
+                let branch = Branch {
+                    wavelength: Some(index as u8),
+                    ..branch
+                };
+                let one = self.shade_surface::<R, T>(
                     scene,
                     ray,
                     &branch,
                     node,
                     &frame,
+                    material,
+                    texture_point,
                     wavelengths,
                     recorder,
-                )
+                    first_hit,
+                );
+                sum += one * R::single_wavelength(index, 1.0);
             }
+            sum
         };
         // An emitter seen from its front side adds its radiance.
         let radiance = match scene.emitted(
@@ -555,6 +519,149 @@ impl RayTree {
         };
         recorder.finish(node, radiance.to_rgb(wavelengths));
         radiance
+    }
+
+    /// The radiance a hit's material sends back along the ray (before emission and the absorption of the
+    /// segment), with its children traced.
+    #[allow(clippy::too_many_arguments)]
+    fn shade_surface<R: Radiance, T: Recorder>(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        branch: &Branch,
+        node: usize,
+        frame: &HitFrame,
+        material: &Material,
+        texture_point: Vec3,
+        wavelengths: &R::Wavelengths,
+        recorder: &mut T,
+        first_hit: &mut Option<FirstHit>,
+    ) -> R {
+        match material {
+            Material::Classic(classic) => {
+                let color = classic.pigment.evaluate(texture_point);
+                if branch.kind == NodeKind::Primary {
+                    *first_hit = Some(FirstHit {
+                        albedo: color.rgb,
+                        normal: frame.shading_normal,
+                        depth: frame.surface.t,
+                    });
+                }
+                self.shade_classic::<R, T>(
+                    scene,
+                    ray,
+                    branch,
+                    node,
+                    frame,
+                    classic,
+                    &color,
+                    wavelengths,
+                    recorder,
+                )
+            }
+            Material::Bsdf(bsdf) => {
+                // Direct light from the delta lights through the BSDF's non-delta lobes, in the surface's own
+                // orientation (Mitsuba's one-sided BSDFs are black from behind); no recursion.
+                let uv = frame.surface.uv;
+                if branch.kind == NodeKind::Primary {
+                    *first_hit = Some(FirstHit {
+                        albedo: bsdf.albedo(uv),
+                        normal: frame.surface.shading_normal,
+                        depth: frame.surface.t,
+                    });
+                }
+                let shading = crate::bsdf::ShadingFrame::from_normal(frame.surface.shading_normal);
+                let ctx = crate::bsdf::BsdfContext::new(crate::bsdf::TransportMode::Radiance);
+                let wo = shading.to_local(-ray.direction);
+                let mut local = R::default();
+                for (light_index, light) in scene.lights.iter().enumerate() {
+                    if let Some((wi, arriving)) = self.light_arriving::<R, T>(
+                        scene,
+                        frame,
+                        light,
+                        light_index,
+                        node,
+                        wavelengths,
+                        recorder,
+                    ) {
+                        let f: R = bsdf.eval(&ctx, wo, shading.to_local(wi), uv, wavelengths);
+                        local += f * arriving;
+                    }
+                }
+                local
+            }
+            Material::Lambertian(lambertian) => {
+                let albedo = lambertian.albedo.evaluate(texture_point).rgb;
+                if branch.kind == NodeKind::Primary {
+                    *first_hit = Some(FirstHit {
+                        albedo,
+                        normal: frame.shading_normal,
+                        depth: frame.surface.t,
+                    });
+                }
+                let albedo_over_pi = R::from_rgb(albedo * std::f32::consts::FRAC_1_PI, wavelengths);
+                let mut local = R::default();
+                for (light_index, light) in scene.lights.iter().enumerate() {
+                    if let Some((wi, arriving)) = self.light_arriving::<R, T>(
+                        scene,
+                        frame,
+                        light,
+                        light_index,
+                        node,
+                        wavelengths,
+                        recorder,
+                    ) {
+                        let cos = frame.shading_normal.dot(wi).max(0.0);
+                        local += albedo_over_pi * arriving * cos;
+                    }
+                }
+                if T::ENABLED {
+                    let l = local.to_rgb(wavelengths);
+                    recorder.annotate(node, |n| n.local = l);
+                }
+                local
+            }
+            Material::Conductor(conductor) => {
+                let cos = (-ray.direction.dot(frame.shading_normal)).clamp(0.0, 1.0);
+                let reflectance = match &conductor.fresnel {
+                    ConductorFresnel::Constant(r) => *r,
+                    ConductorFresnel::Complex { eta, k } => Rgb::new(
+                        fresnel_conductor(cos, eta.r, k.r),
+                        fresnel_conductor(cos, eta.g, k.g),
+                        fresnel_conductor(cos, eta.b, k.b),
+                    ),
+                };
+                if branch.kind == NodeKind::Primary {
+                    *first_hit = Some(FirstHit {
+                        albedo: reflectance,
+                        normal: frame.shading_normal,
+                        depth: frame.surface.t,
+                    });
+                }
+                let weight = branch.weight * reflectance.max_value();
+                let spawn = frame.reflected(ray, weight, reflectance);
+                let child = self.child::<R, T>(scene, branch, node, spawn, wavelengths, recorder);
+                R::from_rgb(reflectance, wavelengths) * child
+            }
+            Material::Dielectric(_) => {
+                if branch.kind == NodeKind::Primary {
+                    *first_hit = Some(FirstHit {
+                        albedo: Rgb::WHITE,
+                        normal: frame.shading_normal,
+                        depth: frame.surface.t,
+                    });
+                }
+                self.shade_dielectric::<R, T>(
+                    scene,
+                    ray,
+                    branch,
+                    node,
+                    frame,
+                    wavelengths,
+                    recorder,
+                )
+            }
+        }
     }
 
     /// A light's colour arriving at the hit, after radial attenuation and shadow filtering, with the
@@ -612,6 +719,7 @@ impl RayTree {
                 media: Media::default(),
                 parent: Some(node),
                 coefficient: Rgb::WHITE,
+                wavelength: None,
             };
             let origin_ray = Ray::new(frame.surface.point, sample.wi);
             let hit = if blocker.is_empty() {
@@ -986,5 +1094,6 @@ fn empty_node(branch: &Branch, ray: &Ray, hit: &str) -> TraceNode {
         coefficient: branch.coefficient,
         radiance: Rgb::BLACK,
         contribution: Rgb::BLACK,
+        wavelength_nm: None,
     }
 }

@@ -65,6 +65,8 @@ pub struct TraceNode {
     pub radiance: Rgb,
     /// What this subtree adds to the pixel: the product of coefficients from the root times `radiance`.
     pub contribution: Rgb,
+    /// The one wavelength this ray carries after a dispersive split, nm (`None`: every wavelength).
+    pub wavelength_nm: Option<f32>,
 }
 
 /// Receives ray-tree nodes as the integrator creates them, and (as a [`NodeCounter`], and through
@@ -187,9 +189,12 @@ impl TraceTree {
         } else {
             format!(" depth {}", n.depth)
         };
+        let wavelength = n
+            .wavelength_nm
+            .map_or_else(String::new, |nm| format!(" (λ {nm:.2} nm)"));
         let _ = writeln!(
             out,
-            "{pad}[{index}] {}{depth} → {} at distance {distance}",
+            "{pad}[{index}] {}{wavelength}{depth} → {} at distance {distance}",
             n.kind.label(),
             n.hit
         );

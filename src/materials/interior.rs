@@ -1,6 +1,7 @@
 //! The medium inside a closed object: its index of refraction and how light fades with the distance travelled
 //! through it.
 
+use super::dispersion::Dispersion;
 use crate::radiance::{Radiance, Rgb};
 
 /// Attenuation of light with distance inside an object.
@@ -32,10 +33,11 @@ pub struct Interior {
     pub ior: f32,
     /// Fading with distance.
     pub attenuation: InteriorAttenuation,
-    /// POV-Ray's `dispersion`: the ratio of the ior at violet to the ior at red (1: none). Stored for
-    /// spectral transport; the RGB ray tree refracts every channel with `ior`.
-    pub dispersion: f32,
-    /// POV-Ray's `dispersion_samples`: how many wavelengths a dispersive refraction splits into.
+    /// How the index varies with wavelength (`None`: it does not). Spectral transport refracts each
+    /// wavelength with [`Interior::ior_at`]; RGB rendering refracts every channel with `ior`.
+    pub dispersion: Option<Dispersion>,
+    /// POV-Ray's `dispersion_samples` (how many bands POV-Ray splits a dispersive refraction into), kept
+    /// for export: prism samples wavelengths continuously instead.
     pub dispersion_samples: u32,
 }
 
@@ -44,13 +46,41 @@ impl Default for Interior {
         Self {
             ior: 1.0,
             attenuation: InteriorAttenuation::None,
-            dispersion: 1.0,
+            dispersion: None,
             dispersion_samples: 7,
         }
     }
 }
 
 impl Interior {
+    /// A clear interior whose index follows `dispersion`, with `ior` its reference value (the d line, or
+    /// `nominal_ior` for POV-Ray's ratio).
+    #[must_use]
+    pub fn dispersive(nominal_ior: f32, dispersion: Dispersion) -> Self {
+        Self {
+            ior: dispersion.reference_ior(nominal_ior),
+            dispersion: Some(dispersion),
+            ..Self::default()
+        }
+    }
+
+    /// Whether the index varies with wavelength.
+    #[inline]
+    #[must_use]
+    pub fn is_dispersive(&self) -> bool {
+        self.dispersion.as_ref().is_some_and(Dispersion::varies)
+    }
+
+    /// The index of refraction at `wavelength_nm` (`ior` for a non-dispersive interior).
+    #[inline]
+    #[must_use]
+    pub fn ior_at(&self, wavelength_nm: f32) -> f32 {
+        match &self.dispersion {
+            None => self.ior,
+            Some(dispersion) => dispersion.ior_at(self.ior, wavelength_nm),
+        }
+    }
+
     /// Transmittance over a path of `distance` through the interior; 1 for clear interiors, exact 0 for
     /// absorbing ones at infinite distance (never NaN).
     #[inline]

@@ -7,6 +7,8 @@
 //! Materials are plain values, independent of the radiance variant and of any scene format.
 
 pub mod classic;
+pub mod dispersion;
+pub mod dispersion_presets;
 pub mod fresnel;
 pub mod interior;
 pub mod texture;

@@ -227,6 +227,24 @@ impl Plan {
             .collect()
     }
 
+    /// One warning per effect that RGB radiance cannot render (dispersion, spectral data), for a render
+    /// forced to RGB with `--spectral off`.
+    #[must_use]
+    pub fn rgb_warnings(&self) -> Vec<String> {
+        self.effects
+            .iter()
+            .filter(|u| matches!(u.effect, Effect::Dispersion | Effect::SpectralData))
+            .map(|u| {
+                format!(
+                    "RGB radiance does not simulate {} ({}), called for by {}; render with --spectral on",
+                    u.effect.description(),
+                    u.effect.name(),
+                    u.sources.join("; ")
+                )
+            })
+            .collect()
+    }
+
     /// The effect names, in order.
     #[must_use]
     pub fn effect_names(&self) -> Vec<&'static str> {

@@ -29,9 +29,11 @@
 //!   light can bounce between such surfaces within the depth: `max_depth ≥ 2` with two such objects or one
 //!   that can see itself (anything but a single convex shape or a flat mesh), or `max_depth ≥ 3` with a
 //!   physical specular object between them (diffuse–mirror–diffuse).
-//! - **Dispersion and spectral data** are never found today: every index of refraction is one number and
-//!   every front-end converts spectra to RGB on load. [`dispersion_sources`] and [`spectral_sources`] are
-//!   the hooks for the sampled-spectrum transport.
+//! - **Dispersion** is called for by a used transmitting material (a dielectric, or a classic material
+//!   that may be transparent) whose interior's index varies with wavelength, when refracted rays are
+//!   traced at all (`max_depth ≥ 2`); both integrators render it, in spectral radiance only.
+//! - **Spectral data** is never found today: every front-end converts spectra to RGB on load;
+//!   [`spectral_sources`] is the hook for it.
 //!
 //! Caustics from delta lights through specular surfaces are rendered by neither integrator (as in Mitsuba's
 //! `path`) and are not listed.
@@ -69,7 +71,6 @@ pub fn findings(scene: &Scene) -> Vec<Finding> {
         light_findings(scene, index, light, &context, &mut found);
     }
     found.extend(interreflection(scene, &context));
-    found.extend(dispersion_sources(scene));
     found.extend(spectral_sources(scene));
     found
 }
@@ -218,6 +219,9 @@ fn material_findings(
                     add(Effect::Refraction, Support::RAY_TREE);
                     add(Effect::TotalInternalReflection, Support::RAY_TREE);
                 }
+                if classic.interior.is_dispersive() {
+                    add(Effect::Dispersion, Support::RAY_TREE);
+                }
             }
             // Filtered shadows fade through the interior even at depth 1.
             if transparent && classic.interior.attenuates() {
@@ -250,6 +254,9 @@ fn material_findings(
                     add(Effect::Reflection, Support::BOTH);
                     add(Effect::Refraction, Support::BOTH);
                     add(Effect::TotalInternalReflection, Support::BOTH);
+                }
+                if dielectric.interior.is_dispersive() {
+                    add(Effect::Dispersion, Support::BOTH);
                 }
                 if dielectric.interior.attenuates() {
                     // The path tracer attenuates segments that end on the glass's own inner side; with
@@ -562,13 +569,6 @@ fn flat(shapes: &[&Shape]) -> bool {
             .all(|v| normal.dot(*v - a).abs() <= 1e-4 * scale),
         _ => false,
     })
-}
-
-/// Materials whose index of refraction varies with wavelength: none today (every index is one number);
-/// the hook for dispersive dielectrics.
-#[must_use]
-pub fn dispersion_sources(_scene: &Scene) -> Vec<Finding> {
-    Vec::new()
 }
 
 /// Spectra the RGB conversion loses: none today (every front-end converts spectra, blackbodies and named

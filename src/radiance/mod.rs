@@ -32,6 +32,10 @@ pub trait Radiance:
     /// for variants that do not).
     const SAMPLES_WAVELENGTHS: bool;
 
+    /// How many wavelengths a value carries that can follow paths of their own (dispersion): 0 for RGB,
+    /// which cannot disperse, 4 for sampled spectra.
+    const WAVELENGTH_COUNT: usize;
+
     /// Wavelengths for one camera sample, from a uniform number.
     fn sample_wavelengths(u: f32) -> Self::Wavelengths;
 
@@ -45,6 +49,14 @@ pub trait Radiance:
 
     /// The sample's contribution to the film, in linear Rec.709.
     fn to_rgb(self, wavelengths: &Self::Wavelengths) -> Rgb;
+
+    /// The `index`-th wavelength of the sample, nm (`index < WAVELENGTH_COUNT`; `None` for RGB).
+    fn wavelength_nm(wavelengths: &Self::Wavelengths, index: usize) -> Option<f32>;
+
+    /// `value` at the `index`-th wavelength and 0 at the others: the factor that makes a branch or path
+    /// carry one wavelength alone after a dispersive refraction (`index < WAVELENGTH_COUNT`; RGB, which
+    /// never disperses, returns `value` in every channel).
+    fn single_wavelength(index: usize, value: f32) -> Self;
 
     /// The same value in every component.
     fn splat(value: f32) -> Self;

@@ -127,6 +127,7 @@ impl Div<f32> for Rgb {
 impl Radiance for Rgb {
     type Wavelengths = ();
     const SAMPLES_WAVELENGTHS: bool = false;
+    const WAVELENGTH_COUNT: usize = 0;
 
     #[inline]
     fn sample_wavelengths(_u: f32) {}
@@ -144,6 +145,16 @@ impl Radiance for Rgb {
     #[inline]
     fn to_rgb(self, _wavelengths: &()) -> Rgb {
         self
+    }
+
+    #[inline]
+    fn wavelength_nm(_wavelengths: &(), _index: usize) -> Option<f32> {
+        None
+    }
+
+    #[inline]
+    fn single_wavelength(_index: usize, value: f32) -> Self {
+        Self::splat(value)
     }
 
     #[inline]

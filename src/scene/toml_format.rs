@@ -18,6 +18,9 @@ use super::error::{SceneError, line_and_column};
 use super::obj;
 use crate::camera::{Camera, FovAxis};
 use crate::lights::{Attenuation, ConstantEnvironment, DirectionalLight, Light, PointLight};
+use crate::materials::dispersion::{
+    Dispersion, DispersionPreset, Sellmeier, dispersion_preset, dispersion_preset_names,
+};
 use crate::materials::{
     ClassicMaterial, Conductor, ConductorFresnel, Dielectric, Interior, InteriorAttenuation,
     Lambertian, Material, Reflection, SurfaceColor, Texture,
@@ -180,6 +183,185 @@ impl<'de> Deserialize<'de> for UnitInterval {
     }
 }
 
+/// An index of refraction: a positive number, or the name of a dispersive medium (`"bk7"`, `"diamond"`,
+/// …; [`crate::materials::dispersion::dispersion_preset`]).
+#[derive(Clone, Copy, Debug)]
+enum IorEntry {
+    Value(f32),
+    Preset(&'static DispersionPreset),
+}
+
+struct IorVisitor;
+
+impl Visitor<'_> for IorVisitor {
+    type Value = IorEntry;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a positive number or the name of a dispersive medium")
+    }
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<IorEntry, E> {
+        let v = number_from_f64(v)?;
+        if v > 0.0 {
+            Ok(IorEntry::Value(v))
+        } else {
+            Err(E::custom(format!("expected a positive number, found {v}")))
+        }
+    }
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<IorEntry, E> {
+        self.visit_f64(v as f64)
+    }
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<IorEntry, E> {
+        self.visit_f64(v as f64)
+    }
+    fn visit_str<E: de::Error>(self, name: &str) -> Result<IorEntry, E> {
+        dispersion_preset(name)
+            .map(IorEntry::Preset)
+            .ok_or_else(|| {
+                E::custom(format!(
+                    "unknown medium \"{name}\"; expected a number or one of: {}",
+                    dispersion_preset_names().join(", ")
+                ))
+            })
+    }
+}
+
+impl<'de> Deserialize<'de> for IorEntry {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(IorVisitor)
+    }
+}
+
+/// `dispersion = { abbe = V }`, `{ sellmeier = { b = [...], c_um2 = [...] } }`, `{ cauchy = { a, b_um2 } }`
+/// or `{ povray_ratio = D }`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+enum DispersionEntry {
+    Abbe(Positive),
+    Sellmeier(SellmeierEntry),
+    Cauchy(CauchyEntry),
+    PovrayRatio(Positive),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SellmeierEntry {
+    b: Vec<Finite>,
+    c_um2: Vec<NonNegative>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CauchyEntry {
+    a: Positive,
+    b_um2: Finite,
+}
+
+/// The index and dispersion of an interior from its `ior` and `dispersion` keys (`default_ior` when
+/// neither gives an index).
+fn interior_index(
+    ior: Option<Spanned<IorEntry>>,
+    dispersion: Option<Spanned<DispersionEntry>>,
+    default_ior: Option<f32>,
+    material_span: std::ops::Range<usize>,
+    context: &Context,
+) -> Result<(f32, Option<Dispersion>), SceneError> {
+    let Some(dispersion) = dispersion else {
+        return match (ior.map(Spanned::into_inner), default_ior) {
+            (Some(IorEntry::Value(v)), _) => Ok((v, None)),
+            (Some(IorEntry::Preset(preset)), _) => {
+                let law = Dispersion::Sellmeier(preset.sellmeier);
+                Ok((law.reference_ior(1.0), Some(law)))
+            }
+            (None, Some(v)) => Ok((v, None)),
+            (None, None) => context.error(
+                material_span,
+                "a dielectric needs ior (a number or a medium's name) or dispersion = { sellmeier | cauchy }",
+            ),
+        };
+    };
+    let span = dispersion.span();
+    let nominal = match ior.as_ref().map(|i| (i.span(), *i.get_ref())) {
+        Some((ior_span, IorEntry::Preset(preset))) => {
+            return context.error(
+                ior_span,
+                format!(
+                    "\"{}\" already gives the index at every wavelength; give ior as a number to use dispersion",
+                    preset.name
+                ),
+            );
+        }
+        Some((_, IorEntry::Value(v))) => Some(v),
+        None => None,
+    };
+    let law = match dispersion.into_inner() {
+        DispersionEntry::Abbe(abbe) => {
+            let Some(ior_d) = nominal else {
+                return context.error(
+                    span,
+                    "an Abbe number needs ior = n_d (the index at 587.56 nm)",
+                );
+            };
+            Dispersion::from_abbe(ior_d, abbe.0)
+        }
+        DispersionEntry::PovrayRatio(ratio) => {
+            let Some(_) = nominal else {
+                return context.error(span, "povray_ratio needs ior (the index at 555 nm)");
+            };
+            Dispersion::PovRayRatio(ratio.0)
+        }
+        DispersionEntry::Sellmeier(entry) => {
+            if nominal.is_some() {
+                return context.error(
+                    span,
+                    "a Sellmeier law gives the index itself; leave out ior",
+                );
+            }
+            if entry.b.len() != entry.c_um2.len() || entry.b.is_empty() || entry.b.len() > 4 {
+                return context.error(
+                    span,
+                    "expected b and c_um2 of the same length, 1 to 4 terms",
+                );
+            }
+            let mut law = Sellmeier {
+                b: [0.0; 4],
+                c_um2: [0.0; 4],
+            };
+            for (i, (b, c)) in entry.b.iter().zip(&entry.c_um2).enumerate() {
+                law.b[i] = b.0;
+                law.c_um2[i] = c.0;
+            }
+            // The index must be real and above 0 over the whole sampled range (no resonance inside it).
+            let valid = (360..=830).all(|nm| {
+                let lambda2 = (nm as f32 * 1e-3).powi(2);
+                law.c_um2.iter().all(|&c| (lambda2 - c).abs() > 1e-6) && law.ior_at(nm as f32) > 0.0
+            });
+            if !valid {
+                return context.error(
+                    span,
+                    "this Sellmeier law has a resonance or no real index between 360 and 830 nm",
+                );
+            }
+            Dispersion::Sellmeier(law)
+        }
+        DispersionEntry::Cauchy(entry) => {
+            if nominal.is_some() {
+                return context.error(span, "a Cauchy law gives the index itself; leave out ior");
+            }
+            let law = Dispersion::Cauchy {
+                a: entry.a.0,
+                b_um2: entry.b_um2.0,
+            };
+            if law.ior_at(1.0, 360.0) <= 0.0 || law.ior_at(1.0, 830.0) <= 0.0 {
+                return context.error(
+                    span,
+                    "this Cauchy law has no positive index between 360 and 830 nm",
+                );
+            }
+            law
+        }
+    };
+    Ok((law.reference_ior(nominal.unwrap_or(1.0)), Some(law)))
+}
+
 /// Reads either one number (when `allow_scalar`) or an array of exactly three.
 struct TripleVisitor {
     allow_scalar: bool,
@@ -313,7 +495,7 @@ struct SceneFile {
     background: Option<Color>,
     ambient_light: Option<Color>,
     #[serde(default)]
-    material: BTreeMap<String, MaterialEntry>,
+    material: BTreeMap<String, Spanned<MaterialEntry>>,
     #[serde(default)]
     sphere: Vec<Spanned<SphereEntry>>,
     #[serde(default)]
@@ -465,7 +647,9 @@ struct ReflectionEntry {
 #[serde(deny_unknown_fields)]
 struct InteriorEntry {
     #[serde(default)]
-    ior: Option<Positive>,
+    ior: Option<Spanned<IorEntry>>,
+    #[serde(default)]
+    dispersion: Option<Spanned<DispersionEntry>>,
     #[serde(default)]
     fade_distance: Option<Positive>,
     #[serde(default)]
@@ -516,7 +700,10 @@ struct ConductorEntry {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct DielectricEntry {
-    ior: Positive,
+    #[serde(default)]
+    ior: Option<Spanned<IorEntry>>,
+    #[serde(default)]
+    dispersion: Option<Spanned<DispersionEntry>>,
     #[serde(default)]
     absorption: Option<Color>,
 }
@@ -832,7 +1019,8 @@ impl SceneFile {
         let mut material_index = BTreeMap::new();
         for (name, entry) in self.material {
             material_index.insert(name.clone(), materials.len());
-            materials.push((name, entry.into_material(context)?));
+            let span = entry.span();
+            materials.push((name, entry.into_inner().into_material(span, context)?));
         }
         let resolve_material = |name: &Spanned<String>| -> Result<usize, SceneError> {
             match material_index.get(name.get_ref()) {
@@ -1244,34 +1432,43 @@ impl PigmentEntry {
 }
 
 impl MaterialEntry {
-    fn into_material(self, context: &Context) -> Result<Material, SceneError> {
+    fn into_material(
+        self,
+        span: std::ops::Range<usize>,
+        context: &Context,
+    ) -> Result<Material, SceneError> {
         Ok(match self {
             Self::Classic(c) => {
                 let span = c.pigment.span();
                 let defaults = ClassicMaterial::default();
                 let interior = match c.interior {
                     None => Interior::default(),
-                    Some(i) => Interior {
-                        ior: i.ior.map_or(1.0, |v| v.0),
-                        attenuation: match i.fade_distance {
-                            None => InteriorAttenuation::None,
-                            Some(distance) => ClassicMaterial::fade_attenuation(
-                                distance.0,
-                                i.fade_power.map_or(2.0, |p| p.0),
-                                match &i.fade_color {
-                                    None => Rgb::BLACK,
-                                    Some(c) if c.get_ref().0.iter().any(|&v| v > 1.0) => {
-                                        return context.error(
-                                            c.span(),
-                                            "fade_color components must lie in [0, 1]",
-                                        );
-                                    }
-                                    Some(c) => c.get_ref().rgb(),
-                                },
-                            ),
-                        },
-                        ..Interior::default()
-                    },
+                    Some(i) => {
+                        let (ior, dispersion) =
+                            interior_index(i.ior, i.dispersion, Some(1.0), span.clone(), context)?;
+                        Interior {
+                            ior,
+                            dispersion,
+                            attenuation: match i.fade_distance {
+                                None => InteriorAttenuation::None,
+                                Some(distance) => ClassicMaterial::fade_attenuation(
+                                    distance.0,
+                                    i.fade_power.map_or(2.0, |p| p.0),
+                                    match &i.fade_color {
+                                        None => Rgb::BLACK,
+                                        Some(c) if c.get_ref().0.iter().any(|&v| v > 1.0) => {
+                                            return context.error(
+                                                c.span(),
+                                                "fade_color components must lie in [0, 1]",
+                                            );
+                                        }
+                                        Some(c) => c.get_ref().rgb(),
+                                    },
+                                ),
+                            },
+                            ..Interior::default()
+                        }
+                    }
                 };
                 Material::Classic(ClassicMaterial {
                     pigment: c.pigment.into_inner().into_texture(span, context)?,
@@ -1319,18 +1516,22 @@ impl MaterialEntry {
                     k: c.k.rgb(),
                 },
             }),
-            Self::Dielectric(d) => Material::Dielectric(Dielectric {
-                interior: Interior {
-                    ior: d.ior.0,
-                    attenuation: match d.absorption {
-                        None => InteriorAttenuation::None,
-                        Some(a) => InteriorAttenuation::Exponential {
-                            coefficient: a.rgb(),
+            Self::Dielectric(d) => {
+                let (ior, dispersion) = interior_index(d.ior, d.dispersion, None, span, context)?;
+                Material::Dielectric(Dielectric {
+                    interior: Interior {
+                        ior,
+                        dispersion,
+                        attenuation: match d.absorption {
+                            None => InteriorAttenuation::None,
+                            Some(a) => InteriorAttenuation::Exponential {
+                                coefficient: a.rgb(),
+                            },
                         },
+                        ..Interior::default()
                     },
-                    ..Interior::default()
-                },
-            }),
+                })
+            }
         })
     }
 }

@@ -96,6 +96,7 @@ impl Mul<f32> for SampledSpectrum {
 impl Radiance for SampledSpectrum {
     type Wavelengths = SampledWavelengths;
     const SAMPLES_WAVELENGTHS: bool = true;
+    const WAVELENGTH_COUNT: usize = WAVELENGTH_SAMPLES;
 
     #[inline]
     fn sample_wavelengths(u: f32) -> SampledWavelengths {
@@ -136,6 +137,20 @@ impl Radiance for SampledSpectrum {
     #[inline]
     fn to_rgb(self, wavelengths: &SampledWavelengths) -> Rgb {
         xyz_to_rec709(self.to_xyz(wavelengths))
+    }
+
+    #[inline]
+    fn wavelength_nm(wavelengths: &SampledWavelengths, index: usize) -> Option<f32> {
+        wavelengths.wavelength_nm().get(index).copied()
+    }
+
+    #[inline]
+    fn single_wavelength(index: usize, value: f32) -> Self {
+        let mut values = [0.0; WAVELENGTH_SAMPLES];
+        if let Some(v) = values.get_mut(index) {
+            *v = value;
+        }
+        Self::new(values)
     }
 
     #[inline]

@@ -16,6 +16,7 @@ use super::textures::rgb_of;
 use super::values::{InteriorSpec, ObjectShape, PatternSpec, PovObject, TextureSpec, Vector};
 use crate::camera::FovAxis;
 use crate::lights::{Attenuation, DirectionalLight, Light, PointLight};
+use crate::materials::dispersion::Dispersion;
 use crate::materials::{
     ClassicMaterial, Interior, InteriorAttenuation, Material, SurfaceColor, Texture,
 };
@@ -390,7 +391,8 @@ fn classic_material(
         } else {
             InteriorAttenuation::None
         },
-        dispersion: i.dispersion as f32,
+        // POV-Ray's ratio (1: none), which the spectral transport follows per wavelength.
+        dispersion: (i.dispersion != 1.0).then_some(Dispersion::PovRayRatio(i.dispersion as f32)),
         dispersion_samples: i.dispersion_samples as u32,
     });
     ClassicMaterial {

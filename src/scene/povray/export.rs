@@ -409,11 +409,13 @@ fn write_material(out: &mut String, m: &ClassicMaterial) {
             );
         }
     }
-    if i.dispersion != 1.0 {
+    if let Some(dispersion) = i.dispersion.as_ref().filter(|d| d.varies()) {
+        // POV-Ray's own law is a ratio; Sellmeier and Cauchy laws export as the ratio across its band.
         let _ = write!(
             out,
             " dispersion {:?} dispersion_samples {}",
-            i.dispersion, i.dispersion_samples
+            dispersion.povray_ratio(i.ior),
+            i.dispersion_samples
         );
     }
     out.push_str(" }\n");

@@ -330,8 +330,11 @@ fn textures_finishes_and_interiors() {
         (Rgb::BLACK, Rgb::new(0.8, 0.7, 0.6))
     );
     assert_eq!(
-        (c.interior.dispersion, c.interior.dispersion_samples),
-        (1.02, 9)
+        (c.interior.dispersion.clone(), c.interior.dispersion_samples),
+        (
+            Some(crate::materials::dispersion::Dispersion::PovRayRatio(1.02)),
+            9
+        )
     );
     let d = classic(&s, 3);
     assert_eq!(
