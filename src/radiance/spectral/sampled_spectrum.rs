@@ -253,13 +253,15 @@ mod tests {
     }
 
     #[test]
-    fn a_terminated_sample_still_estimates_the_same_colour() {
+    fn the_hero_wavelength_alone_still_estimates_the_same_colour() {
+        // What the path tracer does at a dispersive interface: the hero goes on, weighted by the number of
+        // wavelengths, the others are dropped.
         let n = 100_000;
         let mut sum = [0.0f64; 3];
         for i in 0..n {
-            let mut wavelengths = SampledSpectrum::sample_wavelengths((i as f32 + 0.5) / n as f32);
-            wavelengths.terminate_secondary();
-            let value = SampledSpectrum::from_rgb_illuminant(Rgb::WHITE, &wavelengths);
+            let wavelengths = SampledSpectrum::sample_wavelengths((i as f32 + 0.5) / n as f32);
+            let value = SampledSpectrum::from_rgb_illuminant(Rgb::WHITE, &wavelengths)
+                * SampledSpectrum::single_wavelength(0, SampledSpectrum::WAVELENGTH_COUNT as f32);
             for (s, c) in sum.iter_mut().zip(value.to_rgb(&wavelengths).to_array()) {
                 *s += f64::from(c);
             }

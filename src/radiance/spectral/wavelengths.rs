@@ -131,7 +131,7 @@ impl SampledWavelengths {
     }
 
     /// The film's weight of each wavelength's value: `x̄ȳz̄(λᵢ) / (N p(λᵢ) ∫ȳ)`, so that `Σᵢ Lᵢ wᵢ` is the
-    /// sample's estimate of XYZ (0 for a terminated wavelength).
+    /// sample's estimate of XYZ.
     #[inline]
     #[must_use]
     pub fn film_weight(&self) -> [[f32; 3]; WAVELENGTH_SAMPLES] {
@@ -145,32 +145,11 @@ impl SampledWavelengths {
         self.wavelength_nm
     }
 
-    /// The density each wavelength was drawn with, per nm (0 for a terminated secondary wavelength).
+    /// The density each wavelength was drawn with, per nm.
     #[inline]
     #[must_use]
     pub fn pdf_per_nm(&self) -> [f32; WAVELENGTH_SAMPLES] {
         self.pdf_per_nm
-    }
-
-    /// Keeps only the first (hero) wavelength, for a wavelength-dependent event such as a dispersive
-    /// refraction that the others cannot follow. The hero's density is divided by the number of wavelengths,
-    /// so that the film's average over them stays unbiased with the others' contributions dropped.
-    pub fn terminate_secondary(&mut self) {
-        if self.secondary_terminated() {
-            return;
-        }
-        for pdf in &mut self.pdf_per_nm[1..] {
-            *pdf = 0.0;
-        }
-        self.pdf_per_nm[0] /= WAVELENGTH_SAMPLES as f32;
-        self.update_film_weights();
-    }
-
-    /// Whether [`Self::terminate_secondary`] has been called.
-    #[inline]
-    #[must_use]
-    pub fn secondary_terminated(&self) -> bool {
-        self.pdf_per_nm[1..].iter().all(|&pdf| pdf == 0.0)
     }
 }
 
@@ -230,17 +209,5 @@ mod tests {
             assert!((WAVELENGTH_MIN_NM..=WAVELENGTH_MAX_NM).contains(a));
         }
         assert!(w.pdf_per_nm().iter().all(|&p| p > 0.0));
-    }
-
-    #[test]
-    fn terminating_keeps_the_hero_at_a_quarter_density() {
-        let mut w = SampledWavelengths::sample_visible(0.7);
-        let hero_pdf = w.pdf_per_nm()[0];
-        assert!(!w.secondary_terminated());
-        w.terminate_secondary();
-        assert!(w.secondary_terminated());
-        assert_eq!(w.pdf_per_nm()[0], hero_pdf / 4.0);
-        w.terminate_secondary();
-        assert_eq!(w.pdf_per_nm()[0], hero_pdf / 4.0);
     }
 }
