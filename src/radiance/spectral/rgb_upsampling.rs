@@ -152,6 +152,34 @@ fn sigmoid(x: f32) -> f32 {
     0.5 + 0.5 * x / (1.0 + x * x).sqrt()
 }
 
+/// How many recently upsampled colours each thread remembers.
+const RECENT_COLOURS: usize = 16;
+
+/// A key no colour has: `new` clamps components to ≥ 0, so no key is NaN.
+const NO_COLOUR: [u32; 3] = [u32::MAX; 3];
+
+thread_local! {
+    /// The spectra of the colours this thread upsampled last, direct-mapped by the colour's bits. A scene
+    /// has few distinct colours (a Cornell box has five) but a render upsamples them millions of times
+    /// (every BSDF evaluation and light sample in spectral mode); a hit here skips the table's
+    /// interpolation, and returns exactly what the lookup would (it is a pure function of the colour).
+    static RECENT: std::cell::RefCell<[([u32; 3], RgbSpectrum); RECENT_COLOURS]> = const {
+        std::cell::RefCell::new(
+            [(NO_COLOUR, RgbSpectrum { coefficients: None, scale: 0.0 }); RECENT_COLOURS],
+        )
+    };
+}
+
+/// The cache slot of a colour's bits.
+#[inline]
+fn recent_slot(key: [u32; 3]) -> usize {
+    let mixed = key[0]
+        .wrapping_mul(0x9E37_79B1)
+        .wrapping_add(key[1].wrapping_mul(0x85EB_CA77))
+        .wrapping_add(key[2].wrapping_mul(0xC2B2_AE3D));
+    (mixed >> 28) as usize % RECENT_COLOURS
+}
+
 /// A colour as a spectrum: `scale · S(c₀t² + c₁t + c₂)`, or the constant `scale` for greys.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RgbSpectrum {
@@ -173,6 +201,21 @@ impl RgbSpectrum {
                 scale: rgb[0],
             };
         }
+        let key = rgb.map(f32::to_bits);
+        RECENT.with(|recent| {
+            let slot = recent_slot(key);
+            let mut entries = recent.borrow_mut();
+            if entries[slot].0 == key {
+                return entries[slot].1;
+            }
+            let spectrum = Self::fit(rgb);
+            entries[slot] = (key, spectrum);
+            spectrum
+        })
+    }
+
+    /// The table lookup for a non-grey, non-negative colour.
+    fn fit(rgb: [f32; 3]) -> Self {
         let largest = rgb[0].max(rgb[1]).max(rgb[2]);
         // A colour brighter than any reflectance is fitted at half its largest component (well inside the
         // reflectance gamut) and scaled back up.
@@ -206,6 +249,30 @@ impl RgbSpectrum {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn remembered_colours_are_exactly_the_lookup() {
+        // Many colours, revisited in an order that makes them evict one another from the cache.
+        let colours: Vec<Rgb> = (0..200)
+            .map(|i| {
+                let f = i as f32;
+                Rgb::new(
+                    (f * 0.37).fract(),
+                    (f * 0.61).fract(),
+                    (f * 0.13).fract() * 3.0,
+                )
+            })
+            .collect();
+        for _ in 0..3 {
+            for &c in colours.iter().chain(colours.iter().rev().step_by(7)) {
+                let rgb = c.to_array().map(|v| v.max(0.0));
+                if rgb[0] == rgb[1] && rgb[1] == rgb[2] {
+                    continue;
+                }
+                assert_eq!(RgbSpectrum::new(c), RgbSpectrum::fit(rgb), "{c:?}");
+            }
+        }
+    }
 
     #[test]
     fn the_embedded_table_decodes() {
