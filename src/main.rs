@@ -16,6 +16,7 @@ use prism::integrators::{Integrator, RayCounts};
 use prism::output::exr_read::read_rgba;
 use prism::output::exr_write::{ExrMetadata, Precision, write_exr};
 use prism::plan::{Plan, integrator_name, plan_json, plan_summary_json};
+use prism::radiance::color_space::ColorSpace;
 use prism::radiance::{Rgb, SampledSpectrum};
 use prism::radiance_mode::RadianceMode;
 use prism::reconstruction_filter::ReconstructionFilter;
@@ -188,6 +189,21 @@ struct RenderArgs {
     /// spectral data).
     #[arg(long, value_enum, value_name = "on|off")]
     spectral: Option<Switch>,
+    /// Primaries of the EXR's colour channels: linear Rec.709 (the film's own), Rec.2020 or ACEScg
+    /// (converted at the output; the EXR's `chromaticities` attribute says which).
+    #[arg(long, value_name = "rec709|rec2020|acescg", default_value = "rec709", value_parser = parse_color_space)]
+    color_space: ColorSpace,
+}
+
+/// A `--color-space` name.
+fn parse_color_space(name: &str) -> Result<ColorSpace, String> {
+    ColorSpace::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = ColorSpace::ALL.iter().map(|s| s.name()).collect();
+        format!(
+            "unknown colour space \"{name}\"; expected one of {}",
+            names.join(", ")
+        )
+    })
 }
 
 /// An on/off command-line value.
@@ -483,6 +499,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         filter: settings.filter.name().to_owned(),
         integrator: integrator.name().to_owned(),
         radiance_mode: mode.name().to_owned(),
+        color_space: args.color_space,
         render_time_seconds: stats.elapsed.as_secs_f64(),
         threads: stats.threads,
         complete: stats.complete(),

@@ -36,6 +36,7 @@ fn metadata() -> ExrMetadata {
         filter: "box".to_owned(),
         integrator: "ray_tree".to_owned(),
         radiance_mode: "rgb".to_owned(),
+        color_space: prism::radiance::color_space::ColorSpace::Rec709,
         render_time_seconds: 1.25,
         threads: 2,
         complete: true,
@@ -196,4 +197,60 @@ fn failed_write_keeps_the_previous_file() {
     std::fs::remove_dir_all(&blocked).expect("unblock");
     assert!(result.is_err());
     assert_eq!(std::fs::read(&target).expect("still there"), before);
+}
+
+#[test]
+fn other_colour_spaces_are_written_with_their_chromaticities_and_read_back_as_rec709() {
+    use prism::radiance::color_space::ColorSpace;
+    let values = [0.2f32, 1.0, 3.5, 0.0];
+    let fb = framebuffer(&values);
+    for space in [ColorSpace::Rec2020, ColorSpace::AcesCg] {
+        let file = path(&format!("space-{}.exr", space.name()));
+        let metadata = ExrMetadata {
+            color_space: space,
+            ..metadata()
+        };
+        write_exr(&file, &fb, &metadata, Precision::Float).expect("written");
+        let image = read_image(&file);
+        // The header names the primaries and the space.
+        let c = image.attributes.chromaticities.expect("chromaticities");
+        let expected = space.chromaticities();
+        assert!((f64::from(c.red.0) - expected.red[0]).abs() < 1e-6);
+        assert!((f64::from(c.white.1) - expected.white[1]).abs() < 1e-6);
+        let attributes = &image.layer_data[0].attributes.other;
+        assert_eq!(
+            attributes.get(&Text::from("prismColorSpace")),
+            Some(&AttributeValue::Text(Text::from(space.name())))
+        );
+        // The stored channels are the film's Rec.709 converted by the space's matrix.
+        let m = space.from_rec709();
+        let red = channel(&image, "R").values_as_f32().collect::<Vec<f32>>();
+        let albedo_blue = channel(&image, "albedo.B")
+            .values_as_f32()
+            .collect::<Vec<f32>>();
+        for (i, value) in red.iter().enumerate() {
+            let expected = m * Vec3::new(fb.red[i], fb.green[i], fb.blue[i]);
+            assert!(
+                (value - expected.x).abs() < 1e-5,
+                "{space:?}: {value} vs {}",
+                expected.x
+            );
+            let expected = m * Vec3::new(fb.albedo[0][i], fb.albedo[1][i], fb.albedo[2][i]);
+            assert!((albedo_blue[i] - expected.z).abs() < 1e-5);
+        }
+        assert!(
+            (red[2] - fb.red[2]).abs() > 1e-3,
+            "the space changes the numbers"
+        );
+        // Reading converts back to Rec.709 (what `prism tonemap` and `prism compare` work in).
+        let back = read_rgba(&file).expect("readable");
+        for (i, p) in back.pixels.iter().enumerate() {
+            for (got, want) in p[..3].iter().zip([fb.red[i], fb.green[i], fb.blue[i]]) {
+                assert!(
+                    (got - want).abs() < 1e-5 * want.abs().max(1.0),
+                    "{space:?}: {got} vs {want}"
+                );
+            }
+        }
+    }
 }

@@ -17,11 +17,16 @@
 //!    if present), which becomes a grey image.
 //!
 //! The image size is the size of the chosen layer's data window; the display
-//! window and the data window's position are ignored.
+//! window and the data window's position are ignored. Colours are returned in
+//! linear Rec.709: a file whose `chromaticities` attribute names other
+//! primaries or another white (Rec.2020, ACEScg, …) is converted, adapting
+//! the white with Bradford.
 
 use std::path::{Path, PathBuf};
 
 use exr::prelude::{AnyChannel, FlatSamples, Layer};
+
+use crate::radiance::color_space::{Chromaticities, ColorSpace, conversion};
 
 /// A linear (scene-referred) RGBA image as read from an OpenEXR file.
 #[derive(Debug, Clone, PartialEq)]
@@ -229,6 +234,37 @@ pub fn read_rgba(path: &Path) -> Result<LinearImage, ExrReadError> {
             alpha.map_or(1.0, |alpha| sample(alpha, index)),
         ]
     }));
+    // Colours in other primaries (the file's `chromaticities`: Rec.2020, ACEScg, …) become Rec.709.
+    if let Some(c) = &decoded.attributes.chromaticities {
+        let xy = |v: exr::math::Vec2<f32>| [f64::from(v.0), f64::from(v.1)];
+        let file = Chromaticities {
+            red: xy(c.red),
+            green: xy(c.green),
+            blue: xy(c.blue),
+            white: xy(c.white),
+        };
+        let rec709 = ColorSpace::Rec709.chromaticities();
+        let differs = [
+            (file.red, rec709.red),
+            (file.green, rec709.green),
+            (file.blue, rec709.blue),
+            (file.white, rec709.white),
+        ]
+        .iter()
+        .any(|(a, b)| (a[0] - b[0]).abs() > 1e-4 || (a[1] - b[1]).abs() > 1e-4);
+        let valid = [file.red, file.green, file.blue, file.white]
+            .iter()
+            .all(|p| p[0].is_finite() && p[1].is_finite() && p[1] > 0.0);
+        if differs && valid {
+            let m = conversion(&file, &rec709);
+            if m.is_finite() {
+                for p in &mut pixels {
+                    let v = m * glam::Vec3::new(p[0], p[1], p[2]);
+                    [p[0], p[1], p[2]] = v.to_array();
+                }
+            }
+        }
+    }
 
     Ok(LinearImage {
         width,

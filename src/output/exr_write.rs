@@ -12,6 +12,7 @@ use thiserror::Error;
 
 use super::atomic_file::write_atomically;
 use crate::film::FrameBuffer;
+use crate::radiance::color_space::ColorSpace;
 
 /// Largest finite half-precision value.
 pub const HALF_MAX: f32 = 65504.0;
@@ -46,6 +47,9 @@ pub struct ExrMetadata {
     /// Radiance variant the image was rendered with (`rgb` or `spectral`,
     /// [`crate::radiance_mode::RadianceMode::name`]).
     pub radiance_mode: String,
+    /// The primaries the colour channels (`R G B`, `albedo`, `variance`) are written in; the film's
+    /// Rec.709 is converted on the way out and the `chromaticities` attribute states them.
+    pub color_space: ColorSpace,
     /// Wall-clock render time.
     pub render_time_seconds: f64,
     /// Threads used.
@@ -118,21 +122,29 @@ pub fn write_exr(
         AnyChannel::new(name, data)
     };
     let fb = framebuffer;
+    let space = metadata.color_space;
+    let [red, green, blue] = converted(space, [&fb.red, &fb.green, &fb.blue], false);
+    let albedo = converted(space, [&fb.albedo[0], &fb.albedo[1], &fb.albedo[2]], false);
+    let variance = converted(
+        space,
+        [&fb.variance[0], &fb.variance[1], &fb.variance[2]],
+        true,
+    );
     let channels = AnyChannels::sort(SmallVec::from_vec(vec![
-        samples("R", &fb.red),
-        samples("G", &fb.green),
-        samples("B", &fb.blue),
+        samples("R", &red),
+        samples("G", &green),
+        samples("B", &blue),
         samples("A", &fb.alpha),
-        samples("albedo.R", &fb.albedo[0]),
-        samples("albedo.G", &fb.albedo[1]),
-        samples("albedo.B", &fb.albedo[2]),
+        samples("albedo.R", &albedo[0]),
+        samples("albedo.G", &albedo[1]),
+        samples("albedo.B", &albedo[2]),
         samples("N.X", &fb.normal[0]),
         samples("N.Y", &fb.normal[1]),
         samples("N.Z", &fb.normal[2]),
         samples("depth.Z", &fb.depth),
-        samples("variance.R", &fb.variance[0]),
-        samples("variance.G", &fb.variance[1]),
-        samples("variance.B", &fb.variance[2]),
+        samples("variance.R", &variance[0]),
+        samples("variance.G", &variance[1]),
+        samples("variance.B", &variance[2]),
     ]));
     let text = |s: &str| AttributeValue::Text(Text::from(s));
     let other = [
@@ -163,9 +175,14 @@ pub fn write_exr(
             "prismNonFiniteSamples",
             text(&metadata.non_finite_samples.to_string()),
         ),
+        ("prismColorSpace", text(space.name())),
         (
             "prismRadianceUnits",
-            text("linear Rec.709 radiance, scene-referred"),
+            text(match space {
+                ColorSpace::Rec709 => "linear Rec.709 radiance, scene-referred",
+                ColorSpace::Rec2020 => "linear Rec.2020 radiance, scene-referred",
+                ColorSpace::AcesCg => "linear ACEScg radiance, scene-referred",
+            }),
         ),
     ]
     .into_iter()
@@ -193,12 +210,14 @@ pub fn write_exr(
     };
     let layer = Layer::new((fb.width, fb.height), layer_attributes, encoding, channels);
     let mut image = Image::from_layer(layer);
-    // Rec.709 primaries and D65 white, stated explicitly.
+    // The primaries and white of the channels, stated explicitly (Rec.709 and D65 by default).
+    let c = space.chromaticities();
+    let xy = |p: [f64; 2]| Vec2(p[0] as f32, p[1] as f32);
     image.attributes.chromaticities = Some(Chromaticities {
-        red: Vec2(0.64, 0.33),
-        green: Vec2(0.30, 0.60),
-        blue: Vec2(0.15, 0.06),
-        white: Vec2(0.3127, 0.3290),
+        red: xy(c.red),
+        green: xy(c.green),
+        blue: xy(c.blue),
+        white: xy(c.white),
     });
     let clamped = report.clamped_to_half;
     write_atomically(path, |writer| {
@@ -211,6 +230,33 @@ pub fn write_exr(
     Ok(WriteReport {
         clamped_to_half: clamped,
     })
+}
+
+/// Three colour channels converted from the film's Rec.709 to `space` (borrowed as they are for Rec.709).
+/// A variance is carried with the squared coefficients, which is exact for noise uncorrelated between
+/// channels and an approximation otherwise.
+fn converted<'a>(
+    space: ColorSpace,
+    channels: [&'a Vec<f32>; 3],
+    variance: bool,
+) -> [std::borrow::Cow<'a, [f32]>; 3] {
+    use std::borrow::Cow;
+    if space == ColorSpace::Rec709 {
+        return channels.map(|c| Cow::Borrowed(c.as_slice()));
+    }
+    let mut m = space.from_rec709();
+    if variance {
+        m = glam::Mat3::from_cols_array(&m.to_cols_array().map(|v| v * v));
+    }
+    let n = channels[0].len();
+    let mut out = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+    for i in 0..n {
+        let v = m * glam::Vec3::new(channels[0][i], channels[1][i], channels[2][i]);
+        out[0][i] = v.x;
+        out[1][i] = v.y;
+        out[2][i] = v.z;
+    }
+    out.map(Cow::Owned)
 }
 
 /// Internal error union for the atomic writer.

@@ -2,6 +2,7 @@
 //! [`Rgb`], and [`SampledSpectrum`] (spectral transport at four hero wavelengths, [`spectral`]), which
 //! reuses every integrator unchanged.
 
+pub mod color_space;
 pub mod rgb;
 pub mod spectral;
 

@@ -45,6 +45,7 @@ fn values_beyond_the_largest_half_read_back_as_65504_with_a_count() {
         filter: "box".to_owned(),
         integrator: "ray_tree".to_owned(),
         radiance_mode: "rgb".to_owned(),
+        color_space: prism::radiance::color_space::ColorSpace::Rec709,
         render_time_seconds: 0.0,
         threads: 1,
         complete: true,
