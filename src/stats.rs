@@ -71,6 +71,11 @@ pub fn stats_text(report: &RenderReport) -> String {
         "  BVH nodes visited: {} ({per_ray:.1} per ray)",
         counts.bvh_nodes_visited
     );
+    let _ = writeln!(
+        out,
+        "  wavelengths traced: {} (dispersive splits: {})",
+        counts.wavelengths, counts.dispersive_splits
+    );
     out.push_str("  seconds:");
     for (name, time) in report.times.phases() {
         let _ = write!(out, " {name} {:.3}", time.as_secs_f64());
@@ -79,8 +84,9 @@ pub fn stats_text(report: &RenderReport) -> String {
     out
 }
 
-/// `{"rays": {"primary": n, ...}, "bvh_nodes_visited": n, "seconds": {"load": s, ...}, "integrator": ...,
-/// "plan": {...}}` with a final newline.
+/// `{"rays": {"primary": n, ...}, "bvh_nodes_visited": n, "wavelengths": {"traced": n,
+/// "dispersive_splits": n}, "seconds": {"load": s, ...}, "integrator": ..., "plan": {...}}` with a final
+/// newline.
 #[must_use]
 pub fn stats_json(report: &RenderReport) -> String {
     let counts = &report.counts;
@@ -100,9 +106,11 @@ pub fn stats_json(report: &RenderReport) -> String {
         )))
         .collect();
     format!(
-        "{{\n  \"rays\": {{{}}},\n  \"bvh_nodes_visited\": {},\n  \"seconds\": {{{}}},\n  \"integrator\": {},\n  \"plan\": {}\n}}\n",
+        "{{\n  \"rays\": {{{}}},\n  \"bvh_nodes_visited\": {},\n  \"wavelengths\": {{\"traced\": {}, \"dispersive_splits\": {}}},\n  \"seconds\": {{{}}},\n  \"integrator\": {},\n  \"plan\": {}\n}}\n",
         rays.join(", "),
         counts.bvh_nodes_visited,
+        counts.wavelengths,
+        counts.dispersive_splits,
         seconds.join(", "),
         json_string(&report.integrator),
         report.plan_json

@@ -67,6 +67,7 @@ impl Integrator {
         recorder: &mut T,
     ) -> (R, FilmSample) {
         recorder.count_ray(RayKind::Primary);
+        recorder.count_wavelengths(R::WAVELENGTH_COUNT as u64);
         match self {
             Self::RayTree(tree) => tree.sample::<R, T>(scene, ray, wavelengths, recorder),
             Self::Path(path) => path.sample::<R, T>(scene, ray, wavelengths, rng, recorder),

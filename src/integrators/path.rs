@@ -200,6 +200,7 @@ impl PathTracer {
                 && dielectric.interior.is_dispersive()
             {
                 throughput *= R::single_wavelength(0, R::WAVELENGTH_COUNT as f32);
+                recorder.count_dispersive_split();
                 wavelength_nm = R::wavelength_nm(wavelengths, 0);
             }
             let bsdf = bsdf_at(scene, primitive, surface.point, wavelength_nm);

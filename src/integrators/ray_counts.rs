@@ -80,6 +80,11 @@ pub struct RayCounts {
     pub path_bounces: u64,
     /// BVH nodes tested against rays, every query included.
     pub bvh_nodes_visited: u64,
+    /// Wavelengths the camera samples carried (four per sample in spectral radiance, none in RGB).
+    pub wavelengths: u64,
+    /// Dispersive interfaces met by a branch or path still carrying every wavelength (the ray tree split
+    /// it into one branch per wavelength; the path tracer kept the hero wavelength alone).
+    pub dispersive_splits: u64,
 }
 
 impl RayCounts {
@@ -112,6 +117,8 @@ impl RayCounts {
         self.continued += other.continued;
         self.path_bounces += other.path_bounces;
         self.bvh_nodes_visited += other.bvh_nodes_visited;
+        self.wavelengths += other.wavelengths;
+        self.dispersive_splits += other.dispersive_splits;
     }
 }
 
@@ -151,6 +158,14 @@ impl Recorder for CountRays {
             RayKind::PathBounce => counts.path_bounces += 1,
         }
     }
+    #[inline(always)]
+    fn count_wavelengths(&mut self, count: u64) {
+        self.counts.wavelengths += count;
+    }
+    #[inline(always)]
+    fn count_dispersive_split(&mut self) {
+        self.counts.dispersive_splits += 1;
+    }
 }
 
 #[cfg(test)]
@@ -165,7 +180,10 @@ mod tests {
         }
         recorder.count_ray(RayKind::Shadow);
         recorder.visit_node();
+        recorder.count_wavelengths(4);
+        recorder.count_dispersive_split();
         let counts = recorder.counts;
+        assert_eq!((counts.wavelengths, counts.dispersive_splits), (4, 1));
         assert_eq!(counts.shadow, 2);
         assert_eq!(counts.bvh_nodes_visited, 1);
         for kind in RayKind::ALL {

@@ -457,6 +457,7 @@ impl RayTree {
                         .push_str(&format!(" (dispersive: split into {splits} wavelengths)"));
                 });
             }
+            recorder.count_dispersive_split();
             let mut sum = R::default();
             for index in 0..splits {
                 let wavelength_nm = R::wavelength_nm(wavelengths, index);

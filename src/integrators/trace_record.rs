@@ -84,6 +84,12 @@ pub trait Recorder: NodeCounter {
     /// [`super::CountRays`]).
     #[inline(always)]
     fn count_ray(&mut self, _kind: RayKind) {}
+    /// Counts the wavelengths a camera sample carries (a no-op unless the recorder counts).
+    #[inline(always)]
+    fn count_wavelengths(&mut self, _count: u64) {}
+    /// Counts a dispersive split or hero-only termination (a no-op unless the recorder counts).
+    #[inline(always)]
+    fn count_dispersive_split(&mut self) {}
 }
 
 /// Records nothing.
