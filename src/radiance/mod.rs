@@ -9,7 +9,7 @@ use std::fmt::Debug;
 use std::ops::{Add, AddAssign, Mul, MulAssign};
 
 pub use rgb::Rgb;
-pub use spectral::{SampledSpectrum, SampledWavelengths};
+pub use spectral::{MeasuredSpectrum, SampledSpectrum, SampledWavelengths, Spectrum};
 
 /// A quantity carried along rays: radiance, throughput or reflectance, in one colour representation.
 pub trait Radiance:
@@ -42,6 +42,26 @@ pub trait Radiance:
     /// The value of emitted colour `rgb` (radiance, light intensity, background) at the sample's
     /// wavelengths: white (1, 1, 1) is D65 light that the film records as (1, 1, 1).
     fn from_rgb_illuminant(rgb: Rgb, wavelengths: &Self::Wavelengths) -> Self;
+
+    /// Emitted light whose colour is `rgb`, from an emitter that may hold a measured spectrum (returned by
+    /// `measured`, which only variants that evaluate spectra call): RGB mode is `rgb` itself; spectral
+    /// mode is the measured curve at the sample's wavelengths times [`MeasuredSpectrum::scale_of`]`(rgb)`,
+    /// or [`Radiance::from_rgb_illuminant`] when there is none.
+    fn from_emission<'a>(
+        rgb: Rgb,
+        measured: impl FnOnce() -> Option<&'a MeasuredSpectrum>,
+        wavelengths: &Self::Wavelengths,
+    ) -> Self;
+
+    /// `f(a, b)` of two scene spectra (a conductor's `eta` and `k`): per channel of their colours in RGB
+    /// mode, per wavelength in spectral mode, where a measured spectrum is its curve and an RGB one its
+    /// upsampled spectrum ([`Radiance::from_rgb`]).
+    fn from_spectrum_pair(
+        a: &Spectrum,
+        b: &Spectrum,
+        f: impl Fn(f32, f32) -> f32,
+        wavelengths: &Self::Wavelengths,
+    ) -> Self;
 
     /// The sample's contribution to the film, in linear Rec.709.
     fn to_rgb(self, wavelengths: &Self::Wavelengths) -> Rgb;

@@ -2,7 +2,7 @@
 
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Sub};
 
-use super::Radiance;
+use super::{MeasuredSpectrum, Radiance, Spectrum};
 
 /// A linear Rec.709 (sRGB primaries, D65) triple.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -139,6 +139,26 @@ impl Radiance for Rgb {
     #[inline]
     fn from_rgb_illuminant(rgb: Rgb, _wavelengths: &()) -> Self {
         rgb
+    }
+
+    #[inline]
+    fn from_emission<'a>(
+        rgb: Rgb,
+        _measured: impl FnOnce() -> Option<&'a MeasuredSpectrum>,
+        _wavelengths: &(),
+    ) -> Self {
+        rgb
+    }
+
+    #[inline]
+    fn from_spectrum_pair(
+        a: &Spectrum,
+        b: &Spectrum,
+        f: impl Fn(f32, f32) -> f32,
+        _wavelengths: &(),
+    ) -> Self {
+        let (a, b) = (a.rgb(), b.rgb());
+        Self::new(f(a.r, b.r), f(a.g, b.g), f(a.b, b.b))
     }
 
     #[inline]

@@ -6,6 +6,9 @@
 //! - [`rgb_upsampling`]: scene colours as smooth spectra (Jakob & Hanika 2019); illuminants are that
 //!   spectrum times D65.
 //! - [`blackbody`]: Planck's law as Mitsuba 3 evaluates it.
+//! - [`tabulated`]: piecewise-linear measured spectra (Mitsuba's `irregular`/`regular`).
+//! - [`scene_spectrum`]: [`Spectrum`], a scene value that is an RGB colour or a measured curve with its
+//!   RGB stand-in.
 //! - [`cie`]: colour-matching functions, standard illuminants D65 and A, XYZ → Rec.709; their data in
 //!   the generated `cie_tables` (tools/make-spectral-tables).
 
@@ -14,7 +17,11 @@ pub mod cie;
 mod cie_tables;
 pub mod rgb_upsampling;
 pub mod sampled_spectrum;
+pub mod scene_spectrum;
+pub mod tabulated;
 pub mod wavelengths;
 
 pub use sampled_spectrum::SampledSpectrum;
+pub use scene_spectrum::{MeasuredSpectrum, SpectralCurve, Spectrum};
+pub use tabulated::TabulatedSpectrum;
 pub use wavelengths::{SampledWavelengths, WAVELENGTH_SAMPLES};

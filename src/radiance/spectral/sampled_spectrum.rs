@@ -6,6 +6,7 @@ use std::ops::{Add, AddAssign, Mul, MulAssign};
 
 use super::cie::xyz_to_rec709;
 use super::rgb_upsampling::RgbSpectrum;
+use super::scene_spectrum::{MeasuredSpectrum, Spectrum};
 use super::wavelengths::{SampledWavelengths, WAVELENGTH_SAMPLES};
 use crate::radiance::{Radiance, Rgb};
 
@@ -131,6 +132,33 @@ impl Radiance for SampledSpectrum {
                     .normalised()
                     .map(|t| spectrum.evaluate_normalised(t)),
             )
+    }
+
+    #[inline]
+    fn from_emission<'a>(
+        rgb: Rgb,
+        measured: impl FnOnce() -> Option<&'a MeasuredSpectrum>,
+        wavelengths: &SampledWavelengths,
+    ) -> Self {
+        match measured() {
+            Some(m) => Self::from_fn(wavelengths, |w| m.curve.evaluate(w)) * m.scale_of(rgb),
+            None => Self::from_rgb_illuminant(rgb, wavelengths),
+        }
+    }
+
+    #[inline]
+    fn from_spectrum_pair(
+        a: &Spectrum,
+        b: &Spectrum,
+        f: impl Fn(f32, f32) -> f32,
+        wavelengths: &SampledWavelengths,
+    ) -> Self {
+        let values = |s: &Spectrum| match s {
+            Spectrum::Rgb(rgb) => Self::from_rgb(*rgb, wavelengths).values,
+            Spectrum::Measured(m) => wavelengths.wavelength_nm().map(|w| m.curve.evaluate(w)),
+        };
+        let (a, b) = (values(a), values(b));
+        Self::new(std::array::from_fn(|i| f(a[i], b[i])))
     }
 
     #[inline]
