@@ -9,6 +9,8 @@ use prism::compare::{CompareOptions, Comparison, compare};
 use prism::film::FrameBuffer;
 use prism::integrators::Integrator;
 use prism::output::exr_read::LinearImage;
+use prism::radiance::spectral::blackbody::planck_radiance;
+use prism::radiance::spectral::cie::{CIE_Y_INTEGRAL_NM, cie_xyz};
 use prism::radiance_mode::RadianceMode;
 use prism::render::RenderOptions;
 use prism::scene::{SceneDescription, build::build, load_description};
@@ -156,6 +158,101 @@ fn the_spectral_white_furnace_is_one_everywhere() {
     }
     // Each sample's four wavelengths estimate the colour with noise (measured worst pixel at 256 spp: 0.14).
     assert!(worst < 0.2, "a pixel is {worst} from 1");
+}
+
+/// CIE 1976 L*a*b* of the chromaticity of `xyz` (scaled to Y = 1) relative to the D65 white
+/// (x, y) = (0.3127, 0.3290).
+fn lab_of_chromaticity(xyz: [f64; 3]) -> [f64; 3] {
+    let white = [0.3127 / 0.3290, 1.0, (1.0 - 0.3127 - 0.3290) / 0.3290];
+    let f = |t: f64| {
+        let d: f64 = 6.0 / 29.0;
+        if t > d.powi(3) {
+            t.cbrt()
+        } else {
+            t / (3.0 * d * d) + 4.0 / 29.0
+        }
+    };
+    let n = [xyz[0] / xyz[1], 1.0, xyz[2] / xyz[1]];
+    let (fx, fy, fz) = (f(n[0] / white[0]), f(n[1] / white[1]), f(n[2] / white[2]));
+    [116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)]
+}
+
+#[test]
+fn a_blackbody_emitter_films_on_the_planckian_locus() {
+    // A Mitsuba blackbody area emitter seen head-on, rendered in spectral mode through the whole pipeline
+    // (importer → measured spectrum → emission at the hero wavelengths → film XYZ → Rec.709): its
+    // chromaticity lies on the Planckian locus, ΔE*ab < 0.5 (issue 6), against published CIE 1931
+    // locus chromaticities. Rec.709 → XYZ is the BT.709 matrix (D65 white).
+    let directory = std::env::temp_dir().join(format!("prism-blackbody-{}", std::process::id()));
+    std::fs::create_dir_all(&directory).expect("temporary directory");
+    let published = [(2700.0, 0.4599, 0.4106), (6500.0, 0.3135, 0.3237)];
+    for (temperature_k, x_locus, y_locus) in published {
+        let path = directory.join(format!("blackbody-{temperature_k}.xml"));
+        std::fs::write(
+            &path,
+            format!(
+                r#"<scene version="3.0.0">
+    <integrator type="path"><integer name="max_depth" value="1"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="10"/>
+        <transform name="to_world"><lookat origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
+    </sensor>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="2"/></transform>
+        <emitter type="area">
+            <spectrum type="blackbody" name="radiance"><float name="temperature" value="{temperature_k}"/></spectrum>
+        </emitter>
+    </shape>
+</scene>
+"#
+            ),
+        )
+        .expect("scene written");
+        let description = load(&path, 8, 8, 4096);
+        let fb = render(&description, RadianceMode::Spectral);
+        let mut rgb = [0.0f64; 3];
+        for y in 0..8 {
+            for x in 0..8 {
+                for (s, v) in rgb.iter_mut().zip(fb.radiance(x, y).to_array()) {
+                    *s += f64::from(v) / 64.0;
+                }
+            }
+        }
+        let m = [
+            [0.412_456_4, 0.357_576_1, 0.180_437_5],
+            [0.212_672_9, 0.715_152_2, 0.072_175_0],
+            [0.019_333_9, 0.119_192_0, 0.950_304_1],
+        ];
+        let xyz: [f64; 3] = std::array::from_fn(|r| (0..3).map(|c| m[r][c] * rgb[c]).sum());
+        let total: f64 = xyz.iter().sum();
+        let (x, y) = (xyz[0] / total, xyz[1] / total);
+        let locus = [x_locus / y_locus, 1.0, (1.0 - x_locus - y_locus) / y_locus];
+        let (a, b) = (lab_of_chromaticity(xyz), lab_of_chromaticity(locus));
+        let delta_e =
+            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+        eprintln!(
+            "{temperature_k} K emitter: xy ({x:.5}, {y:.5}), ΔE*ab to the locus {delta_e:.3}"
+        );
+        assert!(
+            delta_e < 0.5,
+            "{temperature_k} K: ΔE {delta_e}, xy ({x}, {y})"
+        );
+        // Absolute units survive: Y is ∫ Planck · ȳ / ∫ ȳ (about 1.6e2 at 2700 K, 4.2e4 at 6500 K), here by
+        // the trapezoidal rule at 1 nm.
+        let expected_y = (0..=470)
+            .map(|i| {
+                let w = 360.0 + i as f32;
+                let weight = if i == 0 || i == 470 { 0.5 } else { 1.0 };
+                weight * f64::from(planck_radiance(w, temperature_k as f32) * cie_xyz(w)[1])
+            })
+            .sum::<f64>()
+            / f64::from(CIE_Y_INTEGRAL_NM);
+        eprintln!("  Y {:.1} (expected {expected_y:.1})", xyz[1]);
+        assert!((xyz[1] / expected_y - 1.0).abs() < 0.01, "Y {}", xyz[1]);
+    }
+    let _ = std::fs::remove_dir_all(&directory);
 }
 
 #[test]

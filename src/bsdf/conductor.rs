@@ -14,8 +14,11 @@
 //! </bsdf>
 //! ```
 //!
-//! Mitsuba's default (`material` none) is `eta = 0`, `k = 1`: a perfect mirror. Named material presets are
-//! spectral data that the scene front-end turns into RGB `eta`/`k`.
+//! Mitsuba's default (`material` none) is `eta = 0`, `k = 1`: a perfect mirror. Named material presets
+//! ([`super::conductor_presets`]) are measured spectra of `eta` and `k`: RGB mode uses the RGB values
+//! Mitsuba's RGB variants use, spectral mode evaluates the Fresnel reflectance at each of the sample's
+//! wavelengths from the tabulated `eta(λ)`, `k(λ)`, as Mitsuba's spectral variants do. With RGB `eta` and
+//! `k` the reflectance is computed per RGB channel and that colour upsampled.
 
 use glam::{Vec2, Vec3};
 
@@ -23,15 +26,15 @@ use super::microfacet::MicrofacetParameters;
 use super::texture::Texture2d;
 use super::{BsdfError, BsdfSample, check_roughness, reflect_about, reflect_local};
 use crate::materials::fresnel::fresnel_conductor;
-use crate::radiance::{Radiance, Rgb};
+use crate::radiance::{Radiance, Rgb, Spectrum};
 
 /// Parameters of `conductor`, with Mitsuba's names and defaults.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConductorParameters {
     /// Real part of the relative index of refraction (default 0).
-    pub eta: Rgb,
+    pub eta: Spectrum,
     /// Imaginary part, the extinction coefficient (default 1).
-    pub k: Rgb,
+    pub k: Spectrum,
     /// Factor on the reflection (default 1; "should never be touched" for realism).
     pub specular_reflectance: Texture2d,
 }
@@ -39,8 +42,8 @@ pub struct ConductorParameters {
 impl Default for ConductorParameters {
     fn default() -> Self {
         Self {
-            eta: Rgb::BLACK,
-            k: Rgb::WHITE,
+            eta: Spectrum::Rgb(Rgb::BLACK),
+            k: Spectrum::Rgb(Rgb::WHITE),
             specular_reflectance: Texture2d::default(),
         }
     }
@@ -54,6 +57,36 @@ fn fresnel_rgb(cos_theta_i: f32, eta: Rgb, k: Rgb) -> Rgb {
         fresnel_conductor(cos_theta_i, eta.g, k.g),
         fresnel_conductor(cos_theta_i, eta.b, k.b),
     )
+}
+
+/// `reflectance × F(cos θi) × scale` in the variant: with RGB `eta`/`k`, the RGB product upsampled (as before
+/// spectra existed, so RGB renders and spectral renders of RGB metals are unchanged); with a measured
+/// index, the Fresnel reflectance per wavelength in spectral mode (per channel of the RGB stand-ins in RGB
+/// mode, the same numbers as the RGB path).
+#[inline]
+pub(crate) fn fresnel_times<R: Radiance>(
+    cos_theta_i: f32,
+    eta: &Spectrum,
+    k: &Spectrum,
+    reflectance: Rgb,
+    scale: f32,
+    wavelengths: &R::Wavelengths,
+) -> R {
+    match (eta, k) {
+        (Spectrum::Rgb(eta), Spectrum::Rgb(k)) => R::from_rgb(
+            reflectance * fresnel_rgb(cos_theta_i, *eta, *k) * scale,
+            wavelengths,
+        ),
+        _ => {
+            R::from_rgb(reflectance * scale, wavelengths)
+                * R::from_spectrum_pair(
+                    eta,
+                    k,
+                    |eta, k| fresnel_conductor(cos_theta_i, eta, k),
+                    wavelengths,
+                )
+        }
+    }
 }
 
 /// A smooth conductor: one delta reflection lobe.
@@ -86,10 +119,17 @@ impl Conductor {
             return None;
         }
         let p = &self.parameters;
-        let value = p.specular_reflectance.eval(uv) * fresnel_rgb(cos_theta_o, p.eta, p.k);
+        let weight = fresnel_times::<R>(
+            cos_theta_o,
+            &p.eta,
+            &p.k,
+            p.specular_reflectance.eval(uv),
+            1.0,
+            wavelengths,
+        );
         Some(BsdfSample {
             wi: reflect_local(wo),
-            weight: R::from_rgb(value, wavelengths),
+            weight,
             pdf: 1.0,
             delta: true,
             eta: 1.0,
@@ -129,9 +169,22 @@ impl RoughConductor {
         &self.parameters
     }
 
-    fn fresnel_times_reflectance(&self, cos_theta: f32, uv: Vec2) -> Rgb {
+    fn fresnel_times_reflectance<R: Radiance>(
+        &self,
+        cos_theta: f32,
+        uv: Vec2,
+        scale: f32,
+        wavelengths: &R::Wavelengths,
+    ) -> R {
         let c = &self.parameters.conductor;
-        fresnel_rgb(cos_theta, c.eta, c.k) * c.specular_reflectance.eval(uv)
+        fresnel_times::<R>(
+            cos_theta,
+            &c.eta,
+            &c.k,
+            c.specular_reflectance.eval(uv),
+            scale,
+            wavelengths,
+        )
     }
 
     pub(super) fn eval<R: Radiance>(
@@ -152,7 +205,7 @@ impl RoughConductor {
         }
         let g = distribution.g(wo, wi, h);
         let value = d * g / (4.0 * wo.z);
-        R::from_rgb(self.fresnel_times_reflectance(wo.dot(h), uv), wavelengths) * value
+        self.fresnel_times_reflectance::<R>(wo.dot(h), uv, 1.0, wavelengths) * value
     }
 
     pub(super) fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
@@ -196,10 +249,9 @@ impl RoughConductor {
         if !(weight > 0.0 && pdf > 0.0) {
             return None;
         }
-        let value = self.fresnel_times_reflectance(wo.dot(m), uv) * weight;
         Some(BsdfSample {
             wi,
-            weight: R::from_rgb(value, wavelengths),
+            weight: self.fresnel_times_reflectance::<R>(wo.dot(m), uv, weight, wavelengths),
             pdf,
             delta: false,
             eta: 1.0,
@@ -254,8 +306,8 @@ mod tests {
         // test_conductor.py: silver at 45°; prism's Fresnel agrees with an independent complex evaluation.
         let (eta, k) = SILVER;
         let silver = Bsdf::Conductor(Conductor::new(ConductorParameters {
-            eta: Rgb::new(eta, eta, eta),
-            k: Rgb::new(k, k, k),
+            eta: Rgb::new(eta, eta, eta).into(),
+            k: Rgb::new(k, k, k).into(),
             ..Default::default()
         }));
         let theta = 45f32.to_radians();
@@ -301,8 +353,8 @@ mod tests {
         Bsdf::RoughConductor(
             RoughConductor::new(RoughConductorParameters {
                 conductor: ConductorParameters {
-                    eta: Rgb::new(0.2, 0.9, 1.1),
-                    k: Rgb::new(3.9, 2.4, 2.1),
+                    eta: Rgb::new(0.2, 0.9, 1.1).into(),
+                    k: Rgb::new(3.9, 2.4, 2.1).into(),
                     ..Default::default()
                 },
                 microfacet: MicrofacetParameters {
@@ -398,5 +450,89 @@ mod tests {
             let albedo = sum / n as f32;
             assert!(albedo > 0.97 && albedo <= 1.0, "{kind:?}: {albedo}");
         }
+    }
+
+    #[test]
+    fn measured_presets_are_rgb_in_rgb_mode_and_per_wavelength_in_spectral_mode() {
+        use crate::bsdf::conductor_presets::named_conductor;
+        use crate::radiance::SampledSpectrum;
+        let gold = named_conductor("Au").expect("gold");
+        let measured = ConductorParameters {
+            eta: gold.eta_spectrum(),
+            k: gold.k_spectrum(),
+            ..Default::default()
+        };
+        let stand_in = ConductorParameters {
+            eta: Rgb::from_array(gold.eta_rgb).into(),
+            k: Rgb::from_array(gold.k_rgb).into(),
+            ..Default::default()
+        };
+        let (smooth, smooth_rgb) = (
+            Bsdf::Conductor(Conductor::new(measured.clone())),
+            Bsdf::Conductor(Conductor::new(stand_in.clone())),
+        );
+        let rough = |conductor| {
+            Bsdf::RoughConductor(
+                RoughConductor::new(RoughConductorParameters {
+                    conductor,
+                    microfacet: MicrofacetParameters::isotropic(MicrofacetType::Ggx, 0.2),
+                })
+                .expect("valid"),
+            )
+        };
+        let (rough, rough_rgb) = (rough(measured), rough(stand_in));
+        let ctx = BsdfContext::default();
+        let wo = Vec3::new(0.3, -0.2, 0.9).normalize();
+        let wi = Vec3::new(-0.4, 0.1, 0.8).normalize();
+        let (uv, u) = (Vec2::splat(0.5), Vec2::new(0.3, 0.7));
+        // RGB mode: the measured preset is exactly its RGB stand-in (RGB renders do not change).
+        assert_eq!(
+            rough.eval::<Rgb>(&ctx, wo, wi, uv, &()),
+            rough_rgb.eval::<Rgb>(&ctx, wo, wi, uv, &())
+        );
+        for bsdf in [(&smooth, &smooth_rgb), (&rough, &rough_rgb)] {
+            let a = bsdf
+                .0
+                .sample::<Rgb>(&ctx, wo, uv, 0.5, u, &())
+                .expect("sample");
+            let b = bsdf
+                .1
+                .sample::<Rgb>(&ctx, wo, uv, 0.5, u, &())
+                .expect("sample");
+            assert_eq!((a.wi, a.weight, a.pdf), (b.wi, b.weight, b.pdf));
+        }
+        // Spectral mode: the smooth conductor's weight is the Fresnel reflectance of (eta(λ), k(λ)) at each
+        // hero wavelength.
+        let wavelengths = SampledSpectrum::sample_wavelengths(0.37);
+        let sample = smooth
+            .sample::<SampledSpectrum>(&ctx, wo, uv, 0.5, u, &wavelengths)
+            .expect("sample");
+        let (eta, k) = (
+            gold.eta_spectrum()
+                .as_measured()
+                .expect("measured")
+                .curve
+                .clone(),
+            gold.k_spectrum()
+                .as_measured()
+                .expect("measured")
+                .curve
+                .clone(),
+        );
+        for (value, w) in sample.weight.values.iter().zip(wavelengths.wavelength_nm()) {
+            let expected = fresnel_conductor(wo.z, eta.evaluate(w), k.evaluate(w));
+            assert!(
+                (value - expected).abs() < 1e-6,
+                "{w} nm: {value} vs {expected}"
+            );
+        }
+        // Gold: far more reflective in red than in blue.
+        let at = |w: f32| fresnel_conductor(1.0, eta.evaluate(w), k.evaluate(w));
+        assert!(
+            at(650.0) > 0.9 && at(450.0) < 0.45,
+            "{} {}",
+            at(650.0),
+            at(450.0)
+        );
     }
 }

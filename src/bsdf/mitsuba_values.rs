@@ -23,8 +23,8 @@ const TABLE: &str = include_str!("testdata/mitsuba_values.tsv");
 
 fn metal() -> ConductorParameters {
     ConductorParameters {
-        eta: Rgb::new(0.2, 0.9, 1.1),
-        k: Rgb::new(3.9, 2.4, 2.1),
+        eta: Rgb::new(0.2, 0.9, 1.1).into(),
+        k: Rgb::new(3.9, 2.4, 2.1).into(),
         ..Default::default()
     }
 }

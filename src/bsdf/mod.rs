@@ -27,6 +27,8 @@
 //! channel before that conversion.
 
 pub mod conductor;
+pub mod conductor_presets;
+mod conductor_spectra;
 pub mod dielectric;
 pub mod diffuse;
 pub mod frame;

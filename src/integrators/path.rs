@@ -69,15 +69,15 @@ fn bsdf_at<'a>(scene: &'a Scene, primitive: u32, point: Vec3) -> Option<Cow<'a, 
             ))))
         }
         Material::Conductor(conductor) => {
-            let parameters = match conductor.fresnel {
+            let parameters = match &conductor.fresnel {
                 ConductorFresnel::Complex { eta, k } => ConductorParameters {
-                    eta,
-                    k,
+                    eta: eta.clone(),
+                    k: k.clone(),
                     ..ConductorParameters::default()
                 },
                 // A constant reflectance: Mitsuba's perfect mirror (η 0, k 1 → R = 1) scaled by it.
                 ConductorFresnel::Constant(reflectance) => ConductorParameters {
-                    specular_reflectance: Texture2d::Constant(reflectance),
+                    specular_reflectance: Texture2d::Constant(*reflectance),
                     ..ConductorParameters::default()
                 },
             };
@@ -143,7 +143,8 @@ impl PathTracer {
                             );
                         power_heuristic(previous_bsdf_pdf, light_pdf)
                     };
-                    result += throughput * R::from_rgb_illuminant(radiance, wavelengths) * weight;
+                    result +=
+                        throughput * scene.emission::<R>(index, radiance, wavelengths) * weight;
                 }
                 break;
             };
@@ -169,7 +170,7 @@ impl PathTracer {
                         );
                     power_heuristic(previous_bsdf_pdf, light_pdf)
                 };
-                result += throughput * R::from_rgb_illuminant(radiance, wavelengths) * weight;
+                result += throughput * scene.emission::<R>(index, radiance, wavelengths) * weight;
             }
             // Beer–Lambert absorption inside a physical dielectric: a segment that ends on the inner side of
             // such an object's surface ran through its interior (closed objects, not nested in one another;
@@ -225,7 +226,11 @@ impl PathTracer {
                         };
                         result += throughput
                             * f
-                            * R::from_rgb_illuminant(sample.radiance, wavelengths)
+                            * R::from_emission(
+                                sample.radiance,
+                                || light.measured_spectrum(),
+                                wavelengths,
+                            )
                             * (weight / light_pdf);
                     }
                 }

@@ -310,8 +310,7 @@ impl RayTree {
                 .aggregate
                 .closest_hit_counted(ray, f32::INFINITY, |_| true, recorder)
         else {
-            let background =
-                R::from_rgb_illuminant(scene.escaped_radiance(ray.direction), wavelengths);
+            let background = scene.escaped::<R>(ray.direction, wavelengths);
             recorder.finish(node, background.to_rgb(wavelengths));
             return background;
         };
@@ -332,7 +331,7 @@ impl RayTree {
                 surface.geometric_normal,
                 -ray.direction,
             ) {
-                Some((_, emitted, _)) => R::from_rgb_illuminant(emitted, wavelengths),
+                Some((light, emitted, _)) => scene.emission::<R>(light, emitted, wavelengths),
                 None => R::default(),
             };
             recorder.finish(node, emitted.to_rgb(wavelengths));
@@ -482,13 +481,28 @@ impl RayTree {
             }
             Material::Conductor(conductor) => {
                 let cos = (-ray.direction.dot(frame.shading_normal)).clamp(0.0, 1.0);
-                let reflectance = match &conductor.fresnel {
-                    ConductorFresnel::Constant(r) => *r,
-                    ConductorFresnel::Complex { eta, k } => Rgb::new(
-                        fresnel_conductor(cos, eta.r, k.r),
-                        fresnel_conductor(cos, eta.g, k.g),
-                        fresnel_conductor(cos, eta.b, k.b),
-                    ),
+                // The RGB reflectance (albedo, cutoff weight), and for measured metals the variant's
+                // per-wavelength value.
+                let (reflectance, measured) = match &conductor.fresnel {
+                    ConductorFresnel::Constant(r) => (*r, None),
+                    ConductorFresnel::Complex { eta, k } => {
+                        let (e, kk) = (eta.rgb(), k.rgb());
+                        let rgb = Rgb::new(
+                            fresnel_conductor(cos, e.r, kk.r),
+                            fresnel_conductor(cos, e.g, kk.g),
+                            fresnel_conductor(cos, e.b, kk.b),
+                        );
+                        let measured = (eta.as_measured().is_some() || k.as_measured().is_some())
+                            .then(|| {
+                                R::from_spectrum_pair(
+                                    eta,
+                                    k,
+                                    |eta, k| fresnel_conductor(cos, eta, k),
+                                    wavelengths,
+                                )
+                            });
+                        (rgb, measured)
+                    }
                 };
                 if branch.kind == NodeKind::Primary {
                     *first_hit = Some(FirstHit {
@@ -500,7 +514,7 @@ impl RayTree {
                 let weight = branch.weight * reflectance.max_value();
                 let spawn = frame.reflected(ray, weight, reflectance);
                 let child = self.child::<R, T>(scene, &branch, node, spawn, wavelengths, recorder);
-                R::from_rgb(reflectance, wavelengths) * child
+                measured.unwrap_or_else(|| R::from_rgb(reflectance, wavelengths)) * child
             }
             Material::Dielectric(_) => {
                 if branch.kind == NodeKind::Primary {
@@ -528,11 +542,11 @@ impl RayTree {
             frame.surface.geometric_normal,
             -ray.direction,
         ) {
-            Some((_, emitted, _)) if emitted != Rgb::BLACK => {
+            Some((light, emitted, _)) if emitted != Rgb::BLACK => {
                 if T::ENABLED {
                     recorder.annotate(node, |n| n.local += emitted);
                 }
-                radiance + R::from_rgb_illuminant(emitted, wavelengths)
+                radiance + scene.emission::<R>(light, emitted, wavelengths)
             }
             _ => radiance,
         };
@@ -577,7 +591,8 @@ impl RayTree {
         {
             return None;
         }
-        let mut arriving = R::from_rgb_illuminant(sample.arriving(), wavelengths);
+        let mut arriving =
+            R::from_emission(sample.arriving(), || light.measured_spectrum(), wavelengths);
         let mut transmittance = R::splat(1.0);
         let mut blocker = String::new();
         if sample.casts_shadows {

@@ -15,7 +15,7 @@ use std::ops::Range;
 use glam::{Vec2, Vec3};
 
 use crate::math::{Distribution1D, SurfacePoint};
-use crate::radiance::Rgb;
+use crate::radiance::{Rgb, Spectrum};
 use crate::shapes::Shape;
 
 use super::{EmitterHit, LightSampleLi};
@@ -24,7 +24,7 @@ use super::{EmitterHit, LightSampleLi};
 #[derive(Clone, Debug, PartialEq)]
 pub struct AreaLight {
     /// Emitted radiance, uniform over the surface and over the front hemisphere.
-    pub radiance: Rgb,
+    pub radiance: Spectrum,
     /// Index of the object it belongs to.
     pub object: u32,
     /// The object's primitives: a contiguous range of indices into the scene's shapes.
@@ -39,7 +39,7 @@ impl AreaLight {
     /// An area light of `radiance` on `shapes[primitives]`; an error naming the problem when the range is
     /// empty, a primitive cannot be sampled (planes, cylinders, cones) or the total area is not positive.
     pub fn new(
-        radiance: Rgb,
+        radiance: Spectrum,
         object: u32,
         primitives: Range<u32>,
         shapes: &[Shape],
@@ -95,7 +95,7 @@ impl AreaLight {
     #[must_use]
     pub fn radiance_leaving(&self, normal: Vec3, wo: Vec3) -> Rgb {
         if normal.dot(wo) > 0.0 {
-            self.radiance
+            self.radiance.rgb()
         } else {
             Rgb::BLACK
         }
@@ -120,7 +120,7 @@ impl AreaLight {
         (pdf > 0.0 && pdf.is_finite()).then_some(LightSampleLi {
             wi: sample.wi,
             distance: sample.distance,
-            radiance: self.radiance,
+            radiance: self.radiance.rgb(),
             pdf,
             delta: false,
             target: Some(SurfacePoint {
@@ -155,6 +155,6 @@ impl AreaLight {
     /// Emitted power `π·A·L` (luminance), for power-proportional light selection.
     #[must_use]
     pub fn power(&self) -> f32 {
-        std::f32::consts::PI * self.area as f32 * super::luminance(self.radiance)
+        std::f32::consts::PI * self.area as f32 * super::luminance(self.radiance.rgb())
     }
 }

@@ -5,7 +5,7 @@
 use glam::Vec3;
 
 use super::LightSample;
-use crate::radiance::Rgb;
+use crate::radiance::Spectrum;
 
 /// How a light's contribution falls off with the distance `d` to the receiver.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -48,8 +48,8 @@ impl Attenuation {
 pub struct PointLight {
     /// Position, world space.
     pub position: Vec3,
-    /// Radiant intensity per channel, W/sr under inverse-square falloff.
-    pub intensity: Rgb,
+    /// Radiant intensity, W/sr under inverse-square falloff (a colour or a measured spectrum).
+    pub intensity: Spectrum,
     /// Falloff with distance.
     pub attenuation: Attenuation,
     /// Whether shadow rays are traced toward it.
@@ -61,8 +61,8 @@ pub struct PointLight {
 pub struct DirectionalLight {
     /// Unit direction the light travels in, world space.
     pub direction: Vec3,
-    /// Irradiance per channel on a surface perpendicular to `direction`.
-    pub irradiance: Rgb,
+    /// Irradiance on a surface perpendicular to `direction` (a colour or a measured spectrum).
+    pub irradiance: Spectrum,
     /// Whether shadow rays are traced toward it.
     pub casts_shadows: bool,
     /// A point of the plane the light leaves from (POV-Ray's `parallel` light at its `location`): shadow
@@ -90,7 +90,7 @@ impl PointLight {
         Some(LightSample {
             wi: to_light / distance,
             distance,
-            emitted: self.intensity,
+            emitted: self.intensity.rgb(),
             attenuation,
             casts_shadows: self.casts_shadows,
         })
@@ -117,7 +117,7 @@ impl DirectionalLight {
         Some(LightSample {
             wi: -self.direction,
             distance,
-            emitted: self.irradiance,
+            emitted: self.irradiance.rgb(),
             attenuation,
             casts_shadows: self.casts_shadows,
         })
@@ -128,6 +128,7 @@ impl DirectionalLight {
 mod tests {
     use super::*;
     use crate::lights::Light;
+    use crate::radiance::Rgb;
 
     #[test]
     fn inverse_square_and_classic_falloff() {
@@ -143,7 +144,7 @@ mod tests {
         assert_eq!(fade.factor(5.0), 1.0);
         let light = Light::Point(PointLight {
             position: Vec3::new(0.0, 2.0, 0.0),
-            intensity: Rgb::WHITE,
+            intensity: Rgb::WHITE.into(),
             attenuation: Attenuation::INVERSE_SQUARE,
             casts_shadows: true,
         });
@@ -160,7 +161,7 @@ mod tests {
         let direction = Vec3::new(-1.0, -1.0, 0.0).normalize();
         let light = Light::Directional(DirectionalLight {
             direction,
-            irradiance: Rgb::WHITE,
+            irradiance: Rgb::WHITE.into(),
             casts_shadows: true,
             emitting_plane_point: Some(Vec3::new(10.0, 10.0, 0.0)),
             attenuation: Attenuation::Fade {

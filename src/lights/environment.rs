@@ -28,7 +28,7 @@ use glam::{DVec3, Vec2, Vec3};
 
 use crate::math::warp::{square_to_uniform_sphere, uniform_sphere_pdf};
 use crate::math::{Distribution2D, Transform};
-use crate::radiance::Rgb;
+use crate::radiance::{Rgb, Spectrum};
 
 use super::{LightSampleLi, luminance};
 
@@ -36,8 +36,8 @@ use super::{LightSampleLi, luminance};
 /// as Mitsuba's `sample_direction` (`pdf = 1/(4π)`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConstantEnvironment {
-    /// Radiance arriving from every direction.
-    pub radiance: Rgb,
+    /// Radiance arriving from every direction (a colour or a measured spectrum).
+    pub radiance: Spectrum,
 }
 
 impl ConstantEnvironment {
@@ -47,7 +47,7 @@ impl ConstantEnvironment {
         LightSampleLi {
             wi: square_to_uniform_sphere(u),
             distance: f32::INFINITY,
-            radiance: self.radiance,
+            radiance: self.radiance.rgb(),
             pdf: uniform_sphere_pdf(),
             delta: false,
             target: None,

@@ -24,7 +24,7 @@ mod tests;
 use glam::{Vec2, Vec3};
 
 use crate::math::SurfacePoint;
-use crate::radiance::Rgb;
+use crate::radiance::{MeasuredSpectrum, Rgb};
 use crate::shapes::Shape;
 
 pub use area::AreaLight;
@@ -203,9 +203,24 @@ impl Light {
     #[must_use]
     pub fn environment_radiance(&self, direction: Vec3) -> Rgb {
         match self {
-            Self::Constant(light) => light.radiance,
+            Self::Constant(light) => light.radiance.rgb(),
             Self::EnvironmentMap(light) => light.radiance(direction),
             _ => Rgb::BLACK,
+        }
+    }
+
+    /// The measured spectrum the light emits, if it has one (environment maps never do): every value the
+    /// light returns is then that spectrum's colour times a scalar, and spectral mode evaluates the curve
+    /// instead ([`crate::radiance::Radiance::from_emission`]).
+    #[inline]
+    #[must_use]
+    pub fn measured_spectrum(&self) -> Option<&MeasuredSpectrum> {
+        match self {
+            Self::Point(light) => light.intensity.as_measured(),
+            Self::Directional(light) => light.irradiance.as_measured(),
+            Self::Area(light) => light.radiance.as_measured(),
+            Self::Constant(light) => light.radiance.as_measured(),
+            Self::EnvironmentMap(_) => None,
         }
     }
 
@@ -238,10 +253,12 @@ impl Light {
     pub fn power(&self, scene_radius: f32) -> f32 {
         let disc = std::f32::consts::PI * scene_radius * scene_radius;
         match self {
-            Self::Point(light) => 4.0 * std::f32::consts::PI * luminance(light.intensity),
-            Self::Directional(light) => disc * luminance(light.irradiance),
+            Self::Point(light) => 4.0 * std::f32::consts::PI * luminance(light.intensity.rgb()),
+            Self::Directional(light) => disc * luminance(light.irradiance.rgb()),
             Self::Area(light) => light.power(),
-            Self::Constant(light) => disc * 4.0 * std::f32::consts::PI * luminance(light.radiance),
+            Self::Constant(light) => {
+                disc * 4.0 * std::f32::consts::PI * luminance(light.radiance.rgb())
+            }
             Self::EnvironmentMap(light) => disc * light.luminance_integral(),
         }
     }

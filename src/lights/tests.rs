@@ -367,7 +367,8 @@ fn assert_fits(name: &str, result: &Chi2) {
 
 fn area(shapes: &[Shape], radiance: Rgb) -> Light {
     Light::Area(
-        AreaLight::new(radiance, 0, 0..shapes.len() as u32, shapes).expect("an emitter shape"),
+        AreaLight::new(radiance.into(), 0, 0..shapes.len() as u32, shapes)
+            .expect("an emitter shape"),
     )
 }
 
@@ -515,7 +516,7 @@ fn chi2_every_light_sampler_matches_its_pdf() {
             "constant environment",
             Vec::new(),
             Some(Light::Constant(ConstantEnvironment {
-                radiance: Rgb::WHITE,
+                radiance: Rgb::WHITE.into(),
             })),
         ),
         (
@@ -668,7 +669,7 @@ fn environment_samples_agree_with_pdf_li_and_radiance() {
     let mut rng = Pcg32::new(4, 1);
     for light in [
         Light::Constant(ConstantEnvironment {
-            radiance: Rgb::new(0.5, 1.0, 2.0),
+            radiance: Rgb::new(0.5, 1.0, 2.0).into(),
         }),
         Light::EnvironmentMap(synthetic_map(rotated())),
     ] {
@@ -695,7 +696,7 @@ fn environment_samples_agree_with_pdf_li_and_radiance() {
 fn delta_lights_sample_with_unit_pdf_and_cannot_be_hit() {
     let point = Light::Point(PointLight {
         position: Vec3::new(0.0, 2.0, 0.0),
-        intensity: Rgb::new(8.0, 8.0, 8.0),
+        intensity: Rgb::new(8.0, 8.0, 8.0).into(),
         attenuation: Attenuation::INVERSE_SQUARE,
         casts_shadows: true,
     });
@@ -714,7 +715,7 @@ fn delta_lights_sample_with_unit_pdf_and_cannot_be_hit() {
     );
     let sun = Light::Directional(DirectionalLight {
         direction: -Vec3::Y,
-        irradiance: Rgb::new(3.0, 3.0, 3.0),
+        irradiance: Rgb::new(3.0, 3.0, 3.0).into(),
         casts_shadows: false,
         emitting_plane_point: None,
         attenuation: Attenuation::NONE,
@@ -728,7 +729,7 @@ fn delta_lights_sample_with_unit_pdf_and_cannot_be_hit() {
     assert!(area(&shapes, Rgb::WHITE).sample(Vec3::ZERO).is_none());
     assert!(
         Light::Constant(ConstantEnvironment {
-            radiance: Rgb::WHITE
+            radiance: Rgb::WHITE.into()
         })
         .sample(Vec3::ZERO)
         .is_none()
@@ -860,7 +861,7 @@ fn irradiance_by_light_sampling_matches_cosine_sampling() {
 #[test]
 fn unit_constant_environment_gives_pi_over_the_cosine_hemisphere() {
     let light = Light::Constant(ConstantEnvironment {
-        radiance: Rgb::WHITE,
+        radiance: Rgb::WHITE.into(),
     });
     let normal = Vec3::new(0.3, -0.5, 0.8).normalize();
     let (estimate, error) = irradiance_nee(&light, &[], Vec3::ZERO, normal, 400_000);
@@ -1115,7 +1116,7 @@ fn light_sampler_picks_by_its_distribution() {
     let lights = vec![
         Light::Point(PointLight {
             position: Vec3::ZERO,
-            intensity: Rgb::WHITE,
+            intensity: Rgb::WHITE.into(),
             attenuation: Attenuation::INVERSE_SQUARE,
             casts_shadows: true,
         }),
@@ -1133,8 +1134,9 @@ fn area_lights_refuse_shapes_they_cannot_sample() {
         0.0,
         &Transform::IDENTITY,
     ))];
-    let error = AreaLight::new(Rgb::WHITE, 0, 0..1, &shapes).expect_err("planes cannot emit");
+    let error =
+        AreaLight::new(Rgb::WHITE.into(), 0, 0..1, &shapes).expect_err("planes cannot emit");
     assert!(error.contains("plane"), "{error}");
-    assert!(AreaLight::new(Rgb::WHITE, 0, 0..2, &shapes).is_err());
-    assert!(AreaLight::new(Rgb::WHITE, 0, 0..0, &shapes).is_err());
+    assert!(AreaLight::new(Rgb::WHITE.into(), 0, 0..2, &shapes).is_err());
+    assert!(AreaLight::new(Rgb::WHITE.into(), 0, 0..0, &shapes).is_err());
 }

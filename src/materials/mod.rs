@@ -15,7 +15,7 @@ pub use classic::{ClassicMaterial, Reflection};
 pub use interior::{Interior, InteriorAttenuation};
 pub use texture::{SurfaceColor, Texture};
 
-use crate::radiance::Rgb;
+use crate::radiance::{Rgb, Spectrum};
 
 /// An ideal diffuse reflector: `f = albedo/π`.
 #[derive(Clone, Debug, PartialEq)]
@@ -29,12 +29,13 @@ pub struct Lambertian {
 pub enum ConductorFresnel {
     /// A constant reflectance at every angle (the perfect mirror when white).
     Constant(Rgb),
-    /// Exact Fresnel reflectance of the complex index `eta + i·k` per channel.
+    /// Exact Fresnel reflectance of the complex index `eta + i·k`: per channel for RGB values, per
+    /// wavelength in spectral mode for measured spectra (Mitsuba's named metals).
     Complex {
         /// Real part of the index.
-        eta: Rgb,
+        eta: Spectrum,
         /// Imaginary part (extinction coefficient).
-        k: Rgb,
+        k: Spectrum,
     },
 }
 

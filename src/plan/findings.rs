@@ -171,10 +171,10 @@ fn physical_specular(material: &Material) -> bool {
 pub(super) fn delivers_light(light: &Light) -> bool {
     let positive = |c: crate::radiance::Rgb| c.r > 0.0 || c.g > 0.0 || c.b > 0.0;
     match light {
-        Light::Point(l) => positive(l.intensity),
-        Light::Directional(l) => positive(l.irradiance),
-        Light::Area(l) => positive(l.radiance),
-        Light::Constant(l) => positive(l.radiance),
+        Light::Point(l) => positive(l.intensity.rgb()),
+        Light::Directional(l) => positive(l.irradiance.rgb()),
+        Light::Area(l) => positive(l.radiance.rgb()),
+        Light::Constant(l) => positive(l.radiance.rgb()),
         Light::EnvironmentMap(l) => l.luminance_integral() > 0.0,
     }
 }

@@ -144,8 +144,12 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
                 }
             }
         };
-        if let Some(radiance) = object.emission {
-            emitters.push((object_index, radiance, first_primitive..shapes.len() as u32));
+        if let Some(radiance) = &object.emission {
+            emitters.push((
+                object_index,
+                radiance.clone(),
+                first_primitive..shapes.len() as u32,
+            ));
         }
         let count = kind_counts.entry(kind).or_insert(0);
         *count += 1;
@@ -422,7 +426,7 @@ radiance = [0.1, 0.2, 0.3]
         // The TOML front-end lists spheres, then planes, then boxes.
         assert_eq!(
             description.objects[0].emission,
-            Some(Rgb::new(4.0, 3.0, 2.0))
+            Some(Rgb::new(4.0, 3.0, 2.0).into())
         );
         let scene = build(&description, Traversal::BruteForce).expect("builds");
         // The description's lights first (point, environment), then one area light per emitter.
@@ -500,10 +504,10 @@ radiance = [0.1, 0.2, 0.3]
         };
         // A plane cannot carry an area light (from any front-end).
         let mut plane = description.clone();
-        plane.objects[1].emission = Some(Rgb::WHITE);
+        plane.objects[1].emission = Some(Rgb::WHITE.into());
         reject(&plane, "object #2: a plane cannot be an area light");
         let mut negative = description.clone();
-        negative.objects[0].emission = Some(Rgb::new(1.0, -1.0, 0.0));
+        negative.objects[0].emission = Some(Rgb::new(1.0, -1.0, 0.0).into());
         reject(&negative, "emission must be finite and ≥ 0");
         // At most one environment, as in Mitsuba.
         let mut two = description.clone();

@@ -9,7 +9,7 @@ use crate::camera::FovAxis;
 use crate::lights::Light;
 use crate::materials::Material;
 use crate::math::Transform;
-use crate::radiance::Rgb;
+use crate::radiance::{Rgb, Spectrum};
 use crate::reconstruction_filter::ReconstructionFilter;
 use crate::shapes::Triangle;
 
@@ -317,8 +317,9 @@ pub struct ObjectDescription {
     pub casts_shadows: bool,
     /// Radiance emitted from the front side of every primitive (Mitsuba's `area` emitter): the object
     /// becomes an [`AreaLight`](crate::lights::AreaLight). Only spheres, discs, boxes and meshes can emit
-    /// (see [`ShapeDescription::can_emit`]). `None`: not an emitter.
-    pub emission: Option<Rgb>,
+    /// (see [`ShapeDescription::can_emit`]). `None`: not an emitter. A colour, or a measured spectrum
+    /// (blackbody, tabulated) with its colour.
+    pub emission: Option<Spectrum>,
 }
 
 impl ObjectDescription {
@@ -326,7 +327,7 @@ impl ObjectDescription {
     /// negative or not finite.
     #[must_use]
     pub fn emission_problem(&self) -> Option<String> {
-        let radiance = self.emission?;
+        let radiance = self.emission.as_ref()?.rgb();
         if !self.shape.can_emit() {
             return Some(format!(
                 "a {} cannot be an area light (emission needs a sphere, disc, box, triangle or mesh)",

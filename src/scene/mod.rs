@@ -19,7 +19,7 @@ use crate::camera::Camera;
 use crate::lights::{EmitterHit, Light, LightSampler};
 use crate::materials::Material;
 use crate::math::Transform;
-use crate::radiance::Rgb;
+use crate::radiance::{Radiance, Rgb};
 
 pub use description::{RenderSettings, SceneDescription};
 pub use error::SceneError;
@@ -114,6 +114,34 @@ impl Scene {
         match self.environment_light {
             Some(index) => self.lights[index as usize].environment_radiance(direction),
             None => self.background,
+        }
+    }
+
+    /// Light of colour `rgb` emitted by `lights[light]`, in the radiance variant: the colour itself in RGB
+    /// mode; in spectral mode the light's measured spectrum (scaled as `rgb` is) when it has one, else
+    /// the colour upsampled as an illuminant ([`Radiance::from_emission`]).
+    #[inline]
+    #[must_use]
+    pub fn emission<R: Radiance>(&self, light: u32, rgb: Rgb, wavelengths: &R::Wavelengths) -> R {
+        R::from_emission(
+            rgb,
+            || self.lights[light as usize].measured_spectrum(),
+            wavelengths,
+        )
+    }
+
+    /// [`Self::escaped_radiance`] in the radiance variant (the environment's measured spectrum in
+    /// spectral mode, when it has one).
+    #[inline]
+    #[must_use]
+    pub fn escaped<R: Radiance>(&self, direction: Vec3, wavelengths: &R::Wavelengths) -> R {
+        match self.environment_light {
+            Some(index) => self.emission(
+                index,
+                self.lights[index as usize].environment_radiance(direction),
+                wavelengths,
+            ),
+            None => R::from_rgb_illuminant(self.background, wavelengths),
         }
     }
 

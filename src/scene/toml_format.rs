@@ -421,7 +421,7 @@ enum MaterialEntry {
     Classic(Box<ClassicEntry>),
     Lambertian(LambertianEntry),
     Mirror(MirrorEntry),
-    Conductor(ConductorEntry),
+    Conductor(Spanned<ConductorEntry>),
     Dielectric(DielectricEntry),
 }
 
@@ -509,8 +509,16 @@ struct MirrorEntry {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ConductorEntry {
-    eta: Color,
-    k: Color,
+    /// Real part of the index (RGB), with `k`.
+    #[serde(default)]
+    eta: Option<Spanned<Color>>,
+    /// Extinction coefficient (RGB), with `eta`.
+    #[serde(default)]
+    k: Option<Spanned<Color>>,
+    /// Or one of Mitsuba 3's named conductors ("Au", "Ag", "Cu", "Al", …): measured spectra of `eta` and
+    /// `k`, evaluated per wavelength in spectral mode ([`crate::bsdf::conductor_presets`]).
+    #[serde(default)]
+    metal: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -882,7 +890,7 @@ impl SceneFile {
                     Ok,
                 )?,
                 casts_shadows: shadows,
-                emission: emission.map(|e| e.into_inner().rgb()),
+                emission: emission.map(|e| e.into_inner().rgb().into()),
             });
             Ok(())
         };
@@ -1078,7 +1086,7 @@ impl SceneFile {
             };
             lights.push(Light::Point(PointLight {
                 position: light.position.vec3(),
-                intensity: scaled_color(light.color, &light.intensity, context)?,
+                intensity: scaled_color(light.color, &light.intensity, context)?.into(),
                 attenuation,
                 casts_shadows: light.shadows,
             }));
@@ -1086,7 +1094,7 @@ impl SceneFile {
         for light in self.directional_light {
             lights.push(Light::Directional(DirectionalLight {
                 direction: light.direction.vec3().normalize(),
-                irradiance: scaled_color(light.color, &light.intensity, context)?,
+                irradiance: scaled_color(light.color, &light.intensity, context)?.into(),
                 casts_shadows: light.shadows,
                 emitting_plane_point: None,
                 attenuation: Attenuation::NONE,
@@ -1129,7 +1137,7 @@ fn environment_light(
                 );
             }
             Ok(Light::Constant(ConstantEnvironment {
-                radiance: radiance.rgb(),
+                radiance: radiance.rgb().into(),
             }))
         }
         (None, Some(file)) => {
@@ -1313,12 +1321,50 @@ impl MaterialEntry {
             Self::Mirror(m) => Material::Conductor(Conductor {
                 fresnel: ConductorFresnel::Constant(m.reflectance.map_or(Rgb::WHITE, Color::rgb)),
             }),
-            Self::Conductor(c) => Material::Conductor(Conductor {
-                fresnel: ConductorFresnel::Complex {
-                    eta: c.eta.rgb(),
-                    k: c.k.rgb(),
-                },
-            }),
+            Self::Conductor(c) => {
+                let span = c.span();
+                let c = c.into_inner();
+                let (eta, k) = match (c.metal, c.eta, c.k) {
+                    (Some(metal), None, None) => {
+                        match crate::bsdf::conductor_presets::named_conductor(metal.get_ref()) {
+                            Some(preset) => (preset.eta_spectrum(), preset.k_spectrum()),
+                            None => {
+                                let names: Vec<&str> =
+                                    crate::bsdf::conductor_presets::conductor_presets()
+                                        .iter()
+                                        .map(|p| p.name)
+                                        .collect();
+                                return context.error(
+                                    metal.span(),
+                                    format!(
+                                        "unknown metal \"{}\" (names are case-sensitive): expected one of {}",
+                                        metal.get_ref(),
+                                        names.join(", ")
+                                    ),
+                                );
+                            }
+                        }
+                    }
+                    (Some(metal), _, _) => {
+                        return context.error(
+                            metal.span(),
+                            "a conductor takes either `metal` or `eta` and `k`, not both",
+                        );
+                    }
+                    (None, Some(eta), Some(k)) => {
+                        (eta.into_inner().rgb().into(), k.into_inner().rgb().into())
+                    }
+                    (None, _, _) => {
+                        return context.error(
+                            span,
+                            "a conductor needs `eta` and `k`, or a named `metal` such as \"Au\"",
+                        );
+                    }
+                };
+                Material::Conductor(Conductor {
+                    fresnel: ConductorFresnel::Complex { eta, k },
+                })
+            }
             Self::Dielectric(d) => Material::Dielectric(Dielectric {
                 interior: Interior {
                     ior: d.ior.0,
@@ -1376,6 +1422,49 @@ intensity = 10
     }
 
     #[test]
+    fn a_conductor_names_a_measured_metal_or_gives_eta_and_k() {
+        let gold = variant(
+            "[material.white.lambertian]\nalbedo = { color = 0.5 }",
+            "[material.white.conductor]\nmetal = \"Au\"",
+        );
+        let scene = parse(&gold, Path::new("scene.toml")).expect("valid");
+        let Material::Conductor(Conductor {
+            fresnel: ConductorFresnel::Complex { eta, k },
+        }) = &scene.materials[0].1
+        else {
+            panic!("a conductor")
+        };
+        // Mitsuba's preset: measured spectra, with Mitsuba's RGB values for RGB mode.
+        let preset = crate::bsdf::conductor_presets::named_conductor("Au").expect("preset");
+        assert_eq!(eta.rgb(), Rgb::from_array(preset.eta_rgb));
+        assert_eq!(k.rgb(), Rgb::from_array(preset.k_rgb));
+        assert!(eta.as_measured().is_some() && k.as_measured().is_some());
+        let unknown = variant(
+            "[material.white.lambertian]\nalbedo = { color = 0.5 }",
+            "[material.white.conductor]\nmetal = \"gold\"",
+        );
+        let (line, column, message) = error_of(&unknown);
+        assert_eq!((line, column), (7, 9), "{message}");
+        assert!(
+            message.contains("unknown metal \"gold\"") && message.contains("Au"),
+            "{message}"
+        );
+        let both = variant(
+            "[material.white.lambertian]\nalbedo = { color = 0.5 }",
+            "[material.white.conductor]\nmetal = \"Cu\"\neta = 1\nk = 1",
+        );
+        let (line, _, message) = error_of(&both);
+        assert_eq!(line, 7, "{message}");
+        assert!(message.contains("not both"), "{message}");
+        let neither = variant(
+            "[material.white.lambertian]\nalbedo = { color = 0.5 }",
+            "[material.white.conductor]\neta = 1",
+        );
+        let (_, _, message) = error_of(&neither);
+        assert!(message.contains("needs `eta` and `k`"), "{message}");
+    }
+
+    #[test]
     fn minimal_scene_loads_with_defaults() {
         let scene = parse(MINIMAL, Path::new("scene.toml")).expect("valid scene");
         assert_eq!(scene.objects.len(), 1);
@@ -1385,7 +1474,7 @@ intensity = 10
             panic!("point light expected")
         };
         assert_eq!(light.attenuation, Attenuation::INVERSE_SQUARE);
-        assert_eq!(light.intensity, Rgb::new(10.0, 10.0, 10.0));
+        assert_eq!(light.intensity, Rgb::new(10.0, 10.0, 10.0).into());
     }
 
     #[test]
@@ -1661,11 +1750,14 @@ material = "white"
             Path::new("s.toml"),
         )
         .expect("valid");
-        assert_eq!(scene.objects[0].emission, Some(Rgb::new(1.0, 2.0, 3.0)));
+        assert_eq!(
+            scene.objects[0].emission,
+            Some(Rgb::new(1.0, 2.0, 3.0).into())
+        );
         assert_eq!(
             scene.lights[1],
             Light::Constant(ConstantEnvironment {
-                radiance: Rgb::new(0.5, 0.5, 0.5)
+                radiance: Rgb::new(0.5, 0.5, 0.5).into()
             })
         );
         let error = |text: String| {

@@ -67,7 +67,7 @@ use crate::materials::{
     Conductor, ConductorFresnel, Dielectric, Interior, Lambertian, Material, SurfaceColor, Texture,
 };
 use crate::math::Transform;
-use crate::radiance::Rgb;
+use crate::radiance::{Rgb, Spectrum};
 use crate::reconstruction_filter::ReconstructionFilter;
 use crate::scene::SceneError;
 use crate::scene::description::{
@@ -157,7 +157,7 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
                 intensity,
             } => lights.push(Light::Point(PointLight {
                 position: position.as_vec3(),
-                intensity: *intensity,
+                intensity: intensity.clone(),
                 attenuation: Attenuation::INVERSE_SQUARE,
                 casts_shadows: true,
             })),
@@ -166,14 +166,14 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
                 irradiance,
             } => lights.push(Light::Directional(DirectionalLight {
                 direction: direction.as_vec3(),
-                irradiance: *irradiance,
+                irradiance: irradiance.clone(),
                 casts_shadows: true,
                 emitting_plane_point: None,
                 attenuation: Attenuation::NONE,
             })),
             EmitterKind::Constant { radiance } => {
                 lights.push(Light::Constant(crate::lights::ConstantEnvironment {
-                    radiance: *radiance,
+                    radiance: radiance.clone(),
                 }));
             }
             EmitterKind::EnvMap {
@@ -207,12 +207,14 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
     for shape in &scene.shapes {
         let emission = match shape.emitter.as_ref().map(|e| (&e.kind, e.at)) {
             None => None,
-            Some((
-                EmitterKind::Area {
-                    radiance: ColorParam::Value(radiance),
-                },
-                _,
-            )) => Some(*radiance),
+            Some((EmitterKind::Area { radiance }, at)) => {
+                Some(radiance.spectrum().ok_or_else(|| {
+                    at_scene(not_supported(
+                        at,
+                        "a textured or non-area emitter on a shape",
+                    ))
+                })?)
+            }
             Some((_, at)) => {
                 return Err(at_scene(not_supported(
                     at,
@@ -324,9 +326,19 @@ fn camera(sensor: &Sensor) -> Result<CameraDescription, Located> {
     })
 }
 
+/// A constant parameter as a scene spectrum (colours and measured spectra); textures are refused.
+fn constant_spectrum(param: &ColorParam, what: &str, at: Location) -> Result<Spectrum, Located> {
+    match param.spectrum() {
+        Some(spectrum) => Ok(spectrum),
+        None => constant(param, what, at).map(Spectrum::Rgb),
+    }
+}
+
+/// A constant parameter as a colour (a measured spectrum's colour stands for it); textures are refused.
 fn constant(param: &ColorParam, what: &str, at: Location) -> Result<Rgb, Located> {
     match param {
         ColorParam::Value(c) => Ok(*c),
+        ColorParam::Measured(m) => Ok(m.rgb),
         ColorParam::Texture(texture) => Err(not_supported(
             texture.at,
             format!("a texture as {what} (at {at})"),
@@ -379,6 +391,7 @@ fn uv_map(m: &DMat3) -> Affine2 {
 fn texture(param: &ColorParam, images: &mut Images) -> Result<Texture2d, Located> {
     let texture = match param {
         ColorParam::Value(c) => return Ok(Texture2d::Constant(*c)),
+        ColorParam::Measured(m) => return Ok(Texture2d::Constant(m.rgb)),
         ColorParam::Texture(texture) => texture,
     };
     match &texture.kind {
@@ -435,15 +448,22 @@ fn material(bsdf: &Bsdf, images: &mut Images) -> Result<Material, Located> {
             albedo: Texture::Solid(SurfaceColor::opaque(*reflectance)),
         })),
         BsdfKind::Conductor {
-            eta: ColorParam::Value(eta),
-            k: ColorParam::Value(k),
+            eta,
+            k,
             specular_reflectance: ColorParam::Value(s),
             ..
-        } if (*eta == Rgb::BLACK && *k == one) || *s == one => {
-            let fresnel = if *eta == Rgb::BLACK && *k == one {
+        } if eta.spectrum().is_some()
+            && k.spectrum().is_some()
+            && ((*eta == ColorParam::Value(Rgb::BLACK) && *k == ColorParam::Value(one))
+                || *s == one) =>
+        {
+            let fresnel = if *eta == ColorParam::Value(Rgb::BLACK) && *k == ColorParam::Value(one) {
                 ConductorFresnel::Constant(*s)
             } else {
-                ConductorFresnel::Complex { eta: *eta, k: *k }
+                ConductorFresnel::Complex {
+                    eta: eta.spectrum().unwrap_or_default(),
+                    k: k.spectrum().unwrap_or_default(),
+                }
             };
             Ok(Material::Conductor(Conductor { fresnel }))
         }
@@ -477,8 +497,8 @@ fn bsdf_model(bsdf: &Bsdf, images: &mut Images) -> Result<BsdfModel, Located> {
             ..
         } => Ok(BsdfModel::Conductor(crate::bsdf::Conductor::new(
             crate::bsdf::ConductorParameters {
-                eta: constant(eta, "eta", at)?,
-                k: constant(k, "k", at)?,
+                eta: constant_spectrum(eta, "eta", at)?,
+                k: constant_spectrum(k, "k", at)?,
                 specular_reflectance: texture(specular_reflectance, images)?,
             },
         ))),
@@ -490,8 +510,8 @@ fn bsdf_model(bsdf: &Bsdf, images: &mut Images) -> Result<BsdfModel, Located> {
             ..
         } => {
             let conductor = crate::bsdf::ConductorParameters {
-                eta: constant(eta, "eta", at)?,
-                k: constant(k, "k", at)?,
+                eta: constant_spectrum(eta, "eta", at)?,
+                k: constant_spectrum(k, "k", at)?,
                 specular_reflectance: texture(specular_reflectance, images)?,
             };
             let microfacet = microfacet(roughness, at)?;

@@ -21,7 +21,11 @@ use super::spectra::{self, Usage};
 use super::transforms;
 use super::values::{Category, Node, Property, SpectrumValue, Value};
 use super::xml::Location;
+use std::sync::Arc;
+
 use crate::radiance::Rgb;
+use crate::radiance::spectral::blackbody::Blackbody;
+use crate::radiance::spectral::{MeasuredSpectrum, SpectralCurve, Spectrum, TabulatedSpectrum};
 
 /// Deepest chain of references followed (a reference cycle would otherwise never end).
 const MAX_REFERENCE_DEPTH: usize = 32;
@@ -1153,9 +1157,16 @@ impl<'a> Props<'a, '_> {
             let k = self.color("k", 1.0, Usage::Unbounded)?;
             return Ok((eta, k, None));
         }
-        let (eta, k) = named_conductor(&material).map_err(|m| (self.at("material"), m))?;
-        let to_rgb = |c: [f32; 3]| ColorParam::Value(Rgb::new(c[0], c[1], c[2]));
-        Ok((to_rgb(eta), to_rgb(k), Some(material)))
+        let preset = named_conductor(&material).map_err(|m| (self.at("material"), m))?;
+        let measured = |s: Spectrum| match s {
+            Spectrum::Rgb(c) => ColorParam::Value(c),
+            Spectrum::Measured(m) => ColorParam::Measured(m),
+        };
+        Ok((
+            measured(preset.eta_spectrum()),
+            measured(preset.k_spectrum()),
+            Some(material),
+        ))
     }
 
     /// `distribution`, `alpha` or `alpha_u`/`alpha_v`, `sample_visible`.
@@ -1211,6 +1222,10 @@ impl<'a> Props<'a, '_> {
     fn float_param(&mut self, name: &str) -> Read<FloatParam> {
         match self.color(name, 0.1, Usage::Unbounded)? {
             ColorParam::Texture(texture) => Ok(FloatParam::Texture(texture)),
+            ColorParam::Measured(_) => Err((
+                self.at(name),
+                format!("'{name}' must be a single number, not a spectrum"),
+            )),
             ColorParam::Value(c) => {
                 if c.r != c.g || c.g != c.b {
                     return Err((self.at(name), format!("'{name}' must be a single number")));
@@ -1226,10 +1241,11 @@ impl<'a> Props<'a, '_> {
         }
     }
 
-    /// A colour that must not vary over the surface.
-    fn constant_color(&mut self, name: &str, default: f64, usage: Usage) -> Read<Rgb> {
+    /// A colour or spectrum that must not vary over the surface.
+    fn constant_color(&mut self, name: &str, default: f64, usage: Usage) -> Read<Spectrum> {
         match self.color(name, default, usage)? {
-            ColorParam::Value(c) => Ok(c),
+            ColorParam::Value(c) => Ok(Spectrum::Rgb(c)),
+            ColorParam::Measured(m) => Ok(Spectrum::Measured(m)),
             ColorParam::Texture(_) => Err((
                 self.at(name),
                 format!(
@@ -1262,16 +1278,30 @@ impl<'a> Props<'a, '_> {
             Value::Spectrum(SpectrumValue::Sampled {
                 wavelengths,
                 values,
-            }) => spectra::sampled_to_rgb(wavelengths, values, usage),
+            }) => {
+                let rgb_value = spectra::sampled_to_rgb(wavelengths, values, usage);
+                // Emitted and unbounded spectra stay measured for spectral mode; reflectances become RGB
+                // (spectral mode upsamples them).
+                if usage != Usage::Bounded {
+                    let narrow = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
+                    let table = TabulatedSpectrum::new(&narrow(wavelengths), &narrow(values))
+                        .map_err(|e| (property.at, e.to_string()))?;
+                    return Ok(ColorParam::Measured(Arc::new(MeasuredSpectrum {
+                        rgb: rgb(rgb_value),
+                        curve: SpectralCurve::Tabulated(table),
+                    })));
+                }
+                rgb_value
+            }
             Value::Object(_) | Value::Reference(_) => {
                 let node = self.context.object(property)?;
                 return match node.category {
                     Category::Texture => Ok(ColorParam::Texture(Box::new(
                         self.context.texture(node, usage)?,
                     ))),
-                    Category::Spectrum => {
-                        Ok(ColorParam::Value(rgb(self.spectrum_object(node, usage)?)))
-                    }
+                    Category::Spectrum => Ok(ColorParam::Measured(Arc::new(
+                        self.spectrum_object(node, usage)?,
+                    ))),
                     _ => Err((
                         property.at,
                         format!(
@@ -1286,8 +1316,9 @@ impl<'a> Props<'a, '_> {
         Ok(ColorParam::Value(rgb(value)))
     }
 
-    /// `<spectrum type="blackbody">`.
-    fn spectrum_object(&self, node: &'a Node, usage: Usage) -> Read<DVec3> {
+    /// `<spectrum type="blackbody">`: Planck's law for spectral mode, with the colour Mitsuba's spectral
+    /// renders record for it (`spectra::blackbody_to_rgb`) for RGB mode.
+    fn spectrum_object(&self, node: &'a Node, usage: Usage) -> Read<MeasuredSpectrum> {
         if node.plugin != "blackbody" {
             return Err(unsupported(node, &node.plugin, "spectrum", "blackbody"));
         }
@@ -1315,6 +1346,13 @@ impl<'a> Props<'a, '_> {
                 ),
             ));
         }
-        Ok(spectra::blackbody_to_rgb(temperature, lo, hi))
+        Ok(MeasuredSpectrum {
+            rgb: rgb(spectra::blackbody_to_rgb(temperature, lo, hi)),
+            curve: SpectralCurve::Blackbody(Blackbody {
+                temperature_k: temperature as f32,
+                wavelength_min_nm: lo as f32,
+                wavelength_max_nm: hi as f32,
+            }),
+        })
     }
 }

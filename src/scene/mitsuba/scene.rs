@@ -6,10 +6,12 @@
 
 use std::path::PathBuf;
 
+use std::sync::Arc;
+
 use glam::{DMat3, DMat4, DVec3};
 
 use super::xml::Location;
-use crate::radiance::Rgb;
+use crate::radiance::{MeasuredSpectrum, Rgb, Spectrum};
 
 /// A whole scene file.
 #[derive(Clone, Debug, PartialEq)]
@@ -167,13 +169,28 @@ pub struct Sampler {
     pub at: Location,
 }
 
-/// A colour-valued parameter: a constant or a texture.
+/// A colour-valued parameter: a constant, a measured spectrum or a texture.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ColorParam {
     /// A constant linear Rec.709 colour.
     Value(Rgb),
+    /// A measured spectrum (a `λ:v` list or a blackbody, for emitters and a conductor's `eta`/`k`) with
+    /// the colour Mitsuba's RGB variants make of it; spectral mode evaluates the curve.
+    Measured(Arc<MeasuredSpectrum>),
     /// A texture.
     Texture(Box<Texture>),
+}
+
+impl ColorParam {
+    /// The constant this parameter holds, as a scene spectrum; `None` for a texture.
+    #[must_use]
+    pub fn spectrum(&self) -> Option<Spectrum> {
+        match self {
+            Self::Value(rgb) => Some(Spectrum::Rgb(*rgb)),
+            Self::Measured(m) => Some(Spectrum::Measured(Arc::clone(m))),
+            Self::Texture(_) => None,
+        }
+    }
 }
 
 /// A scalar parameter (roughness): a constant or a texture.
@@ -406,15 +423,15 @@ pub enum EmitterKind {
     Point {
         /// World position.
         position: DVec3,
-        /// Intensity per channel.
-        intensity: Rgb,
+        /// Intensity.
+        intensity: Spectrum,
     },
     /// `directional`: irradiance (W/m²) on a surface facing the light, arriving along `direction`.
     Directional {
         /// Unit direction the light travels in (`direction`, or local +z of `to_world`).
         direction: DVec3,
-        /// Irradiance per channel.
-        irradiance: Rgb,
+        /// Irradiance.
+        irradiance: Spectrum,
     },
     /// `area` (on a shape): radiance (W/m²/sr) leaving the shape's front side.
     Area {
@@ -424,7 +441,7 @@ pub enum EmitterKind {
     /// `constant`: radiance arriving from every direction.
     Constant {
         /// Radiance.
-        radiance: Rgb,
+        radiance: Spectrum,
     },
     /// `envmap`: radiance from a latitude–longitude image. Mitsuba maps a direction `d` in the emitter's
     /// local frame (`to_world`⁻¹ applied to the world direction toward the environment) to

@@ -153,9 +153,16 @@ fn spectra_blackbody_and_presets() {
         <bsdf type="dielectric" id="water"><string name="int_ior" value="water"/><float name="ext_ior" value="1"/></bsdf>
         <bsdf type="plastic" id="pl"/>"#,
     ));
-    let EmitterKind::Point { intensity, .. } = s.emitters[0].kind else {
+    let EmitterKind::Point { intensity, .. } = &s.emitters[0].kind else {
         panic!("point")
     };
+    // The blackbody stays a measured spectrum, with the colour Mitsuba's spectral renders record.
+    let blackbody = intensity.as_measured().expect("a measured spectrum");
+    assert!(matches!(
+        blackbody.curve,
+        crate::radiance::spectral::SpectralCurve::Blackbody(b) if b.temperature_k == 3000.0
+    ));
+    let intensity = intensity.rgb();
     assert!(
         intensity.r > intensity.b && intensity.b > 0.0,
         "{intensity:?}"
@@ -163,10 +170,11 @@ fn spectra_blackbody_and_presets() {
     let EmitterKind::Point {
         intensity,
         position,
-    } = s.emitters[1].kind
+    } = &s.emitters[1].kind
     else {
         panic!("point")
     };
+    let (intensity, position) = (intensity.rgb(), *position);
     // A uniform emitter spectrum is v · xyz_to_srgb(1, 1, 1) in Mitsuba's RGB variants.
     assert!(
         (intensity.r - 2.0 * 1.204_883).abs() < 1e-3,
@@ -176,13 +184,13 @@ fn spectra_blackbody_and_presets() {
     let EmitterKind::Directional {
         direction,
         irradiance,
-    } = s.emitters[2].kind
+    } = &s.emitters[2].kind
     else {
         panic!("directional")
     };
-    assert!(close(direction, -DVec3::Y));
+    assert!(close(*direction, -DVec3::Y));
     assert_eq!(
-        irradiance,
+        irradiance.rgb(),
         Rgb::new(3.0, 3.0, 3.0),
         "a float emitter value is grey, not D65-corrected"
     );
@@ -200,7 +208,8 @@ fn spectra_blackbody_and_presets() {
         panic!("conductor")
     };
     assert_eq!(material.as_deref(), Some("Au"));
-    assert!(matches!(eta, ColorParam::Value(e) if e.r < 0.2 && e.b > 1.0));
+    // A named conductor keeps its measured spectra, with Mitsuba's RGB values standing in for RGB mode.
+    assert!(matches!(eta, ColorParam::Measured(m) if m.rgb.r < 0.2 && m.rgb.b > 1.0));
     assert_eq!(
         s.bsdfs[2].kind,
         BsdfKind::Dielectric {
@@ -392,7 +401,7 @@ fn sensors_films_samplers_integrators_and_emitters() {
         ("stratified", false)
     );
     assert!(
-        matches!(s.emitters[0].kind, EmitterKind::Constant { radiance } if radiance == Rgb::new(0.5, 0.5, 0.5))
+        matches!(&s.emitters[0].kind, EmitterKind::Constant { radiance } if radiance.rgb() == Rgb::new(0.5, 0.5, 0.5))
     );
     assert!(matches!(&s.emitters[1].kind, EmitterKind::EnvMap { scale, .. } if *scale == 2.0));
     assert!(matches!(
@@ -489,8 +498,8 @@ fn conversion_to_the_description() {
         panic!("point")
     };
     assert_eq!(
-        (point.position, point.intensity),
-        (Vec3::new(1.0, 2.0, 3.0), Rgb::new(10.0, 10.0, 10.0))
+        (point.position, point.intensity.clone()),
+        (Vec3::new(1.0, 2.0, 3.0), Rgb::new(10.0, 10.0, 10.0).into())
     );
     assert_eq!(
         point.attenuation,
@@ -1126,7 +1135,7 @@ fn textures_convert_into_bsdf_parameters() {
     let BsdfModel::Conductor(gold) = bsdf_of(&d, 3) else {
         panic!("conductor")
     };
-    assert_ne!(gold.parameters().eta, Rgb::BLACK);
+    assert_ne!(gold.parameters().eta.rgb(), Rgb::BLACK);
     assert!(matches!(
         gold.parameters().specular_reflectance,
         Texture2d::Checkerboard { color0, color1, .. }

@@ -176,7 +176,7 @@ impl Parser<'_> {
                 };
                 lights.push(Light::Directional(DirectionalLight {
                     direction: flip(direction).as_vec3(),
-                    irradiance: color,
+                    irradiance: color.into(),
                     casts_shadows: !light.shadowless,
                     emitting_plane_point: Some(flip(light.location).as_vec3()),
                     attenuation,
@@ -184,7 +184,7 @@ impl Parser<'_> {
             } else {
                 lights.push(Light::Point(PointLight {
                     position: flip(light.location).as_vec3(),
-                    intensity: color,
+                    intensity: color.into(),
                     attenuation,
                     casts_shadows: !light.shadowless,
                 }));

@@ -182,7 +182,7 @@ fn write_light(out: &mut String, light: &Light) -> Result<(), ExportError> {
     let (location, color, attenuation, casts_shadows, parallel) = match light {
         Light::Point(p) => (
             flip(p.position),
-            p.intensity,
+            p.intensity.rgb(),
             &p.attenuation,
             p.casts_shadows,
             None,
@@ -194,7 +194,7 @@ fn write_light(out: &mut String, light: &Light) -> Result<(), ExportError> {
                 .map_or(-direction * FAR_LIGHT_DISTANCE, flip);
             (
                 location,
-                d.irradiance,
+                d.irradiance.rgb(),
                 &d.attenuation,
                 d.casts_shadows,
                 Some(location + direction),

@@ -148,7 +148,7 @@ fn lights_fade_shadowless_and_parallel() {
         panic!()
     };
     assert_eq!(a.position, Vec3::new(1.0, 2.0, -3.0));
-    assert_eq!(a.intensity, Rgb::new(1.0, 0.5, 0.25));
+    assert_eq!(a.intensity, Rgb::new(1.0, 0.5, 0.25).into());
     assert_eq!(
         a.attenuation,
         Attenuation::Fade {
@@ -608,7 +608,7 @@ fn review_findings_follow_povray() {
     let Light::Point(a) = &s.lights[0] else {
         panic!()
     };
-    assert_eq!(a.intensity, Rgb::BLACK);
+    assert_eq!(a.intensity, Rgb::BLACK.into());
     assert!(
         s.warnings.iter().any(|w| w.contains("without a colour")),
         "{:?}",
