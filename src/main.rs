@@ -184,8 +184,8 @@ struct RenderArgs {
     #[arg(long, value_name = "FILE")]
     stats_json: Option<PathBuf>,
     /// Spectral transport (four hero wavelengths per sample, filmed through CIE XYZ) on or off; by default
-    /// the scene decides (spectral only for scenes with wavelength-dependent data; today every scene
-    /// renders in RGB).
+    /// the render plan decides (spectral only for scenes with dispersion or spectral data: measured
+    /// conductors, blackbody and tabulated emitters).
     #[arg(long, value_enum, value_name = "on|off")]
     spectral: Option<Switch>,
 }
@@ -406,7 +406,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
     let mode = match args.spectral {
         Some(Switch::On) => RadianceMode::Spectral,
         Some(Switch::Off) => RadianceMode::Rgb,
-        None => RadianceMode::scene_default(&scene),
+        None => plan.radiance.mode(),
     };
     let output = args.output.clone().unwrap_or_else(|| {
         PathBuf::from(

@@ -1,5 +1,7 @@
 //! Which radiance variant a render runs: RGB or spectral transport. The render loop is generic over
 //! [`crate::radiance::Radiance`]; this is the one place that picks the monomorphized instance at run time.
+//! Which one a scene calls for is the render plan's choice (`prism::plan::Plan::radiance`, spectral
+//! where the scene holds dispersion or spectral data), unless `--spectral` forces one.
 
 use crate::integrators::Integrator;
 use crate::integrators::RayCounts;
@@ -17,16 +19,6 @@ pub enum RadianceMode {
 }
 
 impl RadianceMode {
-    /// The mode a scene calls for when the user forces none: spectral only where the scene holds
-    /// wavelength-dependent data (dispersion, measured or tabulated spectra, blackbodies).
-    ///
-    /// No scene front end produces spectral data yet, so this is RGB for every scene today. The planner
-    /// (issue 7) decides here once scenes can hold such data.
-    #[must_use]
-    pub fn scene_default(_scene: &Scene) -> Self {
-        Self::Rgb
-    }
-
     /// The name recorded in the EXR's `prismRadianceMode` attribute and accepted by `--spectral`.
     #[must_use]
     pub fn name(self) -> &'static str {

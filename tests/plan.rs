@@ -346,7 +346,16 @@ fn info_json_gives_the_expected_integrator_and_effects() {
             json.contains(&format!("\"integrator\": \"{integrator}\"")),
             "{scene_file}: {json}"
         );
-        assert!(json.contains("\"radiance\": \"rgb\""), "{scene_file}");
+        // ray-tree-exact's copper sphere is Mitsuba's measured "Cu" preset: spectral data.
+        let radiance = if scene_file.ends_with("ray-tree-exact.xml") {
+            "spectral"
+        } else {
+            "rgb"
+        };
+        assert!(
+            json.contains(&format!("\"radiance\": \"{radiance}\"")),
+            "{scene_file}"
+        );
         assert!(json.contains("\"reasons\": ["), "{scene_file}");
         let names = effect_names(&json);
         for name in present {
@@ -547,6 +556,42 @@ fn mitsuba_depth_one_shows_only_emitters_in_both_integrators() {
         assert_eq!(
             brightest, 0.0,
             "{kind:?}: a scene of delta lights shows nothing at depth 0"
+        );
+    }
+}
+
+#[test]
+fn spectral_data_makes_the_plan_pick_spectral_radiance() {
+    // Measured conductors (Mitsuba's presets) and blackbody/tabulated emitters are spectral data: the
+    // plan names each material and light that holds some and picks spectral radiance; a scene without
+    // any stays RGB (the cases above).
+    for (scene_file, sources) in [
+        ("scenes/mitsuba/spectral-conductors.xml", 8),
+        ("scenes/mitsuba/rough-conductors.xml", 5),
+        ("scenes/mitsuba/ray-tree-exact.xml", 1),
+        ("scenes/mitsuba/blackbody.xml", 4),
+    ] {
+        let json = info_json(scene_file);
+        assert!(
+            json.contains("\"radiance\": \"spectral\""),
+            "{scene_file}: {json}"
+        );
+        let names = effect_names(&json);
+        assert!(
+            names.iter().any(|n| n == "spectral_data"),
+            "{scene_file}: {names:?}"
+        );
+        let path = root().join(scene_file);
+        let description = prism::scene::load_description(&path).expect("loads");
+        let scene =
+            prism::scene::build::build(&description, prism::accel::Traversal::Bvh).expect("builds");
+        let found = prism::plan::findings::spectral_sources(&scene);
+        assert_eq!(found.len(), sources, "{scene_file}: {found:?}");
+        assert!(
+            found
+                .iter()
+                .all(|f| f.effect == Effect::SpectralData && f.support.path),
+            "{found:?}"
         );
     }
 }

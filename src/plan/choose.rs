@@ -11,8 +11,9 @@
 //! 4. Otherwise (no integrator renders everything): the ray tree when classic (POV-Ray) materials are used,
 //!    which the path tracer renders black; else the one dropping fewer effects, the path tracer on a tie.
 //!
-//! Radiance: RGB, unless dispersion or spectral data is found (never today: see
-//! [`super::findings::dispersion_sources`]).
+//! Radiance: RGB, unless dispersion or spectral data is found ([`super::findings::dispersion_sources`],
+//! [`super::findings::spectral_sources`]); [`RadianceKind::mode`] is the variant `prism render` runs
+//! when `--spectral` forces none.
 
 use super::effect::{Effect, EffectUse, Finding, group};
 use super::findings::delivers_light;
@@ -32,6 +33,15 @@ pub enum RadianceKind {
 }
 
 impl RadianceKind {
+    /// The radiance variant that renders it.
+    #[must_use]
+    pub fn mode(self) -> crate::radiance_mode::RadianceMode {
+        match self {
+            Self::Rgb => crate::radiance_mode::RadianceMode::Rgb,
+            Self::Spectral => crate::radiance_mode::RadianceMode::Spectral,
+        }
+    }
+
     /// `rgb` or `spectral`.
     #[must_use]
     pub fn name(self) -> &'static str {

@@ -29,9 +29,11 @@
 //!   light can bounce between such surfaces within the depth: `max_depth ≥ 2` with two such objects or one
 //!   that can see itself (anything but a single convex shape or a flat mesh), or `max_depth ≥ 3` with a
 //!   physical specular object between them (diffuse–mirror–diffuse).
-//! - **Dispersion and spectral data** are never found today: every index of refraction is one number and
-//!   every front-end converts spectra to RGB on load. [`dispersion_sources`] and [`spectral_sources`] are
-//!   the hooks for the sampled-spectrum transport.
+//! - **Dispersion** is never found today: every index of refraction is one number. [`dispersion_sources`]
+//!   is the hook for the sampled-spectrum transport.
+//! - **Spectral data** ([`spectral_sources`]): a used material with a measured spectrum (a named
+//!   conductor's `eta`/`k`) and a light that delivers light with one (a blackbody or tabulated emitter).
+//!   Both integrators render it; the plan then picks spectral radiance.
 //!
 //! Caustics from delta lights through specular surfaces are rendered by neither integrator (as in Mitsuba's
 //! `path`) and are not listed.
@@ -571,11 +573,62 @@ pub fn dispersion_sources(_scene: &Scene) -> Vec<Finding> {
     Vec::new()
 }
 
-/// Spectra the RGB conversion loses: none today (every front-end converts spectra, blackbodies and named
-/// indices to RGB on load); the hook for spectral scene data.
+/// Spectra the RGB conversion loses: every used material holding a measured spectrum (a named
+/// conductor's `eta`/`k`, natively or in a Mitsuba BSDF, also inside `twosided`) and every light that
+/// delivers light with one (blackbody or tabulated emission), each named as the other findings name it.
 #[must_use]
-pub fn spectral_sources(_scene: &Scene) -> Vec<Finding> {
-    Vec::new()
+pub fn spectral_sources(scene: &Scene) -> Vec<Finding> {
+    let context = Context::new(scene);
+    let mut found = Vec::new();
+    for (index, material) in scene.materials.iter().enumerate() {
+        let users = &context.users[index];
+        if !users.is_empty() && material_has_measured_spectra(material) {
+            found.push(Finding {
+                effect: Effect::SpectralData,
+                source: material_source(scene, index, users),
+                support: Support::BOTH,
+            });
+        }
+    }
+    for (index, light) in scene.lights.iter().enumerate() {
+        if light.measured_spectrum().is_some() && delivers_light(light) {
+            found.push(Finding {
+                effect: Effect::SpectralData,
+                source: light_source(scene, index, light),
+                support: Support::BOTH,
+            });
+        }
+    }
+    found
+}
+
+/// Whether a material holds a measured spectrum.
+fn material_has_measured_spectra(material: &Material) -> bool {
+    match material {
+        Material::Conductor(c) => match &c.fresnel {
+            crate::materials::ConductorFresnel::Complex { eta, k } => {
+                eta.as_measured().is_some() || k.as_measured().is_some()
+            }
+            crate::materials::ConductorFresnel::Constant(_) => false,
+        },
+        Material::Bsdf(bsdf) => bsdf_has_measured_spectra(bsdf),
+        Material::Classic(_) | Material::Lambertian(_) | Material::Dielectric(_) => false,
+    }
+}
+
+/// Whether a Mitsuba BSDF holds a measured spectrum (a conductor's `eta`/`k`).
+fn bsdf_has_measured_spectra(bsdf: &Bsdf) -> bool {
+    let conductor = |p: &crate::bsdf::ConductorParameters| {
+        p.eta.as_measured().is_some() || p.k.as_measured().is_some()
+    };
+    match bsdf {
+        Bsdf::Conductor(c) => conductor(c.parameters()),
+        Bsdf::RoughConductor(c) => conductor(&c.parameters().conductor),
+        Bsdf::TwoSided(t) => {
+            bsdf_has_measured_spectra(t.front()) || bsdf_has_measured_spectra(t.back())
+        }
+        _ => false,
+    }
 }
 
 #[cfg(test)]
