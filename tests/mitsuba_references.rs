@@ -7,6 +7,10 @@
 //! variances of the mean, summed over pixels and channels; prism's comes from its own variance AOV). The bar
 //! is 1.25× that floor plus 0.3 % for edge aliasing; the channel means must agree within 0.5 %.
 //! docs/validation.md lists every Mitsuba scene's figures, including those not (yet) within the bar.
+//!
+//! Each scene renders in the radiance mode of its reference: spectral for references made with a spectral
+//! Mitsuba variant (the manifest's `variant`, e.g. `scalar_spectral` for the measured conductors and
+//! blackbody emitters), RGB for the RGB variants; the spectral ones are also the mode prism's plan picks.
 
 use std::path::PathBuf;
 
@@ -14,8 +18,9 @@ use prism::accel::Traversal;
 use prism::compare::{CompareOptions, compare, downsample};
 use prism::integrators::Integrator;
 use prism::output::exr_read::{LinearImage, read_rgba};
-use prism::radiance::Rgb;
-use prism::render::{RenderOptions, render};
+use prism::plan::{Plan, RadianceKind};
+use prism::radiance_mode::RadianceMode;
+use prism::render::RenderOptions;
 use prism::scene::{build::build, load_description};
 
 /// The Mitsuba scenes checked in `cargo test` (the others are listed with their figures in
@@ -32,9 +37,15 @@ const CHECKED: &[&str] = &[
     "rough-conductors",
     "rough-dielectrics",
     "plastic",
+    "spectral-conductors",
+    "blackbody",
 ];
 /// Samples per pixel for prism's side.
 const SAMPLES_PER_PIXEL: u32 = 32;
+/// Samples per pixel for prism's side of a spectral reference: four hero wavelengths per sample add colour
+/// noise, and at 32 spp the image mean of spectral-conductors is still 0.54 % off in blue (measured:
+/// 0.9946 at 32 spp, 0.9971 at 64, 0.9980 at 256), over the 0.5 % bar by noise alone.
+const SPECTRAL_SAMPLES_PER_PIXEL: u32 = 64;
 /// Allowance for edge aliasing, on top of the noise floor.
 const ALLOWANCE: f64 = 0.003;
 
@@ -42,10 +53,30 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The Mitsuba variant the manifest records for `reference/mitsuba/NAME.exr`.
+fn reference_variant(name: &str) -> String {
+    let text = std::fs::read_to_string(root().join("reference/MANIFEST.toml")).expect("manifest");
+    let manifest: toml::Table = toml::from_str(&text).expect("manifest parses");
+    let file = format!("mitsuba/{name}.exr");
+    manifest["reference"]
+        .as_array()
+        .expect("entries")
+        .iter()
+        .find(|e| e.get("file").and_then(toml::Value::as_str) == Some(file.as_str()))
+        .and_then(|e| e.get("variant").and_then(toml::Value::as_str))
+        .unwrap_or_else(|| panic!("no variant recorded for {file}"))
+        .to_owned()
+}
+
 fn render_with_prism(name: &str) -> (LinearImage, LinearImage) {
     let path = root().join(format!("scenes/mitsuba/{name}.xml"));
     let mut description = load_description(&path).unwrap_or_else(|e| panic!("{e}"));
-    description.settings.samples_per_pixel = SAMPLES_PER_PIXEL;
+    let spectral = reference_variant(name).ends_with("_spectral");
+    description.settings.samples_per_pixel = if spectral {
+        SPECTRAL_SAMPLES_PER_PIXEL
+    } else {
+        SAMPLES_PER_PIXEL
+    };
     let scene = build(&description, Traversal::Bvh).expect("builds");
     let integrator = Integrator::for_scene(&scene);
     let options = RenderOptions {
@@ -53,7 +84,18 @@ fn render_with_prism(name: &str) -> (LinearImage, LinearImage) {
         progress: false,
         cancel: None,
     };
-    let result = render::<Rgb>(&scene, &integrator, &options).expect("renders");
+    let mode = if spectral {
+        // A spectral reference: the plan must call for spectral radiance too.
+        assert_eq!(
+            Plan::for_scene(&scene).radiance,
+            RadianceKind::Spectral,
+            "{name}: the plan should find spectral data"
+        );
+        RadianceMode::Spectral
+    } else {
+        RadianceMode::Rgb
+    };
+    let result = mode.render(&scene, &integrator, &options).expect("renders");
     assert_eq!(result.stats.non_finite_samples, 0);
     let fb = result.framebuffer;
     let (width, height) = (
