@@ -185,8 +185,8 @@ struct RenderArgs {
     #[arg(long, value_name = "FILE")]
     stats_json: Option<PathBuf>,
     /// Spectral transport (four hero wavelengths per sample, filmed through CIE XYZ) on or off; by default
-    /// the render plan decides (spectral only for scenes with wavelength-dependent data: dispersion or
-    /// spectral data).
+    /// the render plan decides (spectral only for scenes with dispersion or spectral data: dispersive
+    /// glass, measured conductors, blackbody and tabulated emitters).
     #[arg(long, value_enum, value_name = "on|off")]
     spectral: Option<Switch>,
     /// Primaries of the EXR's colour channels: linear Rec.709 (the film's own), Rec.2020 or ACEScg

@@ -1,5 +1,7 @@
 //! Which radiance variant a render runs: RGB or spectral transport. The render loop is generic over
 //! [`crate::radiance::Radiance`]; this is the one place that picks the monomorphized instance at run time.
+//! Which one a scene calls for is the render plan's choice (`prism::plan::Plan::radiance`, spectral
+//! where the scene holds dispersion or spectral data), unless `--spectral` forces one.
 
 use crate::integrators::Integrator;
 use crate::integrators::RayCounts;

@@ -32,8 +32,9 @@
 //! - **Dispersion** is called for by a used transmitting material (a dielectric, or a classic material
 //!   that may be transparent) whose interior's index varies with wavelength, when refracted rays are
 //!   traced at all (`max_depth ≥ 2`); both integrators render it, in spectral radiance only.
-//! - **Spectral data** is never found today: every front-end converts spectra to RGB on load;
-//!   [`spectral_sources`] is the hook for it.
+//! - **Spectral data** ([`spectral_sources`]): a used material with a measured spectrum (a named
+//!   conductor's `eta`/`k`) and a light that delivers light with one (a blackbody or tabulated emitter).
+//!   Both integrators render it; the plan then picks spectral radiance.
 //!
 //! Caustics from delta lights through specular surfaces are rendered by neither integrator (as in Mitsuba's
 //! `path`) and are not listed.
@@ -172,10 +173,10 @@ fn physical_specular(material: &Material) -> bool {
 pub(super) fn delivers_light(light: &Light) -> bool {
     let positive = |c: crate::radiance::Rgb| c.r > 0.0 || c.g > 0.0 || c.b > 0.0;
     match light {
-        Light::Point(l) => positive(l.intensity),
-        Light::Directional(l) => positive(l.irradiance),
-        Light::Area(l) => positive(l.radiance),
-        Light::Constant(l) => positive(l.radiance),
+        Light::Point(l) => positive(l.intensity.rgb()),
+        Light::Directional(l) => positive(l.irradiance.rgb()),
+        Light::Area(l) => positive(l.radiance.rgb()),
+        Light::Constant(l) => positive(l.radiance.rgb()),
         Light::EnvironmentMap(l) => l.luminance_integral() > 0.0,
     }
 }
@@ -571,11 +572,62 @@ fn flat(shapes: &[&Shape]) -> bool {
     })
 }
 
-/// Spectra the RGB conversion loses: none today (every front-end converts spectra, blackbodies and named
-/// indices to RGB on load); the hook for spectral scene data.
+/// Spectra the RGB conversion loses: every used material holding a measured spectrum (a named
+/// conductor's `eta`/`k`, natively or in a Mitsuba BSDF, also inside `twosided`) and every light that
+/// delivers light with one (blackbody or tabulated emission), each named as the other findings name it.
 #[must_use]
-pub fn spectral_sources(_scene: &Scene) -> Vec<Finding> {
-    Vec::new()
+pub fn spectral_sources(scene: &Scene) -> Vec<Finding> {
+    let context = Context::new(scene);
+    let mut found = Vec::new();
+    for (index, material) in scene.materials.iter().enumerate() {
+        let users = &context.users[index];
+        if !users.is_empty() && material_has_measured_spectra(material) {
+            found.push(Finding {
+                effect: Effect::SpectralData,
+                source: material_source(scene, index, users),
+                support: Support::BOTH,
+            });
+        }
+    }
+    for (index, light) in scene.lights.iter().enumerate() {
+        if light.measured_spectrum().is_some() && delivers_light(light) {
+            found.push(Finding {
+                effect: Effect::SpectralData,
+                source: light_source(scene, index, light),
+                support: Support::BOTH,
+            });
+        }
+    }
+    found
+}
+
+/// Whether a material holds a measured spectrum.
+fn material_has_measured_spectra(material: &Material) -> bool {
+    match material {
+        Material::Conductor(c) => match &c.fresnel {
+            crate::materials::ConductorFresnel::Complex { eta, k } => {
+                eta.as_measured().is_some() || k.as_measured().is_some()
+            }
+            crate::materials::ConductorFresnel::Constant(_) => false,
+        },
+        Material::Bsdf(bsdf) => bsdf_has_measured_spectra(bsdf),
+        Material::Classic(_) | Material::Lambertian(_) | Material::Dielectric(_) => false,
+    }
+}
+
+/// Whether a Mitsuba BSDF holds a measured spectrum (a conductor's `eta`/`k`).
+fn bsdf_has_measured_spectra(bsdf: &Bsdf) -> bool {
+    let conductor = |p: &crate::bsdf::ConductorParameters| {
+        p.eta.as_measured().is_some() || p.k.as_measured().is_some()
+    };
+    match bsdf {
+        Bsdf::Conductor(c) => conductor(c.parameters()),
+        Bsdf::RoughConductor(c) => conductor(&c.parameters().conductor),
+        Bsdf::TwoSided(t) => {
+            bsdf_has_measured_spectra(t.front()) || bsdf_has_measured_spectra(t.back())
+        }
+        _ => false,
+    }
 }
 
 #[cfg(test)]
