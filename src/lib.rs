@@ -19,4 +19,5 @@ pub mod render;
 pub mod scene;
 pub mod shapes;
 pub mod stats;
+pub mod sweep;
 pub mod tonemap;

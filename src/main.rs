@@ -1,4 +1,4 @@
-//! The `prism` command line: `render`, `info`, `tonemap`, `trace` and `compare`.
+//! The `prism` command line: `render`, `info`, `tonemap`, `trace`, `compare`, `export` and `sweep`.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -48,6 +48,53 @@ enum Command {
     Export(ExportArgs),
     /// Print the effects a scene calls for and the render plan chosen for it, with reasons.
     Info(InfoArgs),
+    /// Render a ladder of one setting, measure each render's error against a reference and its time, and
+    /// write DIR/sweep.csv, DIR/sweep.md and DIR/sweep.png (error against time, log–log, Pareto front).
+    Sweep(SweepArgs),
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    /// Scene file (.toml, .pov or .xml).
+    scene: PathBuf,
+    /// The setting varied: spp, max-depth or cutoff.
+    #[arg(long, value_name = "SETTING")]
+    vary: String,
+    /// The ladder of values, comma-separated (e.g. 1,4,16,64).
+    #[arg(long, value_name = "A,B,C", allow_negative_numbers = true)]
+    values: String,
+    /// Reference image (any RGB(A) OpenEXR of the render's size, e.g. from reference/).
+    #[arg(
+        long,
+        value_name = "EXR",
+        required_unless_present = "converged",
+        conflicts_with = "converged"
+    )]
+    reference: Option<PathBuf>,
+    /// Use prism's own render at SPP samples per pixel (another seed; cutoff 0 for a cutoff ladder, the
+    /// ladder's largest depth for a max-depth ladder) as the reference.
+    #[arg(long, value_name = "SPP")]
+    converged: Option<u32>,
+    /// Directory for sweep.csv, sweep.md and sweep.png (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    #[command(flatten)]
+    overrides: Overrides,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Renders per point; each point keeps its shortest wall and CPU times.
+    #[arg(long, default_value_t = 1)]
+    repeats: u32,
+    /// Also count each point's rays (one extra, untimed render per point).
+    #[arg(long)]
+    count_rays: bool,
+    /// Spectral transport on or off (default: the scene decides, as for render).
+    #[arg(long, value_enum, value_name = "on|off")]
+    spectral: Option<Switch>,
+    /// No progress lines.
+    #[arg(short, long)]
+    quiet: bool,
 }
 
 #[derive(Args)]
@@ -307,6 +354,7 @@ fn main() -> ExitCode {
         Command::Compare(args) => run_compare(&args),
         Command::Export(args) => run_export(&args).map(|()| ExitCode::SUCCESS),
         Command::Info(args) => run_info(&args).map(|()| ExitCode::SUCCESS),
+        Command::Sweep(args) => run_sweep(&args).map(|()| ExitCode::SUCCESS),
     };
     match result {
         Ok(code) => code,
@@ -386,6 +434,107 @@ fn load_scene(path: &Path, overrides: &Overrides) -> Result<SceneDescription> {
     Ok(description)
 }
 
+/// Installs the Ctrl-C handler: the first interrupt sets `cancel`, a second ends the process at once.
+fn install_interrupt_handler(cancel: &Arc<AtomicBool>, first_message: &'static str) {
+    let cancel = Arc::clone(cancel);
+    let result = ctrlc::set_handler(move || {
+        if cancel.swap(true, Ordering::SeqCst) {
+            prism::output::atomic_file::remove_pending_temporaries();
+            std::process::exit(130);
+        }
+        eprintln!("{first_message}");
+    });
+    if let Err(error) = result {
+        eprintln!("warning: cannot install the interrupt handler: {error}");
+    }
+}
+
+fn run_sweep(args: &SweepArgs) -> Result<()> {
+    use prism::sweep::{Parameter, ReferenceSource, SweepOptions};
+    let parameter = Parameter::from_name(&args.vary)?;
+    let values = parameter.parse_values(&args.values)?;
+    if args.threads == Some(0) {
+        bail!("--threads must be at least 1");
+    }
+    if args.repeats == 0 {
+        bail!("--repeats must be at least 1");
+    }
+    let description = load_scene(&args.scene, &args.overrides)?;
+    let reference = match (&args.reference, args.converged) {
+        (Some(path), _) => ReferenceSource::Image {
+            image: read_rgba(path)?,
+            name: path.display().to_string(),
+        },
+        (None, Some(samples_per_pixel)) => {
+            if samples_per_pixel == 0 {
+                bail!("--converged must be at least 1");
+            }
+            ReferenceSource::Converged { samples_per_pixel }
+        }
+        (None, None) => bail!("give --reference EXR or --converged SPP"),
+    };
+    let cancel = Arc::new(AtomicBool::new(false));
+    install_interrupt_handler(
+        &cancel,
+        "\ninterrupted: stopping the sweep; nothing will be written (interrupt again to abort)",
+    );
+    let options = SweepOptions {
+        parameter,
+        values,
+        reference,
+        threads: args.threads,
+        repeats: args.repeats,
+        radiance_mode: args.spectral.map(|s| match s {
+            Switch::On => RadianceMode::Spectral,
+            Switch::Off => RadianceMode::Rgb,
+        }),
+        count_rays: args.count_rays,
+        cancel: Some(cancel),
+    };
+    let scene_name = args.scene.display().to_string();
+    if !args.quiet {
+        let settings = &description.settings;
+        eprintln!(
+            "sweeping {} of {scene_name} at {}×{} ({} spp, max depth {}, cutoff {} otherwise)",
+            parameter.name(),
+            settings.width,
+            settings.height,
+            settings.samples_per_pixel,
+            settings.max_depth,
+            settings.cutoff
+        );
+    }
+    let quiet = args.quiet;
+    let sweep = prism::sweep::run_sweep(&scene_name, &description, &options, &mut |point| {
+        if !quiet {
+            eprintln!(
+                "  {} {}: {:.3} s wall, {} CPU, relMSE {:.3e}, relMAE {:.3e}",
+                parameter.name(),
+                point.value,
+                point.wall_seconds,
+                point
+                    .cpu_seconds
+                    .map_or_else(|| "–".to_owned(), |s| format!("{s:.3} s")),
+                point.error.relative_mean_square_error,
+                point.error.relative_mean_absolute_error
+            );
+        }
+    })?;
+    prism::sweep::write_sweep(&args.out, &sweep)?;
+    if !quiet {
+        eprintln!("reference: {}", sweep.reference);
+        eprintln!(
+            "wrote {}",
+            prism::sweep::OUTPUT_FILES
+                .iter()
+                .map(|name| args.out.join(name).display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    Ok(())
+}
+
 fn run_render(args: RenderArgs) -> Result<ExitCode> {
     let started = Instant::now();
     let description = load_scene(&args.scene, &args.overrides)?;
@@ -420,22 +569,10 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         bail!("--threads must be at least 1");
     }
     let cancel = Arc::new(AtomicBool::new(false));
-    {
-        let cancel = Arc::clone(&cancel);
-        // A second interrupt ends the process at once.
-        let result = ctrlc::set_handler(move || {
-            if cancel.swap(true, Ordering::SeqCst) {
-                prism::output::atomic_file::remove_pending_temporaries();
-                std::process::exit(130);
-            }
-            eprintln!(
-                "\ninterrupted: finishing the tiles in flight and writing what is done (interrupt again to abort)"
-            );
-        });
-        if let Err(error) = result {
-            eprintln!("warning: cannot install the interrupt handler: {error}");
-        }
-    }
+    install_interrupt_handler(
+        &cancel,
+        "\ninterrupted: finishing the tiles in flight and writing what is done (interrupt again to abort)",
+    );
     let settings = &scene.settings;
     if !args.quiet {
         eprintln!(
