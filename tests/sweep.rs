@@ -1,0 +1,191 @@
+//! `prism sweep` end to end through the binary: a tiny path-traced ladder writes the three files with the
+//! documented CSV columns, one row per value, and its error falls as samples grow; bad requests fail with a
+//! clear message, a non-zero status and no files.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn prism(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_prism"))
+        .args(args)
+        .output()
+        .expect("prism runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("prism-sweep-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
+
+/// A diffuse floor and sphere under a spherical area light: path traced, so each pixel's estimate is
+/// noisy and its error falls with the samples.
+const SCENE: &str = "[camera]
+position = [0, 1, 5]
+look_at = [0, 0.5, 0]
+width = 48
+height = 32
+
+[render]
+integrator = \"path\"
+max_depth = 3
+
+[material.grey.lambertian]
+albedo = { color = 0.6 }
+
+[material.lamp.lambertian]
+albedo = { color = 0.0 }
+
+[[plane]]
+normal = [0, 1, 0]
+material = \"grey\"
+
+[[sphere]]
+center = [0, 0.5, 0]
+radius = 0.5
+material = \"grey\"
+
+[[sphere]]
+center = [1.2, 2.0, 0.5]
+radius = 0.4
+material = \"lamp\"
+emission = [4, 4, 4]
+";
+
+fn write_scene(dir: &Path) -> PathBuf {
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, SCENE).expect("write scene");
+    path
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+#[test]
+fn an_spp_ladder_writes_csv_markdown_and_plot_and_error_falls_with_samples() {
+    let dir = scratch("spp");
+    let scene = write_scene(&dir);
+    let out = dir.join("out");
+    let output = prism(&[
+        "sweep",
+        scene.to_str().expect("utf-8 path"),
+        "--vary",
+        "spp",
+        "--values",
+        "1,4,32",
+        "--converged",
+        "512",
+        "--out",
+        out.to_str().expect("utf-8 path"),
+        "--quiet",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).expect("sweep.csv");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    assert_eq!(header, prism::sweep::table::CSV_COLUMNS);
+    let column = |name: &str| {
+        header
+            .iter()
+            .position(|c| *c == name)
+            .expect("column present")
+    };
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 3, "one row per value:\n{csv}");
+    let spp: Vec<&str> = rows.iter().map(|r| r[column("spp")]).collect();
+    assert_eq!(spp, ["1", "4", "32"]);
+    let number = |row: &Vec<&str>, name: &str| -> f64 {
+        row[column(name)].parse().expect("a number in the column")
+    };
+    let relmse: Vec<f64> = rows.iter().map(|r| number(r, "relmse")).collect();
+    let relmae: Vec<f64> = rows.iter().map(|r| number(r, "relmae")).collect();
+    // relMAE falls steadily (about as 1/√spp); relMSE, a mean of squares, is heavy-tailed on so few
+    // pixels (one firefly moves it), so only its fall over the whole ladder is held.
+    assert!(
+        relmae[0] > 1.5 * relmae[1] && relmae[1] > 1.5 * relmae[2],
+        "relMAE must fall with spp: {relmae:?}"
+    );
+    assert!(
+        relmse[0] > 4.0 * relmse[2],
+        "relMSE must fall from 1 to 32 spp: {relmse:?}"
+    );
+    for row in &rows {
+        assert!(number(row, "wall_seconds") > 0.0);
+        assert!(number(row, "cpu_seconds") >= 0.0);
+        assert_eq!(row[column("integrator")], "path");
+        assert!(["true", "false"].contains(&row[column("pareto")]));
+    }
+    // More samples cost more and err less here, so the most accurate point is on the front.
+    assert_eq!(rows[2][column("pareto")], "true");
+    assert!(csv.contains("converged render (512 spp"));
+    let markdown = std::fs::read_to_string(out.join("sweep.md")).expect("sweep.md");
+    assert!(markdown.contains("| spp | integrator |"), "{markdown}");
+    assert!(markdown.contains("Reference: prism's converged render"));
+    let png = std::fs::read(out.join("sweep.png")).expect("sweep.png");
+    assert_eq!(&png[1..4], b"PNG");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_requests_fail_clearly_and_write_nothing() {
+    let dir = scratch("errors");
+    let scene = write_scene(&dir);
+    let scene = scene.to_str().expect("utf-8 path");
+    let out = dir.join("out");
+    let out_text = out.to_str().expect("utf-8 path");
+    let run = |extra: &[&str]| {
+        let mut args = vec!["sweep", scene, "--out", out_text];
+        args.extend_from_slice(extra);
+        prism(&args)
+    };
+    let cases: [(&[&str], &str); 5] = [
+        (
+            &[
+                "--vary",
+                "wavelengths",
+                "--values",
+                "1,2",
+                "--converged",
+                "4",
+            ],
+            "can vary: spp, max-depth, cutoff",
+        ),
+        (
+            &["--vary", "colour", "--values", "1", "--converged", "4"],
+            "unknown setting",
+        ),
+        (
+            &["--vary", "spp", "--values", "1,0", "--converged", "4"],
+            "'0' is not a valid spp",
+        ),
+        (
+            &["--vary", "cutoff", "--values", "-0.5", "--converged", "4"],
+            "'-0.5' is not a valid cutoff",
+        ),
+        // The reference is 320×240; the scene renders 48×32.
+        (
+            &[
+                "--vary",
+                "spp",
+                "--values",
+                "1",
+                "--reference",
+                concat!(env!("CARGO_MANIFEST_DIR"), "/reference/povray/whitted.exr"),
+            ],
+            "is 320×240 pixels but the sweep renders 48×32",
+        ),
+    ];
+    for (extra, message) in cases {
+        let output = run(extra);
+        assert!(!output.status.success(), "{extra:?} must fail");
+        assert!(
+            stderr(&output).contains(message),
+            "{extra:?}: expected '{message}' in: {}",
+            stderr(&output)
+        );
+        assert!(!out.exists(), "{extra:?} must write nothing");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
