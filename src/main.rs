@@ -195,9 +195,24 @@ struct Overrides {
     /// Integrator: the classic ray tree or the path tracer (default: the scene's; .xml scenes path trace).
     #[arg(long, value_enum)]
     integrator: Option<IntegratorName>,
-    /// Contribution cutoff (branches with a smaller weight are not traced).
+    /// Contribution cutoff (branches with a smaller weight, or largest possible contribution with
+    /// --cutoff-rule contribution, are not traced).
     #[arg(long)]
     cutoff: Option<f32>,
+    /// What the ray tree compares with --cutoff: the branch weight (POV-Ray's adc_bailout, the default) or
+    /// the branch's largest possible contribution (weight × a bound of the radiance it can gather), which
+    /// bounds the error each pruned branch makes.
+    #[arg(long, value_enum, value_name = "weight|contribution")]
+    cutoff_rule: Option<CutoffRuleName>,
+}
+
+/// Cutoff rules selectable on the command line.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum CutoffRuleName {
+    /// Compare the branch weight (POV-Ray's adc_bailout).
+    Weight,
+    /// Compare the branch weight times a bound of the radiance it can gather.
+    Contribution,
 }
 
 #[derive(Args)]
@@ -401,6 +416,12 @@ fn load_scene(path: &Path, overrides: &Overrides) -> Result<SceneDescription> {
         }
         settings.cutoff = cutoff;
     }
+    if let Some(rule) = overrides.cutoff_rule {
+        settings.cutoff_rule = match rule {
+            CutoffRuleName::Weight => prism::scene::description::CutoffRule::Weight,
+            CutoffRuleName::Contribution => prism::scene::description::CutoffRule::Contribution,
+        };
+    }
     settings.samples_per_pixel = overrides.spp.unwrap_or(settings.samples_per_pixel);
     settings.width = overrides.width.unwrap_or(settings.width);
     settings.height = overrides.height.unwrap_or(settings.height);
@@ -495,13 +516,14 @@ fn run_sweep(args: &SweepArgs) -> Result<()> {
     if !args.quiet {
         let settings = &description.settings;
         eprintln!(
-            "sweeping {} of {scene_name} at {}×{} ({} spp, max depth {}, cutoff {} otherwise)",
+            "sweeping {} of {scene_name} at {}×{} ({} spp, max depth {}, cutoff {} ({} rule) otherwise)",
             parameter.name(),
             settings.width,
             settings.height,
             settings.samples_per_pixel,
             settings.max_depth,
-            settings.cutoff
+            settings.cutoff,
+            settings.cutoff_rule.name()
         );
     }
     let quiet = args.quiet;
@@ -623,6 +645,10 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         text_attributes: vec![
             ("prismPlan".to_owned(), plan_summary_json(&plan)),
             ("prismEffects".to_owned(), plan.effect_names().join(",")),
+            (
+                "prismCutoffRule".to_owned(),
+                settings.cutoff_rule.name().to_owned(),
+            ),
         ],
     };
     let precision = if args.half {

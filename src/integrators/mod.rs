@@ -2,6 +2,7 @@
 //! and monomorphized per variant: the recursive ray tree and the path tracer. No I/O here.
 
 pub mod path;
+pub mod radiance_bound;
 pub mod ray_counts;
 pub mod ray_tree;
 pub mod trace_record;
@@ -33,10 +34,7 @@ impl Integrator {
     pub fn for_scene(scene: &Scene) -> Self {
         let settings = &scene.settings;
         match settings.integrator {
-            IntegratorKind::RayTree => Self::RayTree(RayTree {
-                max_depth: settings.max_depth,
-                cutoff: settings.cutoff,
-            }),
+            IntegratorKind::RayTree => Self::RayTree(RayTree::for_scene(scene)),
             // `max_depth` counts surface interactions; Mitsuba's counts path segments, one more.
             IntegratorKind::Path => Self::Path(PathTracer {
                 max_depth: settings.max_depth.checked_add(1),

@@ -26,6 +26,7 @@
 
 use glam::Vec3;
 
+use super::radiance_bound::RadianceBounds;
 use super::ray_counts::RayKind;
 use super::trace_record::{NodeKind, Recorder, TraceNode};
 use crate::accel::NodeCounter;
@@ -38,6 +39,7 @@ use crate::math::Ray;
 use crate::math::error_bounds::next_float_up;
 use crate::radiance::{Radiance, Rgb};
 use crate::scene::Scene;
+use crate::scene::description::CutoffRule;
 use crate::shapes::SurfaceHit;
 
 /// The ray-tree integrator.
@@ -45,8 +47,13 @@ use crate::shapes::SurfaceHit;
 pub struct RayTree {
     /// Largest number of surface interactions along one branch.
     pub max_depth: u32,
-    /// Branches with a weight below this are not traced.
+    /// Branches with a weight (or, with [`CutoffRule::Contribution`], a largest possible contribution)
+    /// below this are not traced.
     pub cutoff: f32,
+    /// What is compared with `cutoff`.
+    pub cutoff_rule: CutoffRule,
+    /// Upper bounds of the radiance a branch can return (used by [`CutoffRule::Contribution`]).
+    pub radiance_bounds: RadianceBounds,
 }
 
 /// Where a branch stands in the tree.
@@ -221,6 +228,50 @@ impl HitFrame {
 }
 
 impl RayTree {
+    /// The ray tree of `scene`'s settings (depth, cutoff and its rule), with the scene's radiance bounds
+    /// when the rule needs them.
+    #[must_use]
+    pub fn for_scene(scene: &Scene) -> Self {
+        let settings = &scene.settings;
+        Self {
+            max_depth: settings.max_depth,
+            cutoff: settings.cutoff,
+            cutoff_rule: settings.cutoff_rule,
+            radiance_bounds: match settings.cutoff_rule {
+                CutoffRule::Weight => RadianceBounds::unbounded(),
+                CutoffRule::Contribution => RadianceBounds::for_scene(scene, settings.max_depth),
+            },
+        }
+    }
+
+    /// Whether a child of weight `weight` spawned at a hit of depth `parent_depth` is cut off: its weight
+    /// below the cutoff (POV-Ray's rule), or its weight times the bound of the radiance it can return
+    /// (the contribution rule: what pruning it can change the sample by).
+    #[inline]
+    fn cut_off(&self, weight: f32, parent_depth: u32) -> bool {
+        match self.cutoff_rule {
+            CutoffRule::Weight => weight < self.cutoff,
+            CutoffRule::Contribution => {
+                // The child's hit may spawn `max_depth − parent_depth − 1` more levels (one more when it
+                // is a continued ray, which uses up no depth: take that, the larger).
+                let levels = self.max_depth.saturating_sub(parent_depth);
+                weight * self.radiance_bounds.below(levels) < self.cutoff
+            }
+        }
+    }
+
+    /// The threshold of POV-Ray's own weight tests outside [`RayTree::cut_off`] (a shadow caster whose
+    /// `filter + transmit` is below it blocks; a transmitted share not above it spawns nothing): the
+    /// cutoff under the weight rule, 0 (exact) under the contribution rule, where the child test alone
+    /// prunes.
+    #[inline]
+    fn weight_threshold(&self) -> f32 {
+        match self.cutoff_rule {
+            CutoffRule::Weight => self.cutoff,
+            CutoffRule::Contribution => 0.0,
+        }
+    }
+
     /// Radiance along a camera ray and its first-hit AOVs.
     pub fn sample<R: Radiance, T: Recorder>(
         &self,
@@ -275,9 +326,10 @@ impl RayTree {
             parent: Some(node),
             coefficient,
         };
-        if parent.depth >= self.max_depth || weight < self.cutoff || !(weight > 0.0) {
+        let cut_off = !(weight > 0.0) || self.cut_off(weight, parent.depth);
+        if parent.depth >= self.max_depth || cut_off {
             if T::ENABLED {
-                let reason = if weight < self.cutoff || !(weight > 0.0) {
+                let reason = if cut_off {
                     "cut off (weight below cutoff)"
                 } else {
                     "depth limit"
@@ -709,7 +761,7 @@ impl RayTree {
                     let color = classic
                         .pigment
                         .evaluate(object.texture_point(surface.point));
-                    if color.filter + color.transmit < self.cutoff {
+                    if color.filter + color.transmit < self.weight_threshold() {
                         if describe {
                             *blocker = format!("blocked by {}", object.name);
                         }
@@ -840,7 +892,7 @@ impl RayTree {
         let filter = material.transmission_filter(color, reflectivity);
         let transmitted_share = povray_greyscale(filter).abs().min(1.0);
         let mut total_internal_reflection = false;
-        if color.is_transparent() && transmitted_share > self.cutoff {
+        if color.is_transparent() && transmitted_share > self.weight_threshold() {
             let weight = branch.weight * filter.r.abs().max(filter.g.abs()).max(filter.b.abs());
             // Fade over the path inside, applied where the ray leaves the object (POV-Ray's placement).
             let fade = if frame.exiting && interior.attenuates() {
@@ -858,8 +910,15 @@ impl RayTree {
                     radiance += fade * child * R::from_rgb(filter, wavelengths);
                 }
                 None => {
-                    // Total internal reflection: the reflected light is added unfiltered.
+                    // Total internal reflection: the reflected light is added unfiltered. POV-Ray weighs
+                    // the branch by the filter all the same; its true coefficient is the fade.
                     total_internal_reflection = true;
+                    let weight = match self.cutoff_rule {
+                        CutoffRule::Weight => weight,
+                        CutoffRule::Contribution => {
+                            branch.weight * fade.to_rgb(wavelengths).max_value()
+                        }
+                    };
                     let spawn = frame.reflected(ray, weight, fade.to_rgb(wavelengths));
                     let child =
                         self.child::<R, T>(scene, branch, node, spawn, wavelengths, recorder);

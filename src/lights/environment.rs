@@ -153,6 +153,19 @@ impl EnvironmentMap {
         (self.data.width, self.data.height)
     }
 
+    /// The largest radiance component any direction can return: the largest texel times the scale (the
+    /// bilinear lookup never exceeds its largest texel).
+    #[must_use]
+    pub fn max_radiance(&self) -> f32 {
+        let texel = self
+            .data
+            .pixels
+            .iter()
+            .map(|p| p.max_value())
+            .fold(0.0f32, f32::max);
+        texel * self.data.scale.abs()
+    }
+
     /// The scale applied to the pixels.
     #[must_use]
     pub fn scale(&self) -> f32 {

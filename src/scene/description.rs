@@ -26,8 +26,11 @@ pub struct RenderSettings {
     /// `max_trace_level`): 1 means no reflected or refracted rays. 0 (only from Mitsuba's `max_depth` 1)
     /// makes both integrators return only the emitters seen directly.
     pub max_depth: u32,
-    /// Branches whose weight falls below this are not traced (POV-Ray's `adc_bailout`).
+    /// Branches whose weight falls below this are not traced (POV-Ray's `adc_bailout`); with
+    /// [`CutoffRule::Contribution`], branches whose largest possible contribution falls below it.
     pub cutoff: f32,
+    /// What the ray tree compares with `cutoff`.
+    pub cutoff_rule: CutoffRule,
     /// Sampler seed.
     pub seed: u64,
     /// Pixel reconstruction filter.
@@ -41,6 +44,31 @@ pub struct RenderSettings {
     pub rr_depth: u32,
     /// Whether the path tracer hides emitters the camera sees directly (Mitsuba's `hide_emitters`).
     pub hide_emitters: bool,
+}
+
+/// What the ray tree compares with [`RenderSettings::cutoff`] before tracing a child branch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum CutoffRule {
+    /// The branch's weight, the product of the largest components of the coefficients from the camera ray
+    /// down (POV-Ray's `adc_bailout`, so prism's ray tree matches POV-Ray's renders). The weight says
+    /// nothing about how bright the pruned branch would have been.
+    #[default]
+    Weight,
+    /// The branch's largest possible contribution to the sample: its weight times an upper bound of the
+    /// radiance it can gather ([`crate::integrators::radiance_bound`]), so each pruned branch changes the
+    /// sample's radiance by less than the cutoff in every channel.
+    Contribution,
+}
+
+impl CutoffRule {
+    /// The name `--cutoff-rule` accepts and the EXR records.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Weight => "weight",
+            Self::Contribution => "contribution",
+        }
+    }
 }
 
 /// The integrators a scene can ask for.
@@ -104,6 +132,7 @@ impl Default for RenderSettings {
             samples_per_pixel: 4,
             max_depth: 8,
             cutoff: 1.0 / 255.0,
+            cutoff_rule: CutoffRule::Weight,
             seed: 0,
             filter: ReconstructionFilter::Box,
             integrator: IntegratorKind::RayTree,

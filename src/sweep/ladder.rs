@@ -18,10 +18,11 @@ use crate::output::exr_read::LinearImage;
 use crate::radiance_mode::RadianceMode;
 use crate::render::RenderOptions;
 use crate::scene::build::build;
+use crate::scene::description::CutoffRule;
 use crate::scene::{RenderSettings, SceneDescription};
 
-/// Seed added to the scene's for prism's converged reference, so that its samples are not the ladder's
-/// first samples (the same seed would correlate the two and understate the error).
+/// Seed added to the scene's for prism's converged reference of an `spp` ladder, so that its samples are
+/// not the ladder's first samples (the same seed would correlate the two and understate the error).
 pub const CONVERGED_SEED_OFFSET: u64 = 0x9e37_79b9_7f4a_7c15;
 
 /// What the ladder is measured against.
@@ -34,8 +35,10 @@ pub enum ReferenceSource {
         /// Where it came from (shown in the outputs).
         name: String,
     },
-    /// prism's own render of the scene at `samples_per_pixel`, with a different seed; for a `cutoff`
-    /// ladder with cutoff 0 (the untruncated tree), for a `max-depth` ladder at the ladder's largest depth.
+    /// prism's own render of the scene at `samples_per_pixel`. For an `spp` ladder with another seed; for a
+    /// `cutoff` ladder with cutoff 0 (the untruncated tree) and for a `max-depth` ladder at the ladder's
+    /// largest depth, both with the ladder's seed, so that at the ladder's spp the error is the
+    /// truncation's alone, not sampling noise.
     Converged {
         /// Samples per pixel of the reference.
         samples_per_pixel: u32,
@@ -80,6 +83,8 @@ pub struct SweepPoint {
     pub cpu_seconds: Option<f64>,
     /// Rays traced, every kind (when counted).
     pub rays: Option<u64>,
+    /// The ray tree's bound of the radiance any ray can return, under the contribution cutoff rule.
+    pub radiance_bound: Option<f32>,
     /// The error against the reference.
     pub error: PointError,
 }
@@ -134,6 +139,7 @@ struct Rendered {
     radiance_mode: &'static str,
     threads: usize,
     rays: Option<u64>,
+    radiance_bound: Option<f32>,
 }
 
 fn render_settings(
@@ -148,6 +154,12 @@ fn render_settings(
     let mut scene = build(&description, Traversal::Bvh)?;
     crate::plan::apply(&mut scene);
     let integrator = Integrator::for_scene(&scene);
+    let radiance_bound = match &integrator {
+        Integrator::RayTree(tree) if tree.cutoff_rule == CutoffRule::Contribution => {
+            Some(tree.radiance_bounds.below(tree.max_depth))
+        }
+        _ => None,
+    };
     let mode = options
         .radiance_mode
         .unwrap_or_else(|| RadianceMode::scene_default(&scene));
@@ -178,6 +190,7 @@ fn render_settings(
                 radiance_mode: mode.name(),
                 threads: result.stats.threads,
                 rays: None,
+                radiance_bound,
             },
             Some(mut kept) => {
                 kept.wall_seconds = kept.wall_seconds.min(wall_seconds);
@@ -208,14 +221,15 @@ fn converged_settings(
 ) -> RenderSettings {
     let mut settings = base.clone();
     settings.samples_per_pixel = samples_per_pixel;
-    settings.seed = base.seed.wrapping_add(CONVERGED_SEED_OFFSET);
     match options.parameter {
         Parameter::Cutoff => settings.cutoff = 0.0,
         Parameter::MaxDepth => {
             let deepest = options.values.iter().copied().fold(0.0, f64::max);
             settings.max_depth = settings.max_depth.max(deepest as u32);
         }
-        Parameter::SamplesPerPixel => {}
+        Parameter::SamplesPerPixel => {
+            settings.seed = base.seed.wrapping_add(CONVERGED_SEED_OFFSET);
+        }
     }
     settings
 }
@@ -302,6 +316,7 @@ pub fn run_sweep(
             wall_seconds: rendered.wall_seconds,
             cpu_seconds: rendered.cpu_seconds,
             rays: rendered.rays,
+            radiance_bound: rendered.radiance_bound,
             error,
         };
         on_point(&point);

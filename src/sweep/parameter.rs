@@ -84,8 +84,8 @@ impl Parameter {
                         });
                     }
                 },
-                Self::Cutoff => match item.parse::<f32>() {
-                    Ok(c) if c >= 0.0 && c.is_finite() => f64::from(c),
+                Self::Cutoff => match item.parse::<f64>() {
+                    Ok(c) if c >= 0.0 && (c as f32).is_finite() => c,
                     _ => {
                         return Err(SweepError::BadValue {
                             parameter: self.name(),

@@ -9,13 +9,14 @@ use super::pareto::cheapest_reaching;
 use super::plot::PlotAxes;
 
 /// The CSV header, in column order.
-pub const CSV_COLUMNS: [&str; 17] = [
+pub const CSV_COLUMNS: [&str; 18] = [
     "scene",
     "parameter",
     "value",
     "spp",
     "max_depth",
     "cutoff",
+    "cutoff_rule",
     "integrator",
     "radiance",
     "threads",
@@ -55,6 +56,7 @@ pub fn csv_text(sweep: &Sweep) -> String {
             point.settings.samples_per_pixel.to_string(),
             point.settings.max_depth.to_string(),
             point.settings.cutoff.to_string(),
+            point.settings.cutoff_rule.name().to_owned(),
             point.integrator.to_owned(),
             sweep.radiance_mode.to_owned(),
             sweep.threads.to_string(),
@@ -79,7 +81,7 @@ pub fn csv_text(sweep: &Sweep) -> String {
 fn value_text(parameter: Parameter, value: f64) -> String {
     match parameter {
         Parameter::SamplesPerPixel | Parameter::MaxDepth => format!("{value:.0}"),
-        Parameter::Cutoff => format!("{}", value as f32),
+        Parameter::Cutoff => format!("{value}"),
     }
 }
 
@@ -129,6 +131,28 @@ pub fn markdown_text(sweep: &Sweep, axes: Option<&PlotAxes>) -> String {
         sweep.repeats,
         if sweep.repeats == 1 { "" } else { "s" }
     );
+    if let Some(first) = sweep.points.first() {
+        let s = &first.settings;
+        let _ = writeln!(
+            text,
+            "Other settings: {} spp, max depth {}, cutoff {} compared with the branch {} (the varied \
+             setting takes the ladder's values).\n",
+            s.samples_per_pixel,
+            s.max_depth,
+            s.cutoff,
+            match s.cutoff_rule {
+                crate::scene::description::CutoffRule::Weight => "weight",
+                crate::scene::description::CutoffRule::Contribution => "contribution bound",
+            }
+        );
+    }
+    if let Some(bound) = sweep.points.iter().find_map(|p| p.radiance_bound) {
+        let _ = writeln!(
+            text,
+            "The ray tree's bound of the radiance any ray can return: {bound} (a pruned branch of weight w \
+             changes its sample by less than w × this; see src/integrators/radiance_bound.rs).\n"
+        );
+    }
     let _ = writeln!(text, "Reference: {}.\n", sweep.reference);
     let _ = writeln!(
         text,

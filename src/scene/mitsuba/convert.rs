@@ -108,6 +108,7 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
         samples_per_pixel: sensor.sampler.sample_count,
         seed: u64::from(sensor.sampler.seed),
         cutoff: 0.0,
+        cutoff_rule: crate::scene::description::CutoffRule::Weight,
         max_depth: UNLIMITED_DEPTH,
         integrator: crate::scene::description::IntegratorKind::Path,
         // Mitsuba's `<integrator>` states the image (light transport to `max_depth`), not prism's algorithm:
