@@ -330,7 +330,10 @@ impl RayTree {
         if parent.depth >= self.max_depth || cut_off {
             if T::ENABLED {
                 let reason = if cut_off {
-                    "cut off (weight below cutoff)"
+                    match self.cutoff_rule {
+                        CutoffRule::Weight => "cut off (weight below cutoff)",
+                        CutoffRule::Contribution => "cut off (largest contribution below cutoff)",
+                    }
                 } else {
                     "depth limit"
                 };

@@ -133,16 +133,25 @@ pub fn markdown_text(sweep: &Sweep, axes: Option<&PlotAxes>) -> String {
     );
     if let Some(first) = sweep.points.first() {
         let s = &first.settings;
+        let mut others = Vec::new();
+        if sweep.parameter != Parameter::SamplesPerPixel {
+            others.push(format!("{} spp", s.samples_per_pixel));
+        }
+        if sweep.parameter != Parameter::MaxDepth {
+            others.push(format!("max depth {}", s.max_depth));
+        }
+        if sweep.parameter != Parameter::Cutoff {
+            others.push(format!("cutoff {}", s.cutoff));
+        }
         let _ = writeln!(
             text,
-            "Other settings: {} spp, max depth {}, cutoff {} compared with the branch {} (the varied \
-             setting takes the ladder's values).\n",
-            s.samples_per_pixel,
-            s.max_depth,
-            s.cutoff,
+            "Other settings: {}; the cutoff is compared with the branch {}.\n",
+            others.join(", "),
             match s.cutoff_rule {
-                crate::scene::description::CutoffRule::Weight => "weight",
-                crate::scene::description::CutoffRule::Contribution => "contribution bound",
+                crate::scene::description::CutoffRule::Weight => "weight (POV-Ray's rule)",
+                crate::scene::description::CutoffRule::Contribution => {
+                    "weight times the bound of the radiance it can gather (the contribution rule)"
+                }
             }
         );
     }
