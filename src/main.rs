@@ -480,6 +480,9 @@ fn run_sweep(args: &SweepArgs) -> Result<()> {
     if args.repeats == 0 {
         bail!("--repeats must be at least 1");
     }
+    if args.out.exists() && !args.out.is_dir() {
+        bail!("--out {} exists and is not a directory", args.out.display());
+    }
     let description = load_scene(&args.scene, &args.overrides)?;
     let reference = match (&args.reference, args.converged) {
         (Some(path), _) => ReferenceSource::Image {

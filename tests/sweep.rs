@@ -128,6 +128,99 @@ fn an_spp_ladder_writes_csv_markdown_and_plot_and_error_falls_with_samples() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Two facing half-silvered mirrors over a lit floor, rendered by the ray tree (the plan would path trace
+/// the interreflection): its branches go deep, so the cutoff prunes.
+const CORRIDOR: &str = "background = 0.5
+[camera]
+position = [0, 1, 2]
+look_at = [0, 0.6, -3]
+fov = 80
+width = 40
+height = 30
+[render]
+spp = 1
+max_depth = 16
+integrator = \"whitted\"
+[material.floor.lambertian]
+albedo = { color = 0.8 }
+[material.silver.mirror]
+reflectance = 0.5
+[[plane]]
+normal = [0, 1, 0]
+material = \"floor\"
+[[box]]
+min = [-1.1, 0, -20]
+max = [-1, 3, 5]
+material = \"silver\"
+[[box]]
+min = [1, 0, -20]
+max = [1.1, 3, 5]
+material = \"silver\"
+[[point_light]]
+position = [0, 2.5, 0]
+intensity = 20
+attenuation = [1, 0, 0]
+";
+
+#[test]
+fn a_cutoff_ladder_saves_rays_against_the_untruncated_tree_within_its_bound() {
+    let dir = scratch("cutoff");
+    let scene = dir.join("corridor.toml");
+    std::fs::write(&scene, CORRIDOR).expect("write scene");
+    let out = dir.join("out");
+    let output = prism(&[
+        "sweep",
+        scene.to_str().expect("utf-8 path"),
+        "--vary",
+        "cutoff",
+        "--values",
+        "0,0.01,0.1",
+        "--cutoff-rule",
+        "contribution",
+        "--converged",
+        "1",
+        "--count-rays",
+        "--out",
+        out.to_str().expect("utf-8 path"),
+        "--quiet",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).expect("sweep.csv");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let column = |name: &str| header.iter().position(|c| *c == name).expect("column");
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let rays: Vec<u64> = rows
+        .iter()
+        .map(|r| r[column("rays")].parse().expect("rays counted"))
+        .collect();
+    let relmae: Vec<f64> = rows
+        .iter()
+        .map(|r| r[column("relmae")].parse().expect("a number"))
+        .collect();
+    // Cutoff 0 is the reference itself (the untruncated tree, same seed and spp).
+    assert_eq!(relmae[0], 0.0, "{csv}");
+    assert!(
+        rays[0] > rays[1] && rays[1] > rays[2],
+        "rays must fall: {rays:?}"
+    );
+    assert!(
+        relmae[2] > 0.0,
+        "cutoff 0.1 must prune something visible: {relmae:?}"
+    );
+    assert!(
+        rows.iter()
+            .all(|r| r[column("cutoff_rule")] == "contribution")
+    );
+    assert!(rows.iter().all(|r| r[column("integrator")] == "ray_tree"));
+    let markdown = std::fs::read_to_string(out.join("sweep.md")).expect("sweep.md");
+    assert!(
+        markdown.contains("bound of the radiance any ray can return"),
+        "{markdown}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn bad_requests_fail_clearly_and_write_nothing() {
     let dir = scratch("errors");
