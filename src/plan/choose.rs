@@ -166,10 +166,17 @@ impl Plan {
             ));
         }
         if integrator == IntegratorKind::RayTree && scene.settings.cutoff > 0.0 {
-            reasons.push(format!(
-                "the ray tree prunes branches whose weight is below the cutoff {} (POV-Ray's adc_bailout)",
-                scene.settings.cutoff
-            ));
+            reasons.push(match scene.settings.cutoff_rule {
+                crate::scene::description::CutoffRule::Weight => format!(
+                    "the ray tree prunes branches whose weight is below the cutoff {} (POV-Ray's adc_bailout)",
+                    scene.settings.cutoff
+                ),
+                crate::scene::description::CutoffRule::Contribution => format!(
+                    "the ray tree prunes branches whose largest possible contribution (weight × the scene's \
+                     radiance bound) is below the cutoff {}",
+                    scene.settings.cutoff
+                ),
+            });
         }
         let spectral = effects
             .iter()
