@@ -287,3 +287,115 @@ fn the_exr_records_the_radiance_mode() {
     }
     let _ = std::fs::remove_dir_all(&directory);
 }
+
+/// A white plane under one point light whose `spectrum` is given by shape (TOML).
+fn lit_plane(spectrum: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("prism-light-spectrum-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch directory");
+    let name: String = spectrum
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    let path = dir.join(format!("{name}.toml"));
+    let text = format!(
+        r#"
+[camera]
+position = [0, 0, 3]
+look_at = [0, 0, 0]
+fov = 20
+width = 16
+height = 16
+[render]
+spp = 64
+[material.white.lambertian]
+albedo = {{ color = 0.8 }}
+[[plane]]
+normal = [0, 0, 1]
+material = "white"
+[[point_light]]
+position = [0, 0, 2]
+{spectrum}
+intensity = 4
+"#
+    );
+    std::fs::write(&path, text).expect("scene written");
+    path
+}
+
+#[test]
+fn light_spectra_by_shape_render_their_colour_in_both_modes_at_the_same_luminance() {
+    let mut means = Vec::new();
+    for spectrum in [
+        r#"spectrum = { blackbody = 2700 }"#,
+        r#"spectrum = "A""#,
+        r#"spectrum = "D65""#,
+        r#"spectrum = { tabulated = [[400, 0.2], [550, 1.0], [700, 0.2]] }"#,
+    ] {
+        let path = lit_plane(spectrum);
+        let description = load(&path, 16, 16, 64);
+        let scene = build(&description, Traversal::Bvh).expect("builds");
+        let plan = prism::plan::Plan::for_scene(&scene);
+        assert_eq!(
+            RadianceMode::planned(&plan),
+            RadianceMode::Spectral,
+            "{spectrum}"
+        );
+        let rgb = render(&description, RadianceMode::Rgb);
+        let spectral = render(&description, RadianceMode::Spectral);
+        let mean = |fb: &FrameBuffer| {
+            let mut sum = [0.0f64; 3];
+            for y in 0..fb.height {
+                for x in 0..fb.width {
+                    for (s, c) in sum.iter_mut().zip(fb.radiance(x, y).to_array()) {
+                        *s += f64::from(c);
+                    }
+                }
+            }
+            sum.map(|s| s / (fb.width * fb.height) as f64)
+        };
+        let (a, b) = (mean(&rgb), mean(&spectral));
+        for (x, y) in a.iter().zip(b) {
+            assert!(
+                (x - y).abs() < 0.01 * a[1].max(1e-6) + 0.01 * x.abs(),
+                "{spectrum}: {a:?} vs {b:?}"
+            );
+        }
+        means.push(a);
+    }
+    // Unit luminance: every spectrum lights the plane equally brightly (Rec.709 Y).
+    let luminance = |c: &[f64; 3]| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+    for m in &means {
+        assert!(
+            (luminance(m) / luminance(&means[2]) - 1.0).abs() < 0.01,
+            "{means:?}"
+        );
+    }
+    // 2700 K and A are warm, D65 neutral.
+    assert!(means[0][0] > 1.5 * means[0][2] && means[1][0] > 1.5 * means[1][2]);
+    assert!((means[2][0] / means[2][2] - 1.0).abs() < 0.01);
+}
+
+#[test]
+fn a_light_takes_a_colour_or_a_spectrum_not_both() {
+    for (spectrum, expected) in [
+        (
+            "color = [1, 1, 1]\nspectrum = \"A\"",
+            "either color or spectrum",
+        ),
+        ("spectrum = \"F11\"", "unknown spectrum"),
+        (
+            "spectrum = { tabulated = [[500, 1.0]] }",
+            "bad tabulated spectrum",
+        ),
+    ] {
+        let path = lit_plane(spectrum);
+        match load_description(&path) {
+            Err(error) => {
+                let message = error.to_string();
+                assert!(message.contains(expected), "{spectrum}: {message}");
+                assert!(message.contains(".toml:"), "{message}");
+            }
+            Ok(_) => panic!("{spectrum}: accepted"),
+        }
+    }
+}

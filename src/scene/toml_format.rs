@@ -27,6 +27,10 @@ use crate::materials::{
 };
 use crate::math::Transform;
 use crate::radiance::Rgb;
+use crate::radiance::spectral::light_spectrum::{
+    StandardIlluminant, blackbody_light, unit_luminance,
+};
+use crate::radiance::spectral::{SpectralCurve, Spectrum, TabulatedSpectrum};
 use crate::reconstruction_filter::ReconstructionFilter;
 use crate::shapes::Triangle;
 
@@ -861,8 +865,10 @@ struct MeshEntry {
 #[serde(deny_unknown_fields)]
 struct PointLightEntry {
     position: Vector,
-    #[serde(default = "white")]
-    color: Color,
+    #[serde(default)]
+    color: Option<Color>,
+    #[serde(default)]
+    spectrum: Option<Spanned<LightSpectrumEntry>>,
     #[serde(default = "one")]
     intensity: Spanned<NonNegative>,
     #[serde(default)]
@@ -875,8 +881,10 @@ struct PointLightEntry {
 #[serde(deny_unknown_fields)]
 struct DirectionalLightEntry {
     direction: Direction,
-    #[serde(default = "white")]
-    color: Color,
+    #[serde(default)]
+    color: Option<Color>,
+    #[serde(default)]
+    spectrum: Option<Spanned<LightSpectrumEntry>>,
     #[serde(default = "one")]
     intensity: Spanned<NonNegative>,
     #[serde(default = "yes")]
@@ -888,9 +896,6 @@ fn no_transform() -> Spanned<Vec<TransformStep>> {
 }
 fn yes() -> bool {
     true
-}
-fn white() -> Color {
-    Color([1.0; 3])
 }
 fn one() -> Spanned<NonNegative> {
     Spanned::new(0..0, NonNegative(1.0))
@@ -910,6 +915,89 @@ fn scaled_color(
             intensity.span(),
             "color × intensity overflows: use smaller values",
         )
+    }
+}
+
+/// A light's `spectrum`: `"D65"`, `"A"`, `{ blackbody = K }` or `{ tabulated = [[nm, value], …] }`.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum LightSpectrumEntry {
+    Named(String),
+    Shape(LightSpectrumShape),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+enum LightSpectrumShape {
+    Blackbody(Positive),
+    Tabulated(Vec<[NonNegative; 2]>),
+}
+
+/// A light's emission: `color × intensity`, or `spectrum` at unit luminance × intensity (its RGB colour
+/// for RGB renders; see [`crate::radiance::spectral::light_spectrum`]).
+fn light_emission(
+    color: Option<Color>,
+    spectrum: Option<Spanned<LightSpectrumEntry>>,
+    intensity: &Spanned<NonNegative>,
+    context: &Context,
+) -> Result<Spectrum, SceneError> {
+    let Some(spectrum) = spectrum else {
+        return Ok(scaled_color(color.unwrap_or(Color([1.0; 3])), intensity, context)?.into());
+    };
+    let span = spectrum.span();
+    if color.is_some() {
+        return context.error(span, "give a light either color or spectrum, not both");
+    }
+    let measured = match spectrum.into_inner() {
+        LightSpectrumEntry::Named(name) => match StandardIlluminant::from_name(&name) {
+            Some(illuminant) => unit_luminance(|nm| illuminant.evaluate(nm)),
+            None => {
+                return context.error(
+                    span,
+                    format!(
+                        "unknown spectrum \"{name}\"; expected \"D65\", \"A\", {{ blackbody = K }} or {{ tabulated = [[nm, value], ...] }}"
+                    ),
+                );
+            }
+        },
+        LightSpectrumEntry::Shape(LightSpectrumShape::Blackbody(kelvin)) => {
+            blackbody_light(kelvin.0)
+        }
+        LightSpectrumEntry::Shape(LightSpectrumShape::Tabulated(points)) => {
+            let wavelengths: Vec<f32> = points.iter().map(|p| p[0].0).collect();
+            let values: Vec<f32> = points.iter().map(|p| p[1].0).collect();
+            match TabulatedSpectrum::new(&wavelengths, &values) {
+                Ok(table) => unit_luminance(|nm| table.evaluate(nm)),
+                Err(error) => {
+                    return context.error(span, format!("bad tabulated spectrum: {error}"));
+                }
+            }
+        }
+    };
+    let Some(mut measured) = measured else {
+        return context.error(
+            span,
+            "this spectrum has no luminance between 360 and 830 nm",
+        );
+    };
+    let scale = intensity.get_ref().0;
+    measured.rgb = measured.rgb * scale;
+    if !measured.rgb.to_array().iter().all(|c| c.is_finite()) {
+        return context.error(
+            intensity.span(),
+            "spectrum × intensity overflows: use smaller values",
+        );
+    }
+    let SpectralCurve::Tabulated(table) = &measured.curve else {
+        return Ok(Spectrum::Measured(std::sync::Arc::new(measured)));
+    };
+    let scaled: Vec<f32> = table.values().iter().map(|v| v * scale).collect();
+    match TabulatedSpectrum::new(table.wavelengths_nm(), &scaled) {
+        Ok(table) => Ok(Spectrum::measured(
+            measured.rgb,
+            SpectralCurve::Tabulated(table),
+        )),
+        Err(error) => context.error(intensity.span(), format!("spectrum × intensity: {error}")),
     }
 }
 
@@ -1274,7 +1362,7 @@ impl SceneFile {
             };
             lights.push(Light::Point(PointLight {
                 position: light.position.vec3(),
-                intensity: scaled_color(light.color, &light.intensity, context)?.into(),
+                intensity: light_emission(light.color, light.spectrum, &light.intensity, context)?,
                 attenuation,
                 casts_shadows: light.shadows,
             }));
@@ -1282,7 +1370,7 @@ impl SceneFile {
         for light in self.directional_light {
             lights.push(Light::Directional(DirectionalLight {
                 direction: light.direction.vec3().normalize(),
-                irradiance: scaled_color(light.color, &light.intensity, context)?.into(),
+                irradiance: light_emission(light.color, light.spectrum, &light.intensity, context)?,
                 casts_shadows: light.shadows,
                 emitting_plane_point: None,
                 attenuation: Attenuation::NONE,

@@ -15,6 +15,7 @@
 pub mod blackbody;
 pub mod cie;
 mod cie_tables;
+pub mod light_spectrum;
 pub mod rgb_upsampling;
 pub mod sampled_spectrum;
 pub mod scene_spectrum;
