@@ -123,6 +123,10 @@ pub struct Comparison {
     pub root_mean_square_error: f64,
     /// relMSE: `mean (t − r)² / (r² + ε)` with ε = [`RELATIVE_MSE_EPSILON`].
     pub relative_mean_square_error: f64,
+    /// The 99th percentile (nearest rank) over compared pixels of each pixel's own relMSE (the mean of
+    /// `(t − r)² / (r² + ε)` over its R, G and B): how bad the worst 1 % of pixels are, the measured
+    /// counterpart of adaptive sampling's per-pixel error target (`prism render --target-error`).
+    pub pixel_relative_mse_percentile_99: f64,
     /// `mean t` per channel (R, G, B).
     pub test_channel_means: [f64; 3],
     /// `mean r` per channel (R, G, B).
@@ -215,6 +219,7 @@ pub fn compare(
     let mut maximum: Option<MaximumError> = None;
     let mut pixels_over_tolerance = 0;
     let mut errors = Vec::with_capacity(test.pixels.len());
+    let mut pixel_relative_square_errors = Vec::with_capacity(test.pixels.len());
     for (index, (t, r)) in test.pixels.iter().zip(&reference.pixels).enumerate() {
         if !(is_finite(t) && is_finite(r)) {
             errors.push(f32::NAN);
@@ -222,6 +227,7 @@ pub fn compare(
         }
         sums.pixels += 1;
         let mut pixel_error = 0.0_f64;
+        let mut pixel_relative_square_error = 0.0_f64;
         for channel in 0..3 {
             let t = t[channel];
             let r = r[channel];
@@ -231,8 +237,10 @@ pub fn compare(
             sums.absolute_error += absolute;
             sums.absolute_reference += reference_value.abs();
             sums.square_error += difference * difference;
-            sums.relative_square_error += difference * difference
+            let relative_square_error = difference * difference
                 / (reference_value * reference_value + RELATIVE_MSE_EPSILON);
+            sums.relative_square_error += relative_square_error;
+            pixel_relative_square_error += relative_square_error / 3.0;
             sums.test[channel] += test_value;
             sums.reference[channel] += reference_value;
             pixel_error = pixel_error.max(absolute / (reference_value.abs() + PIXEL_ERROR_FLOOR));
@@ -251,7 +259,14 @@ pub fn compare(
             pixels_over_tolerance += 1;
         }
         errors.push(pixel_error as f32);
+        pixel_relative_square_errors.push(pixel_relative_square_error);
     }
+    pixel_relative_square_errors.sort_unstable_by(f64::total_cmp);
+    let rank = (0.99 * pixel_relative_square_errors.len() as f64).ceil() as usize;
+    let pixel_relative_mse_percentile_99 = pixel_relative_square_errors
+        .get(rank.clamp(1, pixel_relative_square_errors.len().max(1)) - 1)
+        .copied()
+        .unwrap_or(0.0);
     let Some(maximum_error) = maximum else {
         // Unreachable: some input pixel was finite in both, so the block that holds it is too.
         return Err(CompareError::NoComparablePixels {
@@ -286,6 +301,7 @@ pub fn compare(
         mean_absolute_reference: sums.absolute_reference / samples,
         root_mean_square_error: (sums.square_error / samples).sqrt(),
         relative_mean_square_error: sums.relative_square_error / samples,
+        pixel_relative_mse_percentile_99,
         test_channel_means: sums.test.map(per_pixel),
         reference_channel_means: sums.reference.map(per_pixel),
         channel_mean_ratios,

@@ -53,6 +53,13 @@ pub fn text_report(comparison: &Comparison, test_name: &str, reference_name: &st
             significant(c.relative_mean_square_error)
         ),
     ));
+    lines.push((
+        "relMSE p99",
+        format!(
+            "{}  (99th percentile of each pixel's relMSE over R, G, B)",
+            significant(c.pixel_relative_mse_percentile_99)
+        ),
+    ));
     let ratios: Vec<String> = CHANNEL_NAMES
         .iter()
         .zip(&c.channel_mean_ratios)
@@ -101,7 +108,7 @@ pub fn text_report(comparison: &Comparison, test_name: &str, reference_name: &st
 /// The metrics as one JSON object (ending in a newline), with the same definitions as [`text_report`].
 /// Keys: `test`, `reference`, `input_width`, `input_height`, `downsample`, `width`, `height`,
 /// `compared_pixels`, `non_finite` {`test`, `reference`, `excluded`}, `relmae`, `mean_absolute_error`,
-/// `mean_absolute_reference`, `rmse`, `relmse`, `relmse_epsilon`, `channel_mean_ratio` {`R`, `G`, `B`},
+/// `mean_absolute_reference`, `rmse`, `relmse`, `relmse_epsilon`, `relmse_p99`, `channel_mean_ratio` {`R`, `G`, `B`},
 /// `max_absolute_error` {`value`, `x`, `y`, `channel`, `test`, `reference`}, `pixel_error_floor`,
 /// `max_pixel_error`, `tolerance`, `pixels_over_tolerance`, `fraction_over_tolerance`. Numbers that are not
 /// finite, and undefined ratios, are `null`.
@@ -139,6 +146,10 @@ pub fn json_report(comparison: &Comparison, test_name: &str, reference_name: &st
         ("rmse", json_number(c.root_mean_square_error)),
         ("relmse", json_number(c.relative_mean_square_error)),
         ("relmse_epsilon", json_number(RELATIVE_MSE_EPSILON)),
+        (
+            "relmse_p99",
+            json_number(c.pixel_relative_mse_percentile_99),
+        ),
         ("channel_mean_ratio", format!("{{{}}}", ratios.join(", "))),
         (
             "max_absolute_error",
