@@ -67,6 +67,16 @@ impl PixelSums {
         self.samples
     }
 
+    /// Per channel, the mean radiance of the samples added (0 with none).
+    #[must_use]
+    pub fn mean_radiance(&self) -> [f64; 3] {
+        if self.samples == 0 {
+            return [0.0; 3];
+        }
+        let n = f64::from(self.samples);
+        self.radiance.map(|sum| sum / n)
+    }
+
     /// Per channel, the unbiased estimate of the variance of the pixel's mean radiance,
     /// `(Σx² − n·x̄²) / (n(n − 1))`; 0 with fewer than two samples.
     #[must_use]

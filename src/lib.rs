@@ -2,6 +2,7 @@
 //! tonemapping stage for display output. See ARCHITECTURE.md for the layers and what may import what.
 
 pub mod accel;
+pub mod adaptive;
 pub mod bsdf;
 pub mod camera;
 pub mod compare;

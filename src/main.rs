@@ -188,7 +188,15 @@ struct RenderArgs {
     /// spectral data).
     #[arg(long, value_enum, value_name = "on|off")]
     spectral: Option<Switch>,
+    /// Adaptive sampling: sample each pixel in rounds of 16 until the estimated relative error of its mean
+    /// is at most E (e.g. 0.02); --spp becomes the maximum per pixel (default: the larger of the scene's spp
+    /// and 1024). Writes a samples.count AOV and the achieved error into the EXR.
+    #[arg(long, value_name = "E")]
+    target_error: Option<f64>,
 }
+
+/// The maximum samples per pixel under `--target-error` when `--spp` does not say.
+const DEFAULT_ADAPTIVE_MAXIMUM_SPP: u32 = 1024;
 
 /// An on/off command-line value.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -389,9 +397,40 @@ fn load_scene(path: &Path, overrides: &Overrides) -> Result<SceneDescription> {
     Ok(description)
 }
 
+/// Applies `--target-error` to the settings: checks `E`, and makes `--spp` (or the default maximum) the
+/// largest sample count of a pixel.
+fn apply_target_error(
+    settings: &mut prism::scene::RenderSettings,
+    target_error: Option<f64>,
+    spp: Option<u32>,
+) -> Result<()> {
+    let Some(target) = target_error else {
+        return Ok(());
+    };
+    if !(target > 0.0 && target.is_finite()) {
+        bail!("--target-error must be a finite number > 0, found {target}");
+    }
+    let maximum =
+        spp.unwrap_or_else(|| settings.samples_per_pixel.max(DEFAULT_ADAPTIVE_MAXIMUM_SPP));
+    if maximum < prism::adaptive::ROUND_SAMPLES {
+        bail!(
+            "--spp is the maximum per pixel under --target-error and must be at least {} (one round), found {maximum}",
+            prism::adaptive::ROUND_SAMPLES
+        );
+    }
+    settings.samples_per_pixel = maximum;
+    settings.target_error = Some(target);
+    Ok(())
+}
+
 fn run_render(args: RenderArgs) -> Result<ExitCode> {
     let started = Instant::now();
-    let description = load_scene(&args.scene, &args.overrides)?;
+    let mut description = load_scene(&args.scene, &args.overrides)?;
+    apply_target_error(
+        &mut description.settings,
+        args.target_error,
+        args.overrides.spp,
+    )?;
     let load_time = started.elapsed();
     let started = Instant::now();
     let traversal = if args.brute_force {
@@ -446,12 +485,19 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
     }
     let settings = &scene.settings;
     if !args.quiet {
+        let sampling = match settings.target_error {
+            None => format!("{} spp", settings.samples_per_pixel),
+            Some(target) => format!(
+                "target error {target}, {} to {} spp",
+                prism::adaptive::ROUND_SAMPLES,
+                settings.samples_per_pixel
+            ),
+        };
         eprintln!(
-            "rendering {} at {}×{}, {} spp, max depth {}, {} primitives ({} BVH nodes), {} radiance",
+            "rendering {} at {}×{}, {sampling}, max depth {}, {} primitives ({} BVH nodes), {} radiance",
             args.scene.display(),
             settings.width,
             settings.height,
-            settings.samples_per_pixel,
             settings.max_depth,
             scene.aggregate.shapes.len(),
             scene.aggregate.bvh().node_count(),
@@ -491,6 +537,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         world_to_ndc: camera.world_to_ndc(),
         vertical_fov_degrees: 2.0 * camera.tan_half_height.atan().to_degrees(),
         horizontal_fov_degrees: 2.0 * camera.tan_half_width.atan().to_degrees(),
+        adaptive: result.adaptive.clone(),
         text_attributes: vec![
             ("prismPlan".to_owned(), plan_summary_json(&plan)),
             ("prismEffects".to_owned(), plan.effect_names().join(",")),
@@ -540,6 +587,11 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
             }
         );
     }
+    if let Some(summary) = &result.adaptive
+        && !args.quiet
+    {
+        eprint!("{}", adaptive_report(summary, stats.elapsed.as_secs_f64()));
+    }
     if stats.non_finite_samples > 0 {
         eprintln!(
             "warning: {} non-finite samples were zeroed",
@@ -570,6 +622,35 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The stderr summary of an adaptive render: achieved error against the target, samples against a uniform
+/// render at the maximum, time.
+fn adaptive_report(summary: &prism::adaptive::AdaptiveSummary, seconds: f64) -> String {
+    let share = summary.samples_taken as f64 / summary.uniform_samples().max(1) as f64;
+    let mut text = format!(
+        "adaptive: target error {}; achieved per-pixel error mean {}, {}th percentile {}, max {} \
+         (predicted relMSE {})\n\
+         adaptive: {} samples, {:.1} per pixel, {:.1} % of uniform {} spp ({} samples), in {seconds:.3} s\n",
+        significant(summary.target_error),
+        significant(summary.mean_error),
+        prism::adaptive::REPORTED_PERCENTILE,
+        significant(summary.percentile_error),
+        significant(summary.maximum_error),
+        significant(summary.predicted_relative_mse),
+        summary.samples_taken,
+        summary.mean_samples_per_pixel(),
+        100.0 * share,
+        summary.maximum_samples_per_pixel,
+        summary.uniform_samples(),
+    );
+    if summary.pixels_at_maximum_above_target > 0 {
+        text.push_str(&format!(
+            "adaptive: {} pixels reached {} spp above the target (raise --spp to let them converge)\n",
+            summary.pixels_at_maximum_above_target, summary.maximum_samples_per_pixel
+        ));
+    }
+    text
 }
 
 fn run_tonemap(args: &TonemapArgs) -> Result<()> {

@@ -1,6 +1,7 @@
 //! The render loop: tiles in parallel with rayon, per-sample seeding so the image is bit-identical for any
 //! thread count, a progress bar, and cooperative interruption that keeps every finished tile. The only
-//! parallel code in prism besides the BVH build.
+//! parallel code in prism besides the BVH build. Under a target error ([`crate::adaptive`]) each pixel
+//! samples in rounds until its own estimate says stop, which keeps the images independent of threads.
 
 use std::io::IsTerminal;
 use std::sync::Arc;
@@ -13,6 +14,7 @@ use thiserror::Error;
 
 use glam::Vec2;
 
+use crate::adaptive::{self, AdaptiveSummary, StratifiedSums};
 use crate::film::{FilmSample, FrameBuffer, PixelSums};
 use crate::integrators::{CountRays, Integrator, NoRecord, RayCounts, Recorder, TraceTree};
 use crate::math::sampling::{pixel_pattern, sample_rng, stratified_sample};
@@ -64,6 +66,9 @@ pub struct RenderResult {
     pub framebuffer: FrameBuffer,
     /// Statistics.
     pub stats: RenderStats,
+    /// What adaptive sampling achieved, for a render with a target error
+    /// ([`crate::scene::RenderSettings::target_error`]).
+    pub adaptive: Option<AdaptiveSummary>,
 }
 
 /// Errors starting a render.
@@ -113,10 +118,12 @@ pub fn sample_pixel<R: Radiance, T: Recorder>(
     count: u32,
     recorder: &mut T,
 ) -> FilmSample {
-    sample_pixel_at::<R, T>(scene, integrator, x, y, index, count, recorder).0
+    let offset = stratified_sample(index, count, pixel_pattern(scene.settings.seed, x, y));
+    sample_pixel_at::<R, T>(scene, integrator, x, y, index, offset, recorder)
 }
 
-/// [`sample_pixel`] with the sample's offset inside the pixel (`[0, 1)²`), which reconstruction filters need.
+/// The camera sample of pixel `(x, y)` through `offset` inside the pixel (`[0, 1)²`, from the stratified
+/// set the sample belongs to), its random stream seeded by `(seed, x, y, index)`.
 #[inline]
 fn sample_pixel_at<R: Radiance, T: Recorder>(
     scene: &Scene,
@@ -124,11 +131,10 @@ fn sample_pixel_at<R: Radiance, T: Recorder>(
     x: u32,
     y: u32,
     index: u32,
-    count: u32,
+    offset: Vec2,
     recorder: &mut T,
-) -> (FilmSample, Vec2) {
+) -> FilmSample {
     let seed = scene.settings.seed;
-    let offset = stratified_sample(index, count, pixel_pattern(seed, x, y));
     let mut rng = sample_rng(seed, x, y, index);
     let u = if R::SAMPLES_WAVELENGTHS {
         rng.next_f32()
@@ -139,10 +145,9 @@ fn sample_pixel_at<R: Radiance, T: Recorder>(
     let ray = scene
         .camera
         .generate_ray(x as f32 + offset.x, y as f32 + offset.y);
-    let sample = integrator
+    integrator
         .sample::<R, T>(scene, &ray, &wavelengths, &mut rng, recorder)
-        .1;
-    (sample, offset)
+        .1
 }
 
 /// Weighted radiance sums of a tile and the border its filter reaches into (filters wider than a pixel).
@@ -287,7 +292,9 @@ fn render_with<R: Radiance, T: TileCounts>(
     };
     let start = Instant::now();
     let filter = scene.settings.filter;
-    type TileResult<T> = (Vec<PixelSums>, Option<Splats>, T);
+    let seed = scene.settings.seed;
+    let target_error = scene.settings.target_error;
+    type TileResult<T> = (Vec<PixelSums>, Vec<StratifiedSums>, Option<Splats>, T);
     let rendered: Vec<Option<TileResult<T>>> = pool.install(|| {
         tiles
             .par_iter()
@@ -299,41 +306,80 @@ fn render_with<R: Radiance, T: TileCounts>(
                     Vec::with_capacity(((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize);
                 let mut splats = (!filter.is_box()).then(|| Splats::new(tile, filter.radius()));
                 let mut tile_non_finite = 0u64;
+                // Filled only under a target error.
+                let mut strata = Vec::new();
                 let mut recorder = T::default();
+                let mut take_sample =
+                    |pixel: &mut PixelSums, x: u32, y: u32, index: u32, offset: Vec2| {
+                        let mut sample = sample_pixel_at::<R, T>(
+                            scene,
+                            integrator,
+                            x,
+                            y,
+                            index,
+                            offset,
+                            &mut recorder,
+                        );
+                        if !sample.radiance.is_finite() {
+                            tile_non_finite += 1;
+                            sample.radiance = Rgb::BLACK;
+                        }
+                        if let Some(splats) = &mut splats {
+                            splats.add(
+                                &filter,
+                                x as f32 + offset.x,
+                                y as f32 + offset.y,
+                                sample.radiance,
+                                (width, height),
+                            );
+                        }
+                        pixel.add(&sample);
+                        sample.radiance
+                    };
                 for y in tile.y0..tile.y1 {
                     for x in tile.x0..tile.x1 {
                         let mut pixel = PixelSums::default();
-                        for index in 0..spp {
-                            let (mut sample, offset) = sample_pixel_at::<R, T>(
-                                scene,
-                                integrator,
-                                x,
-                                y,
-                                index,
-                                spp,
-                                &mut recorder,
-                            );
-                            if !sample.radiance.is_finite() {
-                                tile_non_finite += 1;
-                                sample.radiance = Rgb::BLACK;
+                        let pattern = pixel_pattern(seed, x, y);
+                        match target_error {
+                            None => {
+                                for index in 0..spp {
+                                    let offset = stratified_sample(index, spp, pattern);
+                                    take_sample(&mut pixel, x, y, index, offset);
+                                }
                             }
-                            if let Some(splats) = &mut splats {
-                                splats.add(
-                                    &filter,
-                                    x as f32 + offset.x,
-                                    y as f32 + offset.y,
-                                    sample.radiance,
-                                    (width, height),
-                                );
+                            // Rounds of complete stratified sets until the pixel's own estimate reaches
+                            // the target (crate::adaptive): nothing outside this pixel decides.
+                            Some(target) => {
+                                let mut pixel_strata = StratifiedSums::default();
+                                let mut round = 0;
+                                loop {
+                                    let first = pixel.sample_count();
+                                    let length = adaptive::round_length(first, spp);
+                                    let mut previous = Rgb::BLACK;
+                                    for k in 0..length {
+                                        let offset =
+                                            adaptive::round_offset(k, length, round, pattern);
+                                        let radiance =
+                                            take_sample(&mut pixel, x, y, first + k, offset);
+                                        if k % 2 == 1 {
+                                            pixel_strata.add_pair(previous, radiance);
+                                        }
+                                        previous = radiance;
+                                    }
+                                    round += 1;
+                                    if adaptive::pixel_done(&pixel, &pixel_strata, target, spp) {
+                                        break;
+                                    }
+                                }
+                                strata.push(pixel_strata);
                             }
-                            pixel.add(&sample);
                         }
                         sums.push(pixel);
                     }
                 }
                 non_finite.fetch_add(tile_non_finite, Ordering::Relaxed);
                 progress.inc(sums.len() as u64);
-                Some((sums, splats, recorder))
+                Some((sums, strata, splats, recorder))
             })
             .collect()
     });
@@ -342,11 +388,16 @@ fn render_with<R: Radiance, T: TileCounts>(
     let mut all = vec![PixelSums::default(); (width * height) as usize];
     let mut filtered =
         (!filter.is_box()).then(|| vec![([0.0f64; 3], 0.0f64); (width * height) as usize]);
+    let mut all_strata = if target_error.is_some() {
+        vec![StratifiedSums::default(); (width * height) as usize]
+    } else {
+        Vec::new()
+    };
     let mut tiles_completed = 0;
     let mut counts = RayCounts::default();
     // Tiles merge in a fixed order, so filtered images are as deterministic as box-filtered ones.
     for (tile, result) in tiles.iter().zip(rendered) {
-        let Some((sums, splats, recorder)) = result else {
+        let Some((sums, tile_strata, splats, recorder)) = result else {
             continue;
         };
         tiles_completed += 1;
@@ -355,6 +406,9 @@ fn render_with<R: Radiance, T: TileCounts>(
         for y in tile.y0..tile.y1 {
             for x in tile.x0..tile.x1 {
                 all[(y * width + x) as usize] = sums[k];
+                if let Some(strata) = tile_strata.get(k) {
+                    all_strata[(y * width + x) as usize] = *strata;
+                }
                 k += 1;
             }
         }
@@ -375,13 +429,21 @@ fn render_with<R: Radiance, T: TileCounts>(
             }
         }
     }
+    let adaptive = target_error.map(|target| AdaptiveSummary::of(&all, &all_strata, target, spp));
     let mut framebuffer = FrameBuffer::resolve(width as usize, height as usize, &all);
+    // Under a target error the variance AOV is the stratified estimate the stopping rule used.
+    for (i, (pixel, strata)) in all.iter().zip(&all_strata).enumerate() {
+        for (c, v) in strata.variance_of_mean(pixel).iter().enumerate() {
+            framebuffer.variance[c][i] = *v as f32;
+        }
+    }
     if let Some(filtered) = filtered {
         framebuffer.replace_radiance(&filtered);
     }
     Ok((
         RenderResult {
             framebuffer,
+            adaptive,
             stats: RenderStats {
                 non_finite_samples: non_finite.into_inner(),
                 elapsed,

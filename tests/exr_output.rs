@@ -45,6 +45,7 @@ fn metadata() -> ExrMetadata {
         world_to_ndc: Mat4::IDENTITY,
         vertical_fov_degrees: 40.0,
         horizontal_fov_degrees: 51.0,
+        adaptive: None,
         text_attributes: Vec::new(),
     }
 }

@@ -4,17 +4,47 @@
 #[cfg(unix)]
 #[test]
 fn sigint_writes_the_finished_tiles_and_exits_130() {
+    // Far more samples than can finish before the interrupt.
+    interrupt_render("uniform", &["--spp", "5000"]);
+}
+
+/// The same under adaptive sampling (a target no edge pixel reaches before its 4096 samples), which
+/// also keeps its sample counts: zero where no tile ran.
+#[cfg(unix)]
+#[test]
+fn sigint_during_an_adaptive_render_keeps_the_finished_tiles() {
+    use exr::prelude::*;
+    let image = interrupt_render("adaptive", &["--target-error", "1e-4", "--spp", "4096"]);
+    let counts = image.layer_data[0]
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == "samples.count")
+        .expect("samples.count channel");
+    let FlatSamples::U32(counts) = &counts.sample_data else {
+        panic!("unsigned sample counts expected")
+    };
+    assert!(counts.contains(&0) && counts.iter().any(|&n| n >= 16));
+}
+
+/// Renders scenes/whitted.toml with `extra` arguments, interrupts it after 1.5 s and checks the partial
+/// EXR; returns it.
+#[cfg(unix)]
+fn interrupt_render(
+    name: &str,
+    extra: &[&str],
+) -> exr::prelude::Image<exr::prelude::Layers<exr::prelude::AnyChannels<exr::prelude::FlatSamples>>>
+{
     use std::process::{Command, Stdio};
     use std::time::{Duration, Instant};
 
     use exr::meta::attribute::{AttributeValue, Text};
     use exr::prelude::*;
 
-    let dir = std::env::temp_dir().join(format!("prism-interrupt-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("prism-interrupt-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     let output = dir.join("partial.exr");
     let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/whitted.toml");
-    // Far more samples than can finish before the interrupt.
     let child = Command::new(env!("CARGO_BIN_EXE_prism"))
         .args([
             "render",
@@ -27,12 +57,11 @@ fn sigint_writes_the_finished_tiles_and_exits_130() {
             "320",
             "--height",
             "240",
-            "--spp",
-            "5000",
             "--threads",
             "2",
             "--quiet",
         ])
+        .args(extra)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -84,4 +113,5 @@ fn sigint_writes_the_finished_tiles_and_exits_130() {
         "the whole image finished; the interrupt came too late to test anything"
     );
     std::fs::remove_dir_all(&dir).expect("cleanup");
+    image
 }

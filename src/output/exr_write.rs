@@ -1,5 +1,6 @@
 //! Linear OpenEXR output: `R G B A` radiance plus `albedo.R/G/B`, `N.X/Y/Z`, `depth.Z` and `variance.R/G/B`
-//! (variance of each pixel's mean) AOVs in one part,
+//! (variance of each pixel's mean) AOVs in one part, and for an adaptive render `samples.count` (samples
+//! taken per pixel, unsigned integers) with the target and achieved errors among the attributes,
 //! scanline ZIP compression, float32 or half, with header attributes recording what produced the image.
 
 use std::io;
@@ -11,6 +12,7 @@ use glam::Mat4;
 use thiserror::Error;
 
 use super::atomic_file::write_atomically;
+use crate::adaptive::AdaptiveSummary;
 use crate::film::FrameBuffer;
 
 /// Largest finite half-precision value.
@@ -62,6 +64,9 @@ pub struct ExrMetadata {
     pub vertical_fov_degrees: f32,
     /// Horizontal field of view in degrees.
     pub horizontal_fov_degrees: f32,
+    /// What adaptive sampling achieved (`--target-error`): writes the `samples.count` channel and the
+    /// `prismTargetError`, `prismAchievedError…`, `prismPredictedRelMSE` and `prismSamples…` attributes.
+    pub adaptive: Option<AdaptiveSummary>,
     /// Further text attributes, written as they are (the render plan: `prismPlan`, `prismEffects`).
     pub text_attributes: Vec<(String, String)>,
 }
@@ -118,7 +123,7 @@ pub fn write_exr(
         AnyChannel::new(name, data)
     };
     let fb = framebuffer;
-    let channels = AnyChannels::sort(SmallVec::from_vec(vec![
+    let mut channel_list = vec![
         samples("R", &fb.red),
         samples("G", &fb.green),
         samples("B", &fb.blue),
@@ -133,7 +138,14 @@ pub fn write_exr(
         samples("variance.R", &fb.variance[0]),
         samples("variance.G", &fb.variance[1]),
         samples("variance.B", &fb.variance[2]),
-    ]));
+    ];
+    if metadata.adaptive.is_some() {
+        channel_list.push(AnyChannel::new(
+            "samples.count",
+            FlatSamples::U32(fb.sample_counts.clone()),
+        ));
+    }
+    let channels = AnyChannels::sort(SmallVec::from_vec(channel_list));
     let text = |s: &str| AttributeValue::Text(Text::from(s));
     let other = [
         (
@@ -169,6 +181,7 @@ pub fn write_exr(
         ),
     ]
     .into_iter()
+    .chain(metadata.adaptive.iter().flat_map(adaptive_attributes))
     .map(|(name, value)| (Text::from(name), value))
     .chain(
         metadata
@@ -211,6 +224,48 @@ pub fn write_exr(
     Ok(WriteReport {
         clamped_to_half: clamped,
     })
+}
+
+/// The attributes of an adaptive render: the target, the achieved per-pixel error estimates (mean, 99th
+/// percentile, maximum), the relMSE they predict, and the samples taken against a uniform render at the
+/// maximum. Sample totals are text, as 64-bit integers have no OpenEXR attribute type.
+fn adaptive_attributes(summary: &AdaptiveSummary) -> Vec<(&'static str, AttributeValue)> {
+    let text = |s: String| AttributeValue::Text(Text::from(s.as_str()));
+    vec![
+        (
+            "prismTargetError",
+            AttributeValue::F64(summary.target_error),
+        ),
+        (
+            "prismAchievedErrorMean",
+            AttributeValue::F64(summary.mean_error),
+        ),
+        (
+            "prismAchievedErrorP99",
+            AttributeValue::F64(summary.percentile_error),
+        ),
+        (
+            "prismAchievedErrorMax",
+            AttributeValue::F64(summary.maximum_error),
+        ),
+        (
+            "prismPredictedRelMSE",
+            AttributeValue::F64(summary.predicted_relative_mse),
+        ),
+        ("prismSamplesTaken", text(summary.samples_taken.to_string())),
+        (
+            "prismSamplesUniform",
+            text(summary.uniform_samples().to_string()),
+        ),
+        (
+            "prismSamplesMinimumPerPixel",
+            AttributeValue::I32(crate::adaptive::ROUND_SAMPLES as i32),
+        ),
+        (
+            "prismPixelsAtMaximumAboveTarget",
+            text(summary.pixels_at_maximum_above_target.to_string()),
+        ),
+    ]
 }
 
 /// Internal error union for the atomic writer.

@@ -22,6 +22,10 @@ pub struct RenderSettings {
     pub height: u32,
     /// Samples per pixel.
     pub samples_per_pixel: u32,
+    /// Adaptive sampling's target relative error per pixel (`prism render --target-error`, see
+    /// [`crate::adaptive`]): `None` samples every pixel `samples_per_pixel` times; `Some(E)` samples each pixel
+    /// in rounds until its estimated relative error is at most `E`, with `samples_per_pixel` as the maximum.
+    pub target_error: Option<f64>,
     /// Maximum number of rays along one branch of the ray tree, the primary ray included (POV-Ray's
     /// `max_trace_level`): 1 means no reflected or refracted rays. 0 (only from Mitsuba's `max_depth` 1)
     /// makes both integrators return only the emitters seen directly.
@@ -102,6 +106,7 @@ impl Default for RenderSettings {
             width: 640,
             height: 480,
             samples_per_pixel: 4,
+            target_error: None,
             max_depth: 8,
             cutoff: 1.0 / 255.0,
             seed: 0,

@@ -53,6 +53,7 @@ fn values_beyond_the_largest_half_read_back_as_65504_with_a_count() {
         world_to_ndc: Mat4::IDENTITY,
         vertical_fov_degrees: 45.0,
         horizontal_fov_degrees: 45.0,
+        adaptive: None,
         text_attributes: Vec::new(),
     };
     let dir = std::env::temp_dir().join(format!("prism-robustness-{}", std::process::id()));

@@ -106,6 +106,7 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
         width: sensor.film.width,
         height: sensor.film.height,
         samples_per_pixel: sensor.sampler.sample_count,
+        target_error: None,
         seed: u64::from(sensor.sampler.seed),
         cutoff: 0.0,
         max_depth: UNLIMITED_DEPTH,
