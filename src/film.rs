@@ -120,6 +120,53 @@ pub struct FrameBuffer {
     pub variance: [Vec<f32>; 3],
     /// Samples accumulated per pixel (zero for pixels an interrupted render never reached).
     pub sample_counts: Vec<u32>,
+    /// Mean spectral radiance in equal wavelength bins (`prism render --spectral-channels N`), if asked for.
+    pub spectral: Option<SpectralBins>,
+}
+
+/// Per-pixel mean spectral radiance in `N` equal bins over 360–830 nm, box-filtered over each pixel's own
+/// samples (whatever the reconstruction filter of the colour channels). Units: relative spectral radiance
+/// per nm, the scale on which white light (1, 1, 1) is D65 of luminance 1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpectralBins {
+    /// Lower edge of the first bin, nm.
+    pub first_nm: f32,
+    /// Width of each bin, nm.
+    pub width_nm: f32,
+    /// `channels[k][pixel]`: bin `k`'s value.
+    pub channels: Vec<Vec<f32>>,
+}
+
+impl SpectralBins {
+    /// Averages the per-pixel bin sums (`bins` per pixel, pixel-major) over each pixel's sample count.
+    #[must_use]
+    pub fn resolve(bins: usize, sums: &[f64], pixels: &[PixelSums]) -> Self {
+        let (first, last) = (
+            crate::radiance::spectral::cie::WAVELENGTH_MIN_NM,
+            crate::radiance::spectral::cie::WAVELENGTH_MAX_NM,
+        );
+        let mut channels = vec![vec![0.0f32; pixels.len()]; bins];
+        for (i, pixel) in pixels.iter().enumerate() {
+            if pixel.samples == 0 {
+                continue;
+            }
+            let inverse = 1.0 / f64::from(pixel.samples);
+            for (k, channel) in channels.iter_mut().enumerate() {
+                channel[i] = (sums[i * bins + k] * inverse) as f32;
+            }
+        }
+        Self {
+            first_nm: first,
+            width_nm: (last - first) / bins as f32,
+            channels,
+        }
+    }
+
+    /// The centre of bin `k`, nm.
+    #[must_use]
+    pub fn centre_nm(&self, k: usize) -> f32 {
+        self.first_nm + (k as f32 + 0.5) * self.width_nm
+    }
 }
 
 impl FrameBuffer {
@@ -139,6 +186,7 @@ impl FrameBuffer {
             depth: vec![0.0; count],
             variance: [vec![0.0; count], vec![0.0; count], vec![0.0; count]],
             sample_counts: vec![0; count],
+            spectral: None,
         };
         for (i, pixel) in sums.iter().enumerate().take(count) {
             fb.sample_counts[i] = pixel.samples;

@@ -256,6 +256,10 @@ struct RenderArgs {
     /// and 1024). Writes a samples.count AOV and the achieved error into the EXR.
     #[arg(long, value_name = "E")]
     target_error: Option<f64>,
+    /// Also write N spectral channels (equal bins over 360–830 nm of the mean spectral radiance, named
+    /// `S0.<nm>nm` after the OpenEXR spectral layout); renders in spectral radiance.
+    #[arg(long, value_name = "N")]
+    spectral_channels: Option<u32>,
     /// Primaries of the EXR's colour channels: linear Rec.709 (the film's own), Rec.2020 or ACEScg
     /// (converted at the output; the EXR's `chromaticities` attribute says which).
     #[arg(long, value_name = "rec709|rec2020|acescg", default_value = "rec709", value_parser = parse_color_space)]
@@ -635,10 +639,22 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
     }
     let integrator = Integrator::for_scene(&scene);
     let build_time = started.elapsed();
-    let mode = match args.spectral {
-        Some(Switch::On) => RadianceMode::Spectral,
-        Some(Switch::Off) => RadianceMode::Rgb,
-        None => RadianceMode::planned(&plan),
+    let mode = match (args.spectral, args.spectral_channels) {
+        (Some(Switch::Off), Some(_)) => {
+            bail!("--spectral-channels needs spectral radiance: leave out --spectral off")
+        }
+        (_, Some(channels)) => {
+            if !(1..=470).contains(&channels) {
+                bail!(
+                    "--spectral-channels must be between 1 and 470 (bins of at least 1 nm), found {channels}"
+                );
+            }
+            scene.settings.spectral_channels = channels;
+            RadianceMode::Spectral
+        }
+        (Some(Switch::On), None) => RadianceMode::Spectral,
+        (Some(Switch::Off), None) => RadianceMode::Rgb,
+        (None, None) => RadianceMode::planned(&plan),
     };
     if mode == RadianceMode::Rgb {
         for warning in plan.rgb_warnings() {

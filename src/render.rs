@@ -15,7 +15,7 @@ use thiserror::Error;
 use glam::Vec2;
 
 use crate::adaptive::{self, AdaptiveSummary, StratifiedSums};
-use crate::film::{FilmSample, FrameBuffer, PixelSums};
+use crate::film::{FilmSample, FrameBuffer, PixelSums, SpectralBins};
 use crate::integrators::{CountRays, Integrator, NoRecord, RayCounts, Recorder, TraceTree};
 use crate::math::sampling::{pixel_pattern, sample_rng, stratified_sample};
 use crate::radiance::{Radiance, Rgb};
@@ -119,12 +119,14 @@ pub fn sample_pixel<R: Radiance, T: Recorder>(
     recorder: &mut T,
 ) -> FilmSample {
     let offset = stratified_sample(index, count, pixel_pattern(scene.settings.seed, x, y));
-    sample_pixel_at::<R, T>(scene, integrator, x, y, index, offset, recorder)
+    sample_pixel_at::<R, T>(scene, integrator, x, y, index, offset, recorder, &mut [])
 }
 
 /// The camera sample of pixel `(x, y)` through `offset` inside the pixel (`[0, 1)²`, from the stratified
-/// set the sample belongs to), its random stream seeded by `(seed, x, y, index)`.
+/// set the sample belongs to), its random stream seeded by `(seed, x, y, index)`; its spectral estimate
+/// is added to `spectral_bins` when that is not empty.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 fn sample_pixel_at<R: Radiance, T: Recorder>(
     scene: &Scene,
     integrator: &Integrator,
@@ -133,6 +135,7 @@ fn sample_pixel_at<R: Radiance, T: Recorder>(
     index: u32,
     offset: Vec2,
     recorder: &mut T,
+    spectral_bins: &mut [f64],
 ) -> FilmSample {
     let seed = scene.settings.seed;
     let mut rng = sample_rng(seed, x, y, index);
@@ -145,9 +148,11 @@ fn sample_pixel_at<R: Radiance, T: Recorder>(
     let ray = scene
         .camera
         .generate_ray(x as f32 + offset.x, y as f32 + offset.y);
-    integrator
-        .sample::<R, T>(scene, &ray, &wavelengths, &mut rng, recorder)
-        .1
+    let (value, sample) = integrator.sample::<R, T>(scene, &ray, &wavelengths, &mut rng, recorder);
+    if !spectral_bins.is_empty() && value.is_finite() {
+        value.add_to_spectral_bins(&wavelengths, spectral_bins);
+    }
+    sample
 }
 
 /// Weighted radiance sums of a tile and the border its filter reaches into (filters wider than a pixel).
@@ -294,7 +299,14 @@ fn render_with<R: Radiance, T: TileCounts>(
     let filter = scene.settings.filter;
     let seed = scene.settings.seed;
     let target_error = scene.settings.target_error;
-    type TileResult<T> = (Vec<PixelSums>, Vec<StratifiedSums>, Option<Splats>, T);
+    type TileResult<T> = (
+        Vec<PixelSums>,
+        Vec<StratifiedSums>,
+        Option<Splats>,
+        T,
+        Vec<f64>,
+    );
+    let bins = scene.settings.spectral_channels as usize;
     let rendered: Vec<Option<TileResult<T>>> = pool.install(|| {
         tiles
             .par_iter()
@@ -309,42 +321,51 @@ fn render_with<R: Radiance, T: TileCounts>(
                 // Filled only under a target error.
                 let mut strata = Vec::new();
                 let mut recorder = T::default();
-                let mut take_sample =
-                    |pixel: &mut PixelSums, x: u32, y: u32, index: u32, offset: Vec2| {
-                        let mut sample = sample_pixel_at::<R, T>(
-                            scene,
-                            integrator,
-                            x,
-                            y,
-                            index,
-                            offset,
-                            &mut recorder,
+                // Spectral channel sums, `bins` per pixel of the tile (empty unless asked for).
+                let tile_pixels = ((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize;
+                let mut tile_bins = vec![0.0f64; tile_pixels * bins];
+                let mut take_sample = |pixel: &mut PixelSums,
+                                       slot: usize,
+                                       x: u32,
+                                       y: u32,
+                                       index: u32,
+                                       offset: Vec2| {
+                    let mut sample = sample_pixel_at::<R, T>(
+                        scene,
+                        integrator,
+                        x,
+                        y,
+                        index,
+                        offset,
+                        &mut recorder,
+                        &mut tile_bins[slot * bins..(slot + 1) * bins],
+                    );
+                    if !sample.radiance.is_finite() {
+                        tile_non_finite += 1;
+                        sample.radiance = Rgb::BLACK;
+                    }
+                    if let Some(splats) = &mut splats {
+                        splats.add(
+                            &filter,
+                            x as f32 + offset.x,
+                            y as f32 + offset.y,
+                            sample.radiance,
+                            (width, height),
                         );
-                        if !sample.radiance.is_finite() {
-                            tile_non_finite += 1;
-                            sample.radiance = Rgb::BLACK;
-                        }
-                        if let Some(splats) = &mut splats {
-                            splats.add(
-                                &filter,
-                                x as f32 + offset.x,
-                                y as f32 + offset.y,
-                                sample.radiance,
-                                (width, height),
-                            );
-                        }
-                        pixel.add(&sample);
-                        sample.radiance
-                    };
+                    }
+                    pixel.add(&sample);
+                    sample.radiance
+                };
                 for y in tile.y0..tile.y1 {
                     for x in tile.x0..tile.x1 {
                         let mut pixel = PixelSums::default();
+                        let slot = sums.len();
                         let pattern = pixel_pattern(seed, x, y);
                         match target_error {
                             None => {
                                 for index in 0..spp {
                                     let offset = stratified_sample(index, spp, pattern);
-                                    take_sample(&mut pixel, x, y, index, offset);
+                                    take_sample(&mut pixel, slot, x, y, index, offset);
                                 }
                             }
                             // Rounds of complete stratified sets until the pixel's own estimate reaches
@@ -360,7 +381,7 @@ fn render_with<R: Radiance, T: TileCounts>(
                                         let offset =
                                             adaptive::round_offset(k, length, round, pattern);
                                         let radiance =
-                                            take_sample(&mut pixel, x, y, first + k, offset);
+                                            take_sample(&mut pixel, slot, x, y, first + k, offset);
                                         if k % 2 == 1 {
                                             pixel_strata.add_pair(previous, radiance);
                                         }
@@ -379,7 +400,7 @@ fn render_with<R: Radiance, T: TileCounts>(
                 }
                 non_finite.fetch_add(tile_non_finite, Ordering::Relaxed);
                 progress.inc(sums.len() as u64);
-                Some((sums, strata, splats, recorder))
+                Some((sums, strata, splats, recorder, tile_bins))
             })
             .collect()
     });
@@ -393,11 +414,12 @@ fn render_with<R: Radiance, T: TileCounts>(
     } else {
         Vec::new()
     };
+    let mut all_bins = vec![0.0f64; (width * height) as usize * bins];
     let mut tiles_completed = 0;
     let mut counts = RayCounts::default();
     // Tiles merge in a fixed order, so filtered images are as deterministic as box-filtered ones.
     for (tile, result) in tiles.iter().zip(rendered) {
-        let Some((sums, tile_strata, splats, recorder)) = result else {
+        let Some((sums, tile_strata, splats, recorder, tile_bins)) = result else {
             continue;
         };
         tiles_completed += 1;
@@ -406,6 +428,9 @@ fn render_with<R: Radiance, T: TileCounts>(
         for y in tile.y0..tile.y1 {
             for x in tile.x0..tile.x1 {
                 all[(y * width + x) as usize] = sums[k];
+                let pixel = (y * width + x) as usize;
+                all_bins[pixel * bins..(pixel + 1) * bins]
+                    .copy_from_slice(&tile_bins[k * bins..(k + 1) * bins]);
                 if let Some(strata) = tile_strata.get(k) {
                     all_strata[(y * width + x) as usize] = *strata;
                 }
@@ -439,6 +464,9 @@ fn render_with<R: Radiance, T: TileCounts>(
     }
     if let Some(filtered) = filtered {
         framebuffer.replace_radiance(&filtered);
+    }
+    if bins > 0 {
+        framebuffer.spectral = Some(SpectralBins::resolve(bins, &all_bins, &all));
     }
     Ok((
         RenderResult {

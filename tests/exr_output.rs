@@ -23,6 +23,7 @@ fn framebuffer(values: &[f32]) -> FrameBuffer {
         depth: vec![7.5; n],
         variance: [vec![0.01; n], vec![0.02; n], vec![0.03; n]],
         sample_counts: vec![4; n],
+        spectral: None,
     }
 }
 

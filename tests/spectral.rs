@@ -399,3 +399,83 @@ fn a_light_takes_a_colour_or_a_spectrum_not_both() {
         }
     }
 }
+
+#[test]
+fn spectral_channels_hold_the_spectrum_the_colour_channels_summarise() {
+    use exr::prelude::*;
+    let scene = lit_plane(r#"spectrum = "D65""#);
+    let out = scene.with_file_name("spectral-channels.exr");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_prism"))
+        .args(["render", scene.to_str().expect("utf-8"), "-o"])
+        .arg(&out)
+        .args(["--spectral-channels", "47", "--spp", "256", "--quiet"])
+        .status()
+        .expect("prism runs");
+    assert!(status.success());
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .all_layers()
+        .all_attributes()
+        .from_file(&out)
+        .expect("readable EXR");
+    let layer = &image.layer_data[0];
+    let mean_of = |name: &str| -> f64 {
+        let channel = layer
+            .channel_data
+            .list
+            .iter()
+            .find(|c| c.name.to_string() == name)
+            .unwrap_or_else(|| panic!("channel {name}"));
+        let values: Vec<f32> = channel.sample_data.values_as_f32().collect();
+        values.iter().map(|&v| f64::from(v)).sum::<f64>() / values.len() as f64
+    };
+    // 47 bins of 10 nm over 360–830 nm, named after the OpenEXR spectral layout.
+    let names: Vec<String> = (0..47)
+        .map(|k| format!("S0.{},000000nm", 365 + 10 * k))
+        .collect();
+    let bins: Vec<f64> = names.iter().map(|n| mean_of(n)).collect();
+    assert_eq!(
+        layer
+            .attributes
+            .other
+            .get(&exr::meta::attribute::Text::from("spectralLayoutVersion")),
+        Some(&exr::meta::attribute::AttributeValue::Text(
+            exr::meta::attribute::Text::from("1.0")
+        ))
+    );
+    // The bins integrate against ȳ to the luminance of the colour channels.
+    let y_from_bins: f64 = bins
+        .iter()
+        .enumerate()
+        .map(|(k, b)| b * f64::from(cie_xyz(365.0 + 10.0 * k as f32)[1]) * 10.0)
+        .sum::<f64>()
+        / f64::from(CIE_Y_INTEGRAL_NM);
+    let (r, g, b) = (mean_of("R"), mean_of("G"), mean_of("B"));
+    let y_from_rgb = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+    assert!(
+        (y_from_bins / y_from_rgb - 1.0).abs() < 0.03,
+        "{y_from_bins} vs {y_from_rgb}"
+    );
+    // Their shape is D65's: relative to 555 nm, at 455 and 655 nm.
+    let d65 = prism::radiance::spectral::cie::d65;
+    for (k, nm) in [(9usize, 455.0f32), (29, 655.0)] {
+        let measured = bins[k] / bins[19];
+        let expected = f64::from(d65(nm) / d65(555.0));
+        assert!(
+            (measured / expected - 1.0).abs() < 0.06,
+            "{nm} nm: {measured} vs {expected}"
+        );
+    }
+    // RGB cannot hold a spectrum.
+    let refused = std::process::Command::new(env!("CARGO_BIN_EXE_prism"))
+        .args(["render", scene.to_str().expect("utf-8"), "-o"])
+        .arg(scene.with_file_name("refused.exr"))
+        .args(["--spectral-channels", "8", "--spectral", "off", "--quiet"])
+        .output()
+        .expect("prism runs");
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("needs spectral radiance"));
+    assert!(!scene.with_file_name("refused.exr").exists());
+}

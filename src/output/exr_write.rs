@@ -157,6 +157,18 @@ pub fn write_exr(
             FlatSamples::U32(fb.sample_counts.clone()),
         ));
     }
+    // Spectral channels in the layout of Fichet et al. 2021, "An OpenEXR Layout for Spectral Images"
+    // (JCGT 10(3)): `S0.<wavelength>nm`, the decimal separator a comma.
+    let spectral_names: Vec<String> = fb.spectral.as_ref().map_or_else(Vec::new, |bins| {
+        (0..bins.channels.len())
+            .map(|k| spectral_channel_name(bins.centre_nm(k)))
+            .collect()
+    });
+    if let Some(bins) = &fb.spectral {
+        for (name, values) in spectral_names.iter().zip(&bins.channels) {
+            channel_list.push(samples(name, values));
+        }
+    }
     let channels = AnyChannels::sort(SmallVec::from_vec(channel_list));
     let text = |s: &str| AttributeValue::Text(Text::from(s));
     let other = [
@@ -189,6 +201,10 @@ pub fn write_exr(
         ),
         ("prismColorSpace", text(space.name())),
         (
+            "prismSpectralChannels",
+            AttributeValue::I32(fb.spectral.as_ref().map_or(0, |b| b.channels.len() as i32)),
+        ),
+        (
             "prismRadianceUnits",
             text(match space {
                 ColorSpace::Rec709 => "linear Rec.709 radiance, scene-referred",
@@ -199,6 +215,15 @@ pub fn write_exr(
     ]
     .into_iter()
     .chain(metadata.adaptive.iter().flat_map(adaptive_attributes))
+    .chain(fb.spectral.iter().flat_map(|_| {
+        [
+            ("spectralLayoutVersion", text("1.0")),
+            (
+                "prismSpectralUnits",
+                text("relative spectral radiance per nm: white (1, 1, 1) is D65 of luminance 1"),
+            ),
+        ]
+    }))
     .map(|(name, value)| (Text::from(name), value))
     .chain(
         metadata
@@ -243,6 +268,14 @@ pub fn write_exr(
     Ok(WriteReport {
         clamped_to_half: clamped,
     })
+}
+
+/// The spectral layout's channel name for a bin centred at `wavelength_nm`: `S0.552,500000nm`.
+#[must_use]
+pub fn spectral_channel_name(wavelength_nm: f32) -> String {
+    format!("S0.{wavelength_nm:.6}nm")
+        .replace('.', ",")
+        .replacen(',', ".", 1)
 }
 
 /// Three colour channels converted from the film's Rec.709 to `space` (borrowed as they are for Rec.709).

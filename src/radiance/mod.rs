@@ -79,6 +79,11 @@ pub trait Radiance:
     /// never disperses, returns `value` in every channel).
     fn single_wavelength(index: usize, value: f32) -> Self;
 
+    /// Adds the sample's estimate of the mean spectral radiance in each of `bins.len()` equal bins over
+    /// 360–830 nm: `Σᵢ L(λᵢ)·[λᵢ in bin k] / (N p(λᵢ) Δλ)` (unbiased for the bin average; nothing for RGB,
+    /// which has no wavelengths).
+    fn add_to_spectral_bins(self, _wavelengths: &Self::Wavelengths, _bins: &mut [f64]) {}
+
     /// The same value in every component.
     fn splat(value: f32) -> Self;
 

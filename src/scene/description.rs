@@ -26,6 +26,9 @@ pub struct RenderSettings {
     /// [`crate::adaptive`]): `None` samples every pixel `samples_per_pixel` times; `Some(E)` samples each pixel
     /// in rounds until its estimated relative error is at most `E`, with `samples_per_pixel` as the maximum.
     pub target_error: Option<f64>,
+    /// Spectral EXR channels (`prism render --spectral-channels N`): 0 for none, else N equal bins over
+    /// 360–830 nm of the mean spectral radiance (spectral radiance only; see [`crate::film::SpectralBins`]).
+    pub spectral_channels: u32,
     /// Maximum number of rays along one branch of the ray tree, the primary ray included (POV-Ray's
     /// `max_trace_level`): 1 means no reflected or refracted rays. 0 (only from Mitsuba's `max_depth` 1)
     /// makes both integrators return only the emitters seen directly.
@@ -135,6 +138,7 @@ impl Default for RenderSettings {
             height: 480,
             samples_per_pixel: 4,
             target_error: None,
+            spectral_channels: 0,
             max_depth: 8,
             cutoff: 1.0 / 255.0,
             cutoff_rule: CutoffRule::Weight,

@@ -35,6 +35,7 @@ fn values_beyond_the_largest_half_read_back_as_65504_with_a_count() {
         variance: [zeros.clone(), zeros.clone(), zeros.clone()],
         depth: zeros,
         sample_counts: vec![1; n],
+        spectral: None,
     };
     let metadata = ExrMetadata {
         scene_file: "robustness.toml".to_owned(),

@@ -4,7 +4,7 @@
 
 use std::ops::{Add, AddAssign, Mul, MulAssign};
 
-use super::cie::xyz_to_rec709;
+use super::cie::{WAVELENGTH_MAX_NM, WAVELENGTH_MIN_NM, xyz_to_rec709};
 use super::rgb_upsampling::RgbSpectrum;
 use super::scene_spectrum::{MeasuredSpectrum, Spectrum};
 use super::wavelengths::{SampledWavelengths, WAVELENGTH_SAMPLES};
@@ -170,6 +170,26 @@ impl Radiance for SampledSpectrum {
     #[inline]
     fn wavelength_nm(wavelengths: &SampledWavelengths, index: usize) -> Option<f32> {
         wavelengths.wavelength_nm().get(index).copied()
+    }
+
+    fn add_to_spectral_bins(self, wavelengths: &SampledWavelengths, bins: &mut [f64]) {
+        if bins.is_empty() {
+            return;
+        }
+        let width_nm = f64::from(WAVELENGTH_MAX_NM - WAVELENGTH_MIN_NM) / bins.len() as f64;
+        for ((&value, &wavelength_nm), &pdf) in self
+            .values
+            .iter()
+            .zip(&wavelengths.wavelength_nm())
+            .zip(&wavelengths.pdf_per_nm())
+        {
+            if !(pdf > 0.0) {
+                continue;
+            }
+            let offset = f64::from(wavelength_nm - WAVELENGTH_MIN_NM) / width_nm;
+            let bin = (offset.max(0.0) as usize).min(bins.len() - 1);
+            bins[bin] += f64::from(value) / (WAVELENGTH_SAMPLES as f64 * f64::from(pdf) * width_nm);
+        }
     }
 
     #[inline]
