@@ -225,6 +225,25 @@ shadows = {shadows}
         assert!(some.shadow > 0, "{name}");
         assert!(plan.effects.iter().any(|u| u.effect == Effect::Shadows));
         assert_within_plan(&plan, &some);
+        // Shadow-casting lights over objects that all have `shadows = false`: nothing to test a shadow ray
+        // against, so none is spawned.
+        let casters_off = toml_scene(
+            &format!("no-casters-{name}"),
+            &lights(true).replace(
+                "material = \"grey\"",
+                "material = \"grey\"\nshadows = false",
+            ),
+        );
+        let mut description = load_description(&casters_off).expect("loads");
+        description.settings.integrator = integrator;
+        description.settings.integrator_choice = IntegratorChoice::CommandLine;
+        let scene = build(&description, Traversal::Bvh).expect("builds");
+        assert!(!scene.has_shadow_casters);
+        let plan = Plan::for_scene(&scene);
+        let counted = counts(&scene);
+        assert_eq!(counted.shadow, 0, "{name}");
+        assert!(!plan.rays.contains(&RayKind::Shadow), "{name}");
+        assert_within_plan(&plan, &counted);
     }
 }
 

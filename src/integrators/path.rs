@@ -312,7 +312,7 @@ impl PathTracer {
         sample: &crate::lights::LightSampleLi,
         recorder: &mut T,
     ) -> bool {
-        if !sample.casts_shadows {
+        if !sample.casts_shadows || !scene.has_shadow_casters {
             return true;
         }
         recorder.count_ray(RayKind::Shadow);

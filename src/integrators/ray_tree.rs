@@ -758,7 +758,8 @@ impl RayTree {
             R::from_emission(sample.arriving(), || light.measured_spectrum(), wavelengths);
         let mut transmittance = R::splat(1.0);
         let mut blocker = String::new();
-        if sample.casts_shadows {
+        // No shadow ray where nothing casts shadows (the answer would be "unblocked").
+        if sample.casts_shadows && scene.has_shadow_casters {
             // Toward a point light the segment is measured from the offset origin and ends just short of
             // the light (`Ray::spawn_to`), so a surface the light lies on does not shadow it.
             let (point, error, normal) = (

@@ -304,8 +304,10 @@ fn ray_kinds(scene: &Scene, integrator: IntegratorKind) -> (Vec<RayKind>, Vec<St
             let shadow_lights = scene.lights.iter().any(|l| l.is_delta() && shadowing(l));
             decide(
                 RayKind::Shadow,
-                lit_materials && shadow_lights,
-                if shadow_lights {
+                lit_materials && shadow_lights && scene.has_shadow_casters,
+                if !scene.has_shadow_casters {
+                    "no object casts shadows"
+                } else if shadow_lights {
                     "no used material takes direct light"
                 } else {
                     "no point or directional light casts shadows (all shadowless or dark)"
@@ -366,8 +368,10 @@ fn ray_kinds(scene: &Scene, integrator: IntegratorKind) -> (Vec<RayKind>, Vec<St
             let shadow_lights = scene.lights.iter().any(shadowing);
             decide(
                 RayKind::Shadow,
-                samples_lights && shadow_lights,
-                if shadow_lights {
+                samples_lights && shadow_lights && scene.has_shadow_casters,
+                if !scene.has_shadow_casters {
+                    "no object casts shadows"
+                } else if shadow_lights {
                     "every used material is purely specular or classic (no light sampling)"
                 } else {
                     "no light casts shadows (all shadowless or dark)"

@@ -177,6 +177,7 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
     let has_transmitting_shadow_casters = objects
         .iter()
         .any(|o| o.casts_shadows && materials[o.material as usize].may_transmit_shadows());
+    let has_shadow_casters = objects.iter().any(|o| o.casts_shadows);
     let primitive_casts_shadows = primitive_objects
         .iter()
         .map(|&o| objects[o as usize].casts_shadows)
@@ -254,6 +255,7 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
         ambient_light: description.ambient_light,
         settings,
         has_transmitting_shadow_casters,
+        has_shadow_casters,
         primitive_transmits_shadows,
         transmitting_objects,
         source: description.source.display().to_string(),

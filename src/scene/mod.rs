@@ -87,6 +87,8 @@ pub struct Scene {
     pub settings: RenderSettings,
     /// Whether some shadow caster lets light through (filtered shadows need the slower shadow query).
     pub has_transmitting_shadow_casters: bool,
+    /// Whether any object casts shadows at all: when none does, no shadow ray is spawned.
+    pub has_shadow_casters: bool,
     /// For each primitive, whether it casts shadows and may let light through them
     /// ([`Material::may_transmit_shadows`]): a shadow ray first asks whether any opaque caster blocks it, and
     /// walks through these only when none does.
