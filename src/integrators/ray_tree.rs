@@ -491,19 +491,25 @@ impl RayTree {
         } else {
             0
         };
-        let radiance = if splits == 0 {
+        let shade = |branch: &Branch,
+                     frame: &HitFrame,
+                     recorder: &mut T,
+                     first_hit: &mut Option<FirstHit>| {
             self.shade_surface::<R, T>(
                 scene,
                 ray,
-                &branch,
+                branch,
                 node,
-                &frame,
+                frame,
                 material,
                 texture_point,
                 wavelengths,
                 recorder,
                 first_hit,
             )
+        };
+        let radiance = if splits == 0 {
+            shade(&branch, &frame, recorder, first_hit)
         } else {
             if T::ENABLED {
                 recorder.annotate(node, |n| {
@@ -524,19 +530,8 @@ impl RayTree {
                     wavelength: Some(index as u8),
                     ..branch
                 };
-                let one = self.shade_surface::<R, T>(
-                    scene,
-                    ray,
-                    &branch,
-                    node,
-                    &frame,
-                    material,
-                    texture_point,
-                    wavelengths,
-                    recorder,
-                    first_hit,
-                );
-                sum += one * R::single_wavelength(index, 1.0);
+                sum +=
+                    shade(&branch, &frame, recorder, first_hit) * R::single_wavelength(index, 1.0);
             }
             sum
         };
