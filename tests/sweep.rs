@@ -128,45 +128,10 @@ fn an_spp_ladder_writes_csv_markdown_and_plot_and_error_falls_with_samples() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Two facing half-silvered mirrors over a lit floor, rendered by the ray tree (the plan would path trace
-/// the interreflection): its branches go deep, so the cutoff prunes.
-const CORRIDOR: &str = "background = 0.5
-[camera]
-position = [0, 1, 2]
-look_at = [0, 0.6, -3]
-fov = 80
-width = 40
-height = 30
-[render]
-spp = 1
-max_depth = 16
-integrator = \"whitted\"
-[material.floor.lambertian]
-albedo = { color = 0.8 }
-[material.silver.mirror]
-reflectance = 0.5
-[[plane]]
-normal = [0, 1, 0]
-material = \"floor\"
-[[box]]
-min = [-1.1, 0, -20]
-max = [-1, 3, 5]
-material = \"silver\"
-[[box]]
-min = [1, 0, -20]
-max = [1.1, 3, 5]
-material = \"silver\"
-[[point_light]]
-position = [0, 2.5, 0]
-intensity = 20
-attenuation = [1, 0, 0]
-";
-
 #[test]
 fn a_cutoff_ladder_saves_rays_against_the_untruncated_tree_within_its_bound() {
     let dir = scratch("cutoff");
-    let scene = dir.join("corridor.toml");
-    std::fs::write(&scene, CORRIDOR).expect("write scene");
+    let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/mirror-corridor.toml");
     let out = dir.join("out");
     let output = prism(&[
         "sweep",

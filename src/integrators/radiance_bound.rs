@@ -346,37 +346,7 @@ mod tests {
 
     /// A corridor of two facing half-silvered mirrors over a brightly lit floor: every hit on a mirror
     /// spawns exactly one child, so each sample's tree is a chain and prunes at most one branch.
-    const CORRIDOR: &str = "background = 0.5
-[camera]
-position = [0, 1, 2]
-look_at = [0, 0.6, -3]
-fov = 80
-width = 40
-height = 30
-[render]
-spp = 1
-max_depth = 16
-cutoff = 0
-[material.floor.lambertian]
-albedo = { color = 0.8 }
-[material.silver.mirror]
-reflectance = 0.5
-[[plane]]
-normal = [0, 1, 0]
-material = \"floor\"
-[[box]]
-min = [-1.1, 0, -20]
-max = [-1, 3, 5]
-material = \"silver\"
-[[box]]
-min = [1, 0, -20]
-max = [1.1, 3, 5]
-material = \"silver\"
-[[point_light]]
-position = [0, 2.5, 0]
-intensity = 20
-attenuation = [1, 0, 0]
-";
+    const CORRIDOR: &str = include_str!("../../tests/data/mirror-corridor.toml");
 
     fn render_corridor(cutoff: f32, rule: CutoffRule) -> (Vec<Rgb>, f32) {
         let mut description =
