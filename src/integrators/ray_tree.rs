@@ -841,26 +841,9 @@ impl RayTree {
                 R::splat(1.0)
             };
         }
-        // An opaque caster anywhere on the segment shadows it whatever the transparent ones do: ask that
-        // first with the cheap any-hit query, then walk through the transparent casters alone.
-        let opaque = |primitive: u32| {
-            scene.primitive_casts_shadows[primitive as usize]
-                && !scene.primitive_transmits_shadows[primitive as usize]
-        };
-        if !describe
-            && scene
-                .aggregate
-                .any_hit_counted(&ray, distance, opaque, counter)
-        {
-            return R::default();
-        }
-        let casts = |primitive: u32| {
-            if describe {
-                scene.primitive_casts_shadows[primitive as usize]
-            } else {
-                scene.primitive_transmits_shadows[primitive as usize]
-            }
-        };
+        // One walk through every shadow caster, nearest first: an opaque one ends it in shadow, transparent
+        // ones filter and fade the light. (Asking first for any opaque caster with an any-hit query costs a
+        // second traversal on every unshadowed segment, the common case.)
         let mut transmittance = R::splat(1.0);
         let mut remaining = distance;
         // Entry distance into each classic interior the shadow ray is inside (a fixed stack: no allocation
@@ -875,6 +858,9 @@ impl RayTree {
             else {
                 return transmittance;
             };
+            if !describe && !scene.primitive_transmits_shadows[primitive as usize] {
+                return R::default();
+            }
             let surface =
                 scene.aggregate.shapes[primitive as usize].surface_geometry(&ray, &candidate);
             let object_index = scene.primitive_objects[primitive as usize];
