@@ -13,6 +13,7 @@ use prism::accel::Traversal;
 use prism::compare::report::significant;
 use prism::compare::{CompareOptions, compare, heatmap, json_report, text_report};
 use prism::integrators::{Integrator, RayCounts};
+use prism::output::aov_selection::AovSelection;
 use prism::output::exr_read::read_rgba;
 use prism::output::exr_write::{ExrMetadata, Precision, write_exr};
 use prism::plan::{Plan, integrator_name, plan_json, plan_summary_json};
@@ -264,6 +265,10 @@ struct RenderArgs {
     /// (converted at the output; the EXR's `chromaticities` attribute says which).
     #[arg(long, value_name = "rec709|rec2020|acescg", default_value = "rec709", value_parser = parse_color_space)]
     color_space: ColorSpace,
+    /// AOV channel groups written beside R G B A: all (the default), none, or a comma-separated list of
+    /// albedo, normal, depth, variance (recorded as the prismAovs attribute).
+    #[arg(long, value_name = "LIST", default_value = "all", value_parser = AovSelection::parse)]
+    aovs: AovSelection,
 }
 
 /// A `--color-space` name.
@@ -741,6 +746,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
                 settings.cutoff_rule.name().to_owned(),
             ),
         ],
+        aovs: args.aovs,
     };
     let precision = if args.half {
         Precision::Half

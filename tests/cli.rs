@@ -548,3 +548,35 @@ fn mitsuba_scenes_render_or_name_what_is_not_supported() {
     assert!(!stderr.contains("panicked"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn aovs_none_writes_the_same_beauty_and_a_bad_list_fails_without_output() {
+    let dir = scratch("aovs");
+    let full = render_exr(&dir, "full", GOOD, (16, 12), &[]);
+    let beauty = render_exr(&dir, "beauty", GOOD, (16, 12), &["--aovs", "none"]);
+    let read = |path: &Path| prism::output::exr_read::read_rgba(path).expect("readable");
+    assert_eq!(read(&full).pixels, read(&beauty).pixels);
+    let (full_size, beauty_size) = (
+        std::fs::metadata(&full).expect("full").len(),
+        std::fs::metadata(&beauty).expect("beauty").len(),
+    );
+    assert!(
+        beauty_size < full_size,
+        "{beauty_size} vs {full_size} bytes"
+    );
+    let scene = dir.join("full.toml");
+    let missing = dir.join("never.exr");
+    let out = prism(&[
+        "render",
+        scene.to_str().expect("utf-8"),
+        "-o",
+        missing.to_str().expect("utf-8"),
+        "--aovs",
+        "albedo,normals",
+        "--quiet",
+    ]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("unknown AOV 'normals'"), "{stderr}");
+    assert!(!missing.exists());
+}

@@ -49,6 +49,7 @@ fn metadata() -> ExrMetadata {
         horizontal_fov_degrees: 51.0,
         adaptive: None,
         text_attributes: Vec::new(),
+        aovs: prism::output::aov_selection::AovSelection::ALL,
     }
 }
 
@@ -254,5 +255,50 @@ fn other_colour_spaces_are_written_with_their_chromaticities_and_read_back_as_re
                 );
             }
         }
+    }
+}
+
+#[test]
+fn an_aov_selection_writes_only_its_channels_and_records_them() {
+    use prism::output::aov_selection::AovSelection;
+    let values = [0.5f32, 2.0];
+    for (text, expected) in [
+        ("none", vec!["A", "B", "G", "R"]),
+        (
+            "depth,albedo",
+            vec![
+                "A", "B", "G", "R", "albedo.B", "albedo.G", "albedo.R", "depth.Z",
+            ],
+        ),
+    ] {
+        let file = path(&format!("aovs-{}.exr", text.replace(',', "-")));
+        let metadata = ExrMetadata {
+            aovs: AovSelection::parse(text).expect("a selection"),
+            ..metadata()
+        };
+        write_exr(&file, &framebuffer(&values), &metadata, Precision::Float).expect("written");
+        let image = read_image(&file);
+        let layer = &image.layer_data[0];
+        let mut names: Vec<String> = layer
+            .channel_data
+            .list
+            .iter()
+            .map(|c| c.name.to_string())
+            .collect();
+        names.sort();
+        let mut expected: Vec<String> = expected.into_iter().map(str::to_owned).collect();
+        expected.sort();
+        assert_eq!(names, expected, "--aovs {text}");
+        let recorded = if text == "none" {
+            "none"
+        } else {
+            "albedo,depth"
+        };
+        assert_eq!(
+            layer.attributes.other.get(&Text::from("prismAovs")),
+            Some(&AttributeValue::Text(Text::from(recorded)))
+        );
+        // The beauty channels are the same as with every AOV.
+        assert_eq!(read_rgba(&file).expect("readable").width, values.len());
     }
 }

@@ -1,5 +1,5 @@
 //! Linear OpenEXR output: `R G B A` radiance plus `albedo.R/G/B`, `N.X/Y/Z`, `depth.Z` and `variance.R/G/B`
-//! (variance of each pixel's mean) AOVs in one part, and for an adaptive render `samples.count` (samples
+//! (variance of each pixel's mean) AOVs in one part (all by default, or those of an [`AovSelection`]), and for an adaptive render `samples.count` (samples
 //! taken per pixel, unsigned integers) with the target and achieved errors among the attributes,
 //! scanline ZIP compression, float32 or half, with header attributes recording what produced the image.
 
@@ -11,6 +11,7 @@ use exr::prelude::*;
 use glam::Mat4;
 use thiserror::Error;
 
+use super::aov_selection::{Aov, AovSelection};
 use super::atomic_file::write_atomically;
 use crate::adaptive::AdaptiveSummary;
 use crate::film::FrameBuffer;
@@ -73,6 +74,8 @@ pub struct ExrMetadata {
     pub adaptive: Option<AdaptiveSummary>,
     /// Further text attributes, written as they are (the render plan: `prismPlan`, `prismEffects`).
     pub text_attributes: Vec<(String, String)>,
+    /// The AOV channel groups written beside `R G B A` (recorded as `prismAovs`).
+    pub aovs: AovSelection,
 }
 
 /// Errors writing an EXR.
@@ -129,28 +132,43 @@ pub fn write_exr(
     let fb = framebuffer;
     let space = metadata.color_space;
     let [red, green, blue] = converted(space, [&fb.red, &fb.green, &fb.blue], false);
-    let albedo = converted(space, [&fb.albedo[0], &fb.albedo[1], &fb.albedo[2]], false);
-    let variance = converted(
-        space,
-        [&fb.variance[0], &fb.variance[1], &fb.variance[2]],
-        true,
-    );
+    let aovs = metadata.aovs;
     let mut channel_list = vec![
         samples("R", &red),
         samples("G", &green),
         samples("B", &blue),
         samples("A", &fb.alpha),
-        samples("albedo.R", &albedo[0]),
-        samples("albedo.G", &albedo[1]),
-        samples("albedo.B", &albedo[2]),
-        samples("N.X", &fb.normal[0]),
-        samples("N.Y", &fb.normal[1]),
-        samples("N.Z", &fb.normal[2]),
-        samples("depth.Z", &fb.depth),
-        samples("variance.R", &variance[0]),
-        samples("variance.G", &variance[1]),
-        samples("variance.B", &variance[2]),
     ];
+    if aovs.contains(Aov::Albedo) {
+        let albedo = converted(space, [&fb.albedo[0], &fb.albedo[1], &fb.albedo[2]], false);
+        channel_list.extend([
+            samples("albedo.R", &albedo[0]),
+            samples("albedo.G", &albedo[1]),
+            samples("albedo.B", &albedo[2]),
+        ]);
+    }
+    if aovs.contains(Aov::Normal) {
+        channel_list.extend([
+            samples("N.X", &fb.normal[0]),
+            samples("N.Y", &fb.normal[1]),
+            samples("N.Z", &fb.normal[2]),
+        ]);
+    }
+    if aovs.contains(Aov::Depth) {
+        channel_list.push(samples("depth.Z", &fb.depth));
+    }
+    if aovs.contains(Aov::Variance) {
+        let variance = converted(
+            space,
+            [&fb.variance[0], &fb.variance[1], &fb.variance[2]],
+            true,
+        );
+        channel_list.extend([
+            samples("variance.R", &variance[0]),
+            samples("variance.G", &variance[1]),
+            samples("variance.B", &variance[2]),
+        ]);
+    }
     if metadata.adaptive.is_some() {
         channel_list.push(AnyChannel::new(
             "samples.count",
@@ -200,6 +218,7 @@ pub fn write_exr(
             text(&metadata.non_finite_samples.to_string()),
         ),
         ("prismColorSpace", text(space.name())),
+        ("prismAovs", text(&aovs.to_string())),
         (
             "prismSpectralChannels",
             AttributeValue::I32(fb.spectral.as_ref().map_or(0, |b| b.channels.len() as i32)),

@@ -57,6 +57,7 @@ fn values_beyond_the_largest_half_read_back_as_65504_with_a_count() {
         horizontal_fov_degrees: 45.0,
         adaptive: None,
         text_attributes: Vec::new(),
+        aovs: prism::output::aov_selection::AovSelection::ALL,
     };
     let dir = std::env::temp_dir().join(format!("prism-robustness-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
