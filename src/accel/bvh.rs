@@ -1,7 +1,7 @@
 //! A bounding volume hierarchy built with the binned surface area heuristic (Wald 2007, "On fast
 //! Construction of SAH-based Bounding Volume Hierarchies"), flattened depth-first for traversal.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 use super::{NoNodeCount, NodeCounter};
 use crate::math::{Bounds3, Ray};
@@ -145,6 +145,8 @@ impl Bvh {
             return;
         }
         let inverse_direction = ray.direction.recip();
+        // The ray in SIMD registers once, for every node's slab test.
+        let (origin_wide, inverse_wide) = (Vec3A::from(ray.origin), Vec3A::from(inverse_direction));
         let negative = [
             inverse_direction.x < 0.0,
             inverse_direction.y < 0.0,
@@ -156,7 +158,7 @@ impl Bvh {
         loop {
             let node = &self.nodes[current as usize];
             counter.visit_node();
-            if node.bounds.hit_by(ray.origin, inverse_direction, t_max) {
+            if node.bounds.hit_by_wide(origin_wide, inverse_wide, t_max) {
                 if node.primitive_count > 0 {
                     let first = node.offset as usize;
                     for &primitive in &self.primitives[first..first + node.primitive_count as usize]

@@ -1,6 +1,6 @@
 //! Axis-aligned bounding boxes and the NaN-safe slab test used by the BVH.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 use super::error_bounds::gamma;
 
@@ -121,24 +121,24 @@ impl Bounds3 {
     #[inline]
     #[must_use]
     pub fn hit_by(&self, origin: Vec3, inverse_direction: Vec3, t_max: f32) -> bool {
-        let mut t0 = 0.0f32;
-        let mut t1 = t_max;
-        for axis in 0..3 {
-            let t_near_raw = (self.min[axis] - origin[axis]) * inverse_direction[axis];
-            let t_far_raw = (self.max[axis] - origin[axis]) * inverse_direction[axis];
-            let (t_near, t_far) = if t_near_raw > t_far_raw {
-                (t_far_raw, t_near_raw)
-            } else {
-                (t_near_raw, t_far_raw)
-            };
-            let t_far = t_far * (1.0 + 2.0 * gamma(3));
-            t0 = if t_near > t0 { t_near } else { t0 };
-            t1 = if t_far < t1 { t_far } else { t1 };
-            if t0 > t1 {
-                return false;
-            }
-        }
-        true
+        self.hit_by_wide(origin.into(), inverse_direction.into(), t_max)
+    }
+
+    /// [`Bounds3::hit_by`] with the ray in SIMD registers (the BVH converts it once per traversal): the
+    /// three slabs at once, then one comparison. Each `min`/`max` keeps its second operand when the first
+    /// is NaN (SSE's `minps`/`maxps`, glam's `Vec3A::min`/`max`), and the operands are ordered so that the
+    /// result is exactly the scalar sequence's: a NaN never replaces an interval end.
+    #[inline]
+    #[must_use]
+    pub fn hit_by_wide(&self, origin: Vec3A, inverse_direction: Vec3A, t_max: f32) -> bool {
+        let t_near_raw = (Vec3A::from(self.min) - origin) * inverse_direction;
+        let t_far_raw = (Vec3A::from(self.max) - origin) * inverse_direction;
+        // `far.min(near)` is `near` unless `far < near`; `near.max(far)` is `far` unless `near > far`.
+        let t_near = t_far_raw.min(t_near_raw);
+        let t_far = t_near_raw.max(t_far_raw) * (1.0 + 2.0 * gamma(3));
+        let t0 = t_near.max(Vec3A::ZERO).max_element();
+        let t1 = t_far.min(Vec3A::splat(t_max)).min_element();
+        t0 <= t1
     }
 }
 
@@ -171,5 +171,59 @@ mod tests {
         // Behind the ray: must miss.
         let origin = Vec3::new(0.5, 0.5, 2.0);
         assert!(!b.hit_by(origin, direction.recip(), f32::INFINITY));
+    }
+
+    /// The per-axis slab test with an early exit, as pbrt-v4 writes it: the reference the SIMD test must
+    /// agree with exactly, NaNs included.
+    fn scalar_hit(b: &Bounds3, origin: Vec3, inverse_direction: Vec3, t_max: f32) -> bool {
+        let (mut t0, mut t1) = (0.0f32, t_max);
+        for axis in 0..3 {
+            let near = (b.min[axis] - origin[axis]) * inverse_direction[axis];
+            let far = (b.max[axis] - origin[axis]) * inverse_direction[axis];
+            let (near, far) = if near > far { (far, near) } else { (near, far) };
+            let far = far * (1.0 + 2.0 * gamma(3));
+            t0 = if near > t0 { near } else { t0 };
+            t1 = if far < t1 { far } else { t1 };
+            if t0 > t1 {
+                return false;
+            }
+        }
+        true
+    }
+
+    #[test]
+    fn simd_slab_test_agrees_with_the_scalar_one_on_random_and_degenerate_rays() {
+        use crate::math::sampling::Pcg32;
+        let mut rng = Pcg32::new(7, 11);
+        // Coordinates from a small set (so origins often lie exactly on slab planes and directions are
+        // often axis-parallel, making 0·∞) and from a continuous range.
+        let pick = |rng: &mut Pcg32| {
+            let choices = [-1.0f32, 0.0, 0.5, 1.0, 2.0];
+            if rng.next_f32() < 0.5 {
+                choices[(rng.next_f32() * choices.len() as f32) as usize % choices.len()]
+            } else {
+                4.0 * rng.next_f32() - 2.0
+            }
+        };
+        let mut hits = 0;
+        for _ in 0..200_000 {
+            let b = Bounds3::from_corners(
+                Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng)),
+                Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng)),
+            );
+            let origin = Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng));
+            let direction = Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng));
+            let t_max = [f32::INFINITY, 0.5, 3.0, -1.0][(rng.next_f32() * 4.0) as usize % 4];
+            let inverse = direction.recip();
+            let expected = scalar_hit(&b, origin, inverse, t_max);
+            assert_eq!(
+                b.hit_by(origin, inverse, t_max),
+                expected,
+                "box {b:?}, origin {origin}, direction {direction}, t_max {t_max}"
+            );
+            hits += usize::from(expected);
+        }
+        // Both outcomes were exercised.
+        assert!(hits > 10_000 && hits < 190_000, "{hits} hits");
     }
 }
