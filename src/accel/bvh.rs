@@ -27,7 +27,6 @@ struct Node {
     /// Leaf: first index into `primitives`; interior: index of the second child (the first follows directly).
     offset: u32,
     primitive_count: u16,
-    split_axis: u8,
 }
 
 /// A BVH over primitive indices.
@@ -45,7 +44,6 @@ enum BuildNode {
     },
     Interior {
         bounds: Bounds3,
-        axis: u8,
         children: Box<[BuildNode; 2]>,
     },
 }
@@ -101,20 +99,14 @@ impl Bvh {
                     bounds,
                     offset: self.primitives.len() as u32,
                     primitive_count: primitives.len() as u16,
-                    split_axis: 0,
                 });
                 self.primitives.extend(primitives);
             }
-            BuildNode::Interior {
-                bounds,
-                axis,
-                children,
-            } => {
+            BuildNode::Interior { bounds, children } => {
                 self.nodes.push(Node {
                     bounds,
                     offset: 0,
                     primitive_count: 0,
-                    split_axis: axis,
                 });
                 let [first, second] = *children;
                 self.flatten(first);
@@ -146,43 +138,68 @@ impl Bvh {
         }
         let inverse_direction = ray.direction.recip();
         // The ray in SIMD registers once, for every node's slab test.
-        let (origin_wide, inverse_wide) = (Vec3A::from(ray.origin), Vec3A::from(inverse_direction));
-        let negative = [
-            inverse_direction.x < 0.0,
-            inverse_direction.y < 0.0,
-            inverse_direction.z < 0.0,
-        ];
-        let mut stack = [0u32; STACK_SIZE];
+        let (origin, inverse) = (Vec3A::from(ray.origin), Vec3A::from(inverse_direction));
+        counter.visit_node();
+        if !self.nodes[0].bounds.hit_by_wide(origin, inverse, t_max) {
+            return;
+        }
+        // An interior node tests both children's boxes and descends into the one the ray enters first;
+        // the other waits on the stack with its entry distance and is skipped when a closer hit has been
+        // found meanwhile.
+        let mut stack = [(0u32, 0.0f32); STACK_SIZE];
         let mut stack_size = 0usize;
         let mut current = 0u32;
         loop {
             let node = &self.nodes[current as usize];
-            counter.visit_node();
-            if node.bounds.hit_by_wide(origin_wide, inverse_wide, t_max) {
-                if node.primitive_count > 0 {
-                    let first = node.offset as usize;
-                    for &primitive in &self.primitives[first..first + node.primitive_count as usize]
-                    {
-                        t_max = visit(primitive, t_max);
+            if node.primitive_count > 0 {
+                let first = node.offset as usize;
+                for &primitive in &self.primitives[first..first + node.primitive_count as usize] {
+                    t_max = visit(primitive, t_max);
+                }
+            } else {
+                let (first, second) = (current + 1, node.offset);
+                counter.visit_node();
+                counter.visit_node();
+                let enter = |child: u32| {
+                    self.nodes[child as usize]
+                        .bounds
+                        .entry_distance_wide(origin, inverse, t_max)
+                };
+                match (enter(first), enter(second)) {
+                    (Some(t_first), Some(t_second)) => {
+                        let (near, far, t_far) = if t_second < t_first {
+                            (second, first, t_first)
+                        } else {
+                            (first, second, t_second)
+                        };
+                        stack[stack_size] = (far, t_far);
+                        stack_size += 1;
+                        current = near;
+                        continue;
                     }
-                } else {
-                    // Visit the near child first.
-                    let (near, far) = if negative[node.split_axis as usize] {
-                        (node.offset, current + 1)
-                    } else {
-                        (current + 1, node.offset)
-                    };
-                    stack[stack_size] = far;
-                    stack_size += 1;
-                    current = near;
-                    continue;
+                    (Some(_), None) => {
+                        current = first;
+                        continue;
+                    }
+                    (None, Some(_)) => {
+                        current = second;
+                        continue;
+                    }
+                    (None, None) => {}
                 }
             }
-            if stack_size == 0 {
-                break;
+            // The next waiting subtree that the ray still enters before the closest hit found.
+            loop {
+                if stack_size == 0 {
+                    return;
+                }
+                stack_size -= 1;
+                let (node, t_entry) = stack[stack_size];
+                if t_entry <= t_max {
+                    current = node;
+                    break;
+                }
             }
-            stack_size -= 1;
-            current = stack[stack_size];
         }
     }
 
@@ -244,7 +261,7 @@ fn build_recursive(items: &mut [Item], depth: usize) -> BuildNode {
         }
         let middle = items.len() / 2;
         items.select_nth_unstable_by(middle, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
-        return interior(items, middle, bounds, axis, depth);
+        return interior(items, middle, bounds, depth);
     }
     // Bin the centroids and sweep for the cheapest split (surface area heuristic).
     let bin_of =
@@ -296,16 +313,10 @@ fn build_recursive(items: &mut [Item], depth: usize) -> BuildNode {
     if middle == 0 || middle == items.len() {
         middle = items.len() / 2;
     }
-    interior(items, middle, bounds, axis, depth)
+    interior(items, middle, bounds, depth)
 }
 
-fn interior(
-    items: &mut [Item],
-    middle: usize,
-    bounds: Bounds3,
-    axis: usize,
-    depth: usize,
-) -> BuildNode {
+fn interior(items: &mut [Item], middle: usize, bounds: Bounds3, depth: usize) -> BuildNode {
     let parallel = items.len() > PARALLEL_THRESHOLD;
     let (left_items, right_items) = items.split_at_mut(middle);
     let (left, right) = if parallel {
@@ -321,7 +332,6 @@ fn interior(
     };
     BuildNode::Interior {
         bounds,
-        axis: axis as u8,
         children: Box::new([left, right]),
     }
 }

@@ -140,6 +140,25 @@ impl Bounds3 {
         let t1 = t_far.min(Vec3A::splat(t_max)).min_element();
         t0 <= t1
     }
+
+    /// Where the ray enters the box within `[0, t_max]` (0 when its origin is inside), or `None` when it
+    /// misses: the test of [`Bounds3::hit_by_wide`], keeping the entry distance.
+    #[inline]
+    #[must_use]
+    pub fn entry_distance_wide(
+        &self,
+        origin: Vec3A,
+        inverse_direction: Vec3A,
+        t_max: f32,
+    ) -> Option<f32> {
+        let t_near_raw = (Vec3A::from(self.min) - origin) * inverse_direction;
+        let t_far_raw = (Vec3A::from(self.max) - origin) * inverse_direction;
+        let t_near = t_far_raw.min(t_near_raw);
+        let t_far = t_near_raw.max(t_far_raw) * (1.0 + 2.0 * gamma(3));
+        let t0 = t_near.max(Vec3A::ZERO).max_element();
+        let t1 = t_far.min(Vec3A::splat(t_max)).min_element();
+        (t0 <= t1).then_some(t0)
+    }
 }
 
 #[cfg(test)]
