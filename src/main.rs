@@ -922,12 +922,23 @@ fn run_trace(args: &TraceArgs) -> Result<()> {
         Some(Switch::Off) => RadianceMode::Rgb,
         None => RadianceMode::planned(&plan),
     };
-    let (tree, sample) = match mode {
-        RadianceMode::Rgb => trace_pixel::<Rgb>(&scene, &integrator, x, y, args.sample),
-        RadianceMode::Spectral => {
-            trace_pixel::<SampledSpectrum>(&scene, &integrator, x, y, args.sample)
-        }
-    };
+    // The tree recurses once per level: trace on a thread whose stack grows with the depth limit, as the
+    // render threads' do.
+    let (tree, sample) = std::thread::scope(|scope| {
+        std::thread::Builder::new()
+            .stack_size(prism::render::render_thread_stack_bytes(
+                scene.settings.max_depth,
+            ))
+            .spawn_scoped(scope, || match mode {
+                RadianceMode::Rgb => trace_pixel::<Rgb>(&scene, &integrator, x, y, args.sample),
+                RadianceMode::Spectral => {
+                    trace_pixel::<SampledSpectrum>(&scene, &integrator, x, y, args.sample)
+                }
+            })
+            .context("cannot start the tracing thread")?
+            .join()
+            .map_err(|_| anyhow::anyhow!("the tracing thread panicked"))
+    })?;
     println!(
         "pixel {x},{y} sample {} of {} (max depth {}, cutoff {}, {} radiance)",
         args.sample,

@@ -253,6 +253,17 @@ pub fn render_counted<R: Radiance>(
     render_with::<R, CountRays>(scene, integrator, options)
 }
 
+/// Stack reserved per render thread: the ray tree recurses once per level of depth (a few KiB of frames
+/// each), so the stack grows with `max_depth` — 16 KiB per level, at least 8 MiB (four times the 2 MiB
+/// threads get by default), at most 1 GiB. Only touched pages are ever committed.
+#[must_use]
+pub fn render_thread_stack_bytes(max_depth: u32) -> usize {
+    const PER_LEVEL: usize = 16 << 10;
+    (max_depth as usize)
+        .saturating_mul(PER_LEVEL)
+        .clamp(8 << 20, 1 << 30)
+}
+
 fn render_with<R: Radiance, T: TileCounts>(
     scene: &Scene,
     integrator: &Integrator,
@@ -264,6 +275,7 @@ fn render_with<R: Radiance, T: TileCounts>(
         .max(1);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
+        .stack_size(render_thread_stack_bytes(scene.settings.max_depth))
         .build()
         .map_err(|source| RenderError::ThreadPool { threads, source })?;
     let (width, height) = (scene.settings.width, scene.settings.height);

@@ -580,3 +580,33 @@ fn aovs_none_writes_the_same_beauty_and_a_bad_list_fails_without_output() {
     assert!(stderr.contains("unknown AOV 'normals'"), "{stderr}");
     assert!(!missing.exists());
 }
+
+/// `prism trace` follows a tree thousands of levels deep (two facing emitting mirrors) without running out of
+/// stack, and prints every level.
+#[test]
+fn trace_prints_a_tree_thousands_of_levels_deep() {
+    let dir = scratch("deep-trace");
+    let scene = dir.join("mirrors.toml");
+    std::fs::write(
+        &scene,
+        "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\nfov = 0.01\nwidth = 2\nheight = 2\n\
+         [render]\nspp = 1\nmax_depth = 5000\ncutoff = 0\n\
+         [material.m.classic]\npigment = { color = 1 }\nambient = 0\ndiffuse = 0\nemission = 0.01\n\
+         reflection = { max = 0.999 }\n\
+         [[plane]]\nnormal = [0, 0, 1]\noffset = -1\nmaterial = \"m\"\n\
+         [[plane]]\nnormal = [0, 0, -1]\noffset = -1\nmaterial = \"m\"\n",
+    )
+    .expect("scene");
+    let out = prism(&["trace", scene.to_str().expect("utf-8"), "--pixel", "0,0"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains(" depth 5000 "),
+        "the deepest level is printed"
+    );
+    assert!(stdout.contains(" depth 4999 "));
+}

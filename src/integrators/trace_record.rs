@@ -9,6 +9,9 @@ use super::ray_counts::RayKind;
 use crate::accel::NodeCounter;
 use crate::radiance::Rgb;
 
+/// Levels of indentation [`TraceTree::render_text`] draws at most; deeper nodes line up at this level.
+pub const MAX_TEXT_INDENT: usize = 40;
+
 /// Kind of a ray-tree node.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum NodeKind {
@@ -170,21 +173,37 @@ impl TraceTree {
             .map(|(i, _)| i)
     }
 
-    /// An indented, human-readable rendering of the tree.
+    /// An indented, human-readable rendering of the tree (indentation stops growing at
+    /// [`MAX_TEXT_INDENT`] levels; each node still states its depth).
     #[must_use]
     pub fn render_text(&self) -> String {
-        let mut out = String::new();
+        // Children lists once and an explicit stack: a tree thousands of levels deep (two facing mirrors)
+        // neither recurses the stack away nor rescans the nodes per node.
+        let mut children = vec![Vec::new(); self.nodes.len()];
+        let mut roots = Vec::new();
         for (index, node) in self.nodes.iter().enumerate() {
-            if node.parent.is_none() {
-                self.write_node(&mut out, index, 0);
+            match node.parent {
+                Some(parent) => children[parent].push(index),
+                None => roots.push(index),
             }
+        }
+        let mut out = String::new();
+        let mut stack: Vec<(usize, usize)> = roots.iter().rev().map(|&root| (root, 0)).collect();
+        while let Some((index, indent)) = stack.pop() {
+            self.write_node(&mut out, index, indent);
+            stack.extend(
+                children[index]
+                    .iter()
+                    .rev()
+                    .map(|&child| (child, indent + 1)),
+            );
         }
         out
     }
 
     fn write_node(&self, out: &mut String, index: usize, indent: usize) {
         let n = &self.nodes[index];
-        let pad = "  ".repeat(indent);
+        let pad = "  ".repeat(indent.min(MAX_TEXT_INDENT));
         let distance = if n.distance.is_finite() {
             format!("{:.6}", n.distance)
         } else {
@@ -223,9 +242,5 @@ impl TraceTree {
             format_rgb(n.radiance),
             format_rgb(n.contribution)
         );
-        let children: Vec<usize> = self.children(index).collect();
-        for child in children {
-            self.write_node(out, child, indent + 1);
-        }
     }
 }

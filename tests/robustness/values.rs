@@ -243,7 +243,18 @@ intensity = 10
 /// `E (1 − ρ¹⁰⁰⁰)/(1 − ρ)` — deep recursion neither overflows the stack nor loses precision.
 #[test]
 fn depth_1000_between_parallel_mirrors() {
-    let text = r#"[camera]
+    assert_mirror_series(1000);
+}
+
+/// The same at 20 000 interactions: the render threads' stacks grow with the depth limit.
+#[test]
+fn depth_20000_between_parallel_mirrors() {
+    assert_mirror_series(20_000);
+}
+
+fn assert_mirror_series(depth: u32) {
+    let text = format!(
+        r#"[camera]
 position = [0, 0, 0]
 look_at = [0, 0, -1]
 fov = 0.01
@@ -251,14 +262,14 @@ width = 2
 height = 2
 [render]
 spp = 1
-max_depth = 1000
+max_depth = {depth}
 cutoff = 0
 [material.m.classic]
-pigment = { color = 1 }
+pigment = {{ color = 1 }}
 ambient = 0
 diffuse = 0
 emission = 0.01
-reflection = { max = 0.999 }
+reflection = {{ max = 0.999 }}
 [[plane]]
 normal = [0, 0, 1]
 offset = -1
@@ -267,14 +278,15 @@ material = "m"
 normal = [0, 0, -1]
 offset = -1
 material = "m"
-"#;
-    let fb = render_toml(text);
+"#
+    );
+    let fb = render_toml(&text);
     let rho = 0.999f64;
-    let expected = 0.01 * (1.0 - rho.powi(1000)) / (1.0 - rho);
+    let expected = 0.01 * (1.0 - rho.powi(depth as i32)) / (1.0 - rho);
     for &g in &fb.green {
         assert!(
             (f64::from(g) - expected).abs() < 1e-4 * expected,
-            "{g}, expected {expected}"
+            "depth {depth}: {g}, expected {expected}"
         );
     }
 }
