@@ -59,26 +59,35 @@ fn fresnel_rgb(cos_theta_i: f32, eta: Rgb, k: Rgb) -> Rgb {
     )
 }
 
-/// `reflectance × F(cos θi) × scale` in the variant: with RGB `eta`/`k`, the RGB product upsampled (as before
-/// spectra existed, so RGB renders and spectral renders of RGB metals are unchanged); with a measured
-/// index, the Fresnel reflectance per wavelength in spectral mode (per channel of the RGB stand-ins in RGB
-/// mode, the same numbers as the RGB path).
+/// `reflectance(uv) × F(cos θi) × scale` in the variant: with RGB `eta`/`k`, the RGB product upsampled (as
+/// before spectra existed, so RGB renders and spectral renders of RGB metals are unchanged); with a
+/// measured index, the Fresnel reflectance per wavelength in spectral mode (per channel of the RGB
+/// stand-ins in RGB mode, the same numbers as the RGB path). A measured `reflectance` is its curve per
+/// wavelength in spectral mode, its stand-in (the same products) in RGB mode.
 #[inline]
 pub(crate) fn fresnel_times<R: Radiance>(
     cos_theta_i: f32,
     eta: &Spectrum,
     k: &Spectrum,
-    reflectance: Rgb,
+    reflectance: &Texture2d,
+    uv: Vec2,
     scale: f32,
     wavelengths: &R::Wavelengths,
 ) -> R {
     match (eta, k) {
-        (Spectrum::Rgb(eta), Spectrum::Rgb(k)) => R::from_rgb(
-            reflectance * fresnel_rgb(cos_theta_i, *eta, *k) * scale,
-            wavelengths,
-        ),
+        (Spectrum::Rgb(eta), Spectrum::Rgb(k)) => match reflectance.measured() {
+            None => R::from_rgb(
+                reflectance.eval(uv) * fresnel_rgb(cos_theta_i, *eta, *k) * scale,
+                wavelengths,
+            ),
+            Some(measured) => {
+                R::from_measured(measured, wavelengths)
+                    * R::from_rgb(fresnel_rgb(cos_theta_i, *eta, *k), wavelengths)
+                    * scale
+            }
+        },
         _ => {
-            R::from_rgb(reflectance * scale, wavelengths)
+            reflectance.eval_scaled::<R>(uv, scale, wavelengths)
                 * R::from_spectrum_pair(
                     eta,
                     k,
@@ -123,7 +132,8 @@ impl Conductor {
             cos_theta_o,
             &p.eta,
             &p.k,
-            p.specular_reflectance.eval(uv),
+            &p.specular_reflectance,
+            uv,
             1.0,
             wavelengths,
         );
@@ -181,7 +191,8 @@ impl RoughConductor {
             cos_theta,
             &c.eta,
             &c.k,
-            c.specular_reflectance.eval(uv),
+            &c.specular_reflectance,
+            uv,
             scale,
             wavelengths,
         )

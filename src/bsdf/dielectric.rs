@@ -101,10 +101,12 @@ impl Dielectric {
             if !(r > 0.0) {
                 return None;
             }
-            let value = self.parameters.specular_reflectance.eval(uv);
             Some(BsdfSample {
                 wi: reflect_local(wo),
-                weight: R::from_rgb(value, wavelengths),
+                weight: self
+                    .parameters
+                    .specular_reflectance
+                    .eval_radiance::<R>(uv, wavelengths),
                 pdf: r,
                 delta: true,
                 eta: 1.0,
@@ -113,10 +115,12 @@ impl Dielectric {
             if !(t > 0.0) {
                 return None;
             }
-            let mut value = self.parameters.specular_transmittance.eval(uv);
-            if ctx.mode == TransportMode::Radiance {
-                value = value * (fresnel.eta_ti * fresnel.eta_ti);
-            }
+            let transmittance = &self.parameters.specular_transmittance;
+            let value: R = if ctx.mode == TransportMode::Radiance {
+                transmittance.eval_scaled(uv, fresnel.eta_ti * fresnel.eta_ti, wavelengths)
+            } else {
+                transmittance.eval_radiance(uv, wavelengths)
+            };
             let wi = Vec3::new(
                 -fresnel.eta_ti * wo.x,
                 -fresnel.eta_ti * wo.y,
@@ -124,7 +128,7 @@ impl Dielectric {
             );
             Some(BsdfSample {
                 wi,
-                weight: R::from_rgb(value, wavelengths),
+                weight: value,
                 pdf: t,
                 delta: true,
                 eta: fresnel.eta_it,
@@ -219,7 +223,7 @@ impl RoughDielectric {
         let p = &self.parameters.dielectric;
         if reflect {
             let value = f * d * g / (4.0 * cos_theta_o.abs());
-            R::from_rgb(p.specular_reflectance.eval(uv), wavelengths) * value
+            p.specular_reflectance.eval_radiance::<R>(uv, wavelengths) * value
         } else {
             // Radiance is compressed into the smaller solid angle when entering the denser side.
             let scale = if ctx.mode == TransportMode::Radiance {
@@ -235,7 +239,7 @@ impl RoughDielectric {
             if !value.is_finite() {
                 return R::default();
             }
-            R::from_rgb(p.specular_transmittance.eval(uv), wavelengths) * value
+            p.specular_transmittance.eval_radiance::<R>(uv, wavelengths) * value
         }
     }
 
@@ -297,15 +301,20 @@ impl RoughDielectric {
         let selected_reflection = u_lobe <= f;
         let (wi, eta, lobe_probability, jacobian, factor) = if selected_reflection {
             let wi = reflect_about(wo, m);
-            let factor = p.specular_reflectance.eval(uv);
+            let factor: R = p.specular_reflectance.eval_radiance(uv, wavelengths);
             (wi, 1.0, f, 1.0 / (4.0 * wi.dot(m)), factor)
         } else {
             let wi = refract_about(wo, m, fresnel.cos_theta_t, fresnel.eta_ti);
             let eta = fresnel.eta_it;
-            let mut factor = p.specular_transmittance.eval(uv);
-            if ctx.mode == TransportMode::Radiance {
-                factor = factor * (fresnel.eta_ti * fresnel.eta_ti);
-            }
+            let factor: R = if ctx.mode == TransportMode::Radiance {
+                p.specular_transmittance.eval_scaled(
+                    uv,
+                    fresnel.eta_ti * fresnel.eta_ti,
+                    wavelengths,
+                )
+            } else {
+                p.specular_transmittance.eval_radiance(uv, wavelengths)
+            };
             let denominator = wo.dot(m) + eta * wi.dot(m);
             let jacobian = eta * eta * wi.dot(m) / (denominator * denominator);
             (wi, eta, 1.0 - f, jacobian, factor)
@@ -323,7 +332,7 @@ impl RoughDielectric {
         }
         Some(BsdfSample {
             wi,
-            weight: R::from_rgb(factor, wavelengths) * weight,
+            weight: factor * weight,
             pdf,
             delta: false,
             eta,

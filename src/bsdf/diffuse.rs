@@ -48,7 +48,7 @@ impl Diffuse {
         wavelengths: &R::Wavelengths,
     ) -> R {
         if wo.z > 0.0 && wi.z > 0.0 {
-            R::from_rgb(self.reflectance.eval(uv), wavelengths) * (FRAC_1_PI * wi.z)
+            self.reflectance.eval_radiance::<R>(uv, wavelengths) * (FRAC_1_PI * wi.z)
         } else {
             R::default()
         }
@@ -79,7 +79,7 @@ impl Diffuse {
         }
         Some(BsdfSample {
             wi,
-            weight: R::from_rgb(self.reflectance.eval(uv), wavelengths),
+            weight: self.reflectance.eval_radiance::<R>(uv, wavelengths),
             pdf,
             delta: false,
             eta: 1.0,

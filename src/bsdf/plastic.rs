@@ -73,13 +73,37 @@ impl PlasticParameters {
         if total > 0.0 { s_mean / total } else { 0.5 }
     }
 
-    /// The base's albedo after internal reflections with diffuse internal reflectance `internal`.
-    fn scattered_base(&self, uv: Vec2, internal: f32) -> Rgb {
-        let diffuse = self.diffuse_reflectance.eval(uv);
+    /// The base's albedo after internal reflections with diffuse internal reflectance `internal`, in the
+    /// radiance variant: the RGB colour's, upsampled (as before measured reflectances existed), or a measured
+    /// reflectance's per wavelength (its stand-in's, the same numbers, in RGB mode).
+    fn scattered_base<R: Radiance>(
+        &self,
+        uv: Vec2,
+        internal: f32,
+        wavelengths: &R::Wavelengths,
+    ) -> R {
+        match self.diffuse_reflectance.measured() {
+            None => R::from_rgb(self.scattered_base_rgb(uv, internal), wavelengths),
+            Some(measured) => R::from_measured(measured, wavelengths)
+                .map_components(|d| self.scatter(d, internal)),
+        }
+    }
+
+    /// The scattered base of the RGB colour (a measured reflectance's stand-in).
+    fn scattered_base_rgb(&self, uv: Vec2, internal: f32) -> Rgb {
+        self.diffuse_reflectance
+            .eval(uv)
+            .map(|d| self.scatter(d, internal))
+    }
+
+    /// One component of the base's albedo `d` after internal reflections: `d/(1 − d·internal)` when
+    /// `nonlinear`, else `d/(1 − internal)`.
+    #[inline]
+    fn scatter(&self, d: f32, internal: f32) -> f32 {
         if self.nonlinear {
-            diffuse.map(|d| d / (1.0 - d * internal))
+            d / (1.0 - d * internal)
         } else {
-            diffuse * (1.0 / (1.0 - internal))
+            d * (1.0 / (1.0 - internal))
         }
     }
 }
@@ -142,10 +166,12 @@ impl Plastic {
         }
         let f_o = fresnel_dielectric(wo.z, self.eta).reflectance;
         let f_i = fresnel_dielectric(wi.z, self.eta).reflectance;
-        let base = self.parameters.scattered_base(uv, self.fdr_int);
+        let base: R = self
+            .parameters
+            .scattered_base(uv, self.fdr_int, wavelengths);
         let scale =
             square_to_cosine_hemisphere_pdf(wi) * self.inv_eta_2 * (1.0 - f_o) * (1.0 - f_i);
-        R::from_rgb(base, wavelengths) * scale
+        base * scale
     }
 
     pub(super) fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
@@ -171,10 +197,14 @@ impl Plastic {
         let prob_specular = self.specular_probability(f_o);
         let prob_diffuse = 1.0 - prob_specular;
         if u_lobe < prob_specular {
-            let value = self.parameters.specular_reflectance.eval(uv) * (f_o / prob_specular);
+            let value = self.parameters.specular_reflectance.eval_scaled::<R>(
+                uv,
+                f_o / prob_specular,
+                wavelengths,
+            );
             Some(BsdfSample {
                 wi: reflect_local(wo),
-                weight: R::from_rgb(value, wavelengths),
+                weight: value,
                 pdf: prob_specular,
                 delta: true,
                 eta: 1.0,
@@ -186,11 +216,13 @@ impl Plastic {
                 return None;
             }
             let f_i = fresnel_dielectric(wi.z, self.eta).reflectance;
-            let base = self.parameters.scattered_base(uv, self.fdr_int);
+            let base: R = self
+                .parameters
+                .scattered_base(uv, self.fdr_int, wavelengths);
             let scale = self.inv_eta_2 * (1.0 - f_o) * (1.0 - f_i) / prob_diffuse;
             Some(BsdfSample {
                 wi,
-                weight: R::from_rgb(base, wavelengths) * scale,
+                weight: base * scale,
                 pdf,
                 delta: false,
                 eta: 1.0,
@@ -328,12 +360,22 @@ impl RoughPlastic {
         let d = self.distribution.eval(h);
         let f = fresnel_dielectric(wo.dot(h), self.eta).reflectance;
         let g = self.distribution.g(wo, wi, h);
-        let specular = p.specular_reflectance.eval(uv) * (f * d * g / (4.0 * wo.z));
+        let specular_scale = f * d * g / (4.0 * wo.z);
         let t_o = self.external_transmittance(wo.z);
         let t_i = self.external_transmittance(wi.z);
-        let base = p.scattered_base(uv, self.internal_reflectance)
-            * (FRAC_1_PI * self.inv_eta_2 * wi.z * t_o * t_i);
-        R::from_rgb(specular + base, wavelengths)
+        let base_scale = FRAC_1_PI * self.inv_eta_2 * wi.z * t_o * t_i;
+        if p.diffuse_reflectance.measured().is_none() && p.specular_reflectance.measured().is_none()
+        {
+            // RGB parameters: the RGB sum upsampled, as before measured reflectances existed.
+            let specular = p.specular_reflectance.eval(uv) * specular_scale;
+            let base = p.scattered_base_rgb(uv, self.internal_reflectance) * base_scale;
+            return R::from_rgb(specular + base, wavelengths);
+        }
+        let specular: R = p
+            .specular_reflectance
+            .eval_scaled(uv, specular_scale, wavelengths);
+        let base: R = p.scattered_base(uv, self.internal_reflectance, wavelengths);
+        specular + base * base_scale
     }
 
     pub(super) fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {

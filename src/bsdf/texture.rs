@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 use glam::{Affine2, Vec2};
 
-use crate::radiance::Rgb;
+use crate::radiance::{MeasuredSpectrum, Radiance, Rgb};
 
 /// How a bitmap is interpolated (Mitsuba's `filter_type`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -251,6 +251,10 @@ impl RgbImage {
 pub enum Texture2d {
     /// One colour everywhere.
     Constant(Rgb),
+    /// One measured spectrum everywhere (a tabulated reflectance): evaluated per wavelength in spectral
+    /// mode ([`Texture2d::eval_radiance`]); its RGB stand-in ([`MeasuredSpectrum::rgb`]) is the colour
+    /// [`Texture2d::eval`] returns, which RGB mode, the albedo AOV, cutoff and sampling weights use.
+    Measured(Arc<MeasuredSpectrum>),
     /// Mitsuba's `checkerboard` (defaults: `color0` 0.4, `color1` 0.2, identity `to_uv`).
     Checkerboard {
         /// Colour where the fractional parts of u and v are on the same side of ½.
@@ -297,6 +301,7 @@ impl Texture2d {
     pub fn eval(&self, uv: Vec2) -> Rgb {
         match self {
             Self::Constant(c) => *c,
+            Self::Measured(m) => m.rgb,
             Self::Checkerboard {
                 color0,
                 color1,
@@ -319,6 +324,44 @@ impl Texture2d {
         }
     }
 
+    /// The value at `uv` in the radiance variant: [`Radiance::from_rgb`] of [`Texture2d::eval`], except for a
+    /// measured spectrum, which is [`Radiance::from_measured`] (its stand-in in RGB mode, so RGB renders
+    /// are the same as when it was an RGB constant; the curve at the sample's wavelengths in spectral mode).
+    #[inline]
+    #[must_use]
+    pub fn eval_radiance<R: Radiance>(&self, uv: Vec2, wavelengths: &R::Wavelengths) -> R {
+        match self {
+            Self::Measured(m) => R::from_measured(m, wavelengths),
+            _ => R::from_rgb(self.eval(uv), wavelengths),
+        }
+    }
+
+    /// `eval(uv) × scale` in the radiance variant: the colour scaled before [`Radiance::from_rgb`] (as the
+    /// BSDFs have always computed it), a measured spectrum's curve scaled after evaluation. In RGB mode
+    /// both are the same numbers as `eval(uv) × scale`.
+    #[inline]
+    #[must_use]
+    pub fn eval_scaled<R: Radiance>(
+        &self,
+        uv: Vec2,
+        scale: f32,
+        wavelengths: &R::Wavelengths,
+    ) -> R {
+        match self {
+            Self::Measured(m) => R::from_measured(m, wavelengths) * scale,
+            _ => R::from_rgb(self.eval(uv) * scale, wavelengths),
+        }
+    }
+
+    /// The measured spectrum, for a [`Texture2d::Measured`].
+    #[must_use]
+    pub fn measured(&self) -> Option<&MeasuredSpectrum> {
+        match self {
+            Self::Measured(m) => Some(m),
+            _ => None,
+        }
+    }
+
     /// Mitsuba's `Texture::mean()`: the channel average of a constant, the mean of a checkerboard's two
     /// colours, a bitmap's average luminance.
     #[must_use]
@@ -326,6 +369,7 @@ impl Texture2d {
         let channel_mean = |c: &Rgb| (c.r + c.g + c.b) / 3.0;
         match self {
             Self::Constant(c) => channel_mean(c),
+            Self::Measured(m) => channel_mean(&m.rgb),
             Self::Checkerboard { color0, color1, .. } => {
                 0.5 * (channel_mean(color0) + channel_mean(color1))
             }
@@ -474,6 +518,69 @@ mod tests {
         assert_eq!(mirror.eval(Vec2::new(-0.1, 0.1)).r, 0.0);
         assert_eq!(mirror.eval(Vec2::new(1.1, 0.1)).r, 3.0);
         assert_eq!(mirror.eval(Vec2::new(-1.1, 0.1)).r, 3.0);
+    }
+
+    #[test]
+    fn a_measured_reflectance_is_its_table_per_wavelength_and_its_stand_in_in_rgb() {
+        use crate::radiance::SampledSpectrum;
+        use crate::radiance::spectral::TabulatedSpectrum;
+        use crate::radiance::spectral::reflectance_spectrum::measured_reflectance;
+        let nodes = [(400.0f32, 0.1f32), (500.0, 0.5), (600.0, 0.9), (700.0, 0.3)];
+        let (wavelengths, values): (Vec<f32>, Vec<f32>) = nodes.iter().copied().unzip();
+        let table = TabulatedSpectrum::new(&wavelengths, &values).expect("valid");
+        let measured = Arc::new(measured_reflectance(table));
+        let texture = Texture2d::Measured(Arc::clone(&measured));
+        let uv = Vec2::new(0.3, 0.7);
+        // The table's linear interpolation, written out independently: zero outside it.
+        let interpolated = |nm: f32| {
+            nodes
+                .windows(2)
+                .find(|pair| nm >= pair[0].0 && nm <= pair[1].0)
+                .map_or(0.0, |pair| {
+                    let t = (nm - pair[0].0) / (pair[1].0 - pair[0].0);
+                    pair[0].1 * (1.0 - t) + pair[1].1 * t
+                })
+        };
+        let mut inside = 0;
+        for i in 0..256 {
+            let wavelengths = SampledSpectrum::sample_wavelengths((i as f32 + 0.5) / 256.0);
+            let spectral: SampledSpectrum = texture.eval_radiance(uv, &wavelengths);
+            let scaled: SampledSpectrum = texture.eval_scaled(uv, 0.25, &wavelengths);
+            for ((v, s), nm) in spectral
+                .values
+                .iter()
+                .zip(scaled.values)
+                .zip(wavelengths.wavelength_nm())
+            {
+                let expected = interpolated(nm);
+                assert!((v - expected).abs() < 1e-6, "{nm} nm: {v} vs {expected}");
+                assert!((s - 0.25 * expected).abs() < 1e-6, "{nm} nm: {s}");
+                inside += usize::from((400.0..=700.0).contains(&nm));
+            }
+        }
+        assert!(
+            inside > 500,
+            "the samples cover the table ({inside} inside)"
+        );
+        // RGB mode (and the albedo, means and weights) use the stand-in colour, exactly.
+        let rgb: Rgb = texture.eval_radiance(uv, &());
+        assert_eq!(rgb, measured.rgb);
+        assert_eq!(texture.eval(uv), measured.rgb);
+        let scaled: Rgb = texture.eval_scaled(uv, 0.25, &());
+        assert_eq!(scaled, measured.rgb * 0.25);
+        assert!(measured.rgb.r > measured.rgb.b, "{:?}", measured.rgb);
+        // Through the diffuse BSDF: f·cos = ρ(λ)·cos/π per wavelength.
+        let diffuse = crate::bsdf::Bsdf::Diffuse(crate::bsdf::Diffuse::new(texture));
+        let ctx = crate::bsdf::BsdfContext::new(crate::bsdf::TransportMode::Radiance);
+        let (wo, wi) = (glam::Vec3::Z, glam::Vec3::new(0.6, 0.0, 0.8));
+        let wavelengths = SampledSpectrum::sample_wavelengths(0.37);
+        let f: SampledSpectrum = diffuse.eval(&ctx, wo, wi, uv, &wavelengths);
+        for (v, nm) in f.values.iter().zip(wavelengths.wavelength_nm()) {
+            let expected = interpolated(nm) * 0.8 * std::f32::consts::FRAC_1_PI;
+            assert!((v - expected).abs() < 1e-6, "{nm} nm: {v} vs {expected}");
+        }
+        let f: Rgb = diffuse.eval(&ctx, wo, wi, uv, &());
+        assert_eq!(f, measured.rgb * (std::f32::consts::FRAC_1_PI * 0.8));
     }
 
     #[test]

@@ -78,17 +78,17 @@ impl ThinDielectric {
         let r = self.slab_reflectance(wo.z);
         let t = 1.0 - r;
         let p = &self.parameters;
-        let (wi, pdf, value) = if u_lobe <= r {
-            (reflect_local(wo), r, p.specular_reflectance.eval(uv))
+        let (wi, pdf, factor) = if u_lobe <= r {
+            (reflect_local(wo), r, &p.specular_reflectance)
         } else {
-            (-wo, t, p.specular_transmittance.eval(uv))
+            (-wo, t, &p.specular_transmittance)
         };
         if !(pdf > 0.0) {
             return None;
         }
         Some(BsdfSample {
             wi,
-            weight: R::from_rgb(value, wavelengths),
+            weight: factor.eval_radiance::<R>(uv, wavelengths),
             pdf,
             delta: true,
             eta: 1.0,
@@ -102,7 +102,10 @@ impl ThinDielectric {
         wavelengths: &R::Wavelengths,
     ) -> R {
         let t = 1.0 - self.slab_reflectance(wo.z);
-        R::from_rgb(self.parameters.specular_transmittance.eval(uv), wavelengths) * t
+        self.parameters
+            .specular_transmittance
+            .eval_radiance::<R>(uv, wavelengths)
+            * t
     }
 }
 

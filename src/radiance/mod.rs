@@ -68,6 +68,24 @@ pub trait Radiance:
         wavelengths: &Self::Wavelengths,
     ) -> Self;
 
+    /// A reflectance, transmittance or other factor given by a measured spectrum: its RGB stand-in
+    /// ([`MeasuredSpectrum::rgb`]) in RGB mode, the curve at the sample's wavelengths in spectral mode.
+    fn from_measured(measured: &MeasuredSpectrum, wavelengths: &Self::Wavelengths) -> Self;
+
+    /// A factor given as a scene spectrum: [`Radiance::from_rgb`] of a colour, [`Radiance::from_measured`]
+    /// of a measured spectrum (so RGB mode always sees [`Spectrum::rgb`]).
+    #[inline]
+    fn from_spectrum(spectrum: &Spectrum, wavelengths: &Self::Wavelengths) -> Self {
+        match spectrum {
+            Spectrum::Rgb(rgb) => Self::from_rgb(*rgb, wavelengths),
+            Spectrum::Measured(measured) => Self::from_measured(measured, wavelengths),
+        }
+    }
+
+    /// `f` applied to every component (per channel in RGB, per wavelength in spectral mode), for factors
+    /// that are not linear in a reflectance (plastic's internal scattering).
+    fn map_components(self, f: impl Fn(f32) -> f32) -> Self;
+
     /// The sample's contribution to the film, in linear Rec.709.
     fn to_rgb(self, wavelengths: &Self::Wavelengths) -> Rgb;
 

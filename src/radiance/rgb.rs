@@ -163,6 +163,16 @@ impl Radiance for Rgb {
     }
 
     #[inline]
+    fn from_measured(measured: &MeasuredSpectrum, _wavelengths: &()) -> Self {
+        measured.rgb
+    }
+
+    #[inline]
+    fn map_components(self, f: impl Fn(f32) -> f32) -> Self {
+        self.map(f)
+    }
+
+    #[inline]
     fn to_rgb(self, _wavelengths: &()) -> Rgb {
         self
     }

@@ -7,6 +7,8 @@
 //!   spectrum times D65.
 //! - [`blackbody`]: Planck's law as Mitsuba 3 evaluates it.
 //! - [`tabulated`]: piecewise-linear measured spectra (Mitsuba's `irregular`/`regular`).
+//! - [`reflectance_spectrum`]: tabulated reflectances and absorption coefficients with their RGB
+//!   stand-in (the colour under D65).
 //! - [`scene_spectrum`]: [`Spectrum`], a scene value that is an RGB colour or a measured curve with its
 //!   RGB stand-in.
 //! - [`cie`]: colour-matching functions, standard illuminants D65 and A, XYZ → Rec.709; their data in
@@ -16,6 +18,7 @@ pub mod blackbody;
 pub mod cie;
 mod cie_tables;
 pub mod light_spectrum;
+pub mod reflectance_spectrum;
 pub mod rgb_upsampling;
 pub mod sampled_spectrum;
 pub mod scene_spectrum;

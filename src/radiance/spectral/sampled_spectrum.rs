@@ -163,6 +163,16 @@ impl Radiance for SampledSpectrum {
     }
 
     #[inline]
+    fn from_measured(measured: &MeasuredSpectrum, wavelengths: &SampledWavelengths) -> Self {
+        Self::from_fn(wavelengths, |w| measured.curve.evaluate(w))
+    }
+
+    #[inline]
+    fn map_components(self, f: impl Fn(f32) -> f32) -> Self {
+        self.map(f)
+    }
+
+    #[inline]
     fn to_rgb(self, wavelengths: &SampledWavelengths) -> Rgb {
         xyz_to_rec709(self.to_xyz(wavelengths))
     }
