@@ -9,6 +9,7 @@
 //! dielectrics with an absorbing interior attenuate the segments that run inside them (Beer–Lambert).
 
 use std::borrow::Cow;
+use std::sync::Arc;
 
 use glam::Vec3;
 
@@ -69,10 +70,13 @@ fn bsdf_at<'a>(
     match &scene.materials[object.material as usize] {
         Material::Bsdf(bsdf) => Some(Cow::Borrowed(bsdf.as_ref())),
         Material::Lambertian(lambertian) => {
-            let albedo = lambertian.albedo.evaluate(object.texture_point(point)).rgb;
-            Some(Cow::Owned(Bsdf::Diffuse(Diffuse::new(
-                Texture2d::Constant(albedo),
-            ))))
+            let reflectance = match &lambertian.measured {
+                Some(measured) => Texture2d::Measured(Arc::clone(measured)),
+                None => {
+                    Texture2d::Constant(lambertian.albedo.evaluate(object.texture_point(point)).rgb)
+                }
+            };
+            Some(Cow::Owned(Bsdf::Diffuse(Diffuse::new(reflectance))))
         }
         Material::Conductor(conductor) => {
             let parameters = match &conductor.fresnel {

@@ -649,7 +649,7 @@ impl RayTree {
                         depth: frame.surface.t,
                     });
                 }
-                let albedo_over_pi = R::from_rgb(albedo * std::f32::consts::FRAC_1_PI, wavelengths);
+                let albedo_over_pi: R = lambertian.reflectance_over_pi(albedo, wavelengths);
                 let mut local = R::default();
                 for (light_index, light) in scene.lights.iter().enumerate() {
                     if let Some((wi, arriving)) = self.light_arriving::<R, T>(

@@ -155,7 +155,7 @@ impl ClassicMaterial {
     pub fn fade_attenuation(distance: f32, power: f32, color: Rgb) -> InteriorAttenuation {
         if power >= 1000.0 {
             InteriorAttenuation::Exponential {
-                coefficient: color.map(|c| (1.0 - c) / distance),
+                coefficient: color.map(|c| (1.0 - c) / distance).into(),
             }
         } else {
             InteriorAttenuation::Fade {

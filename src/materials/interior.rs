@@ -2,17 +2,19 @@
 //! through it.
 
 use super::dispersion::Dispersion;
-use crate::radiance::{Radiance, Rgb};
+use crate::radiance::{Radiance, Rgb, Spectrum};
 
 /// Attenuation of light with distance inside an object.
 #[derive(Clone, Debug, PartialEq)]
 pub enum InteriorAttenuation {
     /// Clear: nothing is absorbed.
     None,
-    /// Beer–Lambert: `T(d) = exp(−σ·d)` per channel, `σ` in inverse scene units.
+    /// Beer–Lambert: `T(d) = exp(−σ·d)` per channel (per wavelength in spectral mode), `σ` in inverse
+    /// scene units.
     Exponential {
-        /// Absorption coefficient per channel.
-        coefficient: Rgb,
+        /// Absorption coefficient: a colour (per channel; upsampled in spectral mode), or a measured
+        /// spectrum σ(λ) evaluated per wavelength in spectral mode, its RGB stand-in in RGB mode.
+        coefficient: Spectrum,
     },
     /// POV-Ray's `fade_distance`/`fade_power`/`fade_color` for powers below 1000:
     /// `T(d) = fade_color + (1 − fade_color)/(1 + (d/fade_distance)^fade_power)` per channel.
@@ -94,10 +96,16 @@ impl Interior {
         match &self.attenuation {
             InteriorAttenuation::None => R::splat(1.0),
             InteriorAttenuation::Exponential { coefficient } => {
-                // The (non-negative) coefficient is upsampled, then exponentiated per component: upsampling
-                // the negative optical depth instead would clamp it to 0 in spectral variants. A zero
-                // coefficient stays exactly transparent at any distance (0·∞ would be NaN).
-                let sigma = R::from_rgb(coefficient.map(|c| c.max(0.0)), wavelengths);
+                // The (non-negative) coefficient is upsampled (or a measured one evaluated per
+                // wavelength), then exponentiated per component: upsampling the negative optical depth
+                // instead would clamp it to 0 in spectral variants. A zero coefficient stays exactly
+                // transparent at any distance (0·∞ would be NaN).
+                let sigma = match coefficient {
+                    Spectrum::Rgb(rgb) => R::from_rgb(rgb.map(|c| c.max(0.0)), wavelengths),
+                    Spectrum::Measured(measured) => {
+                        R::from_measured(measured, wavelengths).clamp_non_negative()
+                    }
+                };
                 if sigma.is_black() {
                     return R::splat(1.0);
                 }
@@ -112,6 +120,15 @@ impl Interior {
                 let t = color.map(|c| c + (1.0 - c) * falloff);
                 R::from_rgb(t, wavelengths)
             }
+        }
+    }
+
+    /// The measured absorption spectrum, if the interior has one.
+    #[must_use]
+    pub fn measured_absorption(&self) -> Option<&crate::radiance::MeasuredSpectrum> {
+        match &self.attenuation {
+            InteriorAttenuation::Exponential { coefficient } => coefficient.as_measured(),
+            _ => None,
         }
     }
 
@@ -142,7 +159,7 @@ mod tests {
         let clear = Interior {
             ior: 1.5,
             attenuation: InteriorAttenuation::Exponential {
-                coefficient: Rgb::new(0.0, 1.0, 2.0),
+                coefficient: Rgb::new(0.0, 1.0, 2.0).into(),
             },
             ..Interior::default()
         };

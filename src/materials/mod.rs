@@ -17,13 +17,50 @@ pub use classic::{ClassicMaterial, Reflection};
 pub use interior::{Interior, InteriorAttenuation};
 pub use texture::{SurfaceColor, Texture};
 
-use crate::radiance::{Rgb, Spectrum};
+use std::sync::Arc;
+
+use crate::radiance::{MeasuredSpectrum, Radiance, Rgb, Spectrum};
 
 /// An ideal diffuse reflector: `f = albedo/π`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Lambertian {
-    /// Hemispherical reflectance.
+    /// Hemispherical reflectance (with a measured reflectance, its RGB stand-in, solid).
     pub albedo: Texture,
+    /// A measured reflectance spectrum (a tabulated albedo): spectral mode reflects its curve per
+    /// wavelength; RGB mode, the albedo AOV and cutoff weights use `albedo`, its stand-in.
+    pub measured: Option<Arc<MeasuredSpectrum>>,
+}
+
+impl Lambertian {
+    /// A Lambertian reflector of a (textured) colour.
+    #[must_use]
+    pub fn new(albedo: Texture) -> Self {
+        Self {
+            albedo,
+            measured: None,
+        }
+    }
+
+    /// A Lambertian reflector of a measured reflectance, its stand-in the solid `albedo`.
+    #[must_use]
+    pub fn from_measured(measured: Arc<MeasuredSpectrum>) -> Self {
+        Self {
+            albedo: Texture::Solid(SurfaceColor::opaque(measured.rgb)),
+            measured: Some(measured),
+        }
+    }
+
+    /// `albedo/π` in the radiance variant, `albedo` being this material's colour at the hit: the colour
+    /// upsampled, or the measured curve at the sample's wavelengths (its stand-in in RGB mode: the same
+    /// numbers as the colour).
+    #[inline]
+    #[must_use]
+    pub fn reflectance_over_pi<R: Radiance>(&self, albedo: Rgb, wavelengths: &R::Wavelengths) -> R {
+        match &self.measured {
+            Some(m) => R::from_measured(m, wavelengths) * std::f32::consts::FRAC_1_PI,
+            None => R::from_rgb(albedo * std::f32::consts::FRAC_1_PI, wavelengths),
+        }
+    }
 }
 
 /// How a conductor's reflectance depends on angle.

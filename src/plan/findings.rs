@@ -33,7 +33,9 @@
 //!   that may be transparent) whose interior's index varies with wavelength, when refracted rays are
 //!   traced at all (`max_depth ≥ 2`); both integrators render it, in spectral radiance only.
 //! - **Spectral data** ([`spectral_sources`]): a used material with a measured spectrum (a named
-//!   conductor's `eta`/`k`) and a light that delivers light with one (a blackbody or tabulated emitter).
+//!   conductor's `eta`/`k`, a tabulated reflectance of a Lambertian or of any Mitsuba BSDF parameter, a
+//!   tabulated absorption coefficient of a dielectric's interior) and a light that delivers light with one
+//!   (a blackbody or tabulated emitter).
 //!   Both integrators render it; the plan then picks spectral radiance.
 //!
 //! Caustics from delta lights through specular surfaces are rendered by neither integrator (as in Mitsuba's
@@ -333,7 +335,8 @@ fn bsdf_findings(bsdf: &Bsdf, secondary: bool, add: &mut impl FnMut(Effect, Supp
 
 /// Whether some colour parameter of a BSDF varies over the surface.
 fn bsdf_textured(bsdf: &Bsdf) -> bool {
-    let varies = |t: &Texture2d| !matches!(t, Texture2d::Constant(_));
+    // A measured spectrum is constant over the surface: spectral data, not a texture.
+    let varies = |t: &Texture2d| !matches!(t, Texture2d::Constant(_) | Texture2d::Measured(_));
     match bsdf {
         Bsdf::Diffuse(b) => varies(b.reflectance()),
         Bsdf::Conductor(b) => varies(&b.parameters().specular_reflectance),
@@ -573,7 +576,8 @@ fn flat(shapes: &[&Shape]) -> bool {
 }
 
 /// Spectra the RGB conversion loses: every used material holding a measured spectrum (a named
-/// conductor's `eta`/`k`, natively or in a Mitsuba BSDF, also inside `twosided`) and every light that
+/// conductor's `eta`/`k`, natively or in a Mitsuba BSDF, also inside `twosided`; a tabulated reflectance
+/// or BSDF colour parameter; a tabulated absorption coefficient) and every light that
 /// delivers light with one (blackbody or tabulated emission), each named as the other findings name it.
 #[must_use]
 pub fn spectral_sources(scene: &Scene) -> Vec<Finding> {
@@ -611,22 +615,48 @@ fn material_has_measured_spectra(material: &Material) -> bool {
             crate::materials::ConductorFresnel::Constant(_) => false,
         },
         Material::Bsdf(bsdf) => bsdf_has_measured_spectra(bsdf),
-        Material::Classic(_) | Material::Lambertian(_) | Material::Dielectric(_) => false,
+        Material::Lambertian(l) => l.measured.is_some(),
+        Material::Dielectric(d) => d.interior.measured_absorption().is_some(),
+        Material::Classic(c) => c.interior.measured_absorption().is_some(),
     }
 }
 
-/// Whether a Mitsuba BSDF holds a measured spectrum (a conductor's `eta`/`k`).
+/// Whether a Mitsuba BSDF holds a measured spectrum (a conductor's `eta`/`k`, a tabulated colour
+/// parameter).
 fn bsdf_has_measured_spectra(bsdf: &Bsdf) -> bool {
+    let measured = |t: &Texture2d| t.measured().is_some();
     let conductor = |p: &crate::bsdf::ConductorParameters| {
-        p.eta.as_measured().is_some() || p.k.as_measured().is_some()
+        p.eta.as_measured().is_some()
+            || p.k.as_measured().is_some()
+            || measured(&p.specular_reflectance)
     };
     match bsdf {
+        Bsdf::Diffuse(b) => measured(b.reflectance()),
         Bsdf::Conductor(c) => conductor(c.parameters()),
         Bsdf::RoughConductor(c) => conductor(&c.parameters().conductor),
+        Bsdf::Dielectric(b) => {
+            let p = b.parameters();
+            measured(&p.specular_reflectance) || measured(&p.specular_transmittance)
+        }
+        Bsdf::RoughDielectric(b) => {
+            let p = &b.parameters().dielectric;
+            measured(&p.specular_reflectance) || measured(&p.specular_transmittance)
+        }
+        Bsdf::ThinDielectric(b) => {
+            let p = b.parameters();
+            measured(&p.specular_reflectance) || measured(&p.specular_transmittance)
+        }
+        Bsdf::Plastic(b) => {
+            let p = b.parameters();
+            measured(&p.diffuse_reflectance) || measured(&p.specular_reflectance)
+        }
+        Bsdf::RoughPlastic(b) => {
+            let p = &b.parameters().plastic;
+            measured(&p.diffuse_reflectance) || measured(&p.specular_reflectance)
+        }
         Bsdf::TwoSided(t) => {
             bsdf_has_measured_spectra(t.front()) || bsdf_has_measured_spectra(t.back())
         }
-        _ => false,
     }
 }
 

@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 
 use glam::{DAffine3, DMat3, DVec3, Vec3};
 use serde::Deserialize;
-use serde::de::{self, Deserializer, SeqAccess, Visitor};
+use serde::de::value::{MapAccessDeserializer, SeqAccessDeserializer};
+use serde::de::{self, Deserializer, IntoDeserializer, MapAccess, SeqAccess, Visitor};
 use toml::Spanned;
 
 use super::description::{
@@ -30,6 +31,7 @@ use crate::radiance::Rgb;
 use crate::radiance::spectral::light_spectrum::{
     StandardIlluminant, blackbody_light, unit_luminance,
 };
+use crate::radiance::spectral::reflectance_spectrum::{measured_coefficient, measured_reflectance};
 use crate::radiance::spectral::{SpectralCurve, Spectrum, TabulatedSpectrum};
 use crate::reconstruction_filter::ReconstructionFilter;
 use crate::shapes::Triangle;
@@ -616,6 +618,9 @@ enum MaterialEntry {
 struct PigmentEntry {
     color: Option<Color>,
     checker: Option<CheckerEntry>,
+    /// A measured reflectance `[[nm, value], …]` (Lambertian albedos only).
+    #[serde(default)]
+    tabulated: Option<TablePoints<UnitInterval>>,
     #[serde(default)]
     filter: Option<UnitInterval>,
     #[serde(default)]
@@ -717,7 +722,98 @@ struct DielectricEntry {
     #[serde(default)]
     dispersion: Option<Spanned<DispersionEntry>>,
     #[serde(default)]
-    absorption: Option<Color>,
+    absorption: Option<AbsorptionEntry>,
+}
+
+/// The points `[[nm, value], …]` of a material's tabulated spectrum, each located for errors.
+type TablePoints<V> = Spanned<Vec<Spanned<(Positive, V)>>>;
+
+/// `{ tabulated = [[nm, value], …] }`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TabulatedEntry {
+    tabulated: TablePoints<NonNegative>,
+}
+
+/// A dielectric's `absorption`: a colour (`[r, g, b]` or one number) or `{ tabulated = [[nm, σ], …] }`.
+enum AbsorptionEntry {
+    Color(Color),
+    Tabulated(TablePoints<NonNegative>),
+}
+
+struct AbsorptionVisitor;
+
+impl<'de> Visitor<'de> for AbsorptionVisitor {
+    type Value = AbsorptionEntry;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(
+            "an absorption coefficient: [r, g, b], one number, or { tabulated = [[nm, value], ...] }",
+        )
+    }
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<AbsorptionEntry, E> {
+        Color::deserialize(v.into_deserializer()).map(AbsorptionEntry::Color)
+    }
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<AbsorptionEntry, E> {
+        Color::deserialize(v.into_deserializer()).map(AbsorptionEntry::Color)
+    }
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<AbsorptionEntry, E> {
+        Color::deserialize(v.into_deserializer()).map(AbsorptionEntry::Color)
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<AbsorptionEntry, A::Error> {
+        Color::deserialize(SeqAccessDeserializer::new(seq)).map(AbsorptionEntry::Color)
+    }
+    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<AbsorptionEntry, A::Error> {
+        TabulatedEntry::deserialize(MapAccessDeserializer::new(map))
+            .map(|entry| AbsorptionEntry::Tabulated(entry.tabulated))
+    }
+}
+
+impl<'de> Deserialize<'de> for AbsorptionEntry {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(AbsorptionVisitor)
+    }
+}
+
+/// A material's tabulated spectrum (`what` names it in errors): at least two points, wavelengths
+/// increasing; each value already checked as it was read.
+fn material_table<V>(
+    points: TablePoints<V>,
+    value_of: impl Fn(&V) -> f32,
+    what: &str,
+    context: &Context,
+) -> Result<TabulatedSpectrum, SceneError> {
+    let span = points.span();
+    let points = points.into_inner();
+    if points.len() < 2 {
+        return context.error(
+            span,
+            format!(
+                "a tabulated {what} needs at least two points [nm, value], found {}",
+                points.len()
+            ),
+        );
+    }
+    let mut wavelengths = Vec::with_capacity(points.len());
+    let mut values = Vec::with_capacity(points.len());
+    for point in &points {
+        let (Positive(nm), value) = point.get_ref();
+        if let Some(&previous) = wavelengths.last()
+            && *nm <= previous
+        {
+            return context.error(
+                point.span(),
+                format!(
+                    "the wavelengths of a tabulated {what} must increase, found {nm} nm after {previous} nm"
+                ),
+            );
+        }
+        wavelengths.push(*nm);
+        values.push(value_of(value));
+    }
+    match TabulatedSpectrum::new(&wavelengths, &values) {
+        Ok(table) => Ok(table),
+        Err(error) => context.error(span, format!("bad tabulated {what}: {error}")),
+    }
 }
 
 #[derive(Deserialize)]
@@ -1484,6 +1580,12 @@ impl PigmentEntry {
         span: std::ops::Range<usize>,
         context: &Context,
     ) -> Result<Texture, SceneError> {
+        if let Some(points) = &self.tabulated {
+            return context.error(
+                points.span(),
+                "a tabulated albedo is for lambertian materials only; give color or checker",
+            );
+        }
         let filter = self.filter.map_or(0.0, |f| f.0);
         let transmit = self.transmit.map_or(0.0, |t| t.0);
         if filter + transmit > 1.0 {
@@ -1599,9 +1701,30 @@ impl MaterialEntry {
             }
             Self::Lambertian(l) => {
                 let span = l.albedo.span();
-                Material::Lambertian(Lambertian {
-                    albedo: l.albedo.into_inner().into_texture(span, context)?,
-                })
+                let mut albedo = l.albedo.into_inner();
+                match albedo.tabulated.take() {
+                    None => {
+                        Material::Lambertian(Lambertian::new(albedo.into_texture(span, context)?))
+                    }
+                    Some(points) => {
+                        if albedo.color.is_some() || albedo.checker.is_some() {
+                            return context.error(
+                                span,
+                                "give one of color, checker or tabulated, not several",
+                            );
+                        }
+                        if albedo.filter.is_some() || albedo.transmit.is_some() {
+                            return context.error(
+                                span,
+                                "a tabulated albedo is opaque: filter and transmit do not apply",
+                            );
+                        }
+                        let table = material_table(points, |v| v.0, "albedo", context)?;
+                        Material::Lambertian(Lambertian::from_measured(std::sync::Arc::new(
+                            measured_reflectance(table),
+                        )))
+                    }
+                }
             }
             Self::Mirror(m) => Material::Conductor(Conductor {
                 fresnel: ConductorFresnel::Constant(m.reflectance.map_or(Rgb::WHITE, Color::rgb)),
@@ -1658,9 +1781,17 @@ impl MaterialEntry {
                         dispersion,
                         attenuation: match d.absorption {
                             None => InteriorAttenuation::None,
-                            Some(a) => InteriorAttenuation::Exponential {
-                                coefficient: a.rgb(),
+                            Some(AbsorptionEntry::Color(a)) => InteriorAttenuation::Exponential {
+                                coefficient: a.rgb().into(),
                             },
+                            Some(AbsorptionEntry::Tabulated(points)) => {
+                                let table = material_table(points, |v| v.0, "absorption", context)?;
+                                InteriorAttenuation::Exponential {
+                                    coefficient: Spectrum::Measured(std::sync::Arc::new(
+                                        measured_coefficient(table),
+                                    )),
+                                }
+                            }
                         },
                         ..Interior::default()
                     },
@@ -1777,6 +1908,97 @@ intensity = 10
     fn wrong_type_is_located() {
         let (line, column, message) = error_of(&variant("radius = 1", "radius = \"big\""));
         assert_eq!((line, column), (11, 10), "{message}");
+    }
+
+    #[test]
+    fn tabulated_albedos_and_absorption_load_and_bad_tables_are_located() {
+        let albedo = "albedo = { color = 0.5 }";
+        let scene = variant(
+            albedo,
+            "albedo = { tabulated = [[400, 0.1], [550, 0.8], [700, 0.2]] }",
+        );
+        let d = parse(&scene, Path::new("scene.toml")).expect("loads");
+        let Material::Lambertian(l) = &d.materials[0].1 else {
+            panic!("{:?}", d.materials[0].1)
+        };
+        let measured = l.measured.as_ref().expect("measured");
+        assert!((measured.curve.evaluate(475.0) - 0.45).abs() < 1e-6);
+        assert!(measured.rgb.g > measured.rgb.r && measured.rgb.g > measured.rgb.b);
+        let dielectric = "[material.glass.dielectric]\nior = 1.5\nabsorption = { tabulated = [[400, 2], [700, 0]] }\n";
+        let d = parse(&format!("{MINIMAL}\n{dielectric}"), Path::new("scene.toml")).expect("loads");
+        let (_, Material::Dielectric(glass)) = &d.materials[0] else {
+            panic!("{:?}", d.materials)
+        };
+        let sigma = glass.interior.measured_absorption().expect("measured");
+        assert!((sigma.curve.evaluate(550.0) - 1.0).abs() < 1e-6);
+        assert!(sigma.rgb.b > sigma.rgb.r, "{:?}", sigma.rgb);
+        // An RGB absorption still reads as before.
+        let d = parse(
+            &format!(
+                "{MINIMAL}\n[material.glass.dielectric]\nior = 1.5\nabsorption = [0.1, 0.2, 0.3]\n"
+            ),
+            Path::new("scene.toml"),
+        )
+        .expect("loads");
+        let (_, Material::Dielectric(glass)) = &d.materials[0] else {
+            panic!("{:?}", d.materials)
+        };
+        assert_eq!(
+            glass.interior.attenuation,
+            InteriorAttenuation::Exponential {
+                coefficient: Rgb::new(0.1, 0.2, 0.3).into()
+            }
+        );
+
+        // A reflectance above 1: at the value.
+        let (line, column, message) = error_of(&variant(
+            albedo,
+            "albedo = { tabulated = [[400, 0.1], [700, 1.5]] }",
+        ));
+        assert_eq!((line, column), (7, 37), "{message}");
+        assert!(message.contains("between 0 and 1"), "{message}");
+        // Wavelengths out of order: at the point.
+        let (line, column, message) = error_of(&variant(
+            albedo,
+            "albedo = { tabulated = [[500, 0.1], [400, 0.2]] }",
+        ));
+        assert_eq!((line, column), (7, 37), "{message}");
+        assert!(message.contains("must increase"), "{message}");
+        // Fewer than two points: at the table.
+        let (line, column, message) =
+            error_of(&variant(albedo, "albedo = { tabulated = [[500, 0.1]] }"));
+        assert_eq!((line, column), (7, 24), "{message}");
+        assert!(message.contains("at least two points"), "{message}");
+        // A wavelength that is not positive.
+        let (_, _, message) = error_of(&variant(
+            albedo,
+            "albedo = { tabulated = [[0, 0.1], [400, 0.2]] }",
+        ));
+        assert!(message.contains("positive"), "{message}");
+        // A table with a colour.
+        let (_, _, message) = error_of(&variant(
+            albedo,
+            "albedo = { color = 0.5, tabulated = [[400, 0.1], [700, 0.2]] }",
+        ));
+        assert!(message.contains("not several"), "{message}");
+        // A classic pigment takes no table.
+        let classic = format!(
+            "{MINIMAL}\n[material.old.classic]\npigment = {{ tabulated = [[400, 0.1], [700, 0.2]] }}\n"
+        );
+        let (line, _, message) = error_of(&classic);
+        assert_eq!(line, 19, "{message}");
+        assert!(message.contains("lambertian materials only"), "{message}");
+        // A negative absorption coefficient: at the value; an unknown key in the table form.
+        let (line, column, message) = error_of(&format!(
+            "{MINIMAL}\n[material.glass.dielectric]\nior = 1.5\nabsorption = {{ tabulated = [[400, -1], [700, 0]] }}\n"
+        ));
+        assert_eq!((line, column), (20, 29), "{message}");
+        assert!(message.contains("≥ 0"), "{message}");
+        let (line, _, message) = error_of(&format!(
+            "{MINIMAL}\n[material.glass.dielectric]\nior = 1.5\nabsorption = {{ table = [[400, 1], [700, 0]] }}\n"
+        ));
+        assert_eq!(line, 20, "{message}");
+        assert!(message.contains("tabulated"), "{message}");
     }
 
     #[test]

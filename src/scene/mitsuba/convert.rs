@@ -38,7 +38,10 @@
 //!   `raw`, EXR linear; `filter_type`, `wrap_mode`, `to_uv`; the image's top row at v = 0), looked up as
 //!   src/textures/checkerboard.cpp and bitmap.cpp do (see [`crate::bsdf::texture`]). A file is read once
 //!   for all the BSDFs that use it. Still errors: textured roughness, eta/k, emitter radiance, and
-//!   checkerboards of textures.
+//!   checkerboards of textures;
+//! - `λ:v` spectra on a BSDF's colour parameters as [`Texture2d::Measured`] (a `diffuse` as a
+//!   [`Lambertian`] with the measured reflectance): the curve per wavelength in spectral mode, Mitsuba's RGB
+//!   colour for it in RGB mode (what RGB mode rendered before they stayed spectral).
 //!
 //! Kept in the tree without an effect on the converted scene, because they do not change the expected
 //! image prism computes: `sampling_weight` and the envmap's `mis_compensation` (they change how lights are
@@ -354,13 +357,9 @@ fn constant(param: &ColorParam, what: &str, at: Location) -> Result<Rgb, Located
 /// area light reflects nothing unless its BSDF is given).
 fn default_material(emitter: bool) -> Material {
     let reflectance = if emitter { 0.0 } else { 0.5 };
-    Material::Lambertian(Lambertian {
-        albedo: Texture::Solid(SurfaceColor::opaque(Rgb::new(
-            reflectance,
-            reflectance,
-            reflectance,
-        ))),
-    })
+    Material::Lambertian(Lambertian::new(Texture::Solid(SurfaceColor::opaque(
+        Rgb::new(reflectance, reflectance, reflectance),
+    ))))
 }
 
 /// Bitmaps read so far, by file and `raw`: a texture that several BSDFs reference (or one BSDF twice) is
@@ -394,7 +393,7 @@ fn uv_map(m: &DMat3) -> Affine2 {
 fn texture(param: &ColorParam, images: &mut Images) -> Result<Texture2d, Located> {
     let texture = match param {
         ColorParam::Value(c) => return Ok(Texture2d::Constant(*c)),
-        ColorParam::Measured(m) => return Ok(Texture2d::Constant(m.rgb)),
+        ColorParam::Measured(m) => return Ok(Texture2d::Measured(Arc::clone(m))),
         ColorParam::Texture(texture) => texture,
     };
     match &texture.kind {
@@ -447,9 +446,15 @@ fn material(bsdf: &Bsdf, images: &mut Images) -> Result<Material, Located> {
     match &bsdf.kind {
         BsdfKind::Diffuse {
             reflectance: ColorParam::Value(reflectance),
-        } => Ok(Material::Lambertian(Lambertian {
-            albedo: Texture::Solid(SurfaceColor::opaque(*reflectance)),
-        })),
+        } => Ok(Material::Lambertian(Lambertian::new(Texture::Solid(
+            SurfaceColor::opaque(*reflectance),
+        )))),
+        // A `λ:v` reflectance: spectral per wavelength, its Mitsuba RGB colour as the stand-in.
+        BsdfKind::Diffuse {
+            reflectance: ColorParam::Measured(measured),
+        } => Ok(Material::Lambertian(Lambertian::from_measured(Arc::clone(
+            measured,
+        )))),
         BsdfKind::Conductor {
             eta,
             k,

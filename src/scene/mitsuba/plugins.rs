@@ -1280,18 +1280,15 @@ impl<'a> Props<'a, '_> {
                 values,
             }) => {
                 let rgb_value = spectra::sampled_to_rgb(wavelengths, values, usage);
-                // Emitted and unbounded spectra stay measured for spectral mode; reflectances become RGB
-                // (spectral mode upsamples them).
-                if usage != Usage::Bounded {
-                    let narrow = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
-                    let table = TabulatedSpectrum::new(&narrow(wavelengths), &narrow(values))
-                        .map_err(|e| (property.at, e.to_string()))?;
-                    return Ok(ColorParam::Measured(Arc::new(MeasuredSpectrum {
-                        rgb: rgb(rgb_value),
-                        curve: SpectralCurve::Tabulated(table),
-                    })));
-                }
-                rgb_value
+                // Sampled spectra stay measured for spectral mode (emitters, eta/k and reflectances
+                // alike), with the colour Mitsuba's RGB variants make of them for RGB mode.
+                let narrow = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
+                let table = TabulatedSpectrum::new(&narrow(wavelengths), &narrow(values))
+                    .map_err(|e| (property.at, e.to_string()))?;
+                return Ok(ColorParam::Measured(Arc::new(MeasuredSpectrum {
+                    rgb: rgb(rgb_value),
+                    curve: SpectralCurve::Tabulated(table),
+                })));
             }
             Value::Object(_) | Value::Reference(_) => {
                 let node = self.context.object(property)?;

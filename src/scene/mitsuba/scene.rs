@@ -174,8 +174,9 @@ pub struct Sampler {
 pub enum ColorParam {
     /// A constant linear Rec.709 colour.
     Value(Rgb),
-    /// A measured spectrum (a `λ:v` list or a blackbody, for emitters and a conductor's `eta`/`k`) with
-    /// the colour Mitsuba's RGB variants make of it; spectral mode evaluates the curve.
+    /// A measured spectrum (a `λ:v` list — for emitters, a conductor's `eta`/`k` and reflectances — or a
+    /// blackbody, for emitters) with the colour Mitsuba's RGB variants make of it; spectral mode evaluates
+    /// the curve.
     Measured(Arc<MeasuredSpectrum>),
     /// A texture.
     Texture(Box<Texture>),

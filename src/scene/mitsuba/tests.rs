@@ -13,6 +13,7 @@ use crate::bsdf::{Bsdf as BsdfModel, BsdfContext, FilterType, Texture2d, WrapMod
 use crate::lights::Light;
 use crate::materials::{ConductorFresnel, Material};
 use crate::radiance::Rgb;
+use crate::radiance::spectral::SpectralCurve;
 use crate::scene::SceneError;
 use crate::scene::description::ShapeDescription;
 
@@ -194,16 +195,19 @@ fn spectra_blackbody_and_presets() {
         Rgb::new(3.0, 3.0, 3.0),
         "a float emitter value is grey, not D65-corrected"
     );
+    // A `λ:v` reflectance keeps its table for spectral mode, with Mitsuba's RGB colour as its stand-in.
     let BsdfKind::Diffuse {
-        reflectance: ColorParam::Value(c),
+        reflectance: ColorParam::Measured(m),
     } = &s.bsdfs[0].kind
     else {
         panic!("diffuse")
     };
+    let c = m.rgb;
     assert!(
         (c.r - 0.854_798).abs() < 1e-4 && (c.b - 0.265_015).abs() < 1e-4,
         "{c:?}"
     );
+    assert!(matches!(&m.curve, SpectralCurve::Tabulated(_)), "{m:?}");
     let BsdfKind::Conductor { eta, material, .. } = &s.bsdfs[1].kind else {
         panic!("conductor")
     };
@@ -1274,11 +1278,13 @@ fn a_shape_without_a_bsdf_gets_mitsubas_default_black_when_it_emits() {
     );
     let d = parse(&text, Path::new(PATH)).expect("converts");
     let diffuse = |reflectance: f32| {
-        Material::Lambertian(crate::materials::Lambertian {
-            albedo: crate::materials::Texture::Solid(crate::materials::SurfaceColor::opaque(
-                Rgb::new(reflectance, reflectance, reflectance),
-            )),
-        })
+        Material::Lambertian(crate::materials::Lambertian::new(
+            crate::materials::Texture::Solid(crate::materials::SurfaceColor::opaque(Rgb::new(
+                reflectance,
+                reflectance,
+                reflectance,
+            ))),
+        ))
     };
     let material = |i: usize| &d.materials[d.objects[i].material].1;
     assert!(d.objects[0].emission.is_some());

@@ -401,7 +401,8 @@ fn write_material(out: &mut String, m: &ClassicMaterial) {
         }
         InteriorAttenuation::Exponential { coefficient } => {
             // POV-Ray's fade_power ≥ 1000: exp(−(1 − fade_color)·d/fade_distance); fade_distance 1.
-            let color = coefficient.map(|sigma| 1.0 - sigma);
+            // (Classic interiors hold RGB coefficients; a measured one would export its stand-in.)
+            let color = coefficient.rgb().map(|sigma| 1.0 - sigma);
             let _ = write!(
                 out,
                 " fade_distance 1.0 fade_power 1001 fade_color {}",
