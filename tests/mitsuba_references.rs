@@ -39,6 +39,7 @@ const CHECKED: &[&str] = &[
     "plastic",
     "spectral-conductors",
     "blackbody",
+    "spectral-reflectance",
 ];
 /// Samples per pixel for prism's side.
 const SAMPLES_PER_PIXEL: u32 = 32;
