@@ -264,3 +264,55 @@ fn tabulated_absorption_is_beer_lambert_per_wavelength() {
         "{spectral:?} vs {rgb:?}"
     );
 }
+
+/// A mirror facing the camera, reflecting a white background that fills the view.
+fn mirror(reflectance: &str) -> String {
+    format!(
+        r#"
+background = 1.0
+
+[camera]
+position = [0, 0, 3]
+look_at = [0, 0, 0]
+fov = 20
+width = 16
+height = 16
+
+[render]
+spp = 16
+
+[material.mirror.mirror]
+reflectance = {reflectance}
+
+[[plane]]
+normal = [0, 0, 1]
+material = "mirror"
+"#
+    )
+}
+
+#[test]
+fn a_tabulated_mirror_reflects_its_table_per_wavelength() {
+    // Flat 0.5: half the white background, as the RGB reflectance 0.5 gives. The step: orange, its red
+    // beyond the clamped stand-in's (measured: spectral (1.41, 0.36, −0.07) against (1, 0.36, 0)).
+    let (plan, flat) = render(&mirror(FLAT), None);
+    assert_eq!(plan.radiance, RadianceKind::Spectral, "{:?}", plan.reasons);
+    let (_, grey) = render(&mirror("0.5"), Some(RadianceMode::Spectral));
+    eprintln!("flat mirror: {flat:?}, RGB reflectance 0.5: {grey:?}");
+    assert_close("flat mirror vs 0.5", flat, grey, 0.01);
+    assert_close(
+        "flat mirror vs 0.5 exactly",
+        flat,
+        Rgb::new(0.5, 0.5, 0.5),
+        0.01,
+    );
+    let (_, spectral) = render(&mirror(STEP), None);
+    let (_, rgb) = render(&mirror(STEP), Some(RadianceMode::Rgb));
+    eprintln!("step mirror: spectral {spectral:?}, RGB stand-in {rgb:?}");
+    assert!(spectral.r > 1.25 * rgb.r, "{spectral:?} vs {rgb:?}");
+    assert!(
+        (spectral.g - rgb.g).abs() < 0.03 * rgb.g,
+        "{spectral:?} vs {rgb:?}"
+    );
+    assert!(spectral.b < 0.05 * spectral.r, "{spectral:?}");
+}

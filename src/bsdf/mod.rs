@@ -23,8 +23,10 @@
 //! | `twosided` | [`TwoSided`] | one BSDF per side |
 //!
 //! Colours are linear Rec.709 [`Rgb`] scene values (or [`Texture2d`]s of them), turned into the radiance
-//! variant with [`Radiance::from_rgb`] at the point of use. The conductor Fresnel term is evaluated per RGB
-//! channel before that conversion.
+//! variant with [`Radiance::from_rgb`] at the point of use, or measured spectra ([`Texture2d::Measured`]),
+//! evaluated per wavelength in spectral mode and as their RGB stand-in in RGB mode
+//! ([`Texture2d::eval_radiance`]). The conductor Fresnel term of RGB `eta`/`k` is evaluated per RGB
+//! channel before that conversion; measured `eta`/`k` per wavelength.
 
 pub mod conductor;
 pub mod conductor_presets;

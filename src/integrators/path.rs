@@ -90,6 +90,10 @@ fn bsdf_at<'a>(
                     specular_reflectance: Texture2d::Constant(*reflectance),
                     ..ConductorParameters::default()
                 },
+                ConductorFresnel::Measured(measured) => ConductorParameters {
+                    specular_reflectance: Texture2d::Measured(Arc::clone(measured)),
+                    ..ConductorParameters::default()
+                },
             };
             Some(Cow::Owned(Bsdf::Conductor(Conductor::new(parameters))))
         }

@@ -290,6 +290,8 @@ impl SceneTerms {
                     transmitted: 0.0,
                     reflected: match &conductor.fresnel {
                         ConductorFresnel::Constant(r) => r.max_value(),
+                        // The RGB stand-in, which RGB mode reflects.
+                        ConductorFresnel::Measured(m) => m.rgb.max_value(),
                         // Fresnel reflectance of a complex index never exceeds 1.
                         ConductorFresnel::Complex { .. } => 1.0,
                     },

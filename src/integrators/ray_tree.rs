@@ -677,6 +677,9 @@ impl RayTree {
                 // per-wavelength value.
                 let (reflectance, measured) = match &conductor.fresnel {
                     ConductorFresnel::Constant(r) => (*r, None),
+                    ConductorFresnel::Measured(m) => {
+                        (m.rgb, Some(R::from_measured(m, wavelengths)))
+                    }
                     ConductorFresnel::Complex { eta, k } => {
                         let (e, kk) = (eta.rgb(), k.rgb());
                         let rgb = Rgb::new(

@@ -68,6 +68,10 @@ impl Lambertian {
 pub enum ConductorFresnel {
     /// A constant reflectance at every angle (the perfect mirror when white).
     Constant(Rgb),
+    /// A constant reflectance at every angle given as a measured spectrum (a tabulated mirror): the
+    /// curve per wavelength in spectral mode, its RGB stand-in in RGB mode (and for the albedo AOV and
+    /// cutoff weights).
+    Measured(Arc<MeasuredSpectrum>),
     /// Exact Fresnel reflectance of the complex index `eta + i·k`: per channel for RGB values, per
     /// wavelength in spectral mode for measured spectra (Mitsuba's named metals).
     Complex {

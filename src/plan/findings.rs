@@ -33,9 +33,9 @@
 //!   that may be transparent) whose interior's index varies with wavelength, when refracted rays are
 //!   traced at all (`max_depth ≥ 2`); both integrators render it, in spectral radiance only.
 //! - **Spectral data** ([`spectral_sources`]): a used material with a measured spectrum (a named
-//!   conductor's `eta`/`k`, a tabulated reflectance of a Lambertian or of any Mitsuba BSDF parameter, a
-//!   tabulated absorption coefficient of a dielectric's interior) and a light that delivers light with one
-//!   (a blackbody or tabulated emitter).
+//!   conductor's `eta`/`k`, a tabulated reflectance of a Lambertian, a mirror or any Mitsuba BSDF
+//!   parameter, a tabulated absorption coefficient of a dielectric's interior) and a light that delivers
+//!   light with one (a blackbody or tabulated emitter).
 //!   Both integrators render it; the plan then picks spectral radiance.
 //!
 //! Caustics from delta lights through specular surfaces are rendered by neither integrator (as in Mitsuba's
@@ -612,6 +612,7 @@ fn material_has_measured_spectra(material: &Material) -> bool {
             crate::materials::ConductorFresnel::Complex { eta, k } => {
                 eta.as_measured().is_some() || k.as_measured().is_some()
             }
+            crate::materials::ConductorFresnel::Measured(_) => true,
             crate::materials::ConductorFresnel::Constant(_) => false,
         },
         Material::Bsdf(bsdf) => bsdf_has_measured_spectra(bsdf),

@@ -696,7 +696,7 @@ struct LambertianEntry {
 #[serde(deny_unknown_fields)]
 struct MirrorEntry {
     #[serde(default)]
-    reflectance: Option<Color>,
+    reflectance: Option<MirrorReflectanceEntry>,
 }
 
 #[derive(Deserialize)]
@@ -731,46 +731,72 @@ type TablePoints<V> = Spanned<Vec<Spanned<(Positive, V)>>>;
 /// `{ tabulated = [[nm, value], …] }`.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct TabulatedEntry {
-    tabulated: TablePoints<NonNegative>,
+struct TabulatedEntry<V> {
+    tabulated: TablePoints<V>,
 }
 
-/// A dielectric's `absorption`: a colour (`[r, g, b]` or one number) or `{ tabulated = [[nm, σ], …] }`.
-enum AbsorptionEntry {
+/// A colour (`[r, g, b]` or one number) or `{ tabulated = [[nm, value], …] }` with values `V`: a
+/// dielectric's `absorption` (values ≥ 0), a mirror's `reflectance` (values in [0, 1]).
+enum ColorOrTable<V> {
     Color(Color),
-    Tabulated(TablePoints<NonNegative>),
+    Tabulated(TablePoints<V>),
 }
 
-struct AbsorptionVisitor;
+struct ColorOrTableVisitor<V> {
+    what: &'static str,
+    values: std::marker::PhantomData<V>,
+}
 
-impl<'de> Visitor<'de> for AbsorptionVisitor {
-    type Value = AbsorptionEntry;
+impl<'de, V: Deserialize<'de>> Visitor<'de> for ColorOrTableVisitor<V> {
+    type Value = ColorOrTable<V>;
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(
-            "an absorption coefficient: [r, g, b], one number, or { tabulated = [[nm, value], ...] }",
+        write!(
+            f,
+            "{}: [r, g, b], one number, or {{ tabulated = [[nm, value], ...] }}",
+            self.what
         )
     }
-    fn visit_f64<E: de::Error>(self, v: f64) -> Result<AbsorptionEntry, E> {
-        Color::deserialize(v.into_deserializer()).map(AbsorptionEntry::Color)
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<ColorOrTable<V>, E> {
+        Color::deserialize(v.into_deserializer()).map(ColorOrTable::Color)
     }
-    fn visit_i64<E: de::Error>(self, v: i64) -> Result<AbsorptionEntry, E> {
-        Color::deserialize(v.into_deserializer()).map(AbsorptionEntry::Color)
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<ColorOrTable<V>, E> {
+        Color::deserialize(v.into_deserializer()).map(ColorOrTable::Color)
     }
-    fn visit_u64<E: de::Error>(self, v: u64) -> Result<AbsorptionEntry, E> {
-        Color::deserialize(v.into_deserializer()).map(AbsorptionEntry::Color)
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<ColorOrTable<V>, E> {
+        Color::deserialize(v.into_deserializer()).map(ColorOrTable::Color)
     }
-    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<AbsorptionEntry, A::Error> {
-        Color::deserialize(SeqAccessDeserializer::new(seq)).map(AbsorptionEntry::Color)
+    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<ColorOrTable<V>, A::Error> {
+        Color::deserialize(SeqAccessDeserializer::new(seq)).map(ColorOrTable::Color)
     }
-    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<AbsorptionEntry, A::Error> {
-        TabulatedEntry::deserialize(MapAccessDeserializer::new(map))
-            .map(|entry| AbsorptionEntry::Tabulated(entry.tabulated))
+    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<ColorOrTable<V>, A::Error> {
+        TabulatedEntry::<V>::deserialize(MapAccessDeserializer::new(map))
+            .map(|entry| ColorOrTable::Tabulated(entry.tabulated))
     }
 }
+
+/// A dielectric's `absorption`: a coefficient per channel or `{ tabulated = [[nm, σ ≥ 0], …] }`.
+struct AbsorptionEntry(ColorOrTable<NonNegative>);
 
 impl<'de> Deserialize<'de> for AbsorptionEntry {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        d.deserialize_any(AbsorptionVisitor)
+        d.deserialize_any(ColorOrTableVisitor {
+            what: "an absorption coefficient",
+            values: std::marker::PhantomData,
+        })
+        .map(Self)
+    }
+}
+
+/// A mirror's `reflectance`: a colour or `{ tabulated = [[nm, reflectance in 0..1], …] }`.
+struct MirrorReflectanceEntry(ColorOrTable<UnitInterval>);
+
+impl<'de> Deserialize<'de> for MirrorReflectanceEntry {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(ColorOrTableVisitor {
+            what: "a reflectance",
+            values: std::marker::PhantomData,
+        })
+        .map(Self)
     }
 }
 
@@ -1727,7 +1753,16 @@ impl MaterialEntry {
                 }
             }
             Self::Mirror(m) => Material::Conductor(Conductor {
-                fresnel: ConductorFresnel::Constant(m.reflectance.map_or(Rgb::WHITE, Color::rgb)),
+                fresnel: match m.reflectance {
+                    None => ConductorFresnel::Constant(Rgb::WHITE),
+                    Some(MirrorReflectanceEntry(ColorOrTable::Color(c))) => {
+                        ConductorFresnel::Constant(c.rgb())
+                    }
+                    Some(MirrorReflectanceEntry(ColorOrTable::Tabulated(points))) => {
+                        let table = material_table(points, |v| v.0, "reflectance", context)?;
+                        ConductorFresnel::Measured(std::sync::Arc::new(measured_reflectance(table)))
+                    }
+                },
             }),
             Self::Conductor(c) => {
                 let span = c.span();
@@ -1781,10 +1816,12 @@ impl MaterialEntry {
                         dispersion,
                         attenuation: match d.absorption {
                             None => InteriorAttenuation::None,
-                            Some(AbsorptionEntry::Color(a)) => InteriorAttenuation::Exponential {
-                                coefficient: a.rgb().into(),
-                            },
-                            Some(AbsorptionEntry::Tabulated(points)) => {
+                            Some(AbsorptionEntry(ColorOrTable::Color(a))) => {
+                                InteriorAttenuation::Exponential {
+                                    coefficient: a.rgb().into(),
+                                }
+                            }
+                            Some(AbsorptionEntry(ColorOrTable::Tabulated(points))) => {
                                 let table = material_table(points, |v| v.0, "absorption", context)?;
                                 InteriorAttenuation::Exponential {
                                     coefficient: Spectrum::Measured(std::sync::Arc::new(
@@ -1949,6 +1986,27 @@ intensity = 10
                 coefficient: Rgb::new(0.1, 0.2, 0.3).into()
             }
         );
+
+        // A tabulated mirror.
+        let d = parse(
+            &format!(
+                "{MINIMAL}\n[material.chrome.mirror]\nreflectance = {{ tabulated = [[400, 0.2], [700, 0.9]] }}\n"
+            ),
+            Path::new("scene.toml"),
+        )
+        .expect("loads");
+        let (_, Material::Conductor(chrome)) = &d.materials[0] else {
+            panic!("{:?}", d.materials)
+        };
+        let ConductorFresnel::Measured(m) = &chrome.fresnel else {
+            panic!("{:?}", chrome.fresnel)
+        };
+        assert!((m.curve.evaluate(550.0) - 0.55).abs() < 1e-6);
+        let (line, _, message) = error_of(&format!(
+            "{MINIMAL}\n[material.chrome.mirror]\nreflectance = {{ tabulated = [[400, 0.2], [700, 1.2]] }}\n"
+        ));
+        assert_eq!(line, 19, "{message}");
+        assert!(message.contains("between 0 and 1"), "{message}");
 
         // A reflectance above 1: at the value.
         let (line, column, message) = error_of(&variant(
