@@ -17,11 +17,11 @@ use prism::output::aov_selection::AovSelection;
 use prism::output::exr_read::read_rgba;
 use prism::output::exr_write::{ExrMetadata, Precision, write_exr};
 use prism::plan::{Plan, integrator_name, plan_json, plan_summary_json};
+use prism::radiance::WavelengthCount;
 use prism::radiance::color_space::ColorSpace;
-use prism::radiance::{Rgb, SampledSpectrum};
 use prism::radiance_mode::RadianceMode;
 use prism::reconstruction_filter::ReconstructionFilter;
-use prism::render::{RenderOptions, trace_pixel};
+use prism::render::RenderOptions;
 use prism::scene::{SceneDescription, build::build, load_description};
 use prism::stats::{PhaseTimes, RenderReport, stats_json, stats_text};
 use prism::tonemap::png_write::write_png;
@@ -206,6 +206,10 @@ struct Overrides {
     /// bounds the error each pruned branch makes.
     #[arg(long, value_enum, value_name = "weight|contribution")]
     cutoff_rule: Option<CutoffRuleName>,
+    /// Hero wavelengths per camera sample in spectral radiance: 1, 2, 4 (the default) or 8. Only
+    /// spectral renders use it.
+    #[arg(long, value_name = "N")]
+    wavelengths: Option<usize>,
 }
 
 /// Cutoff rules selectable on the command line.
@@ -458,6 +462,14 @@ fn load_scene(path: &Path, overrides: &Overrides) -> Result<SceneDescription> {
             CutoffRuleName::Contribution => prism::scene::description::CutoffRule::Contribution,
         };
     }
+    if let Some(count) = overrides.wavelengths {
+        settings.wavelength_count = WavelengthCount::from_count(count).with_context(|| {
+            format!(
+                "--wavelengths must be one of {} (the counts prism's spectral transport is compiled for), found {count}",
+                WavelengthCount::list()
+            )
+        })?;
+    }
     settings.samples_per_pixel = overrides.spp.unwrap_or(settings.samples_per_pixel);
     settings.width = overrides.width.unwrap_or(settings.width);
     settings.height = overrides.height.unwrap_or(settings.height);
@@ -596,6 +608,17 @@ fn run_sweep(args: &SweepArgs) -> Result<()> {
     Ok(())
 }
 
+/// Warns that `--wavelengths` was given for a render that is not spectral (the render plan chose RGB).
+fn warn_unused_wavelengths(mode: RadianceMode, overrides: &Overrides) {
+    if mode == RadianceMode::Rgb
+        && let Some(count) = overrides.wavelengths
+    {
+        eprintln!(
+            "warning: --wavelengths {count} has no effect: the render is in RGB radiance (the scene has no dispersion or spectral data); add --spectral on to render spectrally"
+        );
+    }
+}
+
 /// Applies `--target-error` to the settings: checks `E`, and makes `--spp` (or the default maximum) the
 /// largest sample count of a pixel.
 fn apply_target_error(
@@ -665,7 +688,13 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         for warning in plan.rgb_warnings() {
             eprintln!("warning: {warning}");
         }
+        if args.spectral == Some(Switch::Off) && args.overrides.wavelengths.is_some() {
+            bail!(
+                "--wavelengths sets the hero wavelengths of spectral radiance: leave out --spectral off"
+            );
+        }
     }
+    warn_unused_wavelengths(mode, &args.overrides);
     let output = args.output.clone().unwrap_or_else(|| {
         PathBuf::from(
             args.scene
@@ -692,15 +721,21 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
                 settings.samples_per_pixel
             ),
         };
+        let radiance = match mode {
+            RadianceMode::Rgb => "rgb radiance".to_owned(),
+            RadianceMode::Spectral => match settings.wavelength_count.count() {
+                1 => "spectral radiance (1 wavelength per sample)".to_owned(),
+                n => format!("spectral radiance ({n} wavelengths per sample)"),
+            },
+        };
         eprintln!(
-            "rendering {} at {}×{}, {sampling}, max depth {}, {} primitives ({} BVH nodes), {} radiance",
+            "rendering {} at {}×{}, {sampling}, max depth {}, {} primitives ({} BVH nodes), {radiance}",
             args.scene.display(),
             settings.width,
             settings.height,
             settings.max_depth,
             scene.aggregate.shapes.len(),
             scene.aggregate.bvh().node_count(),
-            mode.name()
         );
     }
     let options = RenderOptions {
@@ -744,6 +779,11 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
             (
                 "prismCutoffRule".to_owned(),
                 settings.cutoff_rule.name().to_owned(),
+            ),
+            (
+                "prismWavelengths".to_owned(),
+                mode.wavelengths_per_sample(settings.wavelength_count)
+                    .to_string(),
             ),
         ],
         aovs: args.aovs,
@@ -922,6 +962,7 @@ fn run_trace(args: &TraceArgs) -> Result<()> {
         Some(Switch::Off) => RadianceMode::Rgb,
         None => RadianceMode::planned(&plan),
     };
+    warn_unused_wavelengths(mode, &args.overrides);
     // The tree recurses once per level: trace on a thread whose stack grows with the depth limit, as the
     // render threads' do.
     let (tree, sample) = std::thread::scope(|scope| {
@@ -929,11 +970,8 @@ fn run_trace(args: &TraceArgs) -> Result<()> {
             .stack_size(prism::render::render_thread_stack_bytes(
                 scene.settings.max_depth,
             ))
-            .spawn_scoped(scope, || match mode {
-                RadianceMode::Rgb => trace_pixel::<Rgb>(&scene, &integrator, x, y, args.sample),
-                RadianceMode::Spectral => {
-                    trace_pixel::<SampledSpectrum>(&scene, &integrator, x, y, args.sample)
-                }
+            .spawn_scoped(scope, || {
+                mode.trace_pixel(&scene, &integrator, (x, y), args.sample)
             })
             .context("cannot start the tracing thread")?
             .join()

@@ -1,6 +1,8 @@
 //! The `prism` binary: scene-file errors name file, line and column and exit non-zero without a panic or a
 //! left-over output file; render → EXR → tonemap → PNG works end to end; `trace` prints the tree; `compare`
-//! measures rendered EXRs against each other, with its exit codes, errors and heatmap.
+//! measures rendered EXRs against each other, with its exit codes, errors and heatmap; `--wavelengths`
+//! sets the hero wavelengths of spectral renders, is recorded and counted, and is refused where it cannot
+//! apply.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -609,4 +611,103 @@ fn trace_prints_a_tree_thousands_of_levels_deep() {
         "the deepest level is printed"
     );
     assert!(stdout.contains(" depth 4999 "));
+}
+
+/// The text value of the EXR attribute `name` in the file at `path`, read from its bytes (`name\0`,
+/// `string\0`, the size as a little-endian i32, then the value).
+fn text_attribute(path: &Path, name: &str) -> String {
+    let bytes = std::fs::read(path).expect("EXR written");
+    let key = format!("{name}\0string\0");
+    let at = bytes
+        .windows(key.len())
+        .position(|w| w == key.as_bytes())
+        .unwrap_or_else(|| panic!("no {name} attribute"))
+        + key.len();
+    let size = i32::from_le_bytes(bytes[at..at + 4].try_into().expect("four bytes")) as usize;
+    String::from_utf8_lossy(&bytes[at + 4..at + 4 + size]).into_owned()
+}
+
+#[test]
+fn the_wavelengths_flag_sets_records_and_counts_the_hero_wavelengths() {
+    let dir = scratch("wavelengths");
+    let gold = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/gold-colour-noise.toml"
+    );
+    let whitted = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/whitted.toml");
+    let exr = dir.join("out.exr");
+    let exr_text = exr.to_str().expect("utf-8 path");
+    let stats = dir.join("stats.json");
+    let stats_text = stats.to_str().expect("utf-8 path");
+    let small = ["--width", "8", "--height", "6", "--spp", "1", "--quiet"];
+    for count in ["1", "2", "4", "8"] {
+        let mut args = vec!["render", gold, "-o", exr_text, "--stats-json", stats_text];
+        args.extend_from_slice(&small);
+        args.extend_from_slice(&["--wavelengths", count]);
+        let output = prism(&args);
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        assert_eq!(text_attribute(&exr, "prismWavelengths"), count);
+        assert_eq!(text_attribute(&exr, "prismRadianceMode"), "spectral");
+        // One primary ray per camera sample, each carrying `count` wavelengths.
+        let json = std::fs::read_to_string(&stats).expect("stats written");
+        let expected: f64 = count.parse::<f64>().expect("a count") * 48.0;
+        assert_eq!(json_value(&json, "traced"), expected, "{json}");
+    }
+    // The default is four; an RGB render carries none and says so.
+    let mut args = vec!["render", gold, "-o", exr_text];
+    args.extend_from_slice(&small);
+    assert!(prism(&args).status.success());
+    assert_eq!(text_attribute(&exr, "prismWavelengths"), "4");
+    let mut args = vec!["render", whitted, "-o", exr_text, "--wavelengths", "8"];
+    args.extend_from_slice(&small);
+    let output = prism(&args);
+    assert!(output.status.success());
+    assert!(
+        String::from_utf8_lossy(&output.stderr).contains("--wavelengths 8 has no effect"),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert_eq!(text_attribute(&exr, "prismWavelengths"), "0");
+    assert_eq!(text_attribute(&exr, "prismRadianceMode"), "rgb");
+    // Counts prism is not compiled for, and RGB forced with a count, are errors that write nothing.
+    let refused = dir.join("refused.exr");
+    let refused_text = refused.to_str().expect("utf-8 path");
+    for (extra, message) in [
+        (
+            &["--wavelengths", "3"][..],
+            "--wavelengths must be one of 1, 2, 4, 8",
+        ),
+        (
+            &["--wavelengths", "0"][..],
+            "--wavelengths must be one of 1, 2, 4, 8",
+        ),
+        (
+            &["--wavelengths", "2", "--spectral", "off"][..],
+            "leave out --spectral off",
+        ),
+    ] {
+        let mut args = vec!["render", gold, "-o", refused_text];
+        args.extend_from_slice(&small);
+        args.extend_from_slice(extra);
+        let output = prism(&args);
+        assert!(!output.status.success(), "{extra:?} must fail");
+        assert!(
+            String::from_utf8_lossy(&output.stderr).contains(message),
+            "{extra:?}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        assert!(!refused.exists());
+    }
+    // `trace` follows the count too.
+    let output = prism(&["trace", gold, "--pixel", "16,12", "--wavelengths", "1"]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

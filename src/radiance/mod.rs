@@ -1,6 +1,6 @@
 //! Radiance types. The integrators are generic over [`Radiance`] and monomorphized once per variant:
-//! [`Rgb`], and [`SampledSpectrum`] (spectral transport at four hero wavelengths, [`spectral`]), which
-//! reuses every integrator unchanged.
+//! [`Rgb`], and [`HeroSpectrum<N>`] (spectral transport at `N` hero wavelengths, [`spectral`]; the default
+//! [`SampledSpectrum`] has four), which reuses every integrator unchanged.
 
 pub mod color_space;
 pub mod rgb;
@@ -10,7 +10,10 @@ use std::fmt::Debug;
 use std::ops::{Add, AddAssign, Mul, MulAssign};
 
 pub use rgb::Rgb;
-pub use spectral::{MeasuredSpectrum, SampledSpectrum, SampledWavelengths, Spectrum};
+pub use spectral::{
+    HeroSpectrum, HeroWavelengths, MeasuredSpectrum, SampledSpectrum, SampledWavelengths, Spectrum,
+    WavelengthCount,
+};
 
 /// A quantity carried along rays: radiance, throughput or reflectance, in one colour representation.
 pub trait Radiance:
@@ -34,7 +37,7 @@ pub trait Radiance:
     const SAMPLES_WAVELENGTHS: bool;
 
     /// How many wavelengths a value carries that can follow paths of their own (dispersion): 0 for RGB,
-    /// which cannot disperse, 4 for sampled spectra.
+    /// which cannot disperse, `N` for [`HeroSpectrum<N>`] (4 for [`SampledSpectrum`]).
     const WAVELENGTH_COUNT: usize;
 
     /// Wavelengths for one camera sample, from a uniform number.

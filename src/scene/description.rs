@@ -9,7 +9,7 @@ use crate::camera::FovAxis;
 use crate::lights::Light;
 use crate::materials::Material;
 use crate::math::Transform;
-use crate::radiance::{Rgb, Spectrum};
+use crate::radiance::{Rgb, Spectrum, WavelengthCount};
 use crate::reconstruction_filter::ReconstructionFilter;
 use crate::shapes::Triangle;
 
@@ -29,6 +29,9 @@ pub struct RenderSettings {
     /// Spectral EXR channels (`prism render --spectral-channels N`): 0 for none, else N equal bins over
     /// 360–830 nm of the mean spectral radiance (spectral radiance only; see [`crate::film::SpectralBins`]).
     pub spectral_channels: u32,
+    /// Hero wavelengths per camera sample in spectral radiance (`prism render --wavelengths N`; four by
+    /// default). RGB radiance carries none and ignores it.
+    pub wavelength_count: WavelengthCount,
     /// Maximum number of rays along one branch of the ray tree, the primary ray included (POV-Ray's
     /// `max_trace_level`): 1 means no reflected or refracted rays. 0 (only from Mitsuba's `max_depth` 1)
     /// makes both integrators return only the emitters seen directly.
@@ -139,6 +142,7 @@ impl Default for RenderSettings {
             samples_per_pixel: 4,
             target_error: None,
             spectral_channels: 0,
+            wavelength_count: WavelengthCount::Four,
             max_depth: 8,
             cutoff: 1.0 / 255.0,
             cutoff_rule: CutoffRule::Weight,

@@ -1,8 +1,10 @@
-//! Spectral transport: the [`SampledSpectrum`] radiance variant, which carries values at four hero
-//! wavelengths per camera sample, and the spectral data it needs.
+//! Spectral transport: the [`HeroSpectrum`] radiance variants, which carry values at `N` hero wavelengths
+//! per camera sample ([`SampledSpectrum`]: four, the default; [`WavelengthCount`]: the counts a render can
+//! choose), and the spectral data they need.
 //!
 //! - [`wavelengths`]: the hero wavelengths and their importance sampling over the visible range.
-//! - [`sampled_spectrum`]: the variant itself ([`crate::radiance::Radiance`]), its film conversion through CIE XYZ.
+//! - [`sampled_spectrum`]: the variants themselves ([`crate::radiance::Radiance`]), their film conversion
+//!   through CIE XYZ.
 //! - [`rgb_upsampling`]: scene colours as smooth spectra (Jakob & Hanika 2019); illuminants are that
 //!   spectrum times D65.
 //! - [`blackbody`]: Planck's law as Mitsuba 3 evaluates it.
@@ -25,7 +27,7 @@ pub mod scene_spectrum;
 pub mod tabulated;
 pub mod wavelengths;
 
-pub use sampled_spectrum::SampledSpectrum;
+pub use sampled_spectrum::{HeroSpectrum, SampledSpectrum};
 pub use scene_spectrum::{MeasuredSpectrum, SpectralCurve, Spectrum};
 pub use tabulated::TabulatedSpectrum;
-pub use wavelengths::{SampledWavelengths, WAVELENGTH_SAMPLES};
+pub use wavelengths::{HeroWavelengths, SampledWavelengths, WAVELENGTH_SAMPLES, WavelengthCount};

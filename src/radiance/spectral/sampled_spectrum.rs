@@ -1,34 +1,45 @@
-//! The spectral radiance variant: values at a sample's four hero wavelengths. The integrators run on it
-//! unchanged through [`Radiance`]; scene colours enter through Jakob–Hanika upsampling and the film gets
-//! linear Rec.709 through CIE XYZ.
+//! The spectral radiance variants: values at a sample's `N` hero wavelengths ([`HeroSpectrum`]; four in
+//! the default [`SampledSpectrum`]). The integrators run on each unchanged through [`Radiance`],
+//! monomorphized per `N`; scene colours enter through Jakob–Hanika upsampling and the film gets linear
+//! Rec.709 through CIE XYZ.
 
 use std::ops::{Add, AddAssign, Mul, MulAssign};
 
 use super::cie::{WAVELENGTH_MAX_NM, WAVELENGTH_MIN_NM, xyz_to_rec709};
 use super::rgb_upsampling::RgbSpectrum;
 use super::scene_spectrum::{MeasuredSpectrum, Spectrum};
-use super::wavelengths::{SampledWavelengths, WAVELENGTH_SAMPLES};
+use super::wavelengths::{HeroWavelengths, WAVELENGTH_SAMPLES};
 use crate::radiance::{Radiance, Rgb};
 
-/// A spectral quantity (radiance, throughput, reflectance) at the [`SampledWavelengths`] of its sample.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct SampledSpectrum {
+/// A spectral quantity (radiance, throughput, reflectance) at the `N` [`HeroWavelengths`] of its sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeroSpectrum<const N: usize> {
     /// Value at each wavelength, in the order of the sample's wavelengths.
-    pub values: [f32; WAVELENGTH_SAMPLES],
+    pub values: [f32; N],
 }
 
-impl SampledSpectrum {
+/// The default spectral variant: [`WAVELENGTH_SAMPLES`] (four) hero wavelengths per sample.
+pub type SampledSpectrum = HeroSpectrum<WAVELENGTH_SAMPLES>;
+
+impl<const N: usize> Default for HeroSpectrum<N> {
+    #[inline]
+    fn default() -> Self {
+        Self::new([0.0; N])
+    }
+}
+
+impl<const N: usize> HeroSpectrum<N> {
     /// A spectrum from its values.
     #[inline]
     #[must_use]
-    pub const fn new(values: [f32; WAVELENGTH_SAMPLES]) -> Self {
+    pub const fn new(values: [f32; N]) -> Self {
         Self { values }
     }
 
     /// The values of `spectrum(λ)` at the sample's wavelengths.
     #[inline]
     #[must_use]
-    pub fn from_fn(wavelengths: &SampledWavelengths, spectrum: impl Fn(f32) -> f32) -> Self {
+    pub fn from_fn(wavelengths: &HeroWavelengths<N>, spectrum: impl Fn(f32) -> f32) -> Self {
         Self::new(wavelengths.wavelength_nm().map(spectrum))
     }
 
@@ -44,7 +55,7 @@ impl SampledSpectrum {
     /// is the same estimator). Terminated wavelengths (density 0) contribute nothing.
     #[inline]
     #[must_use]
-    pub fn to_xyz(self, wavelengths: &SampledWavelengths) -> [f32; 3] {
+    pub fn to_xyz(self, wavelengths: &HeroWavelengths<N>) -> [f32; 3] {
         let weights = wavelengths.film_weight();
         let mut xyz = [0.0f32; 3];
         for (value, weight) in self.values.iter().zip(weights) {
@@ -56,7 +67,7 @@ impl SampledSpectrum {
     }
 }
 
-impl Add for SampledSpectrum {
+impl<const N: usize> Add for HeroSpectrum<N> {
     type Output = Self;
     #[inline]
     fn add(self, o: Self) -> Self {
@@ -64,14 +75,14 @@ impl Add for SampledSpectrum {
     }
 }
 
-impl AddAssign for SampledSpectrum {
+impl<const N: usize> AddAssign for HeroSpectrum<N> {
     #[inline]
     fn add_assign(&mut self, o: Self) {
         *self = *self + o;
     }
 }
 
-impl Mul for SampledSpectrum {
+impl<const N: usize> Mul for HeroSpectrum<N> {
     type Output = Self;
     #[inline]
     fn mul(self, o: Self) -> Self {
@@ -79,14 +90,14 @@ impl Mul for SampledSpectrum {
     }
 }
 
-impl MulAssign for SampledSpectrum {
+impl<const N: usize> MulAssign for HeroSpectrum<N> {
     #[inline]
     fn mul_assign(&mut self, o: Self) {
         *self = *self * o;
     }
 }
 
-impl Mul<f32> for SampledSpectrum {
+impl<const N: usize> Mul<f32> for HeroSpectrum<N> {
     type Output = Self;
     #[inline]
     fn mul(self, s: f32) -> Self {
@@ -94,18 +105,18 @@ impl Mul<f32> for SampledSpectrum {
     }
 }
 
-impl Radiance for SampledSpectrum {
-    type Wavelengths = SampledWavelengths;
+impl<const N: usize> Radiance for HeroSpectrum<N> {
+    type Wavelengths = HeroWavelengths<N>;
     const SAMPLES_WAVELENGTHS: bool = true;
-    const WAVELENGTH_COUNT: usize = WAVELENGTH_SAMPLES;
+    const WAVELENGTH_COUNT: usize = N;
 
     #[inline]
-    fn sample_wavelengths(u: f32) -> SampledWavelengths {
-        SampledWavelengths::sample_visible(u)
+    fn sample_wavelengths(u: f32) -> HeroWavelengths<N> {
+        HeroWavelengths::sample_visible(u)
     }
 
     #[inline]
-    fn from_rgb(rgb: Rgb, wavelengths: &SampledWavelengths) -> Self {
+    fn from_rgb(rgb: Rgb, wavelengths: &HeroWavelengths<N>) -> Self {
         // Greys are flat spectra: no table lookup on the common path.
         if rgb.r == rgb.g && rgb.g == rgb.b {
             return Self::splat(rgb.r.max(0.0));
@@ -119,7 +130,7 @@ impl Radiance for SampledSpectrum {
     }
 
     #[inline]
-    fn from_rgb_illuminant(rgb: Rgb, wavelengths: &SampledWavelengths) -> Self {
+    fn from_rgb_illuminant(rgb: Rgb, wavelengths: &HeroWavelengths<N>) -> Self {
         // The colour's spectrum times D65 of luminance 1, so (1, 1, 1) light is D65 and films as
         // (1, 1, 1) (pbrt-v4's RGBIlluminantSpectrum makes the same choice for sRGB).
         let white = Self::new(wavelengths.white_light());
@@ -139,7 +150,7 @@ impl Radiance for SampledSpectrum {
     fn from_emission<'a>(
         rgb: Rgb,
         measured: impl FnOnce() -> Option<&'a MeasuredSpectrum>,
-        wavelengths: &SampledWavelengths,
+        wavelengths: &HeroWavelengths<N>,
     ) -> Self {
         match measured() {
             Some(m) => Self::from_fn(wavelengths, |w| m.curve.evaluate(w)) * m.scale_of(rgb),
@@ -152,7 +163,7 @@ impl Radiance for SampledSpectrum {
         a: &Spectrum,
         b: &Spectrum,
         f: impl Fn(f32, f32) -> f32,
-        wavelengths: &SampledWavelengths,
+        wavelengths: &HeroWavelengths<N>,
     ) -> Self {
         let values = |s: &Spectrum| match s {
             Spectrum::Rgb(rgb) => Self::from_rgb(*rgb, wavelengths).values,
@@ -163,7 +174,7 @@ impl Radiance for SampledSpectrum {
     }
 
     #[inline]
-    fn from_measured(measured: &MeasuredSpectrum, wavelengths: &SampledWavelengths) -> Self {
+    fn from_measured(measured: &MeasuredSpectrum, wavelengths: &HeroWavelengths<N>) -> Self {
         Self::from_fn(wavelengths, |w| measured.curve.evaluate(w))
     }
 
@@ -173,16 +184,16 @@ impl Radiance for SampledSpectrum {
     }
 
     #[inline]
-    fn to_rgb(self, wavelengths: &SampledWavelengths) -> Rgb {
+    fn to_rgb(self, wavelengths: &HeroWavelengths<N>) -> Rgb {
         xyz_to_rec709(self.to_xyz(wavelengths))
     }
 
     #[inline]
-    fn wavelength_nm(wavelengths: &SampledWavelengths, index: usize) -> Option<f32> {
+    fn wavelength_nm(wavelengths: &HeroWavelengths<N>, index: usize) -> Option<f32> {
         wavelengths.wavelength_nm().get(index).copied()
     }
 
-    fn add_to_spectral_bins(self, wavelengths: &SampledWavelengths, bins: &mut [f64]) {
+    fn add_to_spectral_bins(self, wavelengths: &HeroWavelengths<N>, bins: &mut [f64]) {
         if bins.is_empty() {
             return;
         }
@@ -198,13 +209,13 @@ impl Radiance for SampledSpectrum {
             }
             let offset = f64::from(wavelength_nm - WAVELENGTH_MIN_NM) / width_nm;
             let bin = (offset.max(0.0) as usize).min(bins.len() - 1);
-            bins[bin] += f64::from(value) / (WAVELENGTH_SAMPLES as f64 * f64::from(pdf) * width_nm);
+            bins[bin] += f64::from(value) / (N as f64 * f64::from(pdf) * width_nm);
         }
     }
 
     #[inline]
     fn single_wavelength(index: usize, value: f32) -> Self {
-        let mut values = [0.0; WAVELENGTH_SAMPLES];
+        let mut values = [0.0; N];
         if let Some(v) = values.get_mut(index) {
             *v = value;
         }
@@ -213,7 +224,7 @@ impl Radiance for SampledSpectrum {
 
     #[inline]
     fn splat(value: f32) -> Self {
-        Self::new([value; WAVELENGTH_SAMPLES])
+        Self::new([value; N])
     }
 
     #[inline]
@@ -326,6 +337,84 @@ mod tests {
         }
         for s in sum {
             assert!((s / f64::from(n) - 1.0).abs() < 1e-3, "{sum:?}");
+        }
+    }
+
+    /// The film's XYZ of `spectrum` (a radiance per wavelength) estimated with `N` hero wavelengths per
+    /// sample and averaged over `n` samples whose uniform numbers cover [0, 1) evenly: the expectation
+    /// of the one-sample estimator over its random number, to the grid's precision.
+    fn expected_xyz<const N: usize>(spectrum: impl Fn(f32) -> f32, n: u32) -> [f64; 3] {
+        let mut sum = [0.0f64; 3];
+        for i in 0..n {
+            let wavelengths = HeroSpectrum::<N>::sample_wavelengths((i as f32 + 0.5) / n as f32);
+            let xyz = HeroSpectrum::<N>::from_fn(&wavelengths, &spectrum).to_xyz(&wavelengths);
+            for (s, c) in sum.iter_mut().zip(xyz) {
+                *s += f64::from(c);
+            }
+        }
+        sum.map(|s| s / f64::from(n))
+    }
+
+    #[test]
+    fn the_xyz_estimate_is_unbiased_for_every_wavelength_count() {
+        use crate::radiance::spectral::cie::{CIE_Y_INTEGRAL_NM, cie_xyz};
+        // A spectrum with structure everywhere in the range (a ramp times a ripple), so that a wrong
+        // density or a wrong 1/N would show.
+        let spectrum = |w: f32| (0.3 + (w - 360.0) / 470.0) * (1.2 + (w / 23.0).sin());
+        let steps = 47_000;
+        let step_nm = f64::from(WAVELENGTH_MAX_NM - WAVELENGTH_MIN_NM) / f64::from(steps);
+        let mut exact = [0.0f64; 3];
+        for i in 0..steps {
+            let w = (f64::from(WAVELENGTH_MIN_NM) + (f64::from(i) + 0.5) * step_nm) as f32;
+            for (e, m) in exact.iter_mut().zip(cie_xyz(w)) {
+                *e += f64::from(spectrum(w)) * f64::from(m) * step_nm;
+            }
+        }
+        let exact = exact.map(|e| e / f64::from(CIE_Y_INTEGRAL_NM));
+        let estimates = [
+            expected_xyz::<1>(spectrum, 200_000),
+            expected_xyz::<2>(spectrum, 200_000),
+            expected_xyz::<4>(spectrum, 200_000),
+            expected_xyz::<8>(spectrum, 200_000),
+        ];
+        for (estimate, count) in estimates.iter().zip([1, 2, 4, 8]) {
+            for c in 0..3 {
+                assert!(
+                    (estimate[c] - exact[c]).abs() < 2e-3 * exact[c],
+                    "{count} wavelengths: {estimate:?} against {exact:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn more_wavelengths_per_sample_give_less_colour_noise() {
+        // The variance of one sample's film Y for a saturated red under white light falls as the sample
+        // carries more (stratified) wavelengths.
+        fn variance<const N: usize>() -> f64 {
+            let n = 20_000;
+            let (mut sum, mut squares) = (0.0f64, 0.0f64);
+            for i in 0..n {
+                let wavelengths =
+                    HeroSpectrum::<N>::sample_wavelengths((i as f32 * 0.618_034).fract());
+                let value = HeroSpectrum::<N>::from_rgb(Rgb::new(0.8, 0.05, 0.05), &wavelengths)
+                    * HeroSpectrum::<N>::from_rgb_illuminant(Rgb::WHITE, &wavelengths);
+                let y = f64::from(value.to_xyz(&wavelengths)[1]);
+                sum += y;
+                squares += y * y;
+            }
+            let mean = sum / f64::from(n);
+            squares / f64::from(n) - mean * mean
+        }
+        let variances = [
+            variance::<1>(),
+            variance::<2>(),
+            variance::<4>(),
+            variance::<8>(),
+        ];
+        eprintln!("variance of Y per sample, 1/2/4/8 wavelengths: {variances:?}");
+        for pair in variances.windows(2) {
+            assert!(pair[0] > 1.9 * pair[1], "{variances:?}");
         }
     }
 }

@@ -1,13 +1,59 @@
-//! The wavelengths one camera sample carries: four hero wavelengths (Wilkie et al. 2014, "Hero Wavelength
-//! Spectral Sampling"), importance-sampled over the visible range with the density of Radziszewski, Boryczko
-//! and Alda 2009, "An improved technique for full spectral rendering", as pbrt-v4 does.
+//! The wavelengths one camera sample carries: `N` hero wavelengths (Wilkie et al. 2014, "Hero Wavelength
+//! Spectral Sampling"; four by default, [`WavelengthCount`] lists the counts prism renders with),
+//! importance-sampled over the visible range with the density of Radziszewski, Boryczko and Alda 2009, "An
+//! improved technique for full spectral rendering", as pbrt-v4 does.
 
 use super::cie::{
     CIE_Y_INTEGRAL_NM, WAVELENGTH_MAX_NM, WAVELENGTH_MIN_NM, cie_xyz, d65_normalised,
 };
 
-/// Wavelengths per sample, and so components of a [`super::SampledSpectrum`].
+/// Wavelengths per sample of the default spectral variant, and so components of a
+/// [`super::SampledSpectrum`] (and of [`SampledWavelengths`]).
 pub const WAVELENGTH_SAMPLES: usize = 4;
+
+/// How many hero wavelengths each camera sample of a spectral render carries: one of the counts the
+/// render entry is compiled for (each is a monomorphized instance of the integrators, so the set is kept
+/// small). More wavelengths per sample cost more per sample and give less colour noise per sample.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum WavelengthCount {
+    /// One wavelength per sample (pure importance sampling, no stratification).
+    One,
+    /// Two wavelengths, half the range apart in primary sample space.
+    Two,
+    /// Four wavelengths (the default: pbrt-v4's `NSpectrumSamples`).
+    #[default]
+    Four,
+    /// Eight wavelengths.
+    Eight,
+}
+
+impl WavelengthCount {
+    /// Every count, smallest first.
+    pub const ALL: [Self; 4] = [Self::One, Self::Two, Self::Four, Self::Eight];
+
+    /// The number of wavelengths.
+    #[must_use]
+    pub const fn count(self) -> usize {
+        match self {
+            Self::One => 1,
+            Self::Two => 2,
+            Self::Four => 4,
+            Self::Eight => 8,
+        }
+    }
+
+    /// The variant for `count` wavelengths, if prism renders with that many.
+    #[must_use]
+    pub fn from_count(count: usize) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.count() == count)
+    }
+
+    /// The counts, comma-separated (`1, 2, 4, 8`), for error messages.
+    #[must_use]
+    pub fn list() -> String {
+        Self::ALL.map(|c| c.count().to_string()).join(", ")
+    }
+}
 
 /// Centre of the visible-range density, nm (Radziszewski et al.: `sech²(a(λ − 538 nm))`).
 const VISIBLE_CENTRE_NM: f32 = 538.0;
@@ -63,29 +109,35 @@ fn sample_visible_with_pdf(u: f32) -> (f32, f32) {
     )
 }
 
-/// The hero wavelengths of one sample and the density each was drawn with, plus what every spectral
+/// The `N` hero wavelengths of one sample and the density each was drawn with, plus what every spectral
 /// evaluation of the sample needs at them, looked up once per sample rather than once per use.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SampledWavelengths {
-    wavelength_nm: [f32; WAVELENGTH_SAMPLES],
-    pdf_per_nm: [f32; WAVELENGTH_SAMPLES],
+pub struct HeroWavelengths<const N: usize> {
+    wavelength_nm: [f32; N],
+    pdf_per_nm: [f32; N],
     /// `(λ − 360 nm)/(470 nm)`, the variable of the RGB-upsampling polynomials.
-    normalised: [f32; WAVELENGTH_SAMPLES],
+    normalised: [f32; N],
     /// D65 of luminance 1 at each wavelength (white light).
-    white_light: [f32; WAVELENGTH_SAMPLES],
+    white_light: [f32; N],
     /// `x̄ȳz̄(λᵢ) / (N p(λᵢ) ∫ȳ)`: the film's Monte Carlo weight of each wavelength's value.
-    film_weight: [[f32; 3]; WAVELENGTH_SAMPLES],
+    film_weight: [[f32; 3]; N],
 }
 
-impl SampledWavelengths {
-    /// Four wavelengths from one uniform number: the `i`-th is drawn at `u + i/4` (wrapped into [0, 1)), so
-    /// they are stratified over the visible density (Wilkie et al.'s rotation in primary sample space).
+/// The wavelengths of the default spectral variant: [`WAVELENGTH_SAMPLES`] (four) per sample.
+pub type SampledWavelengths = HeroWavelengths<WAVELENGTH_SAMPLES>;
+
+impl<const N: usize> HeroWavelengths<N> {
+    /// `N` wavelengths from one uniform number, as pbrt-v4's `SampledWavelengths::SampleVisible`: the first
+    /// (the hero) is importance-sampled at `u`, the `i`-th at `u + i/N` (wrapped into [0, 1)), so they are
+    /// stratified over the visible density (Wilkie et al.'s rotation in primary sample space). Each shifted
+    /// number is uniform on its own, so each wavelength's density is [`visible_wavelength_pdf`] and the
+    /// film's estimate `(1/N) Σᵢ L(λᵢ) x̄ȳz̄(λᵢ) / p(λᵢ)` is unbiased for every `N`.
     #[must_use]
     pub fn sample_visible(u: f32) -> Self {
-        let mut wavelength_nm = [0.0; WAVELENGTH_SAMPLES];
-        let mut pdf_per_nm = [0.0; WAVELENGTH_SAMPLES];
-        for i in 0..WAVELENGTH_SAMPLES {
-            let mut shifted = u + i as f32 / WAVELENGTH_SAMPLES as f32;
+        let mut wavelength_nm = [0.0; N];
+        let mut pdf_per_nm = [0.0; N];
+        for i in 0..N {
+            let mut shifted = u + i as f32 / N as f32;
             if shifted >= 1.0 {
                 shifted -= 1.0;
             }
@@ -97,7 +149,7 @@ impl SampledWavelengths {
             normalised: wavelength_nm
                 .map(|w| (w - WAVELENGTH_MIN_NM) / (WAVELENGTH_MAX_NM - WAVELENGTH_MIN_NM)),
             white_light: wavelength_nm.map(d65_normalised),
-            film_weight: [[0.0; 3]; WAVELENGTH_SAMPLES],
+            film_weight: [[0.0; 3]; N],
         };
         wavelengths.update_film_weights();
         wavelengths
@@ -105,10 +157,10 @@ impl SampledWavelengths {
 
     /// Recomputes [`Self::film_weight`] from the densities (a zero density weighs nothing).
     fn update_film_weights(&mut self) {
-        for i in 0..WAVELENGTH_SAMPLES {
+        for i in 0..N {
             let pdf = self.pdf_per_nm[i];
             self.film_weight[i] = if pdf > 0.0 {
-                let scale = 1.0 / (WAVELENGTH_SAMPLES as f32 * pdf * CIE_Y_INTEGRAL_NM);
+                let scale = 1.0 / (N as f32 * pdf * CIE_Y_INTEGRAL_NM);
                 cie_xyz(self.wavelength_nm[i]).map(|m| m * scale)
             } else {
                 [0.0; 3]
@@ -119,14 +171,14 @@ impl SampledWavelengths {
     /// Each wavelength as `(λ − 360 nm)/(470 nm)`.
     #[inline]
     #[must_use]
-    pub fn normalised(&self) -> [f32; WAVELENGTH_SAMPLES] {
+    pub fn normalised(&self) -> [f32; N] {
         self.normalised
     }
 
     /// White light, D65 of luminance 1, at each wavelength.
     #[inline]
     #[must_use]
-    pub fn white_light(&self) -> [f32; WAVELENGTH_SAMPLES] {
+    pub fn white_light(&self) -> [f32; N] {
         self.white_light
     }
 
@@ -134,21 +186,21 @@ impl SampledWavelengths {
     /// sample's estimate of XYZ.
     #[inline]
     #[must_use]
-    pub fn film_weight(&self) -> [[f32; 3]; WAVELENGTH_SAMPLES] {
+    pub fn film_weight(&self) -> [[f32; 3]; N] {
         self.film_weight
     }
 
     /// The wavelengths, nm.
     #[inline]
     #[must_use]
-    pub fn wavelength_nm(&self) -> [f32; WAVELENGTH_SAMPLES] {
+    pub fn wavelength_nm(&self) -> [f32; N] {
         self.wavelength_nm
     }
 
     /// The density each wavelength was drawn with, per nm.
     #[inline]
     #[must_use]
-    pub fn pdf_per_nm(&self) -> [f32; WAVELENGTH_SAMPLES] {
+    pub fn pdf_per_nm(&self) -> [f32; N] {
         self.pdf_per_nm
     }
 }
@@ -209,5 +261,43 @@ mod tests {
             assert!((WAVELENGTH_MIN_NM..=WAVELENGTH_MAX_NM).contains(a));
         }
         assert!(w.pdf_per_nm().iter().all(|&p| p > 0.0));
+    }
+
+    fn check_stratification<const N: usize>(u: f32) {
+        let w = HeroWavelengths::<N>::sample_visible(u);
+        for i in 0..N {
+            let shifted = (u + i as f32 / N as f32).fract();
+            let expected = sample_visible_wavelength(shifted);
+            assert!(
+                (w.wavelength_nm()[i] - expected).abs() < 1e-3,
+                "N = {N}, i = {i}"
+            );
+            let pdf = visible_wavelength_pdf(w.wavelength_nm()[i]);
+            assert!(
+                (w.pdf_per_nm()[i] - pdf).abs() < 1e-5 * pdf,
+                "N = {N}, i = {i}"
+            );
+            let scale = 1.0 / (N as f32 * pdf * CIE_Y_INTEGRAL_NM);
+            let film = cie_xyz(w.wavelength_nm()[i]).map(|m| m * scale);
+            for (a, b) in w.film_weight()[i].iter().zip(film) {
+                assert!((a - b).abs() <= 1e-4 * b.abs() + 1e-9, "N = {N}, i = {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn every_count_stratifies_at_equal_offsets_with_its_own_weights() {
+        for u in [0.0, 0.3, 0.77] {
+            check_stratification::<1>(u);
+            check_stratification::<2>(u);
+            check_stratification::<4>(u);
+            check_stratification::<8>(u);
+        }
+        assert_eq!(WavelengthCount::default().count(), WAVELENGTH_SAMPLES);
+        for count in WavelengthCount::ALL {
+            assert_eq!(WavelengthCount::from_count(count.count()), Some(count));
+        }
+        assert_eq!(WavelengthCount::from_count(3), None);
+        assert_eq!(WavelengthCount::list(), "1, 2, 4, 8");
     }
 }

@@ -111,6 +111,7 @@ pub fn to_description(scene: &MitsubaScene) -> Result<SceneDescription, SceneErr
         samples_per_pixel: sensor.sampler.sample_count,
         target_error: None,
         spectral_channels: 0,
+        wavelength_count: crate::radiance::WavelengthCount::Four,
         seed: u64::from(sensor.sampler.seed),
         cutoff: 0.0,
         cutoff_rule: crate::scene::description::CutoffRule::Weight,
