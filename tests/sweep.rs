@@ -1,6 +1,7 @@
 //! `prism sweep` end to end through the binary: a tiny path-traced ladder writes the three files with the
-//! documented CSV columns, one row per value, and its error falls as samples grow; bad requests fail with a
-//! clear message, a non-zero status and no files.
+//! documented CSV columns, one row per value, and its error falls as samples grow; a wavelengths ladder
+//! renders spectrally and its colour noise falls as samples carry more wavelengths; bad requests fail with
+//! a clear message, a non-zero status and no files.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -186,6 +187,88 @@ fn a_cutoff_ladder_saves_rays_against_the_untruncated_tree_within_its_bound() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The CSV's rows as fields, and the index of each named column.
+fn csv_rows(csv: &str) -> (Vec<Vec<&str>>, impl Fn(&str) -> usize + '_) {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let rows = lines.map(|l| l.split(',').collect()).collect();
+    let column = move |name: &str| header.iter().position(|c| *c == name).expect("column");
+    (rows, column)
+}
+
+#[test]
+fn a_wavelengths_ladder_renders_spectrally_and_colour_noise_falls_with_more_wavelengths() {
+    let dir = scratch("wavelengths");
+    // A gold sphere (measured Au: the plan renders it spectrally) on a saturated red floor before a blue
+    // sky, with the ray tree: deterministic per wavelength, so its only noise is the colour noise of the
+    // wavelengths each sample draws.
+    let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/gold-colour-noise.toml");
+    let out = dir.join("out");
+    let output = prism(&[
+        "sweep",
+        scene.to_str().expect("utf-8 path"),
+        "--vary",
+        "wavelengths",
+        "--values",
+        "1,2,4,8",
+        "--converged",
+        "64",
+        "--out",
+        out.to_str().expect("utf-8 path"),
+        "--quiet",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).expect("sweep.csv");
+    let (rows, column) = csv_rows(&csv);
+    assert_eq!(rows.len(), 4, "one row per value:\n{csv}");
+    let wavelengths: Vec<&str> = rows.iter().map(|r| r[column("wavelengths")]).collect();
+    assert_eq!(wavelengths, ["1", "2", "4", "8"]);
+    assert!(rows.iter().all(|r| r[column("radiance")] == "spectral"));
+    assert!(rows.iter().all(|r| r[column("spp")] == "4"));
+    let relmse: Vec<f64> = rows
+        .iter()
+        .map(|r| r[column("relmse")].parse().expect("a number"))
+        .collect();
+    // At equal spp, each doubling of the wavelengths per sample cuts the colour noise by more than half
+    // (measured: relMSE 0.96, 0.34, 0.028, 0.0066; stratified wavelengths do better than 1/N).
+    for pair in relmse.windows(2) {
+        assert!(pair[0] > 2.0 * pair[1], "relMSE must fall: {relmse:?}");
+    }
+    assert!(csv.contains("8 wavelengths per sample"), "{csv}");
+    let markdown = std::fs::read_to_string(out.join("sweep.md")).expect("sweep.md");
+    assert!(
+        markdown.contains("| wavelengths | integrator |"),
+        "{markdown}"
+    );
+
+    // A scene the plan renders in RGB (grey diffuse surfaces) is swept in spectral radiance all the same.
+    let rgb_scene = write_scene(&dir);
+    let out = dir.join("out-rgb");
+    let output = prism(&[
+        "sweep",
+        rgb_scene.to_str().expect("utf-8 path"),
+        "--vary",
+        "wavelengths",
+        "--values",
+        "1,8",
+        "--spp",
+        "1",
+        "--converged",
+        "2",
+        "--out",
+        out.to_str().expect("utf-8 path"),
+        "--quiet",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).expect("sweep.csv");
+    let (rows, column) = csv_rows(&csv);
+    assert!(
+        rows.iter().all(|r| r[column("radiance")] == "spectral"),
+        "{csv}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn bad_requests_fail_clearly_and_write_nothing() {
     let dir = scratch("errors");
@@ -198,7 +281,18 @@ fn bad_requests_fail_clearly_and_write_nothing() {
         args.extend_from_slice(extra);
         prism(&args)
     };
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &[
+                "--vary",
+                "wavelengths",
+                "--values",
+                "1,3",
+                "--converged",
+                "4",
+            ],
+            "'3' is not a valid wavelengths: expected one of 1, 2, 4, 8",
+        ),
         (
             &[
                 "--vary",
@@ -207,12 +301,14 @@ fn bad_requests_fail_clearly_and_write_nothing() {
                 "1,2",
                 "--converged",
                 "4",
+                "--spectral",
+                "off",
             ],
-            "can vary: spp, max-depth, cutoff",
+            "cannot vary wavelengths in RGB radiance",
         ),
         (
             &["--vary", "colour", "--values", "1", "--converged", "4"],
-            "unknown setting",
+            "unknown setting; can vary: spp, max-depth, cutoff, wavelengths",
         ),
         (
             &["--vary", "spp", "--values", "1,0", "--converged", "4"],

@@ -21,16 +21,12 @@ pub enum SweepError {
         can_vary: String,
     },
 
-    /// `--vary` named a setting that exists but cannot vary.
-    #[error("cannot vary '{name}': {reason}; can vary: {can_vary}")]
-    FixedSetting {
-        /// The name given.
-        name: String,
-        /// Why it is fixed.
-        reason: String,
-        /// The names that can vary, comma-separated.
-        can_vary: String,
-    },
+    /// A `wavelengths` ladder was asked for in RGB radiance (`--spectral off`), which carries no
+    /// wavelengths.
+    #[error(
+        "cannot vary wavelengths in RGB radiance: a wavelengths ladder renders in spectral radiance; leave out --spectral off"
+    )]
+    WavelengthsNeedSpectral,
 
     /// A value of the ladder is not one the parameter takes.
     #[error("--values: '{value}' is not a valid {parameter}: expected {expected}")]

@@ -35,8 +35,8 @@ pub enum ReferenceSource {
         /// Where it came from (shown in the outputs).
         name: String,
     },
-    /// prism's own render of the scene at `samples_per_pixel`. For an `spp` ladder with another seed; for a
-    /// `cutoff` ladder with cutoff 0 (the untruncated tree) and for a `max-depth` ladder at the ladder's
+    /// prism's own render of the scene at `samples_per_pixel`. For an `spp` ladder with another seed, for a
+    /// `wavelengths` ladder with another seed at the ladder's largest count; for a `cutoff` ladder with cutoff 0 (the untruncated tree) and for a `max-depth` ladder at the ladder's
     /// largest depth, both with the ladder's seed, so that at the ladder's spp the error is the
     /// truncation's alone, not sampling noise.
     Converged {
@@ -59,7 +59,8 @@ pub struct SweepOptions {
     /// Renders per point; the point keeps the shortest wall and the shortest CPU time (the images are
     /// identical: renders are deterministic).
     pub repeats: u32,
-    /// Radiance variant (`None`: the scene's default, as `prism render`).
+    /// Radiance variant (`None`: the scene's default, as `prism render`; a `wavelengths` ladder always
+    /// renders in spectral radiance, and refuses RGB).
     pub radiance_mode: Option<RadianceMode>,
     /// Whether to count the rays of each point (one extra, untimed render per point).
     pub count_rays: bool,
@@ -76,6 +77,8 @@ pub struct SweepPoint {
     pub settings: RenderSettings,
     /// The integrator the render plan chose (`ray_tree` or `path`).
     pub integrator: &'static str,
+    /// Hero wavelengths each camera sample carried (0 in RGB radiance).
+    pub wavelengths_per_sample: usize,
     /// Wall-clock seconds of the pixel loop (shortest of the repeats).
     pub wall_seconds: f64,
     /// Process CPU seconds (user + system, all threads) over the render call (shortest of the repeats);
@@ -137,6 +140,7 @@ struct Rendered {
     cpu_seconds: Option<f64>,
     integrator: &'static str,
     radiance_mode: &'static str,
+    wavelengths_per_sample: usize,
     threads: usize,
     rays: Option<u64>,
     radiance_bound: Option<f32>,
@@ -160,9 +164,14 @@ fn render_settings(
         }
         _ => None,
     };
-    let mode = options
-        .radiance_mode
-        .unwrap_or_else(|| RadianceMode::planned(&plan));
+    let mode = match (options.parameter, options.radiance_mode) {
+        (Parameter::Wavelengths, Some(RadianceMode::Rgb)) => {
+            return Err(SweepError::WavelengthsNeedSpectral);
+        }
+        (Parameter::Wavelengths, _) => RadianceMode::Spectral,
+        (_, Some(mode)) => mode,
+        (_, None) => RadianceMode::planned(&plan),
+    };
     let render_options = RenderOptions {
         threads: options.threads,
         progress: false,
@@ -188,6 +197,7 @@ fn render_settings(
                 cpu_seconds,
                 integrator: integrator.name(),
                 radiance_mode: mode.name(),
+                wavelengths_per_sample: mode.wavelengths_per_sample(settings.wavelength_count),
                 threads: result.stats.threads,
                 rays: None,
                 radiance_bound,
@@ -228,6 +238,11 @@ fn converged_settings(
             settings.max_depth = settings.max_depth.max(deepest as u32);
         }
         Parameter::SamplesPerPixel => {
+            settings.seed = base.seed.wrapping_add(CONVERGED_SEED_OFFSET);
+        }
+        Parameter::Wavelengths => {
+            let most = options.values.iter().copied().fold(0.0, f64::max);
+            settings = Parameter::Wavelengths.apply(&settings, most);
             settings.seed = base.seed.wrapping_add(CONVERGED_SEED_OFFSET);
         }
     }
@@ -282,8 +297,12 @@ pub fn run_sweep(
             }
             let settings = converged_settings(base, options, *samples_per_pixel);
             let rendered = render_settings(description, &settings, options, 1, false)?;
+            let wavelengths = match rendered.wavelengths_per_sample {
+                0 => String::new(),
+                n => format!(", {n} wavelengths per sample"),
+            };
             let name = format!(
-                "prism's converged render ({} spp, max depth {}, cutoff {}, seed {}, {}, {} radiance)",
+                "prism's converged render ({} spp, max depth {}, cutoff {}, seed {}, {}, {} radiance{wavelengths})",
                 settings.samples_per_pixel,
                 settings.max_depth,
                 settings.cutoff,
@@ -313,6 +332,7 @@ pub fn run_sweep(
             value,
             settings,
             integrator: rendered.integrator,
+            wavelengths_per_sample: rendered.wavelengths_per_sample,
             wall_seconds: rendered.wall_seconds,
             cpu_seconds: rendered.cpu_seconds,
             rays: rendered.rays,

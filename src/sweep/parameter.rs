@@ -1,6 +1,7 @@
 //! The setting a sweep varies and the values of its ladder, parsed from `--vary` and `--values`.
 
 use super::error::SweepError;
+use crate::radiance::WavelengthCount;
 use crate::scene::RenderSettings;
 
 /// A render setting a sweep can vary.
@@ -12,59 +13,47 @@ pub enum Parameter {
     MaxDepth,
     /// The ray tree's contribution cutoff (`cutoff`).
     Cutoff,
+    /// Hero wavelengths per camera sample in spectral radiance (`wavelengths`; a ladder of it renders in
+    /// spectral radiance whatever the plan would choose).
+    Wavelengths,
 }
 
 /// The names `--vary` accepts, in the order error messages list them.
-pub const PARAMETER_NAMES: [&str; 3] = ["spp", "max-depth", "cutoff"];
-
-/// Settings that cannot vary yet, with the reason given when one is asked for.
-const FIXED_SETTINGS: [(&str, &str); 1] = [(
-    "wavelengths",
-    "the number of wavelengths is fixed: spectral transport traces four hero wavelengths per sample \
-     (src/radiance/spectral/wavelengths.rs), and RGB transport traces none",
-)];
+pub const PARAMETER_NAMES: [&str; 4] = ["spp", "max-depth", "cutoff", "wavelengths"];
 
 impl Parameter {
     /// The parameter called `name` on the command line.
     ///
     /// # Errors
     ///
-    /// [`SweepError::FixedSetting`] for a setting that exists but cannot vary (`wavelengths`),
-    /// [`SweepError::UnknownParameter`] for any other unknown name; both list what can vary.
+    /// [`SweepError::UnknownParameter`] for a name that is not one of [`PARAMETER_NAMES`], listing them.
     pub fn from_name(name: &str) -> Result<Self, SweepError> {
         match name {
             "spp" => Ok(Self::SamplesPerPixel),
             "max-depth" => Ok(Self::MaxDepth),
             "cutoff" => Ok(Self::Cutoff),
-            _ => {
-                let can_vary = PARAMETER_NAMES.join(", ");
-                match FIXED_SETTINGS.iter().find(|(fixed, _)| *fixed == name) {
-                    Some((_, reason)) => Err(SweepError::FixedSetting {
-                        name: name.to_owned(),
-                        reason: (*reason).to_owned(),
-                        can_vary,
-                    }),
-                    None => Err(SweepError::UnknownParameter {
-                        name: name.to_owned(),
-                        can_vary,
-                    }),
-                }
-            }
+            "wavelengths" => Ok(Self::Wavelengths),
+            _ => Err(SweepError::UnknownParameter {
+                name: name.to_owned(),
+                can_vary: PARAMETER_NAMES.join(", "),
+            }),
         }
     }
 
-    /// The command-line name (`spp`, `max-depth`, `cutoff`).
+    /// The command-line name (`spp`, `max-depth`, `cutoff`, `wavelengths`).
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
             Self::SamplesPerPixel => "spp",
             Self::MaxDepth => "max-depth",
             Self::Cutoff => "cutoff",
+            Self::Wavelengths => "wavelengths",
         }
     }
 
     /// Parses a comma-separated ladder such as `1,4,16`: integers ≥ 1 for `spp` and `max-depth`, finite
-    /// numbers ≥ 0 for `cutoff`; at least one value, none repeated.
+    /// numbers ≥ 0 for `cutoff`, counts of [`WavelengthCount::ALL`] (1, 2, 4, 8) for `wavelengths`; at
+    /// least one value, none repeated.
     ///
     /// # Errors
     ///
@@ -94,6 +83,20 @@ impl Parameter {
                         });
                     }
                 },
+                Self::Wavelengths => match item
+                    .parse::<usize>()
+                    .ok()
+                    .and_then(WavelengthCount::from_count)
+                {
+                    Some(count) => count.count() as f64,
+                    None => {
+                        return Err(SweepError::BadValue {
+                            parameter: self.name(),
+                            value: item.to_owned(),
+                            expected: "one of 1, 2, 4, 8 (the hero-wavelength counts prism is compiled for)",
+                        });
+                    }
+                },
             };
             if values.contains(&value) {
                 return Err(SweepError::RepeatedValue {
@@ -119,6 +122,11 @@ impl Parameter {
             Self::SamplesPerPixel => settings.samples_per_pixel = value as u32,
             Self::MaxDepth => settings.max_depth = value as u32,
             Self::Cutoff => settings.cutoff = value as f32,
+            Self::Wavelengths => {
+                if let Some(count) = WavelengthCount::from_count(value as usize) {
+                    settings.wavelength_count = count;
+                }
+            }
         }
         settings
     }
@@ -130,6 +138,7 @@ impl Parameter {
             Self::SamplesPerPixel => f64::from(settings.samples_per_pixel),
             Self::MaxDepth => f64::from(settings.max_depth),
             Self::Cutoff => f64::from(settings.cutoff),
+            Self::Wavelengths => settings.wavelength_count.count() as f64,
         }
     }
 }
@@ -149,14 +158,17 @@ mod tests {
             Some(Parameter::MaxDepth)
         );
         assert_eq!(Parameter::from_name("cutoff").ok(), Some(Parameter::Cutoff));
-        let message = Parameter::from_name("wavelengths")
-            .expect_err("wavelengths is fixed")
-            .to_string();
-        assert!(message.contains("fixed") && message.contains("spp, max-depth, cutoff"));
+        assert_eq!(
+            Parameter::from_name("wavelengths").ok(),
+            Some(Parameter::Wavelengths)
+        );
         let message = Parameter::from_name("samples")
             .expect_err("no such setting")
             .to_string();
-        assert!(message.contains("'samples'") && message.contains("spp, max-depth, cutoff"));
+        assert!(
+            message.contains("'samples'")
+                && message.contains("spp, max-depth, cutoff, wavelengths")
+        );
         let spp = Parameter::SamplesPerPixel;
         assert_eq!(spp.parse_values("1, 4,16").ok(), Some(vec![1.0, 4.0, 16.0]));
         assert!(spp.parse_values("0").is_err());
@@ -167,6 +179,18 @@ mod tests {
         assert_eq!(cutoff.parse_values("0,0.5").ok(), Some(vec![0.0, 0.5]));
         assert!(cutoff.parse_values("-1").is_err());
         assert!(cutoff.parse_values("nan").is_err());
+        let wavelengths = Parameter::Wavelengths;
+        assert_eq!(
+            wavelengths.parse_values("1,2,4,8").ok(),
+            Some(vec![1.0, 2.0, 4.0, 8.0])
+        );
+        for refused in ["0", "3", "16", "2.0", "-1"] {
+            let message = wavelengths
+                .parse_values(refused)
+                .expect_err("not a compiled count")
+                .to_string();
+            assert!(message.contains("1, 2, 4, 8"), "{message}");
+        }
     }
 
     #[test]
@@ -176,5 +200,9 @@ mod tests {
         assert_eq!(changed.max_depth, 3);
         assert_eq!(changed.samples_per_pixel, base.samples_per_pixel);
         assert_eq!(Parameter::MaxDepth.value_in(&changed), 3.0);
+        assert_eq!(Parameter::Wavelengths.value_in(&base), 4.0);
+        let changed = Parameter::Wavelengths.apply(&base, 8.0);
+        assert_eq!(changed.wavelength_count, WavelengthCount::Eight);
+        assert_eq!(changed.max_depth, base.max_depth);
     }
 }

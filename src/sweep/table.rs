@@ -9,7 +9,7 @@ use super::pareto::cheapest_reaching;
 use super::plot::PlotAxes;
 
 /// The CSV header, in column order.
-pub const CSV_COLUMNS: [&str; 18] = [
+pub const CSV_COLUMNS: [&str; 19] = [
     "scene",
     "parameter",
     "value",
@@ -19,6 +19,7 @@ pub const CSV_COLUMNS: [&str; 18] = [
     "cutoff_rule",
     "integrator",
     "radiance",
+    "wavelengths",
     "threads",
     "wall_seconds",
     "cpu_seconds",
@@ -59,6 +60,7 @@ pub fn csv_text(sweep: &Sweep) -> String {
             point.settings.cutoff_rule.name().to_owned(),
             point.integrator.to_owned(),
             sweep.radiance_mode.to_owned(),
+            point.wavelengths_per_sample.to_string(),
             sweep.threads.to_string(),
             point.wall_seconds.to_string(),
             point
@@ -80,7 +82,9 @@ pub fn csv_text(sweep: &Sweep) -> String {
 /// A value of the varied setting as the command line writes it.
 fn value_text(parameter: Parameter, value: f64) -> String {
     match parameter {
-        Parameter::SamplesPerPixel | Parameter::MaxDepth => format!("{value:.0}"),
+        Parameter::SamplesPerPixel | Parameter::MaxDepth | Parameter::Wavelengths => {
+            format!("{value:.0}")
+        }
         Parameter::Cutoff => format!("{value}"),
     }
 }
@@ -142,6 +146,12 @@ pub fn markdown_text(sweep: &Sweep, axes: Option<&PlotAxes>) -> String {
         }
         if sweep.parameter != Parameter::Cutoff {
             others.push(format!("cutoff {}", s.cutoff));
+        }
+        if sweep.parameter != Parameter::Wavelengths && first.wavelengths_per_sample > 0 {
+            others.push(format!(
+                "{} wavelengths per sample",
+                first.wavelengths_per_sample
+            ));
         }
         let _ = writeln!(
             text,
