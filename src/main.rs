@@ -59,7 +59,8 @@ enum Command {
 struct SweepArgs {
     /// Scene file (.toml, .pov or .xml).
     scene: PathBuf,
-    /// The setting varied: spp, max-depth or cutoff.
+    /// The setting varied: spp, max-depth, cutoff or wavelengths (hero wavelengths per sample; renders in
+    /// spectral radiance).
     #[arg(long, value_name = "SETTING")]
     vary: String,
     /// The ladder of values, comma-separated (e.g. 1,4,16,64).
