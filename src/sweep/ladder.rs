@@ -36,9 +36,10 @@ pub enum ReferenceSource {
         name: String,
     },
     /// prism's own render of the scene at `samples_per_pixel`. For an `spp` ladder with another seed, for a
-    /// `wavelengths` ladder with another seed at the ladder's largest count; for a `cutoff` ladder with cutoff 0 (the untruncated tree) and for a `max-depth` ladder at the ladder's
-    /// largest depth, both with the ladder's seed, so that at the ladder's spp the error is the
-    /// truncation's alone, not sampling noise.
+    /// `wavelengths` ladder with another seed at the ladder's largest count; for a `cutoff` ladder with
+    /// cutoff 0 (the untruncated tree) and for a `max-depth` ladder at the ladder's largest depth, both
+    /// with the ladder's seed, so that at the ladder's spp the error is the truncation's alone, not
+    /// sampling noise.
     Converged {
         /// Samples per pixel of the reference.
         samples_per_pixel: u32,
