@@ -451,6 +451,14 @@ fn load_scene(path: &Path, overrides: &Overrides) -> Result<SceneDescription> {
     check(overrides.width, "width")?;
     check(overrides.height, "height")?;
     check(overrides.max_depth, "max-depth")?;
+    if let Some(depth) = overrides.max_depth
+        && depth > prism::scene::description::MAX_DEPTH_LIMIT
+    {
+        bail!(
+            "--max-depth must be at most {} (the ray tree recurses once per level), found {depth}",
+            prism::scene::description::MAX_DEPTH_LIMIT
+        );
+    }
     if let Some(cutoff) = overrides.cutoff {
         if !(cutoff >= 0.0 && cutoff.is_finite()) {
             bail!("--cutoff must be a finite number ≥ 0, found {cutoff}");
@@ -533,6 +541,11 @@ fn run_sweep(args: &SweepArgs) -> Result<()> {
         bail!("--out {} exists and is not a directory", args.out.display());
     }
     let description = load_scene(&args.scene, &args.overrides)?;
+    if args.spectral == Some(Switch::Off) && args.overrides.wavelengths.is_some() {
+        bail!(
+            "--wavelengths sets the hero wavelengths of spectral radiance: leave out --spectral off"
+        );
+    }
     let reference = match (&args.reference, args.converged) {
         (Some(path), _) => ReferenceSource::Image {
             image: read_rgba(path)?,
@@ -609,15 +622,27 @@ fn run_sweep(args: &SweepArgs) -> Result<()> {
     Ok(())
 }
 
-/// Warns that `--wavelengths` was given for a render that is not spectral (the render plan chose RGB).
-fn warn_unused_wavelengths(mode: RadianceMode, overrides: &Overrides) {
-    if mode == RadianceMode::Rgb
-        && let Some(count) = overrides.wavelengths
-    {
-        eprintln!(
-            "warning: --wavelengths {count} has no effect: the render is in RGB radiance (the scene has no dispersion or spectral data); add --spectral on to render spectrally"
+/// The one check of `--wavelengths` against the radiance chosen (render, trace and sweep): an error with
+/// `--spectral off`, a warning when the render plan chose RGB radiance.
+fn check_wavelength_flag(
+    spectral: Option<Switch>,
+    mode: RadianceMode,
+    overrides: &Overrides,
+) -> Result<()> {
+    let Some(count) = overrides.wavelengths else {
+        return Ok(());
+    };
+    if spectral == Some(Switch::Off) {
+        bail!(
+            "--wavelengths sets the hero wavelengths of spectral radiance: leave out --spectral off"
         );
     }
+    if mode == RadianceMode::Rgb {
+        eprintln!(
+            "warning: --wavelengths {count} has no effect: the render plan chose RGB radiance (the scene holds no dispersion or spectral data); add --spectral on to render spectrally"
+        );
+    }
+    Ok(())
 }
 
 /// Applies `--target-error` to the settings: checks `E`, and makes `--spp` (or the default maximum) the
@@ -689,13 +714,8 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         for warning in plan.rgb_warnings() {
             eprintln!("warning: {warning}");
         }
-        if args.spectral == Some(Switch::Off) && args.overrides.wavelengths.is_some() {
-            bail!(
-                "--wavelengths sets the hero wavelengths of spectral radiance: leave out --spectral off"
-            );
-        }
     }
-    warn_unused_wavelengths(mode, &args.overrides);
+    check_wavelength_flag(args.spectral, mode, &args.overrides)?;
     let output = args.output.clone().unwrap_or_else(|| {
         PathBuf::from(
             args.scene
@@ -963,7 +983,7 @@ fn run_trace(args: &TraceArgs) -> Result<()> {
         Some(Switch::Off) => RadianceMode::Rgb,
         None => RadianceMode::planned(&plan),
     };
-    warn_unused_wavelengths(mode, &args.overrides);
+    check_wavelength_flag(args.spectral, mode, &args.overrides)?;
     // The tree recurses once per level: trace on a thread whose stack grows with the depth limit, as the
     // render threads' do.
     let (tree, sample) = std::thread::scope(|scope| {

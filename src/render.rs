@@ -255,13 +255,15 @@ pub fn render_counted<R: Radiance>(
 
 /// Stack reserved per render thread: the ray tree recurses once per level of depth (a few KiB of frames
 /// each), so the stack grows with `max_depth` — 16 KiB per level, at least 8 MiB (four times the 2 MiB
-/// threads get by default), at most 1 GiB. Only touched pages are ever committed.
+/// threads get by default), 1 GiB at [`crate::scene::description::MAX_DEPTH_LIMIT`], the most a scene may
+/// ask for. It is address space: pages are committed as they are touched (unless the system forbids
+/// overcommitting memory, where a deep limit can make the threads fail to start, with an error).
 #[must_use]
 pub fn render_thread_stack_bytes(max_depth: u32) -> usize {
     const PER_LEVEL: usize = 16 << 10;
-    (max_depth as usize)
+    (max_depth.min(crate::scene::description::MAX_DEPTH_LIMIT) as usize)
         .saturating_mul(PER_LEVEL)
-        .clamp(8 << 20, 1 << 30)
+        .max(8 << 20)
 }
 
 fn render_with<R: Radiance, T: TileCounts>(

@@ -583,7 +583,7 @@ fn aovs_none_writes_the_same_beauty_and_a_bad_list_fails_without_output() {
     assert!(!missing.exists());
 }
 
-/// `prism trace` follows a tree thousands of levels deep (two facing emitting mirrors) without running out of
+/// `prism trace` follows a tree twenty thousand levels deep (two facing emitting mirrors) without running out of
 /// stack, and prints every level.
 #[test]
 fn trace_prints_a_tree_thousands_of_levels_deep() {
@@ -592,7 +592,7 @@ fn trace_prints_a_tree_thousands_of_levels_deep() {
     std::fs::write(
         &scene,
         "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\nfov = 0.01\nwidth = 2\nheight = 2\n\
-         [render]\nspp = 1\nmax_depth = 5000\ncutoff = 0\n\
+         [render]\nspp = 1\nmax_depth = 20000\ncutoff = 0\n\
          [material.m.classic]\npigment = { color = 1 }\nambient = 0\ndiffuse = 0\nemission = 0.01\n\
          reflection = { max = 0.999 }\n\
          [[plane]]\nnormal = [0, 0, 1]\noffset = -1\nmaterial = \"m\"\n\

@@ -278,6 +278,7 @@ impl SceneTerms {
                 Material::Lambertian(l) => MaterialTerm {
                     local: scaled(
                         largest(colours(&l.albedo).iter().map(|s| s.rgb.max_value()))
+                            .max(l.measured.as_ref().map_or(0.0, |m| m.largest_value()))
                             * std::f32::consts::FRAC_1_PI,
                         lights,
                     ),
@@ -290,8 +291,8 @@ impl SceneTerms {
                     transmitted: 0.0,
                     reflected: match &conductor.fresnel {
                         ConductorFresnel::Constant(r) => r.max_value(),
-                        // The RGB stand-in, which RGB mode reflects.
-                        ConductorFresnel::Measured(m) => m.rgb.max_value(),
+                        // The larger of the stand-in (RGB mode) and the curve (spectral mode).
+                        ConductorFresnel::Measured(m) => m.largest_value(),
                         // Fresnel reflectance of a complex index never exceeds 1.
                         ConductorFresnel::Complex { .. } => 1.0,
                     },

@@ -511,13 +511,17 @@ impl RayTree {
         let radiance = if splits == 0 {
             shade(&branch, &frame, recorder, first_hit)
         } else {
-            if T::ENABLED {
-                recorder.annotate(node, |n| {
-                    n.hit
-                        .push_str(&format!(" (dispersive: split into {splits} wavelengths)"));
-                });
+            // One wavelength per sample (`--wavelengths 1`) has nothing to split: the pass only gives the
+            // branch its wavelength's index.
+            if splits > 1 {
+                if T::ENABLED {
+                    recorder.annotate(node, |n| {
+                        n.hit
+                            .push_str(&format!(" (dispersive: split into {splits} wavelengths)"));
+                    });
+                }
+                recorder.count_dispersive_split();
             }
-            recorder.count_dispersive_split();
             let mut sum = R::default();
             for index in 0..splits {
                 let wavelength_nm = R::wavelength_nm(wavelengths, index);
@@ -930,7 +934,9 @@ impl RayTree {
             };
             ray = Ray::spawn(surface.point, surface.point_error, normal, ray.direction);
         }
-        transmittance
+        // More crossings than any real stack of transparent surfaces: treat the segment as blocked
+        // rather than lit by what the walk has not reached.
+        R::default()
     }
 
     /// POV-Ray's classic shading (see [`crate::materials::classic`]).

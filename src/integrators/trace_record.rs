@@ -174,7 +174,7 @@ impl TraceTree {
     }
 
     /// An indented, human-readable rendering of the tree (indentation stops growing at
-    /// [`MAX_TEXT_INDENT`] levels; each node still states its depth).
+    /// [`MAX_TEXT_INDENT`] levels; every node but a shadow ray still states its depth).
     #[must_use]
     pub fn render_text(&self) -> String {
         // Children lists once and an explicit stack: a tree thousands of levels deep (two facing mirrors)

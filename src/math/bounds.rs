@@ -124,25 +124,21 @@ impl Bounds3 {
         self.hit_by_wide(origin.into(), inverse_direction.into(), t_max)
     }
 
-    /// [`Bounds3::hit_by`] with the ray in SIMD registers (the BVH converts it once per traversal): the
-    /// three slabs at once, then one comparison. Each `min`/`max` keeps its second operand when the first
-    /// is NaN (SSE's `minps`/`maxps`, glam's `Vec3A::min`/`max`), and the operands are ordered so that the
-    /// result is exactly the scalar sequence's: a NaN never replaces an interval end.
+    /// [`Bounds3::hit_by`] with the ray in SIMD registers (the BVH converts it once per traversal); see
+    /// [`Bounds3::entry_distance_wide`].
     #[inline]
     #[must_use]
     pub fn hit_by_wide(&self, origin: Vec3A, inverse_direction: Vec3A, t_max: f32) -> bool {
-        let t_near_raw = (Vec3A::from(self.min) - origin) * inverse_direction;
-        let t_far_raw = (Vec3A::from(self.max) - origin) * inverse_direction;
-        // `far.min(near)` is `near` unless `far < near`; `near.max(far)` is `far` unless `near > far`.
-        let t_near = t_far_raw.min(t_near_raw);
-        let t_far = t_near_raw.max(t_far_raw) * (1.0 + 2.0 * gamma(3));
-        let t0 = t_near.max(Vec3A::ZERO).max_element();
-        let t1 = t_far.min(Vec3A::splat(t_max)).min_element();
-        t0 <= t1
+        self.entry_distance_wide(origin, inverse_direction, t_max)
+            .is_some()
     }
 
     /// Where the ray enters the box within `[0, t_max]` (0 when its origin is inside), or `None` when it
-    /// misses: the test of [`Bounds3::hit_by_wide`], keeping the entry distance.
+    /// misses: the three slabs at once in SIMD registers, then one comparison. Each `min`/`max` keeps its
+    /// second operand when the first is NaN (SSE's `minps`/`maxps`, as glam's `Vec3A::min`/`max` compute
+    /// them on every backend of glam 0.34), and the operands are ordered so that the result is exactly the
+    /// scalar per-axis sequence's, bit for bit: a NaN never replaces an interval end (a unit test checks
+    /// this against the scalar test, so a glam change that broke it would fail there).
     #[inline]
     #[must_use]
     pub fn entry_distance_wide(
@@ -153,6 +149,7 @@ impl Bounds3 {
     ) -> Option<f32> {
         let t_near_raw = (Vec3A::from(self.min) - origin) * inverse_direction;
         let t_far_raw = (Vec3A::from(self.max) - origin) * inverse_direction;
+        // `far.min(near)` is `near` unless `far < near`; `near.max(far)` is `far` unless `near > far`.
         let t_near = t_far_raw.min(t_near_raw);
         let t_far = t_near_raw.max(t_far_raw) * (1.0 + 2.0 * gamma(3));
         let t0 = t_near.max(Vec3A::ZERO).max_element();
@@ -194,7 +191,7 @@ mod tests {
 
     /// The per-axis slab test with an early exit, as pbrt-v4 writes it: the reference the SIMD test must
     /// agree with exactly, NaNs included.
-    fn scalar_hit(b: &Bounds3, origin: Vec3, inverse_direction: Vec3, t_max: f32) -> bool {
+    fn scalar_entry(b: &Bounds3, origin: Vec3, inverse_direction: Vec3, t_max: f32) -> Option<f32> {
         let (mut t0, mut t1) = (0.0f32, t_max);
         for axis in 0..3 {
             let near = (b.min[axis] - origin[axis]) * inverse_direction[axis];
@@ -204,14 +201,15 @@ mod tests {
             t0 = if near > t0 { near } else { t0 };
             t1 = if far < t1 { far } else { t1 };
             if t0 > t1 {
-                return false;
+                return None;
             }
         }
-        true
+        Some(t0)
     }
 
     #[test]
-    fn simd_slab_test_agrees_with_the_scalar_one_on_random_and_degenerate_rays() {
+    fn simd_slab_test_and_entry_distance_agree_with_the_scalar_ones_on_random_and_degenerate_rays()
+    {
         use crate::math::sampling::Pcg32;
         let mut rng = Pcg32::new(7, 11);
         // Coordinates from a small set (so origins often lie exactly on slab planes and directions are
@@ -234,13 +232,22 @@ mod tests {
             let direction = Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng));
             let t_max = [f32::INFINITY, 0.5, 3.0, -1.0][(rng.next_f32() * 4.0) as usize % 4];
             let inverse = direction.recip();
-            let expected = scalar_hit(&b, origin, inverse, t_max);
+            let expected = scalar_entry(&b, origin, inverse, t_max);
+            let context =
+                format!("box {b:?}, origin {origin}, direction {direction}, t_max {t_max}");
             assert_eq!(
                 b.hit_by(origin, inverse, t_max),
-                expected,
-                "box {b:?}, origin {origin}, direction {direction}, t_max {t_max}"
+                expected.is_some(),
+                "{context}"
             );
-            hits += usize::from(expected);
+            // The entry distance too, bit for bit (the traversal orders children by it).
+            let entry = b.entry_distance_wide(origin.into(), inverse.into(), t_max);
+            assert_eq!(
+                entry.map(f32::to_bits),
+                expected.map(f32::to_bits),
+                "{context}"
+            );
+            hits += usize::from(expected.is_some());
         }
         // Both outcomes were exercised.
         assert!(hits > 10_000 && hits < 190_000, "{hits} hits");

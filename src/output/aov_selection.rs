@@ -32,7 +32,7 @@ impl Aov {
     }
 }
 
-/// The AOV groups to write (all of them by default: what compositors and `prism compare` expect).
+/// The AOV groups to write (all of them by default: the passes compositors and denoisers expect).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct AovSelection {
     albedo: bool,

@@ -13,6 +13,10 @@ use crate::radiance::{Rgb, Spectrum, WavelengthCount};
 use crate::reconstruction_filter::ReconstructionFilter;
 use crate::shapes::Triangle;
 
+/// The largest `max_depth` a scene or `--max-depth` may ask for: the ray tree recurses once per level, and
+/// its render threads reserve stack for this many levels at most (`render::render_thread_stack_bytes`).
+pub const MAX_DEPTH_LIMIT: u32 = 65_536;
+
 /// Settings that control the render, overridable from the command line.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderSettings {

@@ -1164,6 +1164,15 @@ impl SceneFile {
                     "max_depth must be at least 1 (the primary ray)",
                 );
             }
+            if *depth.get_ref() > super::description::MAX_DEPTH_LIMIT {
+                return context.error(
+                    depth.span(),
+                    format!(
+                        "max_depth must be at most {} (the ray tree recurses once per level)",
+                        super::description::MAX_DEPTH_LIMIT
+                    ),
+                );
+            }
             settings.max_depth = *depth.get_ref();
         }
         if let Some(cutoff) = self.render.cutoff {
@@ -2110,6 +2119,10 @@ intensity = 10
         let glass = "[material.glass.classic]\npigment = { color = 1, filter = 1 }\ninterior = { fade_distance = 1, fade_color = [2, 0, 0] }\n";
         let (_, _, message) = error_of(&format!("{glass}{MINIMAL}"));
         assert!(message.contains("fade_color"), "{message}");
+        // A depth beyond what the ray tree's threads reserve stack for.
+        let (line, column, message) = error_of(&format!("[render]\nmax_depth = 70000\n{MINIMAL}"));
+        assert_eq!((line, column), (2, 13));
+        assert!(message.contains("at most 65536"), "{message}");
     }
 
     #[test]

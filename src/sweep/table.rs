@@ -8,7 +8,8 @@ use super::parameter::Parameter;
 use super::pareto::cheapest_reaching;
 use super::plot::PlotAxes;
 
-/// The CSV header, in column order.
+/// The CSV header, in column order (`wavelengths` last: it came after the others, and older sweeps' files
+/// are these columns without it).
 pub const CSV_COLUMNS: [&str; 19] = [
     "scene",
     "parameter",
@@ -19,7 +20,6 @@ pub const CSV_COLUMNS: [&str; 19] = [
     "cutoff_rule",
     "integrator",
     "radiance",
-    "wavelengths",
     "threads",
     "wall_seconds",
     "cpu_seconds",
@@ -29,6 +29,7 @@ pub const CSV_COLUMNS: [&str; 19] = [
     "rmse",
     "pareto",
     "reference",
+    "wavelengths",
 ];
 
 /// The relMSE targets the Markdown report gives the cheapest point for.
@@ -60,7 +61,6 @@ pub fn csv_text(sweep: &Sweep) -> String {
             point.settings.cutoff_rule.name().to_owned(),
             point.integrator.to_owned(),
             sweep.radiance_mode.to_owned(),
-            point.wavelengths_per_sample.to_string(),
             sweep.threads.to_string(),
             point.wall_seconds.to_string(),
             point
@@ -72,6 +72,7 @@ pub fn csv_text(sweep: &Sweep) -> String {
             point.error.root_mean_square_error.to_string(),
             on_front.to_string(),
             csv_field(&sweep.reference),
+            point.wavelengths_per_sample.to_string(),
         ];
         text.push_str(&fields.join(","));
         text.push('\n');

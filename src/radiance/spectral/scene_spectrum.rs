@@ -53,6 +53,20 @@ pub struct MeasuredSpectrum {
 }
 
 impl MeasuredSpectrum {
+    /// An upper bound of the spectrum in either mode: the larger of its RGB stand-in's largest channel
+    /// and the curve's largest value (unbounded for a blackbody), for error bounds that must hold in RGB
+    /// and spectral mode alike.
+    #[must_use]
+    pub fn largest_value(&self) -> f32 {
+        let curve = match &self.curve {
+            SpectralCurve::Tabulated(table) => {
+                table.values().iter().copied().fold(0.0f32, f32::max)
+            }
+            SpectralCurve::Blackbody(_) => f32::INFINITY,
+        };
+        self.rgb.max_value().max(curve)
+    }
+
     /// The factor `s` with which a light's returned value `value` is `s × rgb` (every light that can hold
     /// a measured spectrum returns its colour times a scalar: an attenuation, or 1, or 0 behind an area
     /// light), so that spectral mode can return `s × curve`: the ratio of the channel sums, 0 when the

@@ -476,6 +476,17 @@ fn material(bsdf: &Bsdf, images: &mut Images) -> Result<Material, Located> {
             };
             Ok(Material::Conductor(Conductor { fresnel }))
         }
+        // A mirror (eta 0, k 1) with a `λ:v` reflectance: the tabulated mirror.
+        BsdfKind::Conductor {
+            eta,
+            k,
+            specular_reflectance: ColorParam::Measured(measured),
+            ..
+        } if *eta == ColorParam::Value(Rgb::BLACK) && *k == ColorParam::Value(one) => {
+            Ok(Material::Conductor(Conductor {
+                fresnel: ConductorFresnel::Measured(Arc::clone(measured)),
+            }))
+        }
         BsdfKind::Dielectric {
             int_ior,
             ext_ior,

@@ -1333,3 +1333,18 @@ fn max_depth_one_sees_only_the_emitters() {
         "{integrator:?}"
     );
 }
+
+#[test]
+fn a_mirror_with_a_tabulated_reflectance_stays_prisms_own_conductor() {
+    // eta 0, k 1 (Mitsuba's defaults for a plain conductor) with a `λ:v` reflectance: the tabulated
+    // mirror both integrators render, not the path-tracer-only Mitsuba BSDF.
+    let text = scene(
+        r#"<shape type="sphere"><bsdf type="conductor"><spectrum name="specular_reflectance" value="400:0.2, 700:0.9"/></bsdf></shape>"#,
+    );
+    let d = parse(&text, Path::new(PATH)).expect("converts");
+    let material = &d.materials[d.objects[0].material].1;
+    assert!(
+        matches!(material, Material::Conductor(c) if matches!(c.fresnel, ConductorFresnel::Measured(_))),
+        "{material:?}"
+    );
+}
