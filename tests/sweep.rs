@@ -188,10 +188,28 @@ fn a_cutoff_ladder_saves_rays_against_the_untruncated_tree_within_its_bound() {
 }
 
 /// The CSV's rows as fields, and the index of each named column.
+/// A CSV line's fields, a quoted field (the reference's description may hold commas) kept whole with
+/// its quotes.
+fn csv_fields(line: &str) -> Vec<&str> {
+    let (mut fields, mut start, mut quoted) = (Vec::new(), 0, false);
+    for (i, c) in line.char_indices() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => {
+                fields.push(&line[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    fields.push(&line[start..]);
+    fields
+}
+
 fn csv_rows(csv: &str) -> (Vec<Vec<&str>>, impl Fn(&str) -> usize + '_) {
     let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    let rows = lines.map(|l| l.split(',').collect()).collect();
+    let header: Vec<&str> = csv_fields(lines.next().expect("header"));
+    let rows = lines.map(csv_fields).collect();
     let column = move |name: &str| header.iter().position(|c| *c == name).expect("column");
     (rows, column)
 }
