@@ -50,9 +50,8 @@ intensity = 1
     )
 }
 
-/// A clear slab 1 unit thick, index-matched (no refraction, no Fresnel loss), with absorption `absorption`,
-/// in front of a white background that fills the view.
-fn slab(absorption: &str) -> String {
+/// A camera facing `objects` (TOML tables) in front of a white background that fills the view.
+fn before_white_background(objects: &str) -> String {
     format!(
         r#"
 background = 1.0
@@ -66,7 +65,15 @@ height = 16
 
 [render]
 spp = 16
+{objects}"#
+    )
+}
 
+/// A clear slab 1 unit thick, index-matched (no refraction, no Fresnel loss), with absorption `absorption`,
+/// in front of a white background that fills the view.
+fn slab(absorption: &str) -> String {
+    before_white_background(&format!(
+        r#"
 [material.glass.dielectric]
 ior = 1.0
 absorption = {absorption}
@@ -76,7 +83,7 @@ min = [-2, -2, -0.5]
 max = [2, 2, 0.5]
 material = "glass"
 "#
-    )
+    ))
 }
 
 /// The plan of a scene and its image mean rendered in `mode`.
@@ -267,20 +274,8 @@ fn tabulated_absorption_is_beer_lambert_per_wavelength() {
 
 /// A mirror facing the camera, reflecting a white background that fills the view.
 fn mirror(reflectance: &str) -> String {
-    format!(
+    before_white_background(&format!(
         r#"
-background = 1.0
-
-[camera]
-position = [0, 0, 3]
-look_at = [0, 0, 0]
-fov = 20
-width = 16
-height = 16
-
-[render]
-spp = 16
-
 [material.mirror.mirror]
 reflectance = {reflectance}
 
@@ -288,7 +283,7 @@ reflectance = {reflectance}
 normal = [0, 0, 1]
 material = "mirror"
 "#
-    )
+    ))
 }
 
 #[test]
