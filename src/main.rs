@@ -541,11 +541,7 @@ fn run_sweep(args: &SweepArgs) -> Result<()> {
         bail!("--out {} exists and is not a directory", args.out.display());
     }
     let description = load_scene(&args.scene, &args.overrides)?;
-    if args.spectral == Some(Switch::Off) && args.overrides.wavelengths.is_some() {
-        bail!(
-            "--wavelengths sets the hero wavelengths of spectral radiance: leave out --spectral off"
-        );
-    }
+    refuse_wavelengths_in_rgb(args.spectral, &args.overrides)?;
     let reference = match (&args.reference, args.converged) {
         (Some(path), _) => ReferenceSource::Image {
             image: read_rgba(path)?,
@@ -622,6 +618,16 @@ fn run_sweep(args: &SweepArgs) -> Result<()> {
     Ok(())
 }
 
+/// `--wavelengths` with `--spectral off`: an error (RGB radiance carries no wavelengths).
+fn refuse_wavelengths_in_rgb(spectral: Option<Switch>, overrides: &Overrides) -> Result<()> {
+    if spectral == Some(Switch::Off) && overrides.wavelengths.is_some() {
+        bail!(
+            "--wavelengths sets the hero wavelengths of spectral radiance: leave out --spectral off"
+        );
+    }
+    Ok(())
+}
+
 /// The one check of `--wavelengths` against the radiance chosen (render, trace and sweep): an error with
 /// `--spectral off`, a warning when the render plan chose RGB radiance.
 fn check_wavelength_flag(
@@ -629,14 +635,10 @@ fn check_wavelength_flag(
     mode: RadianceMode,
     overrides: &Overrides,
 ) -> Result<()> {
+    refuse_wavelengths_in_rgb(spectral, overrides)?;
     let Some(count) = overrides.wavelengths else {
         return Ok(());
     };
-    if spectral == Some(Switch::Off) {
-        bail!(
-            "--wavelengths sets the hero wavelengths of spectral radiance: leave out --spectral off"
-        );
-    }
     if mode == RadianceMode::Rgb {
         eprintln!(
             "warning: --wavelengths {count} has no effect: the render plan chose RGB radiance (the scene holds no dispersion or spectral data); add --spectral on to render spectrally"

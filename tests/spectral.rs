@@ -160,21 +160,10 @@ fn the_spectral_white_furnace_is_one_everywhere() {
     assert!(worst < 0.2, "a pixel is {worst} from 1");
 }
 
-/// CIE 1976 L*a*b* of the chromaticity of `xyz` (scaled to Y = 1) relative to the D65 white
-/// (x, y) = (0.3127, 0.3290).
+/// CIE 1976 L*a*b* of the chromaticity of `xyz` relative to the D65 white (x, y) = (0.3127, 0.3290).
 fn lab_of_chromaticity(xyz: [f64; 3]) -> [f64; 3] {
     let white = [0.3127 / 0.3290, 1.0, (1.0 - 0.3127 - 0.3290) / 0.3290];
-    let f = |t: f64| {
-        let d: f64 = 6.0 / 29.0;
-        if t > d.powi(3) {
-            t.cbrt()
-        } else {
-            t / (3.0 * d * d) + 4.0 / 29.0
-        }
-    };
-    let n = [xyz[0] / xyz[1], 1.0, xyz[2] / xyz[1]];
-    let (fx, fy, fz) = (f(n[0] / white[0]), f(n[1] / white[1]), f(n[2] / white[2]));
-    [116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)]
+    prism::radiance::spectral::cie::lab_of_chromaticity(xyz, white)
 }
 
 #[test]

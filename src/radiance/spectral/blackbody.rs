@@ -61,7 +61,7 @@ impl Blackbody {
 #[cfg(test)]
 mod tests {
     use super::super::SampledSpectrum;
-    use super::super::cie::{CIE_Y_INTEGRAL_NM, cie_xyz, d65_normalised};
+    use super::super::cie::{CIE_Y_INTEGRAL_NM, cie_xyz, d65_normalised, lab_of_chromaticity};
     use super::*;
     use crate::radiance::Radiance;
 
@@ -85,21 +85,6 @@ mod tests {
             }
         }
         xyz.map(|v| v / f64::from(CIE_Y_INTEGRAL_NM))
-    }
-
-    /// CIE 1976 L*a*b* of `xyz` scaled to Y = 1, relative to normalised D65: chromaticity only.
-    fn lab_of_chromaticity(xyz: [f64; 3], white: [f64; 3]) -> [f64; 3] {
-        let f = |t: f64| {
-            let d: f64 = 6.0 / 29.0;
-            if t > d.powi(3) {
-                t.cbrt()
-            } else {
-                t / (3.0 * d * d) + 4.0 / 29.0
-            }
-        };
-        let n = [xyz[0] / xyz[1], 1.0, xyz[2] / xyz[1]];
-        let (fx, fy, fz) = (f(n[0] / white[0]), f(n[1] / white[1]), f(n[2] / white[2]));
-        [116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)]
     }
 
     #[test]

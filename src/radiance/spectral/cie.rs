@@ -80,6 +80,28 @@ pub fn xyz_to_rec709(xyz: [f32; 3]) -> Rgb {
     )
 }
 
+/// CIE 1976 L*a*b* of the chromaticity of `xyz` (scaled to Y = 1) relative to the white `white_xyz`
+/// (also Y = 1): colour differences at equal luminance, the ΔE*ab the spectral checks (a blackbody on the
+/// Planckian locus) measure.
+#[must_use]
+pub fn lab_of_chromaticity(xyz: [f64; 3], white_xyz: [f64; 3]) -> [f64; 3] {
+    let f = |t: f64| {
+        let d: f64 = 6.0 / 29.0;
+        if t > d.powi(3) {
+            t.cbrt()
+        } else {
+            t / (3.0 * d * d) + 4.0 / 29.0
+        }
+    };
+    let n = [xyz[0] / xyz[1], 1.0, xyz[2] / xyz[1]];
+    let (fx, fy, fz) = (
+        f(n[0] / white_xyz[0]),
+        f(n[1] / white_xyz[1]),
+        f(n[2] / white_xyz[2]),
+    );
+    [116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
