@@ -1,10 +1,13 @@
 //! A bounding volume hierarchy built with the binned surface area heuristic (Wald 2007, "On fast
-//! Construction of SAH-based Bounding Volume Hierarchies"), flattened depth-first for traversal.
+//! Construction of SAH-based Bounding Volume Hierarchies") as a binary tree, then collapsed into a 4-wide
+//! tree whose nodes hold their four children's boxes side by side for one SIMD slab test (Dammertz et al.
+//! 2008, "Shallow Bounding Volume Hierarchies for Fast SIMD Ray Tracing of Incoherent Rays"), flattened
+//! depth-first for traversal.
 
-use glam::{Vec3, Vec3A};
+use glam::Vec3;
 
 use super::{NoNodeCount, NodeCounter};
-use crate::math::{Bounds3, Ray};
+use crate::math::{Bounds3, Bounds4, Ray, RayLanes};
 
 /// Number of SAH bins per split.
 const BIN_COUNT: usize = 16;
@@ -15,28 +18,52 @@ const TRAVERSAL_COST: f32 = 1.0;
 /// Subtrees with more primitives than this are built in parallel.
 const PARALLEL_THRESHOLD: usize = 4096;
 /// Below this depth, splits halve the primitive list (median split) instead of following the SAH, so that
-/// the tree is never deeper than this plus log₂(count) ≤ 32 levels and the traversal stack cannot overflow.
+/// the binary tree is never deeper than this plus log₂(count) ≤ 32 levels, and the 4-wide tree, whose every
+/// level spans at least one binary level, no deeper either.
 const SAH_DEPTH_LIMIT: usize = 28;
-/// Traversal stack size: at least `SAH_DEPTH_LIMIT + 32 + 1`.
-const STACK_SIZE: usize = 64;
+/// Children per node.
+const WIDTH: usize = 4;
+/// Traversal stack sizes, smallest first. A query takes the smallest that holds the tree's
+/// [`Bvh::stack_entries_needed`]: a node of depth `d` pushes its four children above at most three waiting
+/// siblings of each of its `d − 1` ancestors, so a tree of `d` levels needs `3(d − 1) + 4` entries. The
+/// last size holds the deepest tree the depth limit allows (`d ≤ SAH_DEPTH_LIMIT + 32`). Safe Rust has no
+/// uninitialised arrays, so each query zeroes its stack: up to 32 entries (256 bytes) that is a few vector
+/// stores in line, beyond it a call to `memset`.
+const STACK_SIZES: [usize; 4] = [16, 32, 64, 3 * (SAH_DEPTH_LIMIT + 32) + 1];
 
-/// A flattened BVH node: a leaf when `primitive_count > 0`.
+/// Marks a child reference as a leaf: `LEAF_FLAG | first primitive << LEAF_COUNT_BITS | (count − 1)`.
+/// Otherwise a child reference is the index of an interior node.
+const LEAF_FLAG: u32 = 1 << 31;
+/// Bits of a leaf reference that hold its primitive count less one.
+const LEAF_COUNT_BITS: u32 = 2;
+const _: () = assert!(MAX_LEAF_SIZE <= 1 << LEAF_COUNT_BITS);
+/// Primitive counts from this on do not fit the leaf references.
+const PRIMITIVE_LIMIT: usize = 1 << (31 - LEAF_COUNT_BITS);
+
+/// A flattened interior node of the 4-wide tree: up to four children, each a box and a reference (an
+/// interior node index, or a leaf's primitive range: see [`LEAF_FLAG`]).
 #[derive(Clone, Copy, Debug)]
 struct Node {
-    bounds: Bounds3,
-    /// Leaf: first index into `primitives`; interior: index of the second child (the first follows directly).
-    offset: u32,
-    primitive_count: u16,
+    /// The children's boxes; unused lanes hold [`Bounds3::EMPTY`], which the slab test does not reject by
+    /// itself (it spans every slab), hence `occupied`.
+    bounds: Bounds4,
+    children: [u32; WIDTH],
+    /// Bit `i` set when child `i` exists; the first `n` bits for `n` children.
+    occupied: u32,
 }
 
 /// A BVH over primitive indices.
 #[derive(Debug, Default)]
 pub struct Bvh {
+    /// Interior nodes, the root first (when there are primitives).
     nodes: Vec<Node>,
     primitives: Vec<u32>,
+    bounds: Bounds3,
+    /// Traversal stack entries that a query can need: `3(d − 1) + 4` for a tree of `d` node levels.
+    stack_entries_needed: usize,
 }
 
-/// Build-time tree before flattening.
+/// Build-time binary tree before collapsing and flattening.
 enum BuildNode {
     Leaf {
         bounds: Bounds3,
@@ -48,6 +75,14 @@ enum BuildNode {
     },
 }
 
+impl BuildNode {
+    fn bounds(&self) -> Bounds3 {
+        match self {
+            Self::Leaf { bounds, .. } | Self::Interior { bounds, .. } => *bounds,
+        }
+    }
+}
+
 #[derive(Clone, Copy)]
 struct Item {
     index: u32,
@@ -55,13 +90,24 @@ struct Item {
     centroid: Vec3,
 }
 
+/// Number of set bits of a four-bit mask.
+const HIT_COUNT: [u8; 16] = [0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4];
+
 impl Bvh {
     /// Builds the hierarchy over `(primitive index, bounds)` pairs.
+    ///
+    /// # Panics
+    ///
+    /// With 2²⁹ primitives or more (far beyond what memory holds as shapes).
     #[must_use]
     pub fn build(primitives: &[(u32, Bounds3)]) -> Self {
         if primitives.is_empty() {
             return Self::default();
         }
+        assert!(
+            primitives.len() < PRIMITIVE_LIMIT,
+            "a BVH holds fewer than {PRIMITIVE_LIMIT} primitives"
+        );
         let mut items: Vec<Item> = primitives
             .iter()
             .map(|&(index, bounds)| Item {
@@ -72,14 +118,25 @@ impl Bvh {
             .collect();
         let root = build_recursive(&mut items, 0);
         let mut bvh = Self {
-            nodes: Vec::with_capacity(2 * primitives.len()),
+            nodes: Vec::with_capacity(primitives.len() / 2 + 1),
             primitives: Vec::with_capacity(primitives.len()),
+            bounds: root.bounds(),
+            stack_entries_needed: 0,
         };
-        bvh.flatten(root);
+        // A leaf root becomes the only child of a root node, so that traversal always starts at a node.
+        let depth = match root {
+            BuildNode::Leaf { .. } => bvh.flatten_node(vec![root]),
+            BuildNode::Interior { children, .. } => bvh.flatten_node(Vec::from(*children)),
+        };
+        bvh.stack_entries_needed = 3 * (depth - 1) + WIDTH;
+        assert!(
+            bvh.stack_entries_needed <= STACK_SIZES[STACK_SIZES.len() - 1],
+            "BVH of {depth} levels is deeper than the traversal stack allows"
+        );
         bvh
     }
 
-    /// Number of nodes.
+    /// Number of (4-wide) nodes.
     #[must_use]
     pub fn node_count(&self) -> usize {
         self.nodes.len()
@@ -88,33 +145,67 @@ impl Bvh {
     /// Bounds of everything in the hierarchy.
     #[must_use]
     pub fn bounds(&self) -> Bounds3 {
-        self.nodes.first().map_or(Bounds3::EMPTY, |n| n.bounds)
+        self.bounds
     }
 
-    fn flatten(&mut self, node: BuildNode) -> u32 {
-        let index = self.nodes.len() as u32;
-        match node {
-            BuildNode::Leaf { bounds, primitives } => {
-                self.nodes.push(Node {
-                    bounds,
-                    offset: self.primitives.len() as u32,
-                    primitive_count: primitives.len() as u16,
-                });
-                self.primitives.extend(primitives);
-            }
-            BuildNode::Interior { bounds, children } => {
-                self.nodes.push(Node {
-                    bounds,
-                    offset: 0,
-                    primitive_count: 0,
-                });
-                let [first, second] = *children;
-                self.flatten(first);
-                let second_index = self.flatten(second);
-                self.nodes[index as usize].offset = second_index;
+    /// Traversal stack entries a query can need (at most the last of [`STACK_SIZES`]).
+    #[must_use]
+    pub fn stack_entries_needed(&self) -> usize {
+        self.stack_entries_needed
+    }
+
+    /// Flattens one 4-wide node over `children` (one or two binary nodes at first): while there are fewer
+    /// than four, the interior child with the largest surface area (the one a random ray most likely
+    /// enters) gives way to its two children, as in Wald et al. 2008 ("Getting Rid of Packets", section
+    /// 3.1). Returns the depth of the subtree in 4-wide nodes.
+    fn flatten_node(&mut self, mut children: Vec<BuildNode>) -> usize {
+        while children.len() < WIDTH {
+            let largest = children
+                .iter()
+                .enumerate()
+                .filter(|(_, child)| matches!(child, BuildNode::Interior { .. }))
+                .max_by(|(_, a), (_, b)| {
+                    a.bounds()
+                        .surface_area()
+                        .total_cmp(&b.bounds().surface_area())
+                })
+                .map(|(position, _)| position);
+            let Some(position) = largest else { break };
+            // In place, so that the children stay in depth-first order.
+            if let BuildNode::Interior { children: pair, .. } = children.remove(position) {
+                let [first, second] = *pair;
+                children.insert(position, second);
+                children.insert(position, first);
             }
         }
-        index
+        let index = self.nodes.len();
+        let mut boxes = [Bounds3::EMPTY; WIDTH];
+        for (slot, child) in children.iter().enumerate() {
+            boxes[slot] = child.bounds();
+        }
+        self.nodes.push(Node {
+            bounds: Bounds4::new(boxes),
+            children: [0; WIDTH],
+            occupied: (1 << children.len()) - 1,
+        });
+        let mut depth = 1;
+        for (slot, child) in children.into_iter().enumerate() {
+            let reference = match child {
+                BuildNode::Leaf { primitives, .. } => {
+                    debug_assert!((1..=MAX_LEAF_SIZE).contains(&primitives.len()));
+                    let first = self.primitives.len() as u32;
+                    self.primitives.extend(&primitives);
+                    LEAF_FLAG | first << LEAF_COUNT_BITS | (primitives.len() as u32 - 1)
+                }
+                BuildNode::Interior { children: pair, .. } => {
+                    let child_index = self.nodes.len() as u32;
+                    depth = depth.max(1 + self.flatten_node(Vec::from(*pair)));
+                    child_index
+                }
+            };
+            self.nodes[index].children[slot] = reference;
+        }
+        depth
     }
 
     /// Visits leaves front to back along the ray; `visit(primitive, t_max)` returns the new `t_max`.
@@ -123,80 +214,83 @@ impl Bvh {
         self.traverse_closest_counted(ray, t_max, visit, &mut NoNodeCount);
     }
 
-    /// [`Bvh::traverse_closest`] telling `counter` of every node it tests (`--stats`; [`NoNodeCount`]
-    /// compiles the counting away).
+    /// [`Bvh::traverse_closest`] telling `counter` of every node it tests: one visit per 4-wide node,
+    /// whose four boxes are tested at once (`--stats`; [`NoNodeCount`] compiles the counting away).
     #[inline]
     pub fn traverse_closest_counted(
         &self,
         ray: &Ray,
-        mut t_max: f32,
+        t_max: f32,
         mut visit: impl FnMut(u32, f32) -> f32,
         counter: &mut impl NodeCounter,
     ) {
         if self.nodes.is_empty() {
             return;
         }
-        let inverse_direction = ray.direction.recip();
-        // The ray in SIMD registers once, for every node's slab test.
-        let (origin, inverse) = (Vec3A::from(ray.origin), Vec3A::from(inverse_direction));
-        counter.visit_node();
-        if !self.nodes[0].bounds.hit_by_wide(origin, inverse, t_max) {
-            return;
+        // The smallest stack the tree's depth allows, so that its zeroing stays short.
+        let needed = self.stack_entries_needed;
+        if needed <= STACK_SIZES[0] {
+            self.traverse::<{ STACK_SIZES[0] }>(ray, t_max, &mut visit, counter);
+        } else if needed <= STACK_SIZES[1] {
+            self.traverse::<{ STACK_SIZES[1] }>(ray, t_max, &mut visit, counter);
+        } else if needed <= STACK_SIZES[2] {
+            self.traverse::<{ STACK_SIZES[2] }>(ray, t_max, &mut visit, counter);
+        } else {
+            self.traverse::<{ STACK_SIZES[3] }>(ray, t_max, &mut visit, counter);
         }
-        // An interior node tests both children's boxes and descends into the one the ray enters first;
-        // the other waits on the stack with its entry distance and is skipped when a closer hit has been
-        // found meanwhile.
-        let mut stack = [(0u32, 0.0f32); STACK_SIZE];
-        let mut stack_size = 0usize;
+    }
+
+    /// The traversal with a stack of `STACK` entries (at least [`Bvh::stack_entries_needed`]).
+    #[inline]
+    fn traverse<const STACK: usize>(
+        &self,
+        ray: &Ray,
+        mut t_max: f32,
+        visit: &mut impl FnMut(u32, f32) -> f32,
+        counter: &mut impl NodeCounter,
+    ) {
+        // The ray in SIMD registers once, for every node's slab test.
+        let lanes = RayLanes::new(ray.origin, ray.direction.recip());
+        let mut stack = [0u64; STACK];
+        // Stack entries are `entry distance bits << 32 | child reference`: for distances ≥ 0 the integer
+        // order is the distance order, so one integer sort orders children front to back.
+        let mut size = 0usize;
         let mut current = 0u32;
         loop {
-            let node = &self.nodes[current as usize];
-            if node.primitive_count > 0 {
-                let first = node.offset as usize;
-                for &primitive in &self.primitives[first..first + node.primitive_count as usize] {
+            if current & LEAF_FLAG == 0 {
+                // A node tests its four boxes at once and pushes the children hit, the farthest first, so
+                // that the nearest is popped next; those hit after a closer primitive hit are skipped when
+                // popped. Branch-free: missed children get key 0 (no hit's key is 0: child references are
+                // never the root's 0) and sort below the hits, into slots above the new stack top.
+                let node = &self.nodes[current as usize];
+                counter.visit_node();
+                let (hits, entry) = node.bounds.entry_distances(&lanes, t_max);
+                let hits = hits & node.occupied;
+                let entry = entry.to_array();
+                let key = |lane: usize| {
+                    let hit = u64::from(hits >> lane & 1);
+                    (u64::from(entry[lane].to_bits()) << 32 | u64::from(node.children[lane]))
+                        & 0u64.wrapping_sub(hit)
+                };
+                let keys = sort_descending([key(0), key(1), key(2), key(3)]);
+                stack[size..size + WIDTH].copy_from_slice(&keys);
+                size += usize::from(HIT_COUNT[hits as usize]);
+            } else {
+                let first = ((current & !LEAF_FLAG) >> LEAF_COUNT_BITS) as usize;
+                let count = (current & ((1 << LEAF_COUNT_BITS) - 1)) as usize + 1;
+                for &primitive in &self.primitives[first..first + count] {
                     t_max = visit(primitive, t_max);
                 }
-            } else {
-                let (first, second) = (current + 1, node.offset);
-                counter.visit_node();
-                counter.visit_node();
-                let enter = |child: u32| {
-                    self.nodes[child as usize]
-                        .bounds
-                        .entry_distance_wide(origin, inverse, t_max)
-                };
-                match (enter(first), enter(second)) {
-                    (Some(t_first), Some(t_second)) => {
-                        let (near, far, t_far) = if t_second < t_first {
-                            (second, first, t_first)
-                        } else {
-                            (first, second, t_second)
-                        };
-                        stack[stack_size] = (far, t_far);
-                        stack_size += 1;
-                        current = near;
-                        continue;
-                    }
-                    (Some(_), None) => {
-                        current = first;
-                        continue;
-                    }
-                    (None, Some(_)) => {
-                        current = second;
-                        continue;
-                    }
-                    (None, None) => {}
-                }
             }
-            // The next waiting subtree that the ray still enters before the closest hit found.
+            // The next waiting child that the ray still enters before the closest hit found.
             loop {
-                if stack_size == 0 {
+                if size == 0 {
                     return;
                 }
-                stack_size -= 1;
-                let (node, t_entry) = stack[stack_size];
-                if t_entry <= t_max {
-                    current = node;
+                size -= 1;
+                let entry = stack[size];
+                if f32::from_bits((entry >> 32) as u32) <= t_max {
+                    current = entry as u32;
                     break;
                 }
             }
@@ -234,6 +328,18 @@ impl Bvh {
         );
         found
     }
+}
+
+/// Sorts four keys, largest first, with the five compare-exchanges of the optimal sorting network (Knuth,
+/// TAOCP vol. 3, 5.3.4), which compile to conditional moves.
+#[inline]
+fn sort_descending(mut keys: [u64; 4]) -> [u64; 4] {
+    for (a, b) in [(0, 1), (2, 3), (0, 2), (1, 3), (1, 2)] {
+        let (high, low) = (keys[a].max(keys[b]), keys[a].min(keys[b]));
+        keys[a] = high;
+        keys[b] = low;
+    }
+    keys
 }
 
 fn leaf(items: &[Item], bounds: Bounds3) -> BuildNode {
@@ -342,13 +448,33 @@ mod tests {
     use crate::math::Ray;
     use crate::math::sampling::Pcg32;
 
-    fn depth(bvh: &Bvh, node: usize) -> usize {
-        let n = &bvh.nodes[node];
-        if n.primitive_count > 0 {
-            1
-        } else {
-            1 + depth(bvh, node + 1).max(depth(bvh, n.offset as usize))
-        }
+    /// The children of node `index`: `(box, reference)` per occupied slot.
+    fn children(bvh: &Bvh, index: usize) -> Vec<(Bounds3, u32)> {
+        let node = &bvh.nodes[index];
+        (0..WIDTH)
+            .filter(|&slot| node.occupied >> slot & 1 != 0)
+            .map(|slot| (node.bounds.lane(slot), node.children[slot]))
+            .collect()
+    }
+
+    fn depth(bvh: &Bvh, index: usize) -> usize {
+        1 + children(bvh, index)
+            .into_iter()
+            .filter(|&(_, reference)| reference & LEAF_FLAG == 0)
+            .map(|(_, reference)| depth(bvh, reference as usize))
+            .max()
+            .unwrap_or(0)
+    }
+
+    fn random_boxes(count: u32, seed: u64) -> Vec<(u32, Bounds3)> {
+        let mut rng = Pcg32::new(seed, 6);
+        (0..count)
+            .map(|i| {
+                let c = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 100.0;
+                let half = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0;
+                (i, Bounds3::from_corners(c - half, c + half))
+            })
+            .collect()
     }
 
     #[test]
@@ -367,7 +493,9 @@ mod tests {
             }
         }
         let bvh = Bvh::build(&prims);
-        assert!(depth(&bvh, 0) < STACK_SIZE, "depth {}", depth(&bvh, 0));
+        let levels = depth(&bvh, 0);
+        assert_eq!(bvh.stack_entries_needed(), 3 * (levels - 1) + WIDTH);
+        assert!(levels <= SAH_DEPTH_LIMIT + 32, "depth {levels}");
         // Traversal from the middle visits everything along an axis without overflowing.
         let mut visited = 0;
         bvh.traverse_closest(&Ray::new(Vec3::ZERO, Vec3::X), f32::INFINITY, |_, t| {
@@ -379,29 +507,115 @@ mod tests {
 
     #[test]
     fn every_primitive_lands_in_exactly_one_leaf() {
-        let mut rng = Pcg32::new(5, 6);
-        let prims: Vec<(u32, Bounds3)> = (0..10_000)
-            .map(|i| {
-                let c = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 100.0;
-                (i, Bounds3::from_corners(c - 0.5, c + 0.5))
-            })
-            .collect();
+        let prims = random_boxes(10_000, 5);
         let bvh = Bvh::build(&prims);
         let mut seen = vec![0u32; prims.len()];
         for &p in &bvh.primitives {
             seen[p as usize] += 1;
         }
         assert!(seen.iter().all(|&s| s == 1));
-        // Children lie inside their parent.
-        for (i, node) in bvh.nodes.iter().enumerate() {
-            if node.primitive_count == 0 {
-                for child in [i + 1, node.offset as usize] {
-                    let c = bvh.nodes[child].bounds;
-                    assert!(
-                        c.min.cmpge(node.bounds.min).all() && c.max.cmple(node.bounds.max).all()
-                    );
+        let mut leaf_primitives = 0;
+        for index in 0..bvh.nodes.len() {
+            let node = &bvh.nodes[index];
+            assert!(node.occupied != 0 && (node.occupied + 1).is_power_of_two());
+            for (bounds, reference) in children(&bvh, index) {
+                if reference & LEAF_FLAG != 0 {
+                    // Leaf boxes hold their primitives.
+                    let first = ((reference & !LEAF_FLAG) >> LEAF_COUNT_BITS) as usize;
+                    let count = (reference & ((1 << LEAF_COUNT_BITS) - 1)) as usize + 1;
+                    for &p in &bvh.primitives[first..first + count] {
+                        assert_eq!(bounds.union(prims[p as usize].1), bounds);
+                    }
+                    leaf_primitives += count;
+                } else {
+                    // Children lie inside their parent.
+                    for (child, _) in children(&bvh, reference as usize) {
+                        assert_eq!(bounds.union(child), bounds);
+                    }
                 }
             }
+        }
+        assert_eq!(leaf_primitives, prims.len());
+        // Interior nodes are mostly full: about a third as many as leaves.
+        assert!(
+            bvh.node_count() < prims.len() / 2,
+            "{} nodes",
+            bvh.node_count()
+        );
+    }
+
+    #[test]
+    fn traversal_finds_the_brute_force_closest_and_any_hit() {
+        // Primitives are boxes, "hit" where the ray enters them; the closest hit must be the brute-force
+        // minimum for every ray, and any-hit must agree with whether there is one.
+        for (count, seed) in [(1, 1), (3, 2), (5, 3), (17, 4), (2_000, 5)] {
+            let prims = random_boxes(count, seed);
+            let bvh = Bvh::build(&prims);
+            let mut rng = Pcg32::new(seed, 9);
+            for _ in 0..2_000 {
+                let origin =
+                    Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 140.0 - 20.0;
+                let target = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 100.0;
+                let ray = Ray::new(origin, (target - origin).normalize());
+                let t_max = if rng.next_f32() < 0.5 {
+                    f32::INFINITY
+                } else {
+                    60.0
+                };
+                let entry = |p: u32| {
+                    prims[p as usize].1.entry_distance_wide(
+                        ray.origin.into(),
+                        ray.direction.recip().into(),
+                        t_max,
+                    )
+                };
+                let expected = (0..count).filter_map(entry).min_by(f32::total_cmp);
+                let mut closest = None;
+                bvh.traverse_closest(&ray, t_max, |p, limit| match entry(p) {
+                    Some(t) if t < limit => {
+                        closest = Some(t);
+                        t
+                    }
+                    _ => limit,
+                });
+                // A hit at exactly `t_max` is no hit of the query.
+                let expected = expected.filter(|&t| t < t_max);
+                assert_eq!(closest, expected, "{count} boxes, ray {ray:?}");
+                let any = bvh.traverse_any(&ray, t_max, |p| entry(p).is_some_and(|t| t < t_max));
+                assert_eq!(any, expected.is_some(), "{count} boxes, ray {ray:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn unused_child_slots_are_never_entered() {
+        // Two primitives: one node with two unused slots; a NaN ray meets every box the slab test sees.
+        let prims = random_boxes(2, 7);
+        let bvh = Bvh::build(&prims);
+        assert_eq!(bvh.node_count(), 1);
+        for direction in [Vec3::NAN, Vec3::X, Vec3::new(-1.0, 0.5, 0.25)] {
+            let mut visited = Vec::new();
+            bvh.traverse_closest(
+                &Ray::new(Vec3::splat(-1.0), direction),
+                f32::INFINITY,
+                |p, t| {
+                    visited.push(p);
+                    t
+                },
+            );
+            visited.sort_unstable();
+            assert!(visited.len() <= 2 && visited.windows(2).all(|w| w[0] < w[1]));
+        }
+    }
+
+    #[test]
+    fn sorting_network_sorts_every_order() {
+        let mut rng = Pcg32::new(3, 4);
+        for _ in 0..1_000 {
+            let keys = [0; 4].map(|_| u64::from(rng.next_u32() % 5));
+            let mut expected = keys;
+            expected.sort_unstable_by(|a, b| b.cmp(a));
+            assert_eq!(sort_descending(keys), expected);
         }
     }
 }

@@ -1,6 +1,7 @@
-//! Axis-aligned bounding boxes and the NaN-safe slab test used by the BVH.
+//! Axis-aligned bounding boxes and the NaN-safe slab test used by the BVH, one box at a time
+//! ([`Bounds3`]) and four at once ([`Bounds4`], the node of the 4-wide BVH).
 
-use glam::{Vec3, Vec3A};
+use glam::{Vec3, Vec3A, Vec4};
 
 use super::error_bounds::gamma;
 
@@ -158,6 +159,90 @@ impl Bounds3 {
     }
 }
 
+/// A ray prepared for [`Bounds4::entry_distances`]: each coordinate of its origin and of its inverse
+/// direction `1/d` repeated in all four SIMD lanes, computed once per traversal.
+#[derive(Clone, Copy, Debug)]
+pub struct RayLanes {
+    origin: [Vec4; 3],
+    inverse_direction: [Vec4; 3],
+}
+
+impl RayLanes {
+    /// Splats `origin` and `inverse_direction` (`1/d` per axis, ±∞ for a zero component) over four lanes.
+    #[inline]
+    #[must_use]
+    pub fn new(origin: Vec3, inverse_direction: Vec3) -> Self {
+        Self {
+            origin: [0, 1, 2].map(|axis| Vec4::splat(origin[axis])),
+            inverse_direction: [0, 1, 2].map(|axis| Vec4::splat(inverse_direction[axis])),
+        }
+    }
+}
+
+/// Four boxes in structure-of-arrays form, lane `i` of every vector belonging to box `i`, so that one slab
+/// test meets all four (the node layout of a 4-wide BVH: Dammertz et al. 2008, "Shallow Bounding Volume
+/// Hierarchies for Fast SIMD Ray Tracing of Incoherent Rays"; Wald et al. 2008, "Getting Rid of Packets").
+#[derive(Clone, Copy, Debug)]
+pub struct Bounds4 {
+    /// Lower corners, per axis (x, y, z).
+    min: [Vec4; 3],
+    /// Upper corners, per axis.
+    max: [Vec4; 3],
+}
+
+impl Bounds4 {
+    /// Packs four boxes, lane `i` holding `boxes[i]`.
+    #[must_use]
+    pub fn new(boxes: [Bounds3; 4]) -> Self {
+        let mut packed = Self {
+            min: [Vec4::ZERO; 3],
+            max: [Vec4::ZERO; 3],
+        };
+        for (lane, b) in boxes.iter().enumerate() {
+            for axis in 0..3 {
+                packed.min[axis][lane] = b.min[axis];
+                packed.max[axis][lane] = b.max[axis];
+            }
+        }
+        packed
+    }
+
+    /// Box `lane` (0 to 3).
+    #[must_use]
+    pub fn lane(&self, lane: usize) -> Bounds3 {
+        Bounds3 {
+            min: Vec3::new(self.min[0][lane], self.min[1][lane], self.min[2][lane]),
+            max: Vec3::new(self.max[0][lane], self.max[1][lane], self.max[2][lane]),
+        }
+    }
+
+    /// [`Bounds3::entry_distance_wide`] for the four boxes at once: bit `i` of the returned mask is set when
+    /// the ray meets box `i` within `[0, t_max]`, and lane `i` of the returned vector is then where it
+    /// enters (undefined for a missed box). The per-axis `min`/`max` keep their second operand when the
+    /// first is NaN (SSE's `minps`/`maxps`, glam's `Vec4::min`/`max`), and the axes are folded into the
+    /// interval in the scalar test's order with the running interval end as second operand, so that hits and
+    /// entry distances equal [`Bounds3::entry_distance_wide`]'s bit for bit (a unit test checks this). Note
+    /// that no box is missed by every ray: the slab test orders each pair of planes itself, so even
+    /// [`Bounds3::EMPTY`] spans every slab; a BVH masks its unused lanes out of the result.
+    #[inline]
+    #[must_use]
+    pub fn entry_distances(&self, ray: &RayLanes, t_max: f32) -> (u32, Vec4) {
+        let mut t0 = Vec4::ZERO;
+        let mut t1 = Vec4::splat(t_max);
+        for axis in 0..3 {
+            let t_near_raw = (self.min[axis] - ray.origin[axis]) * ray.inverse_direction[axis];
+            let t_far_raw = (self.max[axis] - ray.origin[axis]) * ray.inverse_direction[axis];
+            // As in `entry_distance_wide`: `far.min(near)` is `near` unless `far < near`, and so on; then
+            // a NaN end (0·∞) leaves the running interval end in place.
+            let t_near = t_far_raw.min(t_near_raw);
+            let t_far = t_near_raw.max(t_far_raw) * (1.0 + 2.0 * gamma(3));
+            t0 = t_near.max(t0);
+            t1 = t_far.min(t1);
+        }
+        (t0.cmple(t1).bitmask(), t0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -251,5 +336,59 @@ mod tests {
         }
         // Both outcomes were exercised.
         assert!(hits > 10_000 && hits < 190_000, "{hits} hits");
+    }
+
+    #[test]
+    fn four_wide_slab_test_agrees_with_the_scalar_one_on_random_and_degenerate_rays() {
+        use crate::math::sampling::Pcg32;
+        let mut rng = Pcg32::new(13, 17);
+        // As above: coordinates often on a small grid (faces, axis-parallel rays, 0·∞), else continuous.
+        let pick = |rng: &mut Pcg32| {
+            let choices = [-1.0f32, 0.0, 0.5, 1.0, 2.0];
+            if rng.next_f32() < 0.5 {
+                choices[(rng.next_f32() * choices.len() as f32) as usize % choices.len()]
+            } else {
+                4.0 * rng.next_f32() - 2.0
+            }
+        };
+        let mut hits = 0;
+        for _ in 0..200_000 {
+            let boxes = [0; 4].map(|_| {
+                Bounds3::from_corners(
+                    Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng)),
+                    Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng)),
+                )
+            });
+            let origin = Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng));
+            let direction = Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng));
+            let t_max = [f32::INFINITY, 0.5, 3.0, -1.0][(rng.next_f32() * 4.0) as usize % 4];
+            let inverse = direction.recip();
+            let four = Bounds4::new(boxes);
+            let (mask, entry) = four.entry_distances(&RayLanes::new(origin, inverse), t_max);
+            for (lane, b) in boxes.iter().enumerate() {
+                assert_eq!(four.lane(lane), *b);
+                let expected = scalar_entry(b, origin, inverse, t_max);
+                let wide = b.entry_distance_wide(origin.into(), inverse.into(), t_max);
+                let got = (mask >> lane & 1 != 0).then_some(entry[lane]);
+                let context =
+                    format!("box {b:?}, origin {origin}, direction {direction}, t_max {t_max}");
+                assert_eq!(
+                    got.map(f32::to_bits),
+                    expected.map(f32::to_bits),
+                    "{context}"
+                );
+                assert_eq!(got.map(f32::to_bits), wide.map(f32::to_bits), "{context}");
+                hits += usize::from(expected.is_some());
+            }
+        }
+        assert!(hits > 40_000 && hits < 760_000, "{hits} hits");
+    }
+
+    #[test]
+    fn the_empty_box_spans_every_slab() {
+        // Why a 4-wide BVH node masks its unused lanes instead of relying on an inverted box.
+        let (mask, _) = Bounds4::new([Bounds3::EMPTY; 4])
+            .entry_distances(&RayLanes::new(Vec3::ZERO, Vec3::ONE), f32::INFINITY);
+        assert_eq!(mask, 0b1111);
     }
 }

@@ -9,7 +9,7 @@ pub mod sampling;
 pub mod transform;
 pub mod warp;
 
-pub use bounds::Bounds3;
+pub use bounds::{Bounds3, Bounds4, RayLanes};
 pub use distribution::{Distribution1D, Distribution2D};
 pub use ray::{Ray, SurfacePoint};
 pub use transform::Transform;
