@@ -148,7 +148,7 @@ impl Bvh {
         self.bounds
     }
 
-    /// Traversal stack entries a query can need (at most the last of [`STACK_SIZES`]).
+    /// Traversal stack entries a query can need: `3(d − 1) + 4` for a tree of `d` levels, at most 181.
     #[must_use]
     pub fn stack_entries_needed(&self) -> usize {
         self.stack_entries_needed

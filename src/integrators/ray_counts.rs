@@ -78,7 +78,8 @@ pub struct RayCounts {
     pub continued: u64,
     /// Path-tracer bounces (also in `reflected` or `refracted`).
     pub path_bounces: u64,
-    /// BVH nodes tested against rays, every query included.
+    /// BVH nodes tested against rays, every query included (one per 4-wide node, whose four boxes are tested
+    /// at once).
     pub bvh_nodes_visited: u64,
     /// Wavelengths the camera samples carried (four per sample in spectral radiance, none in RGB).
     pub wavelengths: u64,
