@@ -251,30 +251,31 @@ impl Bvh {
     ) {
         // The ray in SIMD registers once, for every node's slab test.
         let lanes = RayLanes::new(ray.origin, ray.direction.recip());
+        // The root is tested before the stack exists, so that a ray missing all of the root's children
+        // (as the old binary traversal's root-box test did) pays no zeroing.
+        let (keys, count) = self.children_hit(0, &lanes, t_max, counter);
+        if count == 0 {
+            return;
+        }
         let mut stack = [0u64; STACK];
-        // Stack entries are `entry distance bits << 32 | child reference`: for distances ≥ 0 the integer
-        // order is the distance order, so one integer sort orders children front to back.
-        let mut size = 0usize;
-        let mut current = 0u32;
+        stack[..WIDTH].copy_from_slice(&keys);
+        let mut size = count;
         loop {
+            // The next waiting child that the ray still enters before the closest hit found.
+            let current = loop {
+                if size == 0 {
+                    return;
+                }
+                size -= 1;
+                let entry = stack[size];
+                if f32::from_bits((entry >> 32) as u32) <= t_max {
+                    break entry as u32;
+                }
+            };
             if current & LEAF_FLAG == 0 {
-                // A node tests its four boxes at once and pushes the children hit, the farthest first, so
-                // that the nearest is popped next; those hit after a closer primitive hit are skipped when
-                // popped. Branch-free: missed children get key 0 (no hit's key is 0: child references are
-                // never the root's 0) and sort below the hits, into slots above the new stack top.
-                let node = &self.nodes[current as usize];
-                counter.visit_node();
-                let (hits, entry) = node.bounds.entry_distances(&lanes, t_max);
-                let hits = hits & node.occupied;
-                let entry = entry.to_array();
-                let key = |lane: usize| {
-                    let hit = u64::from(hits >> lane & 1);
-                    (u64::from(entry[lane].to_bits()) << 32 | u64::from(node.children[lane]))
-                        & 0u64.wrapping_sub(hit)
-                };
-                let keys = sort_descending([key(0), key(1), key(2), key(3)]);
+                let (keys, count) = self.children_hit(current, &lanes, t_max, counter);
                 stack[size..size + WIDTH].copy_from_slice(&keys);
-                size += usize::from(HIT_COUNT[hits as usize]);
+                size += count;
             } else {
                 let first = ((current & !LEAF_FLAG) >> LEAF_COUNT_BITS) as usize;
                 let count = (current & ((1 << LEAF_COUNT_BITS) - 1)) as usize + 1;
@@ -282,19 +283,38 @@ impl Bvh {
                     t_max = visit(primitive, t_max);
                 }
             }
-            // The next waiting child that the ray still enters before the closest hit found.
-            loop {
-                if size == 0 {
-                    return;
-                }
-                size -= 1;
-                let entry = stack[size];
-                if f32::from_bits((entry >> 32) as u32) <= t_max {
-                    current = entry as u32;
-                    break;
-                }
-            }
         }
+    }
+
+    /// Tests node `index`'s four boxes at once; returns the stack entries of its children hit before
+    /// `t_max`, the farthest first, and how many there are. Entries are `entry distance bits << 32 | child
+    /// reference`: for distances ≥ 0 the integer order is the distance order, so one integer sort orders
+    /// the children, and pushing the first `count` entries puts the nearest child on top (children hit
+    /// after a closer primitive hit are skipped when popped). Branch-free: missed children get entry 0 (no
+    /// hit's entry is 0, as no child reference is the root's 0), which sorts after the hits, into stack
+    /// slots above the new top.
+    #[inline(always)]
+    fn children_hit(
+        &self,
+        index: u32,
+        lanes: &RayLanes,
+        t_max: f32,
+        counter: &mut impl NodeCounter,
+    ) -> ([u64; WIDTH], usize) {
+        let node = &self.nodes[index as usize];
+        counter.visit_node();
+        let (hits, entry) = node.bounds.entry_distances(lanes, t_max);
+        let hits = hits & node.occupied;
+        let entry = entry.to_array();
+        let key = |lane: usize| {
+            let hit = u64::from(hits >> lane & 1);
+            (u64::from(entry[lane].to_bits()) << 32 | u64::from(node.children[lane]))
+                & 0u64.wrapping_sub(hit)
+        };
+        (
+            sort_descending([key(0), key(1), key(2), key(3)]),
+            usize::from(HIT_COUNT[hits as usize]),
+        )
     }
 
     /// Whether `test(primitive)` holds for some primitive whose bounds the ray meets before `t_max`.
