@@ -44,27 +44,25 @@ impl Triangle {
     #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Candidate> {
-        let [p0, p1, p2] = self.vertices;
-        // Translate the vertices to the ray origin.
-        let mut p0t = p0 - ray.origin;
-        let mut p1t = p1 - ray.origin;
-        let mut p2t = p2 - ray.origin;
-        // Permute so that the ray's dominant axis becomes z.
+        // Permute so that the ray's dominant axis becomes z, the other two following cyclically, which keeps
+        // the handedness (pbrt-v4 §6.5.3). The choice is pbrt's `if |dx| > |dy| { if |dx| > |dz| {x} else
+        // {z} } else if |dy| > |dz| {y} else {z}`, made by arithmetic on the comparisons rather than by
+        // branches, which mispredict from ray to ray.
         let d_abs = ray.direction.abs();
-        let kz = if d_abs.x > d_abs.y {
-            if d_abs.x > d_abs.z { 0 } else { 2 }
-        } else if d_abs.y > d_abs.z {
-            1
-        } else {
-            2
+        let x_dominant = (d_abs.x > d_abs.y) & (d_abs.x > d_abs.z);
+        let y_dominant = !(d_abs.x > d_abs.y) & (d_abs.y > d_abs.z);
+        let [kx, ky, kz] = CYCLIC_AXES[2 - 2 * usize::from(x_dominant) - usize::from(y_dominant)];
+        // Components read in permuted order straight from the ray and the triangle.
+        let permute = |v: &Vec3| {
+            let components: &[f32; 3] = v.as_ref();
+            Vec3::new(components[kx], components[ky], components[kz])
         };
-        let kx = if kz == 2 { 0 } else { kz + 1 };
-        let ky = if kx == 2 { 0 } else { kx + 1 };
-        let permute = |v: Vec3| Vec3::new(v[kx], v[ky], v[kz]);
-        let d = permute(ray.direction);
-        p0t = permute(p0t);
-        p1t = permute(p1t);
-        p2t = permute(p2t);
+        let d = permute(&ray.direction);
+        // Translate the vertices to the ray origin (permuting first gives the same differences).
+        let origin = permute(&ray.origin);
+        let mut p0t = permute(&self.vertices[0]) - origin;
+        let mut p1t = permute(&self.vertices[1]) - origin;
+        let mut p2t = permute(&self.vertices[2]) - origin;
         // Shear so that the ray runs along +z.
         let shear_x = -d.x / d.z;
         let shear_y = -d.y / d.z;
@@ -205,6 +203,10 @@ impl Triangle {
         }
     }
 }
+
+/// For each choice of the ray's dominant axis `z′`, the axes `(x′, y′, z′)` of the permuted frame: `x′`
+/// and `y′` follow `z′` cyclically.
+const CYCLIC_AXES: [[usize; 3]; 3] = [[1, 2, 0], [2, 0, 1], [0, 1, 2]];
 
 /// `a·b − c·d`, correctly rounded but for the double rounding f64 → f32: the products of two f32 are exact
 /// in f64 (24 + 24 significant bits ≤ 53), so only the difference rounds (at 2⁻⁵³) before the final
