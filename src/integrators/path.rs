@@ -20,7 +20,7 @@ use crate::bsdf::{
     ShadingFrame, Texture2d, TransportMode,
 };
 use crate::film::{FilmSample, FirstHit};
-use crate::materials::{ConductorFresnel, Material};
+use crate::materials::{ConductorFresnel, Material, Texture};
 use crate::math::sampling::Pcg32;
 use crate::math::{Ray, SurfacePoint};
 use crate::radiance::{Radiance, Rgb};
@@ -60,6 +60,7 @@ pub fn power_heuristic(a: f32, b: f32) -> f32 {
 /// translated to their Mitsuba equivalents (their texture evaluated at the point; a dispersive
 /// dielectric's index at `wavelength_nm`, the one wavelength the path carries); classic (POV-Ray)
 /// materials have none.
+#[inline]
 fn bsdf_at<'a>(
     scene: &'a Scene,
     primitive: u32,
@@ -72,9 +73,11 @@ fn bsdf_at<'a>(
         Material::Lambertian(lambertian) => {
             let reflectance = match &lambertian.measured {
                 Some(measured) => Texture2d::Measured(Arc::clone(measured)),
-                None => {
-                    Texture2d::Constant(lambertian.albedo.evaluate(object.texture_point(point)).rgb)
-                }
+                // A solid colour needs no object-space point (the object's transform is skipped).
+                None => Texture2d::Constant(match &lambertian.albedo {
+                    Texture::Solid(color) => color.rgb,
+                    albedo => albedo.evaluate(object.texture_point(point)).rgb,
+                }),
             };
             Some(Cow::Owned(Bsdf::Diffuse(Diffuse::new(reflectance))))
         }
@@ -224,7 +227,8 @@ impl PathTracer {
             if self.max_depth.is_some_and(|m| depth + 1 >= m) {
                 break;
             }
-            let Some(bsdf) = bsdf else { break };
+            // Borrowed, not moved: a `Bsdf` is large, and moving it out of the `Cow` copies it.
+            let Some(bsdf) = bsdf.as_deref() else { break };
             let frame = ShadingFrame::from_normal(surface.shading_normal);
             let wo = frame.to_local(-ray.direction);
             let here = SurfacePoint {
