@@ -30,11 +30,7 @@ fn sphere_triangles(rings: usize, segments: usize) -> Vec<Shape> {
                 point(ring, segment + 1),
             );
             for vertices in [[a, b, c], [a, c, d]] {
-                let t = Triangle {
-                    vertices,
-                    normals: None,
-                    uvs: None,
-                };
+                let t = Triangle::new(vertices, None, None);
                 if !t.is_degenerate() {
                     shapes.push(Shape::Triangle(t));
                 }

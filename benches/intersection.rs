@@ -29,15 +29,15 @@ fn intersection(c: &mut Criterion) {
                 .count()
         })
     });
-    let triangle = Triangle {
-        vertices: [
+    let triangle = Triangle::new(
+        [
             Vec3::new(-1.0, -1.0, 0.0),
             Vec3::new(1.0, -1.0, 0.0),
             Vec3::new(0.0, 1.0, 0.0),
         ],
-        normals: None,
-        uvs: None,
-    };
+        None,
+        None,
+    );
     c.bench_function("ray-triangle watertight (1024 rays)", |b| {
         b.iter(|| {
             rays.iter()

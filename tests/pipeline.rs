@@ -185,7 +185,7 @@ fn bundled_icosphere_is_closed_and_faces_outward() {
     let triangles = prism::scene::obj::load_file(&path).expect("mesh loads");
     assert_eq!(triangles.len(), 320);
     for t in &triangles {
-        let [a, b, c] = t.vertices;
+        let [a, b, c] = t.vertices();
         let geometric = (b - a).cross(c - a);
         let normals = t.normals.expect("the file has vertex normals");
         assert!(
@@ -201,7 +201,7 @@ fn bundled_icosphere_is_closed_and_faces_outward() {
         .collect();
     let aggregate = prism::accel::Aggregate::new(shapes, Traversal::Bvh);
     for t in &triangles {
-        for v in t.vertices {
+        for v in t.vertices() {
             let ray = prism::math::Ray::new(glam::Vec3::ZERO, v.normalize());
             assert!(
                 aggregate

@@ -401,15 +401,15 @@ fn disc(hole: f64) -> Shape {
 }
 
 fn triangle() -> Shape {
-    Shape::Triangle(Triangle {
-        vertices: [
+    Shape::Triangle(Triangle::new(
+        [
             Vec3::new(-1.0, -1.0, 1.5),
             Vec3::new(1.5, -0.5, 1.5),
             Vec3::new(0.0, 1.0, 2.0),
         ],
-        normals: None,
-        uvs: None,
-    })
+        None,
+        None,
+    ))
     .flipped_to_face(Vec3::ZERO)
 }
 
@@ -421,12 +421,13 @@ impl FaceReference for Shape {
     /// A triangle wound so that its front side faces `reference`.
     fn flipped_to_face(self, reference: Vec3) -> Self {
         match self {
-            Self::Triangle(mut t) => {
-                let [a, b, c] = t.vertices;
+            Self::Triangle(t) => {
+                let [a, b, c] = t.vertices();
                 if (b - a).cross(c - a).dot(reference - a) < 0.0 {
-                    t.vertices = [a, c, b];
+                    Self::Triangle(Triangle::new([a, c, b], t.normals, t.uvs))
+                } else {
+                    Self::Triangle(t)
                 }
-                Self::Triangle(t)
             }
             other => other,
         }
@@ -443,12 +444,7 @@ fn quad_mesh() -> Vec<Shape> {
     );
     [[a, b, c], [a, c, d]]
         .map(|vertices| {
-            Shape::Triangle(Triangle {
-                vertices,
-                normals: None,
-                uvs: None,
-            })
-            .flipped_to_face(Vec3::ZERO)
+            Shape::Triangle(Triangle::new(vertices, None, None)).flipped_to_face(Vec3::ZERO)
         })
         .to_vec()
 }

@@ -549,7 +549,7 @@ fn flat(shapes: &[&Shape]) -> bool {
     let Some(Shape::Triangle(first)) = shapes.first() else {
         return false;
     };
-    let [a, b, c] = first.vertices;
+    let [a, b, c] = first.vertices();
     let normal = (b - a).cross(c - a);
     let length = normal.length();
     if !(length > 0.0) {
@@ -559,7 +559,7 @@ fn flat(shapes: &[&Shape]) -> bool {
     let scale = shapes
         .iter()
         .filter_map(|s| match s {
-            Shape::Triangle(t) => Some(t.vertices),
+            Shape::Triangle(t) => Some(t.vertices()),
             _ => None,
         })
         .flatten()
@@ -568,7 +568,7 @@ fn flat(shapes: &[&Shape]) -> bool {
         .max(1e-6);
     shapes.iter().all(|s| match s {
         Shape::Triangle(t) => t
-            .vertices
+            .vertices()
             .iter()
             .all(|v| normal.dot(*v - a).abs() <= 1e-4 * scale),
         _ => false,
@@ -668,11 +668,7 @@ mod tests {
     use glam::Vec3;
 
     fn triangle(a: Vec3, b: Vec3, c: Vec3) -> Shape {
-        Shape::Triangle(Triangle {
-            vertices: [a, b, c],
-            normals: None,
-            uvs: None,
-        })
+        Shape::Triangle(Triangle::new([a, b, c], None, None))
     }
 
     #[test]

@@ -122,13 +122,13 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
                     let world = if transform.is_identity() {
                         triangle.clone()
                     } else {
-                        Triangle {
-                            vertices: triangle.vertices.map(|v| transform.point_to_world_f32(v)),
-                            normals: triangle.normals.map(|ns| {
+                        Triangle::new(
+                            triangle.vertices().map(|v| transform.point_to_world_f32(v)),
+                            triangle.normals.map(|ns| {
                                 ns.map(|n| transform.normal_to_world(n.as_dvec3()).as_vec3())
                             }),
-                            uvs: triangle.uvs,
-                        }
+                            triangle.uvs,
+                        )
                     };
                     // Transforms can collapse a triangle in single precision; such triangles are invisible.
                     if world.is_degenerate() {

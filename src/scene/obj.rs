@@ -133,9 +133,9 @@ pub fn parse(text: &str, path: &Path) -> Result<Vec<Triangle>, SceneError> {
                 }
                 for k in 1..corners.len() - 1 {
                     let face = [corners[0], corners[k], corners[k + 1]];
-                    let triangle = Triangle {
-                        vertices: face.map(|c| positions[c.0]),
-                        normals: if face
+                    let triangle = Triangle::new(
+                        face.map(|c| positions[c.0]),
+                        if face
                             .iter()
                             .all(|c| c.2.is_some_and(|n| normals[n] != Vec3::ZERO))
                         {
@@ -143,12 +143,12 @@ pub fn parse(text: &str, path: &Path) -> Result<Vec<Triangle>, SceneError> {
                         } else {
                             None
                         },
-                        uvs: if face.iter().all(|c| c.1.is_some()) {
+                        if face.iter().all(|c| c.1.is_some()) {
                             Some(face.map(|c| c.1.map_or(Vec2::ZERO, |t| uvs[t])))
                         } else {
                             None
                         },
-                    };
+                    );
                     if !triangle.is_degenerate() {
                         triangles.push(triangle);
                     }

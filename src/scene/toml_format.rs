@@ -1427,11 +1427,11 @@ impl SceneFile {
         for entry in self.triangle {
             let span = entry.span();
             let e = entry.into_inner();
-            let triangle = Triangle {
-                vertices: e.vertices.map(Vector::vec3),
-                normals: e.normals.map(|n| n.map(|d| d.vec3().normalize())),
-                uvs: None,
-            };
+            let triangle = Triangle::new(
+                e.vertices.map(Vector::vec3),
+                e.normals.map(|n| n.map(|d| d.vec3().normalize())),
+                None,
+            );
             if triangle.is_degenerate() {
                 return context.error(span, "triangle is degenerate: its vertices are collinear");
             }

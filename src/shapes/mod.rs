@@ -199,9 +199,8 @@ impl Shape {
     pub fn pdf_area(&self, point: Vec3) -> f32 {
         match self {
             Self::Sphere(s) => s.pdf_area(point),
-            Self::Cuboid(_) | Self::Triangle(_) | Self::Disc(_) => {
-                self.area().map_or(0.0, |a| (1.0 / a) as f32)
-            }
+            Self::Triangle(t) => t.area_pdf(),
+            Self::Cuboid(_) | Self::Disc(_) => self.area().map_or(0.0, |a| (1.0 / a) as f32),
             Self::Plane(_) | Self::Cylinder(_) | Self::Cone(_) => 0.0,
         }
     }

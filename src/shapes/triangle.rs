@@ -14,17 +14,64 @@ use crate::math::warp::square_to_uniform_triangle;
 use crate::math::{Bounds3, Ray};
 
 /// A triangle in world space with optional per-vertex shading normals and texture coordinates.
+///
+/// The vertices are fixed at construction ([`Triangle::new`]), which derives from them, once, what every hit
+/// and every area sample would otherwise recompute in double precision: the unit geometric normal and the
+/// area density.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Triangle {
     /// Vertices, counter-clockwise seen from the side the geometric normal points to.
-    pub vertices: [Vec3; 3],
+    vertices: [Vec3; 3],
     /// Per-vertex unit shading normals (smooth triangles).
     pub normals: Option<[Vec3; 3]>,
     /// Per-vertex texture coordinates (kept for textured materials).
     pub uvs: Option<[Vec2; 3]>,
+    /// Unit geometric normal: the double-precision `(p₁ − p₀) × (p₂ − p₀)`, normalised (`+z` when it is
+    /// zero), rounded to `f32`.
+    geometric_normal: Vec3,
+    /// Density of [`Triangle::sample_area`] per unit area, `1/area` (area in double precision) rounded to
+    /// `f32`.
+    area_pdf: f32,
 }
 
 impl Triangle {
+    /// A triangle with vertices counter-clockwise seen from the side its geometric normal points to, and
+    /// optional per-vertex unit shading normals and texture coordinates.
+    #[must_use]
+    pub fn new(vertices: [Vec3; 3], normals: Option<[Vec3; 3]>, uvs: Option<[Vec2; 3]>) -> Self {
+        let [p0, p1, p2] = vertices;
+        // The cross product in double precision: thin triangles keep a usable normal.
+        let cross: DVec3 = (p1 - p0).as_dvec3().cross((p2 - p0).as_dvec3());
+        Self {
+            vertices,
+            normals,
+            uvs,
+            geometric_normal: cross.normalize_or(DVec3::Z).as_vec3(),
+            area_pdf: (1.0 / (0.5 * cross.length())) as f32,
+        }
+    }
+
+    /// The vertices, counter-clockwise seen from the side the geometric normal points to.
+    #[inline]
+    #[must_use]
+    pub fn vertices(&self) -> [Vec3; 3] {
+        self.vertices
+    }
+
+    /// The unit geometric normal (the side the vertices run counter-clockwise around).
+    #[inline]
+    #[must_use]
+    pub fn geometric_normal(&self) -> Vec3 {
+        self.geometric_normal
+    }
+
+    /// Density per unit area of [`Triangle::sample_area`], `1/area`.
+    #[inline]
+    #[must_use]
+    pub fn area_pdf(&self) -> f32 {
+        self.area_pdf
+    }
+
     /// Whether the vertices span a non-zero area (degenerate triangles are dropped at load time).
     #[must_use]
     pub fn is_degenerate(&self) -> bool {
@@ -130,9 +177,7 @@ impl Triangle {
         let b0 = (1.0 - b1 - b2).max(0.0);
         let point = b0 * p0 + b1 * p1 + b2 * p2;
         let point_error = gamma(7) * ((b0 * p0).abs() + (b1 * p1).abs() + (b2 * p2).abs());
-        // The cross product in double precision: thin triangles keep a usable normal.
-        let cross: DVec3 = (p1 - p0).as_dvec3().cross((p2 - p0).as_dvec3());
-        let geometric_normal = cross.normalize_or(DVec3::Z).as_vec3();
+        let geometric_normal = self.geometric_normal;
         let shading_normal = match self.normals {
             Some([n0, n1, n2]) => {
                 let n = (b0 * n0 + b1 * n1 + b2 * n2).normalize_or(geometric_normal);
@@ -189,16 +234,11 @@ impl Triangle {
         let b0 = (1.0 - b.x - b.y).max(0.0);
         let point = b0 * p0 + b.x * p1 + b.y * p2;
         let point_error = gamma(6) * ((b0 * p0).abs() + (b.x * p1).abs() + (b.y * p2).abs());
-        let normal = (p1 - p0)
-            .as_dvec3()
-            .cross((p2 - p0).as_dvec3())
-            .normalize_or(DVec3::Z)
-            .as_vec3();
         AreaSample {
             point,
             point_error,
-            normal,
-            pdf: (1.0 / self.area()) as f32,
+            normal: self.geometric_normal,
+            pdf: self.area_pdf,
             uv: self.parameterisation(b.x, b.y).0,
         }
     }
@@ -224,11 +264,7 @@ mod tests {
     use super::*;
 
     fn triangle(a: Vec3, b: Vec3, c: Vec3) -> Triangle {
-        Triangle {
-            vertices: [a, b, c],
-            normals: None,
-            uvs: None,
-        }
+        Triangle::new([a, b, c], None, None)
     }
 
     #[test]

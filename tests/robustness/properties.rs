@@ -97,13 +97,13 @@ proptest! {
         let plane = Plane::new(n.as_dvec3(), base.dot(n.as_dvec3()), &Transform::IDENTITY);
         let s = scale as f32;
         let b = base.as_vec3();
-        let triangle = Triangle {
-            vertices: [b + corners.0 * s, b + corners.1 * s, b + corners.2 * s],
-            normals: None,
-            uvs: None,
-        };
+        let triangle = Triangle::new(
+            [b + corners.0 * s, b + corners.1 * s, b + corners.2 * s],
+            None,
+            None,
+        );
         prop_assume!(!triangle.is_degenerate());
-        let centroid = (triangle.vertices[0] + triangle.vertices[1] + triangle.vertices[2]) / 3.0;
+        let centroid = (triangle.vertices()[0] + triangle.vertices()[1] + triangle.vertices()[2]) / 3.0;
         for target in [b, centroid] {
             let origin = target + from * 3.0 * s;
             let ray = Ray::new(origin, (target - origin).normalize());

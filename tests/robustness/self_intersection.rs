@@ -91,11 +91,11 @@ fn make(kind: Kind, rng: &mut Pcg32, size: f64) -> (Shape, DVec3) {
                     .point_to_world(unit_vector(rng).as_dvec3())
                     .as_vec3()
             };
-            Shape::Triangle(Triangle {
-                vertices: [corner(rng), corner(rng), corner(rng)],
-                normals: None,
-                uvs: None,
-            })
+            Shape::Triangle(Triangle::new(
+                [corner(rng), corner(rng), corner(rng)],
+                None,
+                None,
+            ))
         }
         Kind::Disc => Shape::Disc(Disc::new(DVec3::ZERO, DVec3::Z, 1.0, 0.3, &transform)),
         Kind::Cylinder => {

@@ -14,11 +14,7 @@ use prism::shapes::{Shape, Triangle};
 use crate::support::{parse, render_scene, unit_vector};
 
 fn triangle(vertices: [Vec3; 3]) -> Triangle {
-    Triangle {
-        vertices,
-        normals: None,
-        uvs: None,
-    }
+    Triangle::new(vertices, None, None)
 }
 
 /// Mitsuba 3's `test10_embree_robust_flag`: two triangles sharing the diagonal of a square, rotated 90°

@@ -22,10 +22,12 @@ pub fn rectangle() -> Vec<Triangle> {
     ];
     [[1, 2, 0], [1, 3, 2]]
         .iter()
-        .map(|&[a, b, c]| Triangle {
-            vertices: [p[a], p[b], p[c]],
-            normals: Some([Vec3::Z; 3]),
-            uvs: Some([uv[a], uv[b], uv[c]]),
+        .map(|&[a, b, c]| {
+            Triangle::new(
+                [p[a], p[b], p[c]],
+                Some([Vec3::Z; 3]),
+                Some([uv[a], uv[b], uv[c]]),
+            )
         })
         .collect()
 }
@@ -75,11 +77,11 @@ pub fn cube() -> Vec<Triangle> {
         let base = 4 * side;
         let n = Vec3::from_array(*normal);
         for corners in [[0, 1, 2], [3, 0, 2]] {
-            triangles.push(Triangle {
-                vertices: corners.map(|k| Vec3::from_array(VERTICES[base + k])),
-                normals: Some([n; 3]),
-                uvs: Some(corners.map(|k| Vec2::from_array(UVS[k]))),
-            });
+            triangles.push(Triangle::new(
+                corners.map(|k| Vec3::from_array(VERTICES[base + k])),
+                Some([n; 3]),
+                Some(corners.map(|k| Vec2::from_array(UVS[k]))),
+            ));
         }
     }
     triangles
@@ -92,12 +94,12 @@ pub fn flipped(triangles: Vec<Triangle>) -> Vec<Triangle> {
     triangles
         .into_iter()
         .map(|t| {
-            let [a, b, c] = t.vertices;
-            Triangle {
-                vertices: [a, c, b],
-                normals: t.normals.map(|[na, nb, nc]| [-na, -nc, -nb]),
-                uvs: t.uvs.map(|[ua, ub, uc]| [ua, uc, ub]),
-            }
+            let [a, b, c] = t.vertices();
+            Triangle::new(
+                [a, c, b],
+                t.normals.map(|[na, nb, nc]| [-na, -nc, -nb]),
+                t.uvs.map(|[ua, ub, uc]| [ua, uc, ub]),
+            )
         })
         .collect()
 }
@@ -107,7 +109,7 @@ mod tests {
     use super::*;
 
     fn geometric_normal(t: &Triangle) -> Vec3 {
-        let [a, b, c] = t.vertices;
+        let [a, b, c] = t.vertices();
         (b - a).cross(c - a).normalize()
     }
 
@@ -128,15 +130,15 @@ mod tests {
         let triangles = cube();
         assert_eq!(triangles.len(), 12);
         for t in &triangles {
-            let centroid = (t.vertices[0] + t.vertices[1] + t.vertices[2]) / 3.0;
+            let centroid = (t.vertices()[0] + t.vertices()[1] + t.vertices()[2]) / 3.0;
             assert!(geometric_normal(t).dot(centroid) > 0.0);
         }
         // Total area 6 faces × 4.
         let area: f32 = triangles
             .iter()
             .map(|t| {
-                0.5 * (t.vertices[1] - t.vertices[0])
-                    .cross(t.vertices[2] - t.vertices[0])
+                0.5 * (t.vertices()[1] - t.vertices()[0])
+                    .cross(t.vertices()[2] - t.vertices()[0])
                     .length()
             })
             .sum();

@@ -29,11 +29,11 @@ impl PlyMesh {
             .iter()
             .map(|&[a, b, c]| {
                 let idx = [a as usize, b as usize, c as usize];
-                Triangle {
-                    vertices: idx.map(|i| self.positions[i]),
-                    normals: self.normals.as_ref().map(|n| idx.map(|i| n[i])),
-                    uvs: self.uvs.as_ref().map(|u| idx.map(|i| u[i])),
-                }
+                Triangle::new(
+                    idx.map(|i| self.positions[i]),
+                    self.normals.as_ref().map(|n| idx.map(|i| n[i])),
+                    self.uvs.as_ref().map(|u| idx.map(|i| u[i])),
+                )
             })
             .collect()
     }

@@ -104,10 +104,12 @@ pub fn mirror_shape(shape: &ShapeDescription) -> ShapeDescription {
             ShapeDescription::Mesh {
                 triangles: triangles
                     .iter()
-                    .map(|t| crate::shapes::Triangle {
-                        vertices: t.vertices.map(m32),
-                        normals: t.normals.map(|ns| ns.map(m32)),
-                        uvs: t.uvs,
+                    .map(|t| {
+                        crate::shapes::Triangle::new(
+                            t.vertices().map(m32),
+                            t.normals.map(|ns| ns.map(m32)),
+                            t.uvs,
+                        )
                     })
                     .collect(),
             }

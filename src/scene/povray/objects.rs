@@ -361,11 +361,7 @@ impl Parser<'_> {
                     .as_vec3();
             }
         }
-        Ok(Triangle {
-            vertices,
-            normals: smooth.then_some(normals),
-            uvs: None,
-        })
+        Ok(Triangle::new(vertices, smooth.then_some(normals), None))
     }
 
     /// `triangle { … }` and `smooth_triangle { … }` entries of a `mesh`, up to its first modifier.
@@ -502,11 +498,7 @@ impl Parser<'_> {
                 }
                 n = Some(ns);
             }
-            triangles.push(Triangle {
-                vertices: v,
-                normals: n,
-                uvs: None,
-            });
+            triangles.push(Triangle::new(v, n, None));
         }
         Ok(flatten_uniform_normals(triangles))
     }
