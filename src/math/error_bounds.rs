@@ -26,7 +26,19 @@ pub fn offset_ray_origin(point: Vec3, point_error: Vec3, normal: Vec3, direction
         offset = -offset;
     }
     let moved = point + offset;
-    // Round away from the surface so the addition above cannot round back onto it.
+    // Round away from the surface so the addition above cannot round back onto it: one ulp in the
+    // direction of each component of the offset. For finite non-zero components (all but never otherwise;
+    // a NaN offset makes its component NaN) that is a step of the bit pattern, taken without the
+    // data-dependent branches below, which mispredict often (the signs of the components are close to coin
+    // tosses).
+    let special = |value: f32| (value.to_bits() & !SIGN_BIT).wrapping_sub(1) >= INFINITY_BITS - 1;
+    if !(special(moved.x) | special(moved.y) | special(moved.z)) {
+        return Vec3::new(
+            step_finite_one_ulp(moved.x, offset.x),
+            step_finite_one_ulp(moved.y, offset.y),
+            step_finite_one_ulp(moved.z, offset.z),
+        );
+    }
     let away = |value: f32, step: f32| {
         if step > 0.0 {
             next_float_up(value)
@@ -40,6 +52,28 @@ pub fn offset_ray_origin(point: Vec3, point_error: Vec3, normal: Vec3, direction
         away(moved.x, offset.x),
         away(moved.y, offset.y),
         away(moved.z, offset.z),
+    )
+}
+
+/// The sign bit of an `f32`.
+const SIGN_BIT: u32 = 1 << 31;
+
+/// Bit pattern of `f32::INFINITY`.
+const INFINITY_BITS: u32 = 0x7f80_0000;
+
+/// A finite, non-zero `value` moved one ulp in the direction of the sign of `step` (not NaN), unmoved for a
+/// zero step (either sign): the results of [`next_float_up`] (positive step) and `−next_float_up(−value)` (negative step)
+/// by integer arithmetic alone. In sign-magnitude order the pattern grows by one away from zero (`value`
+/// has the step's sign) and shrinks by one toward it; the largest finite value steps to infinity.
+#[inline(always)]
+#[must_use]
+fn step_finite_one_ulp(value: f32, step: f32) -> f32 {
+    let (bits, step_bits) = (value.to_bits(), step.to_bits());
+    let moves = u32::from(step_bits << 1 != 0);
+    let differs = (bits ^ step_bits) >> 31;
+    f32::from_bits(
+        bits.wrapping_add(moves)
+            .wrapping_sub((differs & moves) << 1),
     )
 }
 
@@ -126,6 +160,59 @@ mod tests {
                 "{v}"
             );
         }
+    }
+
+    #[test]
+    fn integer_step_matches_next_float_up_and_its_mirror() {
+        let values = [
+            1.0f32,
+            -1.0,
+            1e-38,
+            -1e-38,
+            1e-45,
+            -1e-45,
+            f32::MAX,
+            f32::MIN,
+            f32::MIN_POSITIVE,
+            -f32::MIN_POSITIVE,
+            123.456,
+            -0.001,
+        ];
+        for value in values {
+            for step in [1.0f32, 1e-45, -1.0, -1e-45, 0.0, -0.0, f32::INFINITY] {
+                let expected = if step > 0.0 {
+                    next_float_up(value)
+                } else if step < 0.0 {
+                    -next_float_up(-value)
+                } else {
+                    value
+                };
+                assert_eq!(
+                    step_finite_one_ulp(value, step).to_bits(),
+                    expected.to_bits(),
+                    "{value} by {step}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn offsets_of_zero_and_infinite_components_take_the_general_path() {
+        // A component that lands on ±0 steps to the smallest subnormal on the offset's side.
+        let moved = offset_ray_origin(
+            Vec3::new(1e-8, 0.5, 0.5),
+            Vec3::splat(1e-8),
+            Vec3::X,
+            -Vec3::X,
+        );
+        assert_eq!(moved.x.to_bits(), (-1e-45f32).to_bits());
+        let moved = offset_ray_origin(
+            Vec3::new(f32::INFINITY, 0.5, 0.5),
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::X,
+        );
+        assert_eq!(moved.x, f32::INFINITY);
     }
 
     #[test]
