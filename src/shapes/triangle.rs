@@ -14,17 +14,64 @@ use crate::math::warp::square_to_uniform_triangle;
 use crate::math::{Bounds3, Ray};
 
 /// A triangle in world space with optional per-vertex shading normals and texture coordinates.
+///
+/// The vertices are fixed at construction ([`Triangle::new`]), which derives from them, once, what every hit
+/// and every area sample would otherwise recompute in double precision: the unit geometric normal and the
+/// area density.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Triangle {
     /// Vertices, counter-clockwise seen from the side the geometric normal points to.
-    pub vertices: [Vec3; 3],
+    vertices: [Vec3; 3],
     /// Per-vertex unit shading normals (smooth triangles).
     pub normals: Option<[Vec3; 3]>,
     /// Per-vertex texture coordinates (kept for textured materials).
     pub uvs: Option<[Vec2; 3]>,
+    /// Unit geometric normal: the double-precision `(p₁ − p₀) × (p₂ − p₀)`, normalised (`+z` when it is
+    /// zero), rounded to `f32`.
+    geometric_normal: Vec3,
+    /// Density of [`Triangle::sample_area`] per unit area, `1/area` (area in double precision) rounded to
+    /// `f32`.
+    area_pdf: f32,
 }
 
 impl Triangle {
+    /// A triangle with vertices counter-clockwise seen from the side its geometric normal points to, and
+    /// optional per-vertex unit shading normals and texture coordinates.
+    #[must_use]
+    pub fn new(vertices: [Vec3; 3], normals: Option<[Vec3; 3]>, uvs: Option<[Vec2; 3]>) -> Self {
+        let [p0, p1, p2] = vertices;
+        // The cross product in double precision: thin triangles keep a usable normal.
+        let cross: DVec3 = (p1 - p0).as_dvec3().cross((p2 - p0).as_dvec3());
+        Self {
+            vertices,
+            normals,
+            uvs,
+            geometric_normal: cross.normalize_or(DVec3::Z).as_vec3(),
+            area_pdf: (1.0 / (0.5 * cross.length())) as f32,
+        }
+    }
+
+    /// The vertices, counter-clockwise seen from the side the geometric normal points to.
+    #[inline]
+    #[must_use]
+    pub fn vertices(&self) -> [Vec3; 3] {
+        self.vertices
+    }
+
+    /// The unit geometric normal (the side the vertices run counter-clockwise around).
+    #[inline]
+    #[must_use]
+    pub fn geometric_normal(&self) -> Vec3 {
+        self.geometric_normal
+    }
+
+    /// Density per unit area of [`Triangle::sample_area`], `1/area`.
+    #[inline]
+    #[must_use]
+    pub fn area_pdf(&self) -> f32 {
+        self.area_pdf
+    }
+
     /// Whether the vertices span a non-zero area (degenerate triangles are dropped at load time).
     #[must_use]
     pub fn is_degenerate(&self) -> bool {
@@ -44,27 +91,25 @@ impl Triangle {
     #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Candidate> {
-        let [p0, p1, p2] = self.vertices;
-        // Translate the vertices to the ray origin.
-        let mut p0t = p0 - ray.origin;
-        let mut p1t = p1 - ray.origin;
-        let mut p2t = p2 - ray.origin;
-        // Permute so that the ray's dominant axis becomes z.
+        // Permute so that the ray's dominant axis becomes z, the other two following cyclically, which keeps
+        // the handedness (pbrt-v4 §6.5.3). The choice is pbrt's `if |dx| > |dy| { if |dx| > |dz| {x} else
+        // {z} } else if |dy| > |dz| {y} else {z}`, made by arithmetic on the comparisons rather than by
+        // branches, which mispredict from ray to ray.
         let d_abs = ray.direction.abs();
-        let kz = if d_abs.x > d_abs.y {
-            if d_abs.x > d_abs.z { 0 } else { 2 }
-        } else if d_abs.y > d_abs.z {
-            1
-        } else {
-            2
+        let x_dominant = (d_abs.x > d_abs.y) & (d_abs.x > d_abs.z);
+        let y_dominant = !(d_abs.x > d_abs.y) & (d_abs.y > d_abs.z);
+        let [kx, ky, kz] = CYCLIC_AXES[2 - 2 * usize::from(x_dominant) - usize::from(y_dominant)];
+        // Components read in permuted order straight from the ray and the triangle.
+        let permute = |v: &Vec3| {
+            let components: &[f32; 3] = v.as_ref();
+            Vec3::new(components[kx], components[ky], components[kz])
         };
-        let kx = if kz == 2 { 0 } else { kz + 1 };
-        let ky = if kx == 2 { 0 } else { kx + 1 };
-        let permute = |v: Vec3| Vec3::new(v[kx], v[ky], v[kz]);
-        let d = permute(ray.direction);
-        p0t = permute(p0t);
-        p1t = permute(p1t);
-        p2t = permute(p2t);
+        let d = permute(&ray.direction);
+        // Translate the vertices to the ray origin (permuting first gives the same differences).
+        let origin = permute(&ray.origin);
+        let mut p0t = permute(&self.vertices[0]) - origin;
+        let mut p1t = permute(&self.vertices[1]) - origin;
+        let mut p2t = permute(&self.vertices[2]) - origin;
         // Shear so that the ray runs along +z.
         let shear_x = -d.x / d.z;
         let shear_y = -d.y / d.z;
@@ -132,9 +177,7 @@ impl Triangle {
         let b0 = (1.0 - b1 - b2).max(0.0);
         let point = b0 * p0 + b1 * p1 + b2 * p2;
         let point_error = gamma(7) * ((b0 * p0).abs() + (b1 * p1).abs() + (b2 * p2).abs());
-        // The cross product in double precision: thin triangles keep a usable normal.
-        let cross: DVec3 = (p1 - p0).as_dvec3().cross((p2 - p0).as_dvec3());
-        let geometric_normal = cross.normalize_or(DVec3::Z).as_vec3();
+        let geometric_normal = self.geometric_normal;
         let shading_normal = match self.normals {
             Some([n0, n1, n2]) => {
                 let n = (b0 * n0 + b1 * n1 + b2 * n2).normalize_or(geometric_normal);
@@ -191,20 +234,19 @@ impl Triangle {
         let b0 = (1.0 - b.x - b.y).max(0.0);
         let point = b0 * p0 + b.x * p1 + b.y * p2;
         let point_error = gamma(6) * ((b0 * p0).abs() + (b.x * p1).abs() + (b.y * p2).abs());
-        let normal = (p1 - p0)
-            .as_dvec3()
-            .cross((p2 - p0).as_dvec3())
-            .normalize_or(DVec3::Z)
-            .as_vec3();
         AreaSample {
             point,
             point_error,
-            normal,
-            pdf: (1.0 / self.area()) as f32,
+            normal: self.geometric_normal,
+            pdf: self.area_pdf,
             uv: self.parameterisation(b.x, b.y).0,
         }
     }
 }
+
+/// For each choice of the ray's dominant axis `z′`, the axes `(x′, y′, z′)` of the permuted frame: `x′`
+/// and `y′` follow `z′` cyclically.
+const CYCLIC_AXES: [[usize; 3]; 3] = [[1, 2, 0], [2, 0, 1], [0, 1, 2]];
 
 /// `a·b − c·d`, correctly rounded but for the double rounding f64 → f32: the products of two f32 are exact
 /// in f64 (24 + 24 significant bits ≤ 53), so only the difference rounds (at 2⁻⁵³) before the final
@@ -222,11 +264,7 @@ mod tests {
     use super::*;
 
     fn triangle(a: Vec3, b: Vec3, c: Vec3) -> Triangle {
-        Triangle {
-            vertices: [a, b, c],
-            normals: None,
-            uvs: None,
-        }
+        Triangle::new([a, b, c], None, None)
     }
 
     #[test]
