@@ -130,11 +130,25 @@ impl Shape {
         match self {
             Self::Sphere(s) => s.intersect(ray, t_max),
             Self::Plane(p) => p.intersect(ray, t_max),
-            Self::Cuboid(c) => c.intersect(ray, t_max),
             Self::Triangle(t) => t.intersect(ray, t_max),
+            _ => self.intersect_other(ray, t_max),
+        }
+    }
+
+    /// [`Shape::intersect`] for boxes, discs, cylinders and cones, kept out of line: inlined beside the
+    /// sphere, plane and triangle tests, their register-hungry code gave every call of `intersect` a
+    /// prologue saving six registers and a 184-byte frame (about 20 instructions per test, 4 % of a
+    /// render of scenes/whitted.toml).
+    #[inline(never)]
+    fn intersect_other(&self, ray: &Ray, t_max: f32) -> Option<Candidate> {
+        match self {
+            Self::Cuboid(c) => c.intersect(ray, t_max),
             Self::Disc(d) => d.intersect(ray, t_max),
             Self::Cylinder(c) => c.intersect(ray, t_max),
             Self::Cone(c) => c.intersect(ray, t_max),
+            Self::Sphere(s) => s.intersect(ray, t_max),
+            Self::Plane(p) => p.intersect(ray, t_max),
+            Self::Triangle(t) => t.intersect(ray, t_max),
         }
     }
 
