@@ -138,6 +138,38 @@ impl Aggregate {
         self.any_hit_counted(ray, t_max, accept, &mut NoNodeCount)
     }
 
+    /// [`Aggregate::any_hit_counted`] naming the primitive it found (the first found, not the nearest).
+    #[inline]
+    pub fn any_hit_primitive_counted(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        accept: impl Fn(u32) -> bool,
+        counter: &mut impl NodeCounter,
+    ) -> Option<u32> {
+        let mut found = None;
+        let mut test = |index: u32| {
+            let hit = accept(index) && self.shapes[index as usize].intersect(ray, t_max).is_some();
+            if hit {
+                found = Some(index);
+            }
+            hit
+        };
+        if self.unbounded.iter().any(|&index| test(index)) {
+            return found;
+        }
+        match self.traversal {
+            Traversal::Bvh => {
+                self.bvh
+                    .traverse_any_counted(ray, t_max, &mut test, counter);
+            }
+            Traversal::BruteForce => {
+                self.bounded.iter().any(|&index| test(index));
+            }
+        }
+        found
+    }
+
     /// [`Aggregate::any_hit`] telling `counter` of every BVH node it tests.
     #[inline]
     pub fn any_hit_counted(

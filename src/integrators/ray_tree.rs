@@ -42,6 +42,20 @@ use crate::scene::Scene;
 use crate::scene::description::CutoffRule;
 use crate::shapes::SurfaceHit;
 
+/// Lights whose last opaque shadow blocker each thread remembers (POV-Ray's shadow cache); shadow rays
+/// toward lights beyond these search the scene alone.
+const SHADOW_CACHE_SLOTS: usize = 16;
+
+/// A [`SHADOW_CACHE`] entry holding no primitive.
+const NO_BLOCKER: u32 = u32::MAX;
+
+thread_local! {
+    /// Per light, the primitive that last blocked a shadow ray toward it on this thread (an opaque
+    /// shadow caster), or [`NO_BLOCKER`].
+    static SHADOW_CACHE: [std::cell::Cell<u32>; SHADOW_CACHE_SLOTS] =
+        const { [const { std::cell::Cell::new(NO_BLOCKER) }; SHADOW_CACHE_SLOTS] };
+}
+
 /// The ray-tree integrator.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RayTree {
@@ -128,6 +142,15 @@ impl Media {
     /// leaves it) at one point: before (a left object the stack does not hold is added, since the segment
     /// ran inside it) and after.
     fn across(self, crossings: &[(u32, bool)]) -> (Self, Self) {
+        // One surface (all but coincident ones): the loops below, unrolled.
+        if let [(object, leaving)] = *crossings {
+            return if leaving {
+                let before = self.with(object);
+                (before, before.without(object))
+            } else {
+                (self, self.with(object))
+            };
+        }
         let mut before = self;
         for &(object, leaving) in crossings {
             if leaving {
@@ -778,6 +801,7 @@ impl RayTree {
                 scene,
                 shadow,
                 distance,
+                light_index,
                 wavelengths,
                 &mut blocker,
                 T::ENABLED,
@@ -829,17 +853,47 @@ impl RayTree {
         scene: &Scene,
         mut ray: Ray,
         distance: f32,
+        light_index: usize,
         wavelengths: &R::Wavelengths,
         blocker: &mut String,
         describe: bool,
         counter: &mut impl NodeCounter,
     ) -> R {
+        // POV-Ray's shadow cache (`Trace::TestShadow`'s light-source cache): the opaque caster that last
+        // blocked a shadow ray toward this light, on this thread, is tested first, since neighbouring
+        // points are usually shadowed by the same object. Exact: any opaque caster on the segment leaves it
+        // in shadow, whatever else lies along it. A recorded tree names its blockers, so it walks as before.
+        let cache_slot = (!describe && light_index < SHADOW_CACHE_SLOTS).then_some(light_index);
+        if let Some(slot) = cache_slot {
+            let cached = SHADOW_CACHE.with(|cache| cache[slot].get());
+            if cached != NO_BLOCKER {
+                // The entry may be from another scene rendered on this thread: use it only where it names
+                // an opaque shadow caster of this one.
+                let index = cached as usize;
+                if index < scene.primitive_casts_shadows.len()
+                    && scene.primitive_casts_shadows[index]
+                    && !scene.primitive_transmits_shadows[index]
+                    && scene.aggregate.shapes[index]
+                        .intersect(&ray, distance)
+                        .is_some_and(|candidate| candidate.t < distance)
+                {
+                    return R::default();
+                }
+                SHADOW_CACHE.with(|cache| cache[slot].set(NO_BLOCKER));
+            }
+        }
+        let remember = |primitive: u32| {
+            if let Some(slot) = cache_slot {
+                SHADOW_CACHE.with(|cache| cache[slot].set(primitive));
+            }
+        };
         let casts = |primitive: u32| scene.primitive_casts_shadows[primitive as usize];
         if !scene.has_transmitting_shadow_casters {
-            return if scene
+            return if let Some(primitive) = scene
                 .aggregate
-                .any_hit_counted(&ray, distance, casts, counter)
+                .any_hit_primitive_counted(&ray, distance, casts, counter)
             {
+                remember(primitive);
                 if describe {
                     *blocker = "blocked".to_owned();
                 }
@@ -866,6 +920,7 @@ impl RayTree {
                 return transmittance;
             };
             if !describe && !scene.primitive_transmits_shadows[primitive as usize] {
+                remember(primitive);
                 return R::default();
             }
             let surface =
