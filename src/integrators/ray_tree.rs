@@ -1060,12 +1060,19 @@ impl RayTree {
         let cos_incidence = (-ray.direction.dot(frame.shading_normal)).clamp(0.0, 1.0);
         // Relative index beyond the surface over the index here (η₂/η₁), from the media on both sides.
         let relative_ior = frame.relative_ior;
-        let (reflectivity, reflection_weight) =
-            material.reflectivity(color, cos_incidence, relative_ior);
+        let reflective = material.reflection.is_reflective();
+        let transparent = color.is_transparent();
+        // An opaque surface that does not reflect (most hits) spawns no child, and its reflectivity
+        // weighs nothing: it is not computed.
+        let (reflectivity, reflection_weight) = if reflective || transparent {
+            material.reflectivity(color, cos_incidence, relative_ior)
+        } else {
+            (Rgb::BLACK, 0.0)
+        };
         let filter = material.transmission_filter(color, reflectivity);
         let transmitted_share = povray_greyscale(filter).abs().min(1.0);
         let mut total_internal_reflection = false;
-        if color.is_transparent() && transmitted_share > self.weight_threshold() {
+        if transparent && transmitted_share > self.weight_threshold() {
             let weight = branch.weight * filter.r.abs().max(filter.g.abs()).max(filter.b.abs());
             // Fade over the path inside, applied where the ray leaves the object (POV-Ray's placement).
             let fade = if frame.exiting && interior.attenuates() {
@@ -1099,7 +1106,7 @@ impl RayTree {
                 }
             }
         }
-        if material.reflection.is_reflective() && !total_internal_reflection {
+        if reflective && !total_internal_reflection {
             let weight = branch.weight * reflection_weight;
             let spawn = frame.reflected(ray, weight, reflectivity);
             let child = self.child::<R, T>(scene, branch, node, spawn, wavelengths, recorder);
