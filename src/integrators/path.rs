@@ -8,19 +8,16 @@
 //! surface as oriented by the shape (one-sided BSDFs are black from behind, as in Mitsuba). Physical
 //! dielectrics with an absorbing interior attenuate the segments that run inside them (Beer–Lambert).
 
-use std::borrow::Cow;
-use std::sync::Arc;
-
 use glam::Vec3;
 
 use super::ray_counts::RayKind;
 use super::trace_record::Recorder;
 use crate::bsdf::{
-    Bsdf, BsdfContext, Conductor, ConductorParameters, Dielectric, DielectricParameters, Diffuse,
-    ShadingFrame, Texture2d, TransportMode,
+    Bsdf, BsdfContext, Dielectric, DielectricParameters, Diffuse, ShadingFrame, Texture2d,
+    TransportMode,
 };
 use crate::film::{FilmSample, FirstHit};
-use crate::materials::{ConductorFresnel, Material, Texture};
+use crate::materials::Material;
 use crate::math::sampling::Pcg32;
 use crate::math::{Ray, SurfacePoint};
 use crate::radiance::{Radiance, Rgb};
@@ -57,48 +54,28 @@ pub fn power_heuristic(a: f32, b: f32) -> f32 {
 }
 
 /// The BSDF of a scene material at a hit: scene BSDFs as they are, the TOML front-end's physical materials
-/// translated to their Mitsuba equivalents (their texture evaluated at the point; a dispersive
-/// dielectric's index at `wavelength_nm`, the one wavelength the path carries); classic (POV-Ray)
-/// materials have none.
+/// translated to their Mitsuba equivalents — built once by the scene where they are uniform
+/// ([`Scene::material_bsdfs`]), otherwise here into `storage`: a textured Lambertian's reflectance
+/// evaluated at the point, a dispersive dielectric's index at `wavelength_nm`, the one wavelength the path
+/// carries. Classic (POV-Ray) materials have none.
 #[inline]
 fn bsdf_at<'a>(
     scene: &'a Scene,
     primitive: u32,
     point: Vec3,
     wavelength_nm: Option<f32>,
-) -> Option<Cow<'a, Bsdf>> {
+    storage: &'a mut Option<Bsdf>,
+) -> Option<&'a Bsdf> {
     let object = scene.object_of(primitive);
-    match &scene.materials[object.material as usize] {
-        Material::Bsdf(bsdf) => Some(Cow::Borrowed(bsdf.as_ref())),
+    let material = object.material as usize;
+    if let Some(bsdf) = &scene.material_bsdfs[material] {
+        return Some(bsdf);
+    }
+    match &scene.materials[material] {
+        Material::Bsdf(bsdf) => Some(bsdf.as_ref()),
         Material::Lambertian(lambertian) => {
-            let reflectance = match &lambertian.measured {
-                Some(measured) => Texture2d::Measured(Arc::clone(measured)),
-                // A solid colour needs no object-space point (the object's transform is skipped).
-                None => Texture2d::Constant(match &lambertian.albedo {
-                    Texture::Solid(color) => color.rgb,
-                    albedo => albedo.evaluate(object.texture_point(point)).rgb,
-                }),
-            };
-            Some(Cow::Owned(Bsdf::Diffuse(Diffuse::new(reflectance))))
-        }
-        Material::Conductor(conductor) => {
-            let parameters = match &conductor.fresnel {
-                ConductorFresnel::Complex { eta, k } => ConductorParameters {
-                    eta: eta.clone(),
-                    k: k.clone(),
-                    ..ConductorParameters::default()
-                },
-                // A constant reflectance: Mitsuba's perfect mirror (η 0, k 1 → R = 1) scaled by it.
-                ConductorFresnel::Constant(reflectance) => ConductorParameters {
-                    specular_reflectance: Texture2d::Constant(*reflectance),
-                    ..ConductorParameters::default()
-                },
-                ConductorFresnel::Measured(measured) => ConductorParameters {
-                    specular_reflectance: Texture2d::Measured(Arc::clone(measured)),
-                    ..ConductorParameters::default()
-                },
-            };
-            Some(Cow::Owned(Bsdf::Conductor(Conductor::new(parameters))))
+            let albedo = lambertian.albedo.evaluate(object.texture_point(point)).rgb;
+            Some(storage.insert(Bsdf::Diffuse(Diffuse::new(Texture2d::Constant(albedo)))))
         }
         Material::Dielectric(dielectric) => Dielectric::new(DielectricParameters {
             int_ior: wavelength_nm
@@ -107,8 +84,9 @@ fn bsdf_at<'a>(
             ..DielectricParameters::default()
         })
         .ok()
-        .map(|d| Cow::Owned(Bsdf::Dielectric(d))),
-        Material::Classic(_) => None,
+        .map(|d| &*storage.insert(Bsdf::Dielectric(d))),
+        // Conductors are uniform (built by the scene).
+        Material::Conductor(_) | Material::Classic(_) => None,
     }
 }
 
@@ -215,10 +193,17 @@ impl PathTracer {
                 recorder.count_dispersive_split();
                 wavelength_nm = R::wavelength_nm(wavelengths, 0);
             }
-            let bsdf = bsdf_at(scene, primitive, surface.point, wavelength_nm);
+            let mut bsdf_storage = None;
+            let bsdf = bsdf_at(
+                scene,
+                primitive,
+                surface.point,
+                wavelength_nm,
+                &mut bsdf_storage,
+            );
             if depth == 0 {
                 first_hit = Some(FirstHit {
-                    albedo: bsdf.as_ref().map_or(Rgb::BLACK, |b| b.albedo(surface.uv)),
+                    albedo: bsdf.map_or(Rgb::BLACK, |b| b.albedo(surface.uv)),
                     normal: surface.shading_normal,
                     depth: surface.t,
                 });
@@ -227,8 +212,7 @@ impl PathTracer {
             if self.max_depth.is_some_and(|m| depth + 1 >= m) {
                 break;
             }
-            // Borrowed, not moved: a `Bsdf` is large, and moving it out of the `Cow` copies it.
-            let Some(bsdf) = bsdf.as_deref() else { break };
+            let Some(bsdf) = bsdf else { break };
             let frame = ShadingFrame::from_normal(surface.shading_normal);
             let wo = frame.to_local(-ray.direction);
             let here = SurfacePoint {

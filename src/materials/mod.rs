@@ -143,6 +143,47 @@ impl Material {
         }
     }
 
+    /// The Mitsuba BSDF the path tracer shades this material with where that BSDF is the same at every
+    /// surface point and wavelength, so a scene can build it once: a Lambertian material of a solid or
+    /// measured reflectance (Mitsuba's `diffuse`) and every conductor (Mitsuba's `conductor`: a complex
+    /// index, or the perfect mirror — η 0, k 1, R = 1 — scaled by a constant or measured reflectance).
+    /// `None` for textured Lambertian materials, dielectrics (a dispersive index varies with the path's
+    /// wavelength), scene BSDFs (already built) and classic materials (none).
+    #[must_use]
+    pub fn uniform_bsdf(&self) -> Option<crate::bsdf::Bsdf> {
+        use crate::bsdf::{Bsdf, ConductorParameters, Diffuse, Texture2d};
+        match self {
+            Self::Lambertian(lambertian) => {
+                let reflectance = match (&lambertian.measured, &lambertian.albedo) {
+                    (Some(measured), _) => Texture2d::Measured(Arc::clone(measured)),
+                    (None, Texture::Solid(color)) => Texture2d::Constant(color.rgb),
+                    // Evaluated at each hit's texture point.
+                    (None, _) => return None,
+                };
+                Some(Bsdf::Diffuse(Diffuse::new(reflectance)))
+            }
+            Self::Conductor(conductor) => {
+                let parameters = match &conductor.fresnel {
+                    ConductorFresnel::Complex { eta, k } => ConductorParameters {
+                        eta: eta.clone(),
+                        k: k.clone(),
+                        ..ConductorParameters::default()
+                    },
+                    ConductorFresnel::Constant(reflectance) => ConductorParameters {
+                        specular_reflectance: Texture2d::Constant(*reflectance),
+                        ..ConductorParameters::default()
+                    },
+                    ConductorFresnel::Measured(measured) => ConductorParameters {
+                        specular_reflectance: Texture2d::Measured(Arc::clone(measured)),
+                        ..ConductorParameters::default()
+                    },
+                };
+                Some(Bsdf::Conductor(crate::bsdf::Conductor::new(parameters)))
+            }
+            Self::Dielectric(_) | Self::Bsdf(_) | Self::Classic(_) => None,
+        }
+    }
+
     /// Short kind name for diagnostics.
     #[must_use]
     pub fn kind_name(&self) -> &'static str {

@@ -169,6 +169,7 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
         .iter()
         .map(|(_, m)| m.clone())
         .collect();
+    let material_bsdfs = materials.iter().map(Material::uniform_bsdf).collect();
     let material_names = description
         .materials
         .iter()
@@ -245,6 +246,7 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
         primitive_casts_shadows,
         objects,
         materials,
+        material_bsdfs,
         material_names,
         lights,
         emitter_of_primitive,

@@ -66,6 +66,9 @@ pub struct Scene {
     pub objects: Vec<ObjectInstance>,
     /// Materials.
     pub materials: Vec<Material>,
+    /// For each material, its BSDF built once where it is the same at every point and wavelength
+    /// ([`Material::uniform_bsdf`]), so path vertices borrow it instead of building it.
+    pub material_bsdfs: Vec<Option<crate::bsdf::Bsdf>>,
     /// Material names, parallel to `materials`.
     pub material_names: Vec<String>,
     /// Lights: the description's (point, directional, at most one environment) in their order, then one
