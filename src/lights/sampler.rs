@@ -17,15 +17,26 @@ pub struct LightSampler {
     /// `None`: uniform over `count` lights.
     distribution: Option<Distribution1D>,
     count: usize,
+    /// `count` as `f32` and `1/count`, converted once (a `usize` → `f32` conversion is a dozen
+    /// instructions on x86-64, which has no unsigned 64-bit conversion).
+    count_f32: f32,
+    uniform_probability: f32,
 }
 
 impl LightSampler {
     /// Every one of `count` lights with probability `1/count`.
     #[must_use]
     pub fn uniform(count: usize) -> Self {
+        Self::with_distribution(None, count)
+    }
+
+    /// A sampler over `count` lights, uniform without a distribution.
+    fn with_distribution(distribution: Option<Distribution1D>, count: usize) -> Self {
         Self {
-            distribution: None,
+            distribution,
             count,
+            count_f32: count as f32,
+            uniform_probability: 1.0 / count as f32,
         }
     }
 
@@ -34,10 +45,7 @@ impl LightSampler {
     #[must_use]
     pub fn from_weights(weights: &[f32]) -> Self {
         match Distribution1D::new(weights) {
-            Some(d) if d.total() > 0.0 => Self {
-                distribution: Some(d),
-                count: weights.len(),
-            },
+            Some(d) if d.total() > 0.0 => Self::with_distribution(Some(d), weights.len()),
             _ => Self::uniform(weights.len()),
         }
     }
@@ -73,10 +81,10 @@ impl LightSampler {
         Some(match &self.distribution {
             Some(d) => d.sample_discrete(u),
             None => {
-                let scaled = u * self.count as f32;
+                let scaled = u * self.count_f32;
                 let index = (scaled as usize).min(self.count - 1);
                 let reused = (scaled - index as f32).clamp(0.0, 1.0 - f32::EPSILON * 0.5);
-                (index, 1.0 / self.count as f32, reused)
+                (index, self.uniform_probability, reused)
             }
         })
     }
@@ -90,7 +98,7 @@ impl LightSampler {
         }
         match &self.distribution {
             Some(d) => d.probability(index),
-            None => 1.0 / self.count as f32,
+            None => self.uniform_probability,
         }
     }
 }

@@ -18,6 +18,8 @@ pub struct Distribution1D {
     cdf: Vec<f32>,
     /// Sum of the (cleaned) weights.
     total: f64,
+    /// Whether some cell has probability 0 (only then can the search land on one and must step off it).
+    has_zero_cells: bool,
 }
 
 impl Distribution1D {
@@ -50,10 +52,12 @@ impl Distribution1D {
         }
         // Exactly 1 at the end, whatever the rounding of the sum.
         cdf[n] = 1.0;
+        let has_zero_cells = pmf.contains(&0.0);
         Some(Self {
             pmf,
             cdf,
             total: if total.is_finite() { total } else { 0.0 },
+            has_zero_cells,
         })
     }
 
@@ -94,11 +98,15 @@ impl Distribution1D {
         let n = self.pmf.len();
         // The last index with cdf[i] ≤ u, among 0..n, skipping zero-probability cells.
         let mut index = self.cdf[1..n].partition_point(|&c| c <= u).min(n - 1);
-        while self.pmf[index] == 0.0 && index > 0 {
-            index -= 1;
-        }
-        while self.pmf[index] == 0.0 && index + 1 < n {
-            index += 1;
+        // Without zero cells the search's cell is the answer: no loop, so no branch on whether it is the
+        // first cell (a coin toss for a two-cell distribution such as a rectangle's two triangles).
+        if self.has_zero_cells {
+            while self.pmf[index] == 0.0 && index > 0 {
+                index -= 1;
+            }
+            while self.pmf[index] == 0.0 && index + 1 < n {
+                index += 1;
+            }
         }
         let p = self.pmf[index];
         let remapped = ((u - self.cdf[index]) / p).clamp(0.0, 1.0 - f32::EPSILON * 0.5);
