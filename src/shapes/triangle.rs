@@ -169,9 +169,24 @@ impl Triangle {
         })
     }
 
-    /// Surface geometry: the point from barycentrics, with pbrt's γ₇ error bound.
+    /// Surface geometry: the point from barycentrics, with pbrt's γ₇ error bound, and Mitsuba's
+    /// parameterisation (uv, `∂p/∂u`).
     #[must_use]
-    pub fn surface(&self, _ray: &Ray, candidate: &Candidate) -> SurfaceHit {
+    pub fn surface(&self, ray: &Ray, candidate: &Candidate) -> SurfaceHit {
+        let [b1, b2] = candidate.payload;
+        let (uv, dpdu) = self.parameterisation(b1, b2);
+        SurfaceHit {
+            uv,
+            dpdu,
+            ..self.surface_geometry(ray, candidate)
+        }
+    }
+
+    /// [`Self::surface`] without the parameterisation (`uv` and `dpdu` zero), for shading that does not
+    /// read it: the parameterisation's division and uv interpolation are skipped.
+    #[inline]
+    #[must_use]
+    pub fn surface_geometry(&self, _ray: &Ray, candidate: &Candidate) -> SurfaceHit {
         let [p0, p1, p2] = self.vertices;
         let [b1, b2] = candidate.payload;
         let b0 = (1.0 - b1 - b2).max(0.0);
@@ -186,15 +201,14 @@ impl Triangle {
             }
             None => geometric_normal,
         };
-        let (uv, dpdu) = self.parameterisation(b1, b2);
         SurfaceHit {
             t: candidate.t,
             point,
             point_error,
             geometric_normal,
             shading_normal,
-            uv,
-            dpdu,
+            uv: Vec2::ZERO,
+            dpdu: Vec3::ZERO,
         }
     }
 
