@@ -13,7 +13,7 @@ use prism::accel::Traversal;
 use prism::compare::report::significant;
 use prism::compare::{CompareOptions, compare, heatmap, json_report, text_report};
 use prism::integrators::{Integrator, RayCounts};
-use prism::output::aov_selection::AovSelection;
+use prism::output::aov_selection::{Aov, AovSelection};
 use prism::output::exr_read::read_rgba;
 use prism::output::exr_write::{ExrMetadata, Precision, write_exr};
 use prism::plan::{Plan, integrator_name, plan_json, plan_summary_json};
@@ -693,7 +693,9 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
     for warning in plan.warnings() {
         eprintln!("warning: {warning}");
     }
-    let integrator = Integrator::for_scene(&scene);
+    let mut integrator = Integrator::for_scene(&scene);
+    // The albedo AOV costs a BSDF evaluation per camera ray: skipped when it is not written.
+    integrator.set_first_hit_albedo(args.aovs.contains(Aov::Albedo));
     let build_time = started.elapsed();
     let mode = match (args.spectral, args.spectral_channels) {
         (Some(Switch::Off), Some(_)) => {

@@ -40,7 +40,17 @@ impl Integrator {
                 max_depth: settings.max_depth.checked_add(1),
                 rr_depth: settings.rr_depth,
                 hide_emitters: settings.hide_emitters,
+                first_hit_albedo: true,
             }),
+        }
+    }
+
+    /// Whether camera-ray first hits report their material's albedo (the `albedo` AOV; on by default).
+    /// Only the path tracer skips it when off, saving a BSDF evaluation per camera ray; the image itself
+    /// is unchanged.
+    pub fn set_first_hit_albedo(&mut self, enabled: bool) {
+        if let Self::Path(path) = self {
+            path.first_hit_albedo = enabled;
         }
     }
 

@@ -35,6 +35,8 @@ pub struct PathTracer {
     pub rr_depth: u32,
     /// Whether emitters seen directly by the camera are left out (Mitsuba's `hide_emitters`).
     pub hide_emitters: bool,
+    /// Whether the first hit reports its material's albedo (black when off: no AOV asks for it).
+    pub first_hit_albedo: bool,
 }
 
 /// The power heuristic with exponent 2 (Veach 1997, §9.2.4), `a²/(a² + b²)`, safe for infinite or zero
@@ -209,7 +211,10 @@ impl PathTracer {
             );
             if depth == 0 {
                 first_hit = Some(FirstHit {
-                    albedo: bsdf.map_or(Rgb::BLACK, |b| b.albedo(surface.uv)),
+                    albedo: match bsdf {
+                        Some(bsdf) if self.first_hit_albedo => bsdf.albedo(surface.uv),
+                        _ => Rgb::BLACK,
+                    },
                     normal: surface.shading_normal,
                     depth: surface.t,
                 });
