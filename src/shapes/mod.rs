@@ -233,7 +233,12 @@ impl Shape {
         {
             return Some(sample);
         }
-        let surface = self.sample_area(u)?;
+        // Triangles (meshes, the common emitters) by a test rather than through the jump table.
+        let surface = if let Self::Triangle(t) = self {
+            t.sample_area(u)
+        } else {
+            self.sample_area(u)?
+        };
         let offset = surface.point - reference;
         let distance_squared = offset.length_squared();
         let distance = distance_squared.sqrt();

@@ -240,7 +240,8 @@ impl Triangle {
     }
 
     /// A point uniform by area, with the error bound of a barycentric combination (γ₆ as pbrt-v4's
-    /// `Triangle::Sample`).
+    /// `Triangle::Sample`). Inline, so that light sampling, which reads no uv, computes none.
+    #[inline]
     #[must_use]
     pub fn sample_area(&self, u: Vec2) -> AreaSample {
         let [p0, p1, p2] = self.vertices;
