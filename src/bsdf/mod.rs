@@ -219,6 +219,23 @@ impl Bsdf {
         uv: Vec2,
         wavelengths: &R::Wavelengths,
     ) -> (R, f32) {
+        // Diffuse, the common case, in line and in one step (the same values as the general path).
+        if let Self::Diffuse(b) = self {
+            return (b.eval(wo, wi, uv, wavelengths), b.pdf(wo, wi));
+        }
+        self.eval_pdf_other(ctx, wo, wi, uv, wavelengths)
+    }
+
+    /// [`Self::eval_pdf`] for every BSDF, out of line.
+    #[inline(never)]
+    fn eval_pdf_other<R: Radiance>(
+        &self,
+        ctx: &BsdfContext,
+        wo: Vec3,
+        wi: Vec3,
+        uv: Vec2,
+        wavelengths: &R::Wavelengths,
+    ) -> (R, f32) {
         (
             self.eval(ctx, wo, wi, uv, wavelengths),
             self.pdf(ctx, wo, wi, uv),
