@@ -255,6 +255,24 @@ impl Bsdf {
         u: Vec2,
         wavelengths: &R::Wavelengths,
     ) -> Option<BsdfSample<R>> {
+        // Diffuse, the common case, in line; every other BSDF out of line.
+        if let Self::Diffuse(b) = self {
+            return b.sample(wo, uv, u, wavelengths);
+        }
+        self.sample_other(ctx, wo, uv, u_lobe, u, wavelengths)
+    }
+
+    /// [`Self::sample`] for every BSDF, out of line.
+    #[inline(never)]
+    fn sample_other<R: Radiance>(
+        &self,
+        ctx: &BsdfContext,
+        wo: Vec3,
+        uv: Vec2,
+        u_lobe: f32,
+        u: Vec2,
+        wavelengths: &R::Wavelengths,
+    ) -> Option<BsdfSample<R>> {
         match self {
             Self::Diffuse(b) => b.sample(wo, uv, u, wavelengths),
             Self::Conductor(b) => b.sample(wo, uv, wavelengths),
