@@ -319,14 +319,21 @@ impl Bsdf {
     }
 
     /// Whether every lobe is a Dirac delta ([`Bsdf::eval`] and [`Bsdf::pdf`] are always 0: light sampling
-    /// is pointless).
+    /// is pointless). In line: only `twosided` recurses, through an out-of-line call.
+    #[inline]
     #[must_use]
     pub fn is_purely_delta(&self) -> bool {
         match self {
             Self::Conductor(_) | Self::Dielectric(_) | Self::ThinDielectric(_) => true,
-            Self::TwoSided(b) => b.front().is_purely_delta() && b.back().is_purely_delta(),
+            Self::TwoSided(b) => Self::sides_purely_delta(b),
             _ => false,
         }
+    }
+
+    /// [`Self::is_purely_delta`] of both sides of a `twosided`.
+    #[inline(never)]
+    fn sides_purely_delta(two_sided: &TwoSided) -> bool {
+        two_sided.front().is_purely_delta() && two_sided.back().is_purely_delta()
     }
 
     /// Whether light can pass through the surface.
