@@ -219,6 +219,23 @@ impl Bsdf {
         uv: Vec2,
         wavelengths: &R::Wavelengths,
     ) -> (R, f32) {
+        // Diffuse, the common case, in line and in one step (the same values as the general path).
+        if let Self::Diffuse(b) = self {
+            return (b.eval(wo, wi, uv, wavelengths), b.pdf(wo, wi));
+        }
+        self.eval_pdf_other(ctx, wo, wi, uv, wavelengths)
+    }
+
+    /// [`Self::eval_pdf`] for every BSDF, out of line.
+    #[inline(never)]
+    fn eval_pdf_other<R: Radiance>(
+        &self,
+        ctx: &BsdfContext,
+        wo: Vec3,
+        wi: Vec3,
+        uv: Vec2,
+        wavelengths: &R::Wavelengths,
+    ) -> (R, f32) {
         (
             self.eval(ctx, wo, wi, uv, wavelengths),
             self.pdf(ctx, wo, wi, uv),
@@ -230,6 +247,24 @@ impl Bsdf {
     #[inline]
     #[must_use]
     pub fn sample<R: Radiance>(
+        &self,
+        ctx: &BsdfContext,
+        wo: Vec3,
+        uv: Vec2,
+        u_lobe: f32,
+        u: Vec2,
+        wavelengths: &R::Wavelengths,
+    ) -> Option<BsdfSample<R>> {
+        // Diffuse, the common case, in line; every other BSDF out of line.
+        if let Self::Diffuse(b) = self {
+            return b.sample(wo, uv, u, wavelengths);
+        }
+        self.sample_other(ctx, wo, uv, u_lobe, u, wavelengths)
+    }
+
+    /// [`Self::sample`] for every BSDF, out of line.
+    #[inline(never)]
+    fn sample_other<R: Radiance>(
         &self,
         ctx: &BsdfContext,
         wo: Vec3,
@@ -284,14 +319,21 @@ impl Bsdf {
     }
 
     /// Whether every lobe is a Dirac delta ([`Bsdf::eval`] and [`Bsdf::pdf`] are always 0: light sampling
-    /// is pointless).
+    /// is pointless). In line: only `twosided` recurses, through an out-of-line call.
+    #[inline]
     #[must_use]
     pub fn is_purely_delta(&self) -> bool {
         match self {
             Self::Conductor(_) | Self::Dielectric(_) | Self::ThinDielectric(_) => true,
-            Self::TwoSided(b) => b.front().is_purely_delta() && b.back().is_purely_delta(),
+            Self::TwoSided(b) => Self::sides_purely_delta(b),
             _ => false,
         }
+    }
+
+    /// [`Self::is_purely_delta`] of both sides of a `twosided`.
+    #[inline(never)]
+    fn sides_purely_delta(two_sided: &TwoSided) -> bool {
+        two_sided.front().is_purely_delta() && two_sided.back().is_purely_delta()
     }
 
     /// Whether light can pass through the surface.
