@@ -292,14 +292,11 @@ mod tests {
         Some(t0)
     }
 
-    #[test]
-    fn simd_slab_test_and_entry_distance_agree_with_the_scalar_ones_on_random_and_degenerate_rays()
-    {
-        use crate::math::sampling::Pcg32;
-        let mut rng = Pcg32::new(7, 11);
-        // Coordinates from a small set (so origins often lie exactly on slab planes and directions are
-        // often axis-parallel, making 0·∞) and from a continuous range.
-        let pick = |rng: &mut Pcg32| {
+    /// A point (or direction) for the slab-test comparisons, coordinate by coordinate: half the time from
+    /// a small set (so origins often lie exactly on slab planes and directions are often axis-parallel,
+    /// making 0·∞), else from [−2, 2).
+    fn grid_point(rng: &mut crate::math::sampling::Pcg32) -> Vec3 {
+        let mut coordinate = || {
             let choices = [-1.0f32, 0.0, 0.5, 1.0, 2.0];
             if rng.next_f32() < 0.5 {
                 choices[(rng.next_f32() * choices.len() as f32) as usize % choices.len()]
@@ -307,14 +304,21 @@ mod tests {
                 4.0 * rng.next_f32() - 2.0
             }
         };
+        let x = coordinate();
+        let y = coordinate();
+        Vec3::new(x, y, coordinate())
+    }
+
+    #[test]
+    fn simd_slab_test_and_entry_distance_agree_with_the_scalar_ones_on_random_and_degenerate_rays()
+    {
+        use crate::math::sampling::Pcg32;
+        let mut rng = Pcg32::new(7, 11);
         let mut hits = 0;
         for _ in 0..200_000 {
-            let b = Bounds3::from_corners(
-                Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng)),
-                Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng)),
-            );
-            let origin = Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng));
-            let direction = Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng));
+            let b = Bounds3::from_corners(grid_point(&mut rng), grid_point(&mut rng));
+            let origin = grid_point(&mut rng);
+            let direction = grid_point(&mut rng);
             let t_max = [f32::INFINITY, 0.5, 3.0, -1.0][(rng.next_f32() * 4.0) as usize % 4];
             let inverse = direction.recip();
             let expected = scalar_entry(&b, origin, inverse, t_max);
@@ -342,25 +346,12 @@ mod tests {
     fn four_wide_slab_test_agrees_with_the_scalar_one_on_random_and_degenerate_rays() {
         use crate::math::sampling::Pcg32;
         let mut rng = Pcg32::new(13, 17);
-        // As above: coordinates often on a small grid (faces, axis-parallel rays, 0·∞), else continuous.
-        let pick = |rng: &mut Pcg32| {
-            let choices = [-1.0f32, 0.0, 0.5, 1.0, 2.0];
-            if rng.next_f32() < 0.5 {
-                choices[(rng.next_f32() * choices.len() as f32) as usize % choices.len()]
-            } else {
-                4.0 * rng.next_f32() - 2.0
-            }
-        };
         let mut hits = 0;
         for _ in 0..200_000 {
-            let boxes = [0; 4].map(|_| {
-                Bounds3::from_corners(
-                    Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng)),
-                    Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng)),
-                )
-            });
-            let origin = Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng));
-            let direction = Vec3::new(pick(&mut rng), pick(&mut rng), pick(&mut rng));
+            let boxes =
+                [0; 4].map(|_| Bounds3::from_corners(grid_point(&mut rng), grid_point(&mut rng)));
+            let origin = grid_point(&mut rng);
+            let direction = grid_point(&mut rng);
             let t_max = [f32::INFINITY, 0.5, 3.0, -1.0][(rng.next_f32() * 4.0) as usize % 4];
             let inverse = direction.recip();
             let four = Bounds4::new(boxes);
