@@ -179,15 +179,7 @@ impl Aggregate {
         accept: impl Fn(u32) -> bool,
         counter: &mut impl NodeCounter,
     ) -> bool {
-        let test = |index: u32| {
-            accept(index) && self.shapes[index as usize].intersect(ray, t_max).is_some()
-        };
-        if self.unbounded.iter().any(|&index| test(index)) {
-            return true;
-        }
-        match self.traversal {
-            Traversal::Bvh => self.bvh.traverse_any_counted(ray, t_max, test, counter),
-            Traversal::BruteForce => self.bounded.iter().any(|&index| test(index)),
-        }
+        self.any_hit_primitive_counted(ray, t_max, accept, counter)
+            .is_some()
     }
 }

@@ -120,17 +120,10 @@ impl PathTracer {
             let hit = scene
                 .aggregate
                 .closest_hit_counted(&ray, f32::INFINITY, |_| true, &mut *recorder)
+                // Only Mitsuba's BSDFs read uv (their textures); the physical materials' BSDFs are
+                // uniform or textured at the 3-D point, so their hits skip the parameterisation.
                 .map(|(primitive, candidate)| {
-                    let shape = &scene.aggregate.shapes[primitive as usize];
-                    let material = &scene.materials[scene.object_of(primitive).material as usize];
-                    // Only Mitsuba's BSDFs read uv (their textures); the physical materials' BSDFs are
-                    // uniform or textured at the 3-D point, so their hits skip the parameterisation.
-                    let surface = if material.reads_surface_parameters() {
-                        shape.surface(&ray, &candidate)
-                    } else {
-                        shape.surface_geometry(&ray, &candidate)
-                    };
-                    (primitive, surface)
+                    (primitive, scene.surface_at(primitive, &ray, &candidate))
                 });
             let emitter_visible = depth > 0 || !self.hide_emitters;
             // ---- Emission seen by this ray (area light hit, or the environment on a miss) ----

@@ -420,12 +420,7 @@ impl RayTree {
         let object_index = scene.primitive_objects[primitive as usize];
         let object = &scene.objects[object_index as usize];
         let material = &scene.materials[object.material as usize];
-        let shape = &scene.aggregate.shapes[primitive as usize];
-        let surface = if material.reads_surface_parameters() {
-            shape.surface(ray, &candidate)
-        } else {
-            shape.surface_geometry(ray, &candidate)
-        };
+        let surface = scene.surface_at(primitive, ray, &candidate);
         // Depth 0 (Mitsuba's `max_depth` 1): only emitters seen directly, no lighting at all.
         if self.max_depth == 0 {
             let emitted = match scene.emitted(

@@ -111,6 +111,26 @@ impl Scene {
         &self.objects[self.primitive_objects[primitive as usize] as usize]
     }
 
+    /// The surface at a primitive's accepted candidate, as its material needs it: with the
+    /// parameterisation (uv, dpdu) for materials that read it, without for the rest
+    /// ([`Shape::surface_geometry`](crate::shapes::Shape::surface_geometry): no `atan2`/`hypot` for a sphere,
+    /// no uv interpolation for a triangle).
+    #[inline]
+    #[must_use]
+    pub fn surface_at(
+        &self,
+        primitive: u32,
+        ray: &crate::math::Ray,
+        candidate: &crate::shapes::Candidate,
+    ) -> crate::shapes::SurfaceHit {
+        let shape = &self.aggregate.shapes[primitive as usize];
+        if self.materials[self.object_of(primitive).material as usize].reads_surface_parameters() {
+            shape.surface(ray, candidate)
+        } else {
+            shape.surface_geometry(ray, candidate)
+        }
+    }
+
     /// Radiance seen along an escaping ray's unit `direction`: the environment light's when there is one,
     /// the background otherwise.
     #[inline]
