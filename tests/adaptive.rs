@@ -3,8 +3,11 @@
 //! refused, and at equal measured error adaptive sampling takes fewer samples than uniform sampling on a
 //! scene whose noise is uneven.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
+
+use common::{prism, render_to};
 
 use prism::accel::Traversal;
 use prism::adaptive::{AdaptiveSummary, ROUND_SAMPLES};
@@ -234,13 +237,6 @@ fn at_equal_measured_error_adaptive_takes_fewer_samples_than_uniform() {
     );
 }
 
-fn prism(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_prism"))
-        .args(args)
-        .output()
-        .expect("prism runs")
-}
-
 fn attributes(path: &Path) -> exr::meta::header::LayerAttributes {
     let image = exr::prelude::read_all_flat_layers_from_file(path).expect("EXR reads");
     image.layer_data[0].attributes.clone()
@@ -254,18 +250,11 @@ fn target_error_output_has_the_aovs_and_attributes() {
     let scene = scratch("cli.toml");
     std::fs::write(&scene, SPHERE_SCENE).expect("scene written");
     let output = scratch("cli.exr");
-    let run = prism(&[
-        "render",
-        scene.to_str().expect("utf-8"),
-        "-o",
-        output.to_str().expect("utf-8"),
-        "--target-error",
-        "0.02",
-        "--spp",
-        "1024",
-        "--threads",
-        "2",
-    ]);
+    let run = render_to(
+        &scene,
+        &output,
+        &["--target-error", "0.02", "--spp", "1024", "--threads", "2"],
+    );
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(run.status.success(), "{stderr}");
     assert!(stderr.contains("adaptive: target error 0.02"), "{stderr}");
@@ -329,13 +318,7 @@ fn target_error_output_has_the_aovs_and_attributes() {
 
     // A uniform render has neither the channel nor the attributes.
     let uniform = scratch("uniform.exr");
-    let run = prism(&[
-        "render",
-        scene.to_str().expect("utf-8"),
-        "-o",
-        uniform.to_str().expect("utf-8"),
-        "--quiet",
-    ]);
+    let run = render_to(&scene, &uniform, &["--quiet"]);
     assert!(run.status.success());
     let attributes = attributes(&uniform);
     assert!(

@@ -4,22 +4,11 @@
 //! sets the hero wavelengths of spectral renders, is recorded and counted, and is refused where it cannot
 //! apply.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn prism(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_prism"))
-        .args(args)
-        .output()
-        .expect("prism runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("prism-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
-}
+use common::{prism, render_to, scratch, utf8};
 
 const GOOD: &str = "[camera]
 position = [0, 0, 5]
@@ -67,13 +56,7 @@ fn bad_scenes_report_file_line_and_column() {
         let path = dir.join(format!("case{index}.toml"));
         std::fs::write(&path, GOOD.replacen(from, to, 1)).expect("write scene");
         let output_path = dir.join(format!("case{index}.exr"));
-        let out = prism(&[
-            "render",
-            path.to_str().expect("utf-8"),
-            "-o",
-            output_path.to_str().expect("utf-8"),
-            "--quiet",
-        ]);
+        let out = render_to(&path, &output_path, &["--quiet"]);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success(), "case {index} should fail: {stderr}");
         assert!(
@@ -109,13 +92,7 @@ fn bad_mesh_file_names_its_own_line() {
     );
     let path = dir.join("mesh.toml");
     std::fs::write(&path, scene).expect("scene");
-    let out = prism(&[
-        "render",
-        path.to_str().expect("utf-8"),
-        "-o",
-        dir.join("m.exr").to_str().expect("utf-8"),
-        "--quiet",
-    ]);
+    let out = render_to(&path, &dir.join("m.exr"), &["--quiet"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
     assert!(
@@ -131,19 +108,19 @@ fn render_then_tonemap_then_trace() {
     std::fs::write(&scene, GOOD).expect("scene");
     let exr = dir.join("out.exr");
     let preview = dir.join("preview.png");
-    let out = prism(&[
-        "render",
-        scene.to_str().expect("utf-8"),
-        "-o",
-        exr.to_str().expect("utf-8"),
-        "--preview",
-        preview.to_str().expect("utf-8"),
-        "--spp",
-        "2",
-        "--threads",
-        "2",
-        "--quiet",
-    ]);
+    let out = render_to(
+        &scene,
+        &exr,
+        &[
+            "--preview",
+            utf8(&preview),
+            "--spp",
+            "2",
+            "--threads",
+            "2",
+            "--quiet",
+        ],
+    );
     assert!(
         out.status.success(),
         "{}",
@@ -214,11 +191,7 @@ fn render_exr(dir: &Path, name: &str, scene: &str, size: (u32, u32), extra: &[&s
     std::fs::write(&scene_path, scene).expect("scene");
     let exr = dir.join(format!("{name}.exr"));
     let (width, height) = (size.0.to_string(), size.1.to_string());
-    let mut args = vec![
-        "render",
-        scene_path.to_str().expect("utf-8"),
-        "-o",
-        exr.to_str().expect("utf-8"),
+    let mut flags = vec![
         "--width",
         &width,
         "--height",
@@ -229,8 +202,8 @@ fn render_exr(dir: &Path, name: &str, scene: &str, size: (u32, u32), extra: &[&s
         "2",
         "--quiet",
     ];
-    args.extend_from_slice(extra);
-    let out = prism(&args);
+    flags.extend_from_slice(extra);
+    let out = render_to(&scene_path, &exr, &flags);
     assert!(
         out.status.success(),
         "{}",
@@ -401,19 +374,11 @@ fn povray_scenes_render_and_export() {
     )
     .expect("write scene");
     let exr = dir.join("ball.exr");
-    let out = prism(&[
-        "render",
-        scene.to_str().expect("utf-8 path"),
-        "-o",
-        exr.to_str().expect("utf-8 path"),
-        "--width",
-        "32",
-        "--height",
-        "24",
-        "--spp",
-        "1",
-        "--quiet",
-    ]);
+    let out = render_to(
+        &scene,
+        &exr,
+        &["--width", "32", "--height", "24", "--spp", "1", "--quiet"],
+    );
     assert!(
         out.status.success(),
         "{}",
@@ -428,13 +393,7 @@ fn povray_scenes_render_and_export() {
     )
     .expect("write");
     let bad_exr = dir.join("bad.exr");
-    let out = prism(&[
-        "render",
-        bad.to_str().expect("utf-8 path"),
-        "-o",
-        bad_exr.to_str().expect("utf-8 path"),
-        "--quiet",
-    ]);
+    let out = render_to(&bad, &bad_exr, &["--quiet"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
     assert!(
@@ -464,19 +423,11 @@ fn povray_scenes_render_and_export() {
         text.contains("#version 3.7;") && text.contains("camera {"),
         "{text}"
     );
-    let out = prism(&[
-        "render",
-        exported.to_str().expect("utf-8 path"),
-        "-o",
-        exr.to_str().expect("utf-8 path"),
-        "--width",
-        "32",
-        "--height",
-        "24",
-        "--spp",
-        "1",
-        "--quiet",
-    ]);
+    let out = render_to(
+        &exported,
+        &exr,
+        &["--width", "32", "--height", "24", "--spp", "1", "--quiet"],
+    );
     assert!(
         out.status.success(),
         "{}",
@@ -521,12 +472,7 @@ fn mitsuba_scenes_render_or_name_what_is_not_supported() {
     )
     .expect("write");
     let out = dir.join("rough.exr");
-    let output = prism(&[
-        "render",
-        rough.to_str().expect("utf-8"),
-        "-o",
-        out.to_str().expect("utf-8"),
-    ]);
+    let output = render_to(&rough, &out, &[]);
     assert!(!output.status.success());
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(
@@ -568,15 +514,7 @@ fn aovs_none_writes_the_same_beauty_and_a_bad_list_fails_without_output() {
     );
     let scene = dir.join("full.toml");
     let missing = dir.join("never.exr");
-    let out = prism(&[
-        "render",
-        scene.to_str().expect("utf-8"),
-        "-o",
-        missing.to_str().expect("utf-8"),
-        "--aovs",
-        "albedo,normals",
-        "--quiet",
-    ]);
+    let out = render_to(&scene, &missing, &["--aovs", "albedo,normals", "--quiet"]);
     assert!(!out.status.success());
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("unknown AOV 'normals'"), "{stderr}");

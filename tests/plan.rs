@@ -4,8 +4,11 @@
 //! shadowless), that an unused material adds nothing, that forcing the ray tree on the Cornell box warns
 //! naming its area light, and that where the ray tree is exact the plan's image matches forced path tracing.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+
+use common::prism;
 
 use prism::accel::Traversal;
 use prism::compare::{CompareOptions, compare};
@@ -20,13 +23,6 @@ use prism::scene::{Scene, load_description};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn prism(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_prism"))
-        .args(args)
-        .output()
-        .expect("prism runs")
 }
 
 fn scratch(name: &str) -> PathBuf {

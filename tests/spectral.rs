@@ -2,17 +2,17 @@
 //! spectral mode within noise (the ray tree on scenes/whitted.toml, the path tracer on a Mitsuba scene), a
 //! spectral white furnace is 1 everywhere, and `prism render --spectral on` records its mode in the EXR.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use prism::accel::Traversal;
 use prism::compare::{CompareOptions, Comparison, compare};
 use prism::film::FrameBuffer;
-use prism::integrators::Integrator;
 use prism::output::exr_read::LinearImage;
 use prism::radiance::spectral::blackbody::planck_radiance;
 use prism::radiance::spectral::cie::{CIE_Y_INTEGRAL_NM, cie_xyz};
 use prism::radiance_mode::RadianceMode;
-use prism::render::RenderOptions;
 use prism::scene::{SceneDescription, build::build, load_description};
 
 fn root() -> PathBuf {
@@ -29,17 +29,7 @@ fn load(path: &Path, width: u32, height: u32, spp: u32) -> SceneDescription {
 
 fn render(description: &SceneDescription, mode: RadianceMode) -> FrameBuffer {
     let scene = build(description, Traversal::Bvh).expect("scene builds");
-    let options = RenderOptions {
-        threads: None,
-        progress: false,
-        cancel: None,
-    };
-    let result = mode
-        .render(&scene, &Integrator::for_scene(&scene), &options)
-        .expect("renders");
-    assert!(result.stats.complete());
-    assert_eq!(result.stats.non_finite_samples, 0);
-    result.framebuffer
+    common::render_scene(&scene, mode)
 }
 
 fn image(fb: &FrameBuffer) -> LinearImage {

@@ -10,12 +10,12 @@
 //!
 //! Images are 16 × 16 at 16 samples per pixel (the scenes are uniform, so the image means are precise).
 
+mod common;
+
 use prism::accel::Traversal;
-use prism::integrators::Integrator;
 use prism::plan::{Effect, Plan, RadianceKind};
 use prism::radiance::Rgb;
 use prism::radiance_mode::RadianceMode;
-use prism::render::RenderOptions;
 use prism::scene::build::build;
 use prism::scene::toml_format::parse;
 
@@ -93,17 +93,7 @@ fn render(text: &str, mode: Option<RadianceMode>) -> (Plan, Rgb) {
     let mut scene = build(&description, Traversal::Bvh).expect("scene builds");
     let plan = prism::plan::apply(&mut scene);
     let mode = mode.unwrap_or_else(|| RadianceMode::planned(&plan));
-    let options = RenderOptions {
-        threads: None,
-        progress: false,
-        cancel: None,
-    };
-    let result = mode
-        .render(&scene, &Integrator::for_scene(&scene), &options)
-        .expect("renders");
-    assert!(result.stats.complete());
-    assert_eq!(result.stats.non_finite_samples, 0);
-    let fb = result.framebuffer;
+    let fb = common::render_scene(&scene, mode);
     let mut sum = [0.0f64; 3];
     for y in 0..fb.height {
         for x in 0..fb.width {

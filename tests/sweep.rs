@@ -3,22 +3,11 @@
 //! renders spectrally and its colour noise falls as samples carry more wavelengths; bad requests fail with
 //! a clear message, a non-zero status and no files.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn prism(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_prism"))
-        .args(args)
-        .output()
-        .expect("prism runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("prism-sweep-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
-}
+use common::{prism, scratch, stderr, utf8};
 
 /// A diffuse floor and sphere under a spherical area light: path traced, so each pixel's estimate is
 /// noisy and its error falls with the samples.
@@ -60,8 +49,22 @@ fn write_scene(dir: &Path) -> PathBuf {
     path
 }
 
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
+/// A scene file under tests/data.
+fn test_data(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
+}
+
+/// Runs `prism sweep <scene> <settings> --out <out> --quiet`, asserts that it succeeded, and returns the
+/// sweep.csv it wrote.
+fn sweep(scene: &Path, settings: &[&str], out: &Path) -> String {
+    let mut args = vec!["sweep", utf8(scene)];
+    args.extend_from_slice(settings);
+    args.extend_from_slice(&["--out", utf8(out), "--quiet"]);
+    let output = prism(&args);
+    assert!(output.status.success(), "{}", stderr(&output));
+    std::fs::read_to_string(out.join("sweep.csv")).expect("sweep.csv")
 }
 
 #[test]
@@ -69,21 +72,11 @@ fn an_spp_ladder_writes_csv_markdown_and_plot_and_error_falls_with_samples() {
     let dir = scratch("spp");
     let scene = write_scene(&dir);
     let out = dir.join("out");
-    let output = prism(&[
-        "sweep",
-        scene.to_str().expect("utf-8 path"),
-        "--vary",
-        "spp",
-        "--values",
-        "1,4,32",
-        "--converged",
-        "512",
-        "--out",
-        out.to_str().expect("utf-8 path"),
-        "--quiet",
-    ]);
-    assert!(output.status.success(), "{}", stderr(&output));
-    let csv = std::fs::read_to_string(out.join("sweep.csv")).expect("sweep.csv");
+    let csv = sweep(
+        &scene,
+        &["--vary", "spp", "--values", "1,4,32", "--converged", "512"],
+        &out,
+    );
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
     assert_eq!(header, prism::sweep::table::CSV_COLUMNS);
@@ -132,26 +125,23 @@ fn an_spp_ladder_writes_csv_markdown_and_plot_and_error_falls_with_samples() {
 #[test]
 fn a_cutoff_ladder_saves_rays_against_the_untruncated_tree_within_its_bound() {
     let dir = scratch("cutoff");
-    let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/mirror-corridor.toml");
+    let scene = test_data("mirror-corridor.toml");
     let out = dir.join("out");
-    let output = prism(&[
-        "sweep",
-        scene.to_str().expect("utf-8 path"),
-        "--vary",
-        "cutoff",
-        "--values",
-        "0,0.01,0.1",
-        "--cutoff-rule",
-        "contribution",
-        "--converged",
-        "1",
-        "--count-rays",
-        "--out",
-        out.to_str().expect("utf-8 path"),
-        "--quiet",
-    ]);
-    assert!(output.status.success(), "{}", stderr(&output));
-    let csv = std::fs::read_to_string(out.join("sweep.csv")).expect("sweep.csv");
+    let csv = sweep(
+        &scene,
+        &[
+            "--vary",
+            "cutoff",
+            "--values",
+            "0,0.01,0.1",
+            "--cutoff-rule",
+            "contribution",
+            "--converged",
+            "1",
+            "--count-rays",
+        ],
+        &out,
+    );
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
     let column = |name: &str| header.iter().position(|c| *c == name).expect("column");
@@ -220,23 +210,20 @@ fn a_wavelengths_ladder_renders_spectrally_and_colour_noise_falls_with_more_wave
     // A gold sphere (measured Au: the plan renders it spectrally) on a saturated red floor before a blue
     // sky, with the ray tree: deterministic per wavelength, so its only noise is the colour noise of the
     // wavelengths each sample draws.
-    let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/gold-colour-noise.toml");
+    let scene = test_data("gold-colour-noise.toml");
     let out = dir.join("out");
-    let output = prism(&[
-        "sweep",
-        scene.to_str().expect("utf-8 path"),
-        "--vary",
-        "wavelengths",
-        "--values",
-        "1,2,4,8",
-        "--converged",
-        "64",
-        "--out",
-        out.to_str().expect("utf-8 path"),
-        "--quiet",
-    ]);
-    assert!(output.status.success(), "{}", stderr(&output));
-    let csv = std::fs::read_to_string(out.join("sweep.csv")).expect("sweep.csv");
+    let csv = sweep(
+        &scene,
+        &[
+            "--vary",
+            "wavelengths",
+            "--values",
+            "1,2,4,8",
+            "--converged",
+            "64",
+        ],
+        &out,
+    );
     let (rows, column) = csv_rows(&csv);
     assert_eq!(rows.len(), 4, "one row per value:\n{csv}");
     let wavelengths: Vec<&str> = rows.iter().map(|r| r[column("wavelengths")]).collect();
@@ -262,23 +249,20 @@ fn a_wavelengths_ladder_renders_spectrally_and_colour_noise_falls_with_more_wave
     // A scene the plan renders in RGB (grey diffuse surfaces) is swept in spectral radiance all the same.
     let rgb_scene = write_scene(&dir);
     let out = dir.join("out-rgb");
-    let output = prism(&[
-        "sweep",
-        rgb_scene.to_str().expect("utf-8 path"),
-        "--vary",
-        "wavelengths",
-        "--values",
-        "1,8",
-        "--spp",
-        "1",
-        "--converged",
-        "2",
-        "--out",
-        out.to_str().expect("utf-8 path"),
-        "--quiet",
-    ]);
-    assert!(output.status.success(), "{}", stderr(&output));
-    let csv = std::fs::read_to_string(out.join("sweep.csv")).expect("sweep.csv");
+    let csv = sweep(
+        &rgb_scene,
+        &[
+            "--vary",
+            "wavelengths",
+            "--values",
+            "1,8",
+            "--spp",
+            "1",
+            "--converged",
+            "2",
+        ],
+        &out,
+    );
     let (rows, column) = csv_rows(&csv);
     assert!(
         rows.iter().all(|r| r[column("radiance")] == "spectral"),
@@ -291,9 +275,9 @@ fn a_wavelengths_ladder_renders_spectrally_and_colour_noise_falls_with_more_wave
 fn bad_requests_fail_clearly_and_write_nothing() {
     let dir = scratch("errors");
     let scene = write_scene(&dir);
-    let scene = scene.to_str().expect("utf-8 path");
+    let scene = utf8(&scene);
     let out = dir.join("out");
-    let out_text = out.to_str().expect("utf-8 path");
+    let out_text = utf8(&out);
     let run = |extra: &[&str]| {
         let mut args = vec!["sweep", scene, "--out", out_text];
         args.extend_from_slice(extra);
