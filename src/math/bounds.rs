@@ -122,15 +122,7 @@ impl Bounds3 {
     #[inline]
     #[must_use]
     pub fn hit_by(&self, origin: Vec3, inverse_direction: Vec3, t_max: f32) -> bool {
-        self.hit_by_wide(origin.into(), inverse_direction.into(), t_max)
-    }
-
-    /// [`Bounds3::hit_by`] with the ray in SIMD registers (the BVH converts it once per traversal); see
-    /// [`Bounds3::entry_distance_wide`].
-    #[inline]
-    #[must_use]
-    pub fn hit_by_wide(&self, origin: Vec3A, inverse_direction: Vec3A, t_max: f32) -> bool {
-        self.entry_distance_wide(origin, inverse_direction, t_max)
+        self.entry_distance_wide(origin.into(), inverse_direction.into(), t_max)
             .is_some()
     }
 
