@@ -278,17 +278,18 @@ impl Sphere {
         let (origin, direction) = self.local_ray(ray);
         let r = self.radius;
         let a = direction.length_squared();
-        let inverse_a = 1.0 / a;
         let half_b = origin.dot(direction);
         let c = origin.length_squared() - r * r;
         // Outside the sphere (c > 0) and moving away (half_b ≥ 0): both roots are negative.
         if c > 0.0 && half_b >= 0.0 {
             return None;
         }
-        let closest = origin - (half_b * inverse_a) * direction;
-        let distance = closest.length();
-        let discriminant = a * (r + distance) * (r - distance);
-        if discriminant < 0.0 || !discriminant.is_finite() {
+        let inverse_a = 1.0 / a;
+        let discriminant = hearn_baker_discriminant(origin, direction, a, half_b, inverse_a, r);
+        // A negative discriminant: no hit. An infinite or NaN one needs no test of its own (the test's bit
+        // manipulation costs ~20 instructions): its root makes `q` infinite or NaN below, so `t` is
+        // infinite (≥ `t_max`), zero (`c/±∞`) or NaN, all rejected by the range test.
+        if discriminant < 0.0 {
             return None;
         }
         let root = discriminant.sqrt();
@@ -383,6 +384,22 @@ impl Sphere {
             dpdu,
         }
     }
+}
+
+/// The discriminant `a·(r + |v|)(r − |v|)`, with `v` the ray's closest approach to the centre (Hearn &
+/// Baker; pbrt-v4 `Sphere::BasicIntersect`): no cancellation of `b′² − a·c` for small or distant spheres.
+#[inline(always)]
+fn hearn_baker_discriminant(
+    origin: DVec3,
+    direction: DVec3,
+    a: f64,
+    half_b: f64,
+    inverse_a: f64,
+    r: f64,
+) -> f64 {
+    let closest = origin - (half_b * inverse_a) * direction;
+    let distance = closest.length();
+    a * (r + distance) * (r - distance)
 }
 
 /// Mitsuba's sphere uv of a unit direction in the object's frame: `(φ/2π, θ/π)`, `φ ∈ [0, 2π)`.
