@@ -167,12 +167,13 @@ impl Shape {
     }
 
     /// The hit's geometry (distance, point, error bound, normals) for shading that does not read the
-    /// parameterisation: `uv` and `dpdu` may be left zero where computing them costs (spheres, triangles).
+    /// parameterisation: `uv` and `dpdu` may be left zero where computing them costs (spheres, planes, triangles).
     #[inline]
     #[must_use]
     pub fn surface_geometry(&self, ray: &Ray, candidate: &Candidate) -> SurfaceHit {
         match self {
             Self::Sphere(s) => s.surface_geometry(ray, candidate),
+            Self::Plane(p) => p.surface_geometry(ray, candidate),
             Self::Triangle(t) => t.surface_geometry(ray, candidate),
             _ => self.surface(ray, candidate),
         }

@@ -4,7 +4,7 @@
 //! pair `(s, t) = normal.any_orthonormal_pair()` from the point `offset·normal`: `uv = ((p − p₀)·s,
 //! (p − p₀)·t)`, unbounded, with `∂p/∂u = s`.
 
-use glam::{DVec3, Vec2};
+use glam::{DVec3, Vec2, Vec3};
 
 use super::{Candidate, SurfaceHit};
 use crate::math::error_bounds::f64_point_error;
@@ -62,6 +62,18 @@ impl Plane {
     /// Surface geometry; the point is projected back onto the plane.
     #[must_use]
     pub fn surface(&self, ray: &Ray, candidate: &Candidate) -> SurfaceHit {
+        self.surface_at(ray, candidate, true)
+    }
+
+    /// [`Plane::surface`] without `uv` and `dpdu` (left zero): the tangent pair they need costs a division,
+    /// which shading that reads only the geometry does not need.
+    #[must_use]
+    pub fn surface_geometry(&self, ray: &Ray, candidate: &Candidate) -> SurfaceHit {
+        self.surface_at(ray, candidate, false)
+    }
+
+    #[inline]
+    fn surface_at(&self, ray: &Ray, candidate: &Candidate, parametric: bool) -> SurfaceHit {
         let origin = ray.origin.as_dvec3();
         let travelled = candidate.t_precise * ray.direction.as_dvec3();
         let mut point = origin + travelled;
@@ -70,16 +82,24 @@ impl Plane {
         let normal = self.normal.as_vec3();
         // Terms of the f64 work: the origin, the path along the ray and the plane's own offset.
         let magnitude = origin.abs() + travelled.abs() + (self.normal * self.offset).abs();
-        let (s, t) = self.normal.any_orthonormal_pair();
-        let relative = point - self.normal * self.offset;
+        let (uv, dpdu) = if parametric {
+            let (s, t) = self.normal.any_orthonormal_pair();
+            let relative = point - self.normal * self.offset;
+            (
+                Vec2::new(relative.dot(s) as f32, relative.dot(t) as f32),
+                s.as_vec3(),
+            )
+        } else {
+            (Vec2::ZERO, Vec3::ZERO)
+        };
         SurfaceHit {
             t: candidate.t,
             point: point_f32,
             point_error: f64_point_error(point_f32, magnitude),
             geometric_normal: normal,
             shading_normal: normal,
-            uv: Vec2::new(relative.dot(s) as f32, relative.dot(t) as f32),
-            dpdu: s.as_vec3(),
+            uv,
+            dpdu,
         }
     }
 }
@@ -87,7 +107,6 @@ impl Plane {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::Vec3;
 
     #[test]
     fn hit_from_above_and_parallel_miss() {
