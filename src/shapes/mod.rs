@@ -167,7 +167,8 @@ impl Shape {
     }
 
     /// The hit's geometry (distance, point, error bound, normals) for shading that does not read the
-    /// parameterisation: `uv` and `dpdu` may be left zero where computing them costs (spheres, planes, triangles).
+    /// parameterisation: `uv` and `dpdu` may be left zero where computing them costs (spheres, planes,
+    /// triangles).
     #[inline]
     #[must_use]
     pub fn surface_geometry(&self, ray: &Ray, candidate: &Candidate) -> SurfaceHit {
