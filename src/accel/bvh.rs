@@ -31,12 +31,19 @@ const WIDTH: usize = 4;
 /// stores in line, beyond it a call to `memset`.
 const STACK_SIZES: [usize; 4] = [16, 32, 64, 3 * (SAH_DEPTH_LIMIT + 32) + 1];
 
-/// Marks a child reference as a leaf: `LEAF_FLAG | first primitive << LEAF_COUNT_BITS | (count − 1)`.
-/// Otherwise a child reference is the index of an interior node.
+/// Marks a child reference as a leaf: `LEAF_FLAG | leaf number << LEAF_COUNT_BITS | (count − 1)`, the
+/// leaf's primitives lying at `LEAF_SLOTS · leaf number` in [`Bvh::primitives`], so that the reference
+/// without its flag and count bits is their offset. Otherwise a child reference is the index of an interior
+/// node.
 const LEAF_FLAG: u32 = 1 << 31;
 /// Bits of a leaf reference that hold its primitive count less one.
 const LEAF_COUNT_BITS: u32 = 2;
-const _: () = assert!(MAX_LEAF_SIZE <= 1 << LEAF_COUNT_BITS);
+/// Primitive slots per leaf in [`Bvh::primitives`]: leaves shorter than this are padded, so that leaf
+/// numbers index per-leaf data of the tree's users (an [`Aggregate`](super::Aggregate)'s triangle packs).
+const LEAF_SLOTS: usize = 1 << LEAF_COUNT_BITS;
+const _: () = assert!(MAX_LEAF_SIZE <= LEAF_SLOTS);
+/// What fills the unused slots of a short leaf (never read: counts bound every leaf's range).
+const PADDING: u32 = u32::MAX;
 /// Primitive counts from this on do not fit the leaf references.
 const PRIMITIVE_LIMIT: usize = 1 << (31 - LEAF_COUNT_BITS);
 
@@ -57,6 +64,7 @@ struct Node {
 pub struct Bvh {
     /// Interior nodes, the root first (when there are primitives).
     nodes: Vec<Node>,
+    /// Leaf `n`'s primitives at `LEAF_SLOTS · n`, in the order they are visited, then padding.
     primitives: Vec<u32>,
     bounds: Bounds3,
     /// Traversal stack entries that a query can need: `3(d − 1) + 4` for a tree of `d` node levels.
@@ -193,9 +201,11 @@ impl Bvh {
             let reference = match child {
                 BuildNode::Leaf { primitives, .. } => {
                     debug_assert!((1..=MAX_LEAF_SIZE).contains(&primitives.len()));
-                    let first = self.primitives.len() as u32;
+                    let leaf = (self.primitives.len() / LEAF_SLOTS) as u32;
                     self.primitives.extend(&primitives);
-                    LEAF_FLAG | first << LEAF_COUNT_BITS | (primitives.len() as u32 - 1)
+                    self.primitives
+                        .resize(LEAF_SLOTS * (leaf as usize + 1), PADDING);
+                    LEAF_FLAG | leaf << LEAF_COUNT_BITS | (primitives.len() as u32 - 1)
                 }
                 BuildNode::Interior { children: pair, .. } => {
                     let child_index = self.nodes.len() as u32;
@@ -206,6 +216,39 @@ impl Bvh {
             self.nodes[index].children[slot] = reference;
         }
         depth
+    }
+
+    /// Number of leaves; leaf numbers run from 0 to this less one.
+    #[must_use]
+    pub fn leaf_count(&self) -> usize {
+        self.primitives.len() / LEAF_SLOTS
+    }
+
+    /// Every leaf's primitives, indexed by leaf number (as [`Bvh::traverse_leaves_counted`] names them).
+    #[must_use]
+    pub fn leaves(&self) -> Vec<&[u32]> {
+        let mut leaves = vec![&self.primitives[..0]; self.leaf_count()];
+        for node in &self.nodes {
+            for (slot, &reference) in node.children.iter().enumerate() {
+                if node.occupied >> slot & 1 != 0 && reference & LEAF_FLAG != 0 {
+                    let (leaf, primitives) = self.leaf(reference);
+                    leaves[leaf as usize] = primitives;
+                }
+            }
+        }
+        leaves
+    }
+
+    /// The number and primitives of the leaf of `reference` (one with [`LEAF_FLAG`] set).
+    #[inline(always)]
+    fn leaf(&self, reference: u32) -> (u32, &[u32]) {
+        let unflagged = reference & !LEAF_FLAG;
+        let first = (unflagged & !(LEAF_SLOTS as u32 - 1)) as usize;
+        let count = (unflagged & (LEAF_SLOTS as u32 - 1)) as usize + 1;
+        (
+            unflagged >> LEAF_COUNT_BITS,
+            &self.primitives[first..first + count],
+        )
     }
 
     /// Visits leaves front to back along the ray; `visit(primitive, t_max)` returns the new `t_max`.
@@ -222,6 +265,29 @@ impl Bvh {
         ray: &Ray,
         t_max: f32,
         mut visit: impl FnMut(u32, f32) -> f32,
+        counter: &mut impl NodeCounter,
+    ) {
+        self.traverse_leaves_counted(
+            ray,
+            t_max,
+            |_, primitives, mut t_max| {
+                for &primitive in primitives {
+                    t_max = visit(primitive, t_max);
+                }
+                t_max
+            },
+            counter,
+        );
+    }
+
+    /// [`Bvh::traverse_closest_counted`] visiting whole leaves: `visit(leaf number, primitives, t_max)`
+    /// returns the new `t_max`.
+    #[inline]
+    pub fn traverse_leaves_counted(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        mut visit: impl FnMut(u32, &[u32], f32) -> f32,
         counter: &mut impl NodeCounter,
     ) {
         if self.nodes.is_empty() {
@@ -246,7 +312,7 @@ impl Bvh {
         &self,
         ray: &Ray,
         mut t_max: f32,
-        visit: &mut impl FnMut(u32, f32) -> f32,
+        visit: &mut impl FnMut(u32, &[u32], f32) -> f32,
         counter: &mut impl NodeCounter,
     ) {
         // The ray in SIMD registers once, for every node's slab test.
@@ -277,11 +343,8 @@ impl Bvh {
                 stack[size..size + WIDTH].copy_from_slice(&keys);
                 size += count;
             } else {
-                let first = ((current & !LEAF_FLAG) >> LEAF_COUNT_BITS) as usize;
-                let count = (current & ((1 << LEAF_COUNT_BITS) - 1)) as usize + 1;
-                for &primitive in &self.primitives[first..first + count] {
-                    t_max = visit(primitive, t_max);
-                }
+                let (leaf, primitives) = self.leaf(current);
+                t_max = visit(leaf, primitives, t_max);
             }
         }
     }
@@ -530,10 +593,13 @@ mod tests {
         let prims = random_boxes(10_000, 5);
         let bvh = Bvh::build(&prims);
         let mut seen = vec![0u32; prims.len()];
-        for &p in &bvh.primitives {
+        for &p in bvh.leaves().concat().iter() {
             seen[p as usize] += 1;
         }
         assert!(seen.iter().all(|&s| s == 1));
+        // Only padding lies outside the leaves.
+        let padding = bvh.primitives.iter().filter(|&&p| p == PADDING).count();
+        assert_eq!(padding + prims.len(), bvh.primitives.len());
         let mut leaf_primitives = 0;
         for index in 0..bvh.nodes.len() {
             let node = &bvh.nodes[index];
@@ -541,12 +607,11 @@ mod tests {
             for (bounds, reference) in children(&bvh, index) {
                 if reference & LEAF_FLAG != 0 {
                     // Leaf boxes hold their primitives.
-                    let first = ((reference & !LEAF_FLAG) >> LEAF_COUNT_BITS) as usize;
-                    let count = (reference & ((1 << LEAF_COUNT_BITS) - 1)) as usize + 1;
-                    for &p in &bvh.primitives[first..first + count] {
+                    let (_, primitives) = bvh.leaf(reference);
+                    for &p in primitives {
                         assert_eq!(bounds.union(prims[p as usize].1), bounds);
                     }
-                    leaf_primitives += count;
+                    leaf_primitives += primitives.len();
                 } else {
                     // Children lie inside their parent.
                     for (child, _) in children(&bvh, reference as usize) {

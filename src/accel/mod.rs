@@ -4,6 +4,7 @@
 pub mod bvh;
 
 use crate::math::Ray;
+use crate::shapes::triangle_pack::{TrianglePack, TriangleRay, lanes};
 use crate::shapes::{Candidate, Shape};
 
 pub use bvh::Bvh;
@@ -42,6 +43,9 @@ pub struct Aggregate {
     bounded: Vec<u32>,
     unbounded: Vec<u32>,
     bvh: Bvh,
+    /// Per BVH leaf number, its triangles packed for the four-lane test when the leaf holds only
+    /// triangles, else an empty pack; no packs at all when no leaf is all triangles.
+    packs: Vec<TrianglePack>,
     traversal: Traversal,
 }
 
@@ -62,13 +66,36 @@ impl Aggregate {
             }
         }
         let bvh = Bvh::build(&bounded);
+        let packs = triangle_packs(&shapes, &bvh);
         Self {
             shapes,
             bounded: bounded_indices,
             unbounded,
             bvh,
+            packs,
             traversal,
         }
+    }
+
+    /// Primitive `index`'s test for a closest-hit query: when `accept` admits it and it is hit before
+    /// `t_limit`, it becomes `best` and its distance the returned limit.
+    #[inline(always)]
+    fn test_closest(
+        &self,
+        ray: &Ray,
+        index: u32,
+        t_limit: f32,
+        accept: &impl Fn(u32) -> bool,
+        best: &mut Option<(u32, Candidate)>,
+    ) -> f32 {
+        if accept(index)
+            && let Some(candidate) = self.shapes[index as usize].intersect(ray, t_limit)
+            && candidate.t < t_limit
+        {
+            *best = Some((index, candidate));
+            return candidate.t;
+        }
+        t_limit
     }
 
     /// The BVH (for statistics and benches).
@@ -104,28 +131,48 @@ impl Aggregate {
         counter: &mut impl NodeCounter,
     ) -> Option<(u32, Candidate)> {
         let mut best: Option<(u32, Candidate)> = None;
-        let mut test = |index: u32, t_limit: f32| -> f32 {
-            if accept(index)
-                && let Some(candidate) = self.shapes[index as usize].intersect(ray, t_limit)
-                && candidate.t < t_limit
-            {
-                best = Some((index, candidate));
-                return candidate.t;
-            }
-            t_limit
-        };
         let mut t_limit = t_max;
         for &index in &self.unbounded {
-            t_limit = test(index, t_limit);
+            t_limit = self.test_closest(ray, index, t_limit, &accept, &mut best);
         }
         match self.traversal {
+            Traversal::Bvh if self.packs.is_empty() => {
+                self.bvh.traverse_closest_counted(
+                    ray,
+                    t_limit,
+                    |index, t_limit| self.test_closest(ray, index, t_limit, &accept, &mut best),
+                    counter,
+                );
+            }
             Traversal::Bvh => {
+                let triangle_ray = TriangleRay::new(ray);
+                let visit = |leaf: u32, primitives: &[u32], mut t_limit: f32| {
+                    let pack = &self.packs[leaf as usize];
+                    if pack.is_empty() {
+                        for &index in primitives {
+                            t_limit = self.test_closest(ray, index, t_limit, &accept, &mut best);
+                        }
+                        return t_limit;
+                    }
+                    // The lanes in leaf order, each admitted as the scalar loop would with the limit
+                    // its predecessors left.
+                    let hits = pack.intersect(&triangle_ray, t_limit);
+                    for lane in lanes(hits.mask) {
+                        let index = primitives[lane];
+                        let candidate = hits.candidate(lane);
+                        if accept(index) && hits.within(lane, t_limit) && candidate.t < t_limit {
+                            best = Some((index, candidate));
+                            t_limit = candidate.t;
+                        }
+                    }
+                    t_limit
+                };
                 self.bvh
-                    .traverse_closest_counted(ray, t_limit, &mut test, counter);
+                    .traverse_leaves_counted(ray, t_limit, visit, counter);
             }
             Traversal::BruteForce => {
                 for &index in &self.bounded {
-                    t_limit = test(index, t_limit);
+                    t_limit = self.test_closest(ray, index, t_limit, &accept, &mut best);
                 }
             }
         }
@@ -147,24 +194,51 @@ impl Aggregate {
         accept: impl Fn(u32) -> bool,
         counter: &mut impl NodeCounter,
     ) -> Option<u32> {
-        let mut found = None;
-        let mut test = |index: u32| {
-            let hit = accept(index) && self.shapes[index as usize].intersect(ray, t_max).is_some();
-            if hit {
-                found = Some(index);
-            }
-            hit
+        let test = |index: u32| {
+            accept(index) && self.shapes[index as usize].intersect(ray, t_max).is_some()
         };
-        if self.unbounded.iter().any(|&index| test(index)) {
+        let mut found = self.unbounded.iter().copied().find(|&index| test(index));
+        if found.is_some() {
             return found;
         }
         match self.traversal {
+            Traversal::Bvh if self.packs.is_empty() => {
+                self.bvh.traverse_any_counted(
+                    ray,
+                    t_max,
+                    |index| {
+                        let hit = test(index);
+                        if hit {
+                            found = Some(index);
+                        }
+                        hit
+                    },
+                    counter,
+                );
+            }
             Traversal::Bvh => {
-                self.bvh
-                    .traverse_any_counted(ray, t_max, &mut test, counter);
+                let triangle_ray = TriangleRay::new(ray);
+                let visit = |leaf: u32, primitives: &[u32], limit: f32| {
+                    let pack = &self.packs[leaf as usize];
+                    // The first primitive in leaf order that is admitted and hit, as the scalar loop;
+                    // a negative limit then prunes every remaining node.
+                    if pack.is_empty() {
+                        found = primitives.iter().copied().find(|&index| test(index));
+                        return if found.is_some() { -1.0 } else { limit };
+                    }
+                    let hits = pack.intersect(&triangle_ray, t_max);
+                    for lane in lanes(hits.mask) {
+                        if accept(primitives[lane]) {
+                            found = Some(primitives[lane]);
+                            return -1.0;
+                        }
+                    }
+                    limit
+                };
+                self.bvh.traverse_leaves_counted(ray, t_max, visit, counter);
             }
             Traversal::BruteForce => {
-                self.bounded.iter().any(|&index| test(index));
+                found = self.bounded.iter().copied().find(|&index| test(index));
             }
         }
         found
@@ -181,5 +255,140 @@ impl Aggregate {
     ) -> bool {
         self.any_hit_primitive_counted(ray, t_max, accept, counter)
             .is_some()
+    }
+}
+
+/// The triangle packs of `bvh`'s leaves over `shapes`, by leaf number: a pack for every leaf of triangles
+/// only, an empty one for the others; none at all when no leaf is all triangles.
+fn triangle_packs(shapes: &[Shape], bvh: &Bvh) -> Vec<TrianglePack> {
+    let packs: Vec<TrianglePack> = bvh
+        .leaves()
+        .iter()
+        .map(|primitives| {
+            let triangles: Option<Vec<_>> = primitives
+                .iter()
+                .map(|&index| match &shapes[index as usize] {
+                    Shape::Triangle(triangle) => Some(triangle),
+                    _ => None,
+                })
+                .collect();
+            triangles.map_or_else(TrianglePack::default, |triangles| {
+                TrianglePack::new(&triangles)
+            })
+        })
+        .collect();
+    if packs.iter().all(TrianglePack::is_empty) {
+        Vec::new()
+    } else {
+        packs
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::{DVec3, Vec3};
+
+    use super::*;
+    use crate::math::Transform;
+    use crate::math::sampling::Pcg32;
+    use crate::shapes::{Plane, Sphere, Triangle};
+
+    /// A height field of `size × size` quads, two triangles each (shared edges and vertices, whole leaves
+    /// of triangles), with a few spheres among them (leaves of mixed shapes) and a plane below.
+    fn scene(rng: &mut Pcg32, size: usize) -> Vec<Shape> {
+        let height = |i: usize, j: usize| 0.3 * ((i * 7 + j * 3) % 5) as f32 / 5.0;
+        let point = |i: usize, j: usize| Vec3::new(i as f32, height(i, j), j as f32) / size as f32;
+        let mut shapes = Vec::new();
+        for i in 0..size {
+            for j in 0..size {
+                let (a, b, c, d) = (
+                    point(i, j),
+                    point(i + 1, j),
+                    point(i + 1, j + 1),
+                    point(i, j + 1),
+                );
+                shapes.push(Shape::Triangle(Triangle::new([a, b, c], None, None)));
+                shapes.push(Shape::Triangle(Triangle::new([a, c, d], None, None)));
+            }
+        }
+        for _ in 0..6 {
+            let center = DVec3::new(f64::from(rng.next_f32()), 0.2, f64::from(rng.next_f32()));
+            shapes.push(Shape::Sphere(Sphere::new(
+                center,
+                0.05,
+                &Transform::IDENTITY,
+            )));
+        }
+        shapes.push(Shape::Plane(Plane::new(
+            DVec3::Y,
+            -0.5,
+            &Transform::IDENTITY,
+        )));
+        shapes
+    }
+
+    /// Rays from above and from the side toward the field, some aimed at its vertices.
+    fn rays(rng: &mut Pcg32, size: usize, count: usize) -> Vec<Ray> {
+        (0..count)
+            .map(|k| {
+                let origin = Vec3::new(rng.next_f32() * 2.0 - 0.5, 1.0, rng.next_f32() * 2.0 - 0.5);
+                let target = if k % 4 == 0 {
+                    let (i, j) = (
+                        (rng.next_f32() * size as f32) as usize,
+                        (rng.next_f32() * size as f32) as usize,
+                    );
+                    Vec3::new(i as f32, 0.3 * ((i * 7 + j * 3) % 5) as f32 / 5.0, j as f32)
+                        / size as f32
+                } else {
+                    Vec3::new(rng.next_f32(), rng.next_f32() * 0.3, rng.next_f32())
+                };
+                Ray::new(origin, (target - origin).normalize())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn triangle_packs_give_the_scalar_traversal_s_hits_and_brute_force_distances() {
+        let mut rng = Pcg32::new(8, 3);
+        let size = 24;
+        let shapes = scene(&mut rng, size);
+        let packed = Aggregate::new(shapes.clone(), Traversal::Bvh);
+        assert!(
+            packed.packs.iter().any(TrianglePack::is_empty),
+            "no mixed leaf"
+        );
+        assert!(packed.packs.iter().any(|pack| !pack.is_empty()), "no pack");
+        let mut scalar = Aggregate::new(shapes.clone(), Traversal::Bvh);
+        scalar.packs.clear();
+        let brute = Aggregate::new(shapes, Traversal::BruteForce);
+        let filters: [&dyn Fn(u32) -> bool; 3] = [&|_| true, &|p| p % 3 != 0, &|p| p % 2 == 0];
+        let mut hits = 0;
+        for ray in rays(&mut rng, size, 4_000) {
+            for (filter, accept) in filters.iter().enumerate() {
+                for t_max in [f32::INFINITY, 1.0, 0.7] {
+                    let context = format!("{ray:?}, filter {filter}, t_max {t_max}");
+                    let got = packed.closest_hit(&ray, t_max, accept);
+                    assert_eq!(got, scalar.closest_hit(&ray, t_max, accept), "{context}");
+                    // The brute-force order may differ by an ulp: the scalar test compares its scaled
+                    // distance against the limit before dividing, so of two hits an ulp apart the one
+                    // found second can be rejected although its rounded distance is smaller.
+                    let expected = brute.closest_hit(&ray, t_max, accept);
+                    assert_eq!(got.is_some(), expected.is_some(), "{context}");
+                    if let (Some((_, got)), Some((_, expected))) = (got, expected) {
+                        assert!((got.t - expected.t).abs() <= 1e-6 * expected.t, "{context}");
+                    }
+                    let found =
+                        packed.any_hit_primitive_counted(&ray, t_max, accept, &mut NoNodeCount);
+                    assert_eq!(
+                        found,
+                        scalar.any_hit_primitive_counted(&ray, t_max, accept, &mut NoNodeCount),
+                        "{context}"
+                    );
+                    assert_eq!(found.is_some(), expected.is_some(), "{context}");
+                    hits += usize::from(got.is_some());
+                }
+            }
+        }
+        assert!(hits > 10_000, "{hits} hits");
     }
 }

@@ -14,6 +14,7 @@ pub mod disc;
 pub mod plane;
 pub mod sphere;
 pub mod triangle;
+pub mod triangle_pack;
 
 use glam::{DVec3, Vec2, Vec3};
 

@@ -261,7 +261,7 @@ impl Triangle {
 
 /// For each choice of the ray's dominant axis `z′`, the axes `(x′, y′, z′)` of the permuted frame: `x′`
 /// and `y′` follow `z′` cyclically.
-const CYCLIC_AXES: [[usize; 3]; 3] = [[1, 2, 0], [2, 0, 1], [0, 1, 2]];
+pub(super) const CYCLIC_AXES: [[usize; 3]; 3] = [[1, 2, 0], [2, 0, 1], [0, 1, 2]];
 
 /// `a·b − c·d`, correctly rounded but for the double rounding f64 → f32: the products of two f32 are exact
 /// in f64 (24 + 24 significant bits ≤ 53), so only the difference rounds (at 2⁻⁵³) before the final
@@ -270,7 +270,7 @@ const CYCLIC_AXES: [[usize; 3]; 3] = [[1, 2, 0], [2, 0, 1], [0, 1, 2]];
 /// software routine).
 #[inline]
 #[must_use]
-fn difference_of_products(a: f32, b: f32, c: f32, d: f32) -> f32 {
+pub(super) fn difference_of_products(a: f32, b: f32, c: f32, d: f32) -> f32 {
     (f64::from(a) * f64::from(b) - f64::from(c) * f64::from(d)) as f32
 }
 
