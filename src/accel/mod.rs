@@ -145,7 +145,8 @@ impl Aggregate {
                 );
             }
             Traversal::Bvh => {
-                let triangle_ray = TriangleRay::new(ray);
+                // Prepared at the first pack the ray reaches: many rays reach none.
+                let mut triangle_ray = None;
                 let visit = |leaf: u32, primitives: &[u32], mut t_limit: f32| {
                     let pack = &self.packs[leaf as usize];
                     if pack.is_empty() {
@@ -156,7 +157,8 @@ impl Aggregate {
                     }
                     // The lanes in leaf order, each admitted as the scalar loop would with the limit
                     // its predecessors left.
-                    let hits = pack.intersect(&triangle_ray, t_limit);
+                    let triangle_ray = triangle_ray.get_or_insert_with(|| TriangleRay::new(ray));
+                    let hits = pack.intersect(triangle_ray, t_limit);
                     for lane in lanes(hits.mask) {
                         let index = primitives[lane];
                         let candidate = hits.candidate(lane);
@@ -217,7 +219,7 @@ impl Aggregate {
                 );
             }
             Traversal::Bvh => {
-                let triangle_ray = TriangleRay::new(ray);
+                let mut triangle_ray = None;
                 let visit = |leaf: u32, primitives: &[u32], limit: f32| {
                     let pack = &self.packs[leaf as usize];
                     // The first primitive in leaf order that is admitted and hit, as the scalar loop;
@@ -226,7 +228,8 @@ impl Aggregate {
                         found = primitives.iter().copied().find(|&index| test(index));
                         return if found.is_some() { -1.0 } else { limit };
                     }
-                    let hits = pack.intersect(&triangle_ray, t_max);
+                    let triangle_ray = triangle_ray.get_or_insert_with(|| TriangleRay::new(ray));
+                    let hits = pack.intersect(triangle_ray, t_max);
                     for lane in lanes(hits.mask) {
                         if accept(primitives[lane]) {
                             found = Some(primitives[lane]);
