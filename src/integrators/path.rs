@@ -19,7 +19,7 @@ use crate::bsdf::{
 use crate::film::{FilmSample, FirstHit};
 use crate::materials::Material;
 use crate::math::sampling::Pcg32;
-use crate::math::{Ray, SurfacePoint};
+use crate::math::{Ray, SpawnOrigins};
 use crate::radiance::{Radiance, Rgb};
 use crate::scene::Scene;
 
@@ -219,11 +219,9 @@ impl PathTracer {
             let Some(bsdf) = bsdf else { break };
             let frame = ShadingFrame::from_normal(surface.shading_normal);
             let wo = frame.to_local(-ray.direction);
-            let here = SurfacePoint {
-                point: surface.point,
-                error: surface.point_error,
-                normal: surface.geometric_normal,
-            };
+            // Where the shadow ray and the continuation start: both sides of the surface, offset once.
+            let origins =
+                SpawnOrigins::new(surface.point, surface.point_error, surface.geometric_normal);
             // ---- Next-event estimation ----
             if !bsdf.is_purely_delta()
                 && let Some((index, pick_probability, _)) = scene.light_sampler.pick(rng.next_f32())
@@ -237,7 +235,9 @@ impl PathTracer {
                     let wi_local = frame.to_local(sample.wi);
                     let (f, bsdf_pdf) =
                         bsdf.eval_pdf::<R>(&ctx, wo, wi_local, surface.uv, wavelengths);
-                    if !f.is_black() && self.unoccluded(scene, &here, &sample, recorder) {
+                    if !f.is_black()
+                        && self.unoccluded(scene, surface.point, &origins, &sample, recorder)
+                    {
                         let light_pdf = sample.pdf * pick_probability;
                         let weight = if sample.delta {
                             1.0
@@ -275,12 +275,7 @@ impl PathTracer {
             previous_point = surface.point;
             previous_bsdf_pdf = sample.pdf;
             previous_bsdf_delta = sample.delta;
-            ray = Ray::spawn(
-                surface.point,
-                surface.point_error,
-                surface.geometric_normal,
-                wi,
-            );
+            ray = Ray::new(origins.toward(wi), wi);
             depth += 1;
             // ---- Russian roulette ----
             let throughput_max = throughput.max_component();
@@ -304,11 +299,13 @@ impl PathTracer {
         )
     }
 
-    /// Whether nothing blocks the way from `here` to the light sample.
+    /// Whether nothing blocks the way from the surface point `point` (whose ray origins are `origins`) to
+    /// the light sample.
     fn unoccluded<T: Recorder>(
         &self,
         scene: &Scene,
-        here: &SurfacePoint,
+        point: Vec3,
+        origins: &SpawnOrigins,
         sample: &crate::lights::LightSampleLi,
         recorder: &mut T,
     ) -> bool {
@@ -318,14 +315,14 @@ impl PathTracer {
         recorder.count_ray(RayKind::Shadow);
         let casts = |p: u32| scene.primitive_casts_shadows[p as usize];
         match sample.target {
-            Some(target) => match Ray::spawn_to(*here, target) {
+            Some(target) => match Ray::spawn_to_from(point, origins, target) {
                 Some((ray, t_max)) => !scene
                     .aggregate
                     .any_hit_counted(&ray, t_max, casts, recorder),
                 None => false,
             },
             None => {
-                let ray = Ray::spawn(here.point, here.error, here.normal, sample.wi);
+                let ray = Ray::new(origins.toward(sample.wi), sample.wi);
                 !scene
                     .aggregate
                     .any_hit_counted(&ray, sample.distance, casts, recorder)

@@ -19,16 +19,29 @@ pub const fn gamma(n: i32) -> f32 {
 #[inline(always)]
 #[must_use]
 pub fn offset_ray_origin(point: Vec3, point_error: Vec3, normal: Vec3, direction: Vec3) -> Vec3 {
-    // Distance along the normal that covers the error box: the box's support in direction |n|.
-    let distance = normal.abs().dot(point_error);
-    let mut offset = distance * normal;
+    let mut offset = error_offset(point_error, normal);
     if direction.dot(normal) < 0.0 {
         offset = -offset;
     }
+    moved_off_surface(point, offset)
+}
+
+/// The offset along `normal` that covers the error box `point_error`: the box's support in direction |n|,
+/// times the normal (pbrt-v4 `OffsetRayOrigin`, §6.8.6).
+#[inline(always)]
+#[must_use]
+fn error_offset(point_error: Vec3, normal: Vec3) -> Vec3 {
+    normal.abs().dot(point_error) * normal
+}
+
+/// `point + offset`, then one ulp further in the direction of each component of `offset`, so that the
+/// addition cannot round back onto the surface.
+#[inline(always)]
+#[must_use]
+fn moved_off_surface(point: Vec3, offset: Vec3) -> Vec3 {
     let moved = point + offset;
-    // Round away from the surface so the addition above cannot round back onto it: one ulp in the
-    // direction of each component of the offset. For finite non-zero components (all but never otherwise;
-    // a NaN offset makes its component NaN) that is a step of the bit pattern, taken without the
+    // One ulp in the direction of each component of the offset. For finite non-zero components (all but never
+    // otherwise; a NaN offset makes its component NaN) that is a step of the bit pattern, taken without the
     // data-dependent branches below, which mispredict often (the signs of the components are close to coin
     // tosses).
     let special = |value: f32| (value.to_bits() & !SIGN_BIT).wrapping_sub(1) >= INFINITY_BITS - 1;
@@ -53,6 +66,50 @@ pub fn offset_ray_origin(point: Vec3, point_error: Vec3, normal: Vec3, direction
         away(moved.y, offset.y),
         away(moved.z, offset.z),
     )
+}
+
+/// The ray origins [`offset_ray_origin`] gives at one surface point, for every ray that leaves it (a path
+/// vertex spawns a shadow ray and a continuation from the same point): the error offset along the normal is
+/// computed once, and so is the origin on the front side, the side most rays leave by (every reflection off
+/// an opaque surface); the back side's is computed when a ray asks for it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpawnOrigins {
+    /// The surface point.
+    point: Vec3,
+    /// The error offset along `+normal`.
+    offset: Vec3,
+    /// The origin for directions with `direction·normal ≥ 0` (and NaN): moved along `+normal`.
+    front: Vec3,
+    /// The surface normal the sides are told by.
+    normal: Vec3,
+}
+
+impl SpawnOrigins {
+    /// The origins at `point`, whose components are off by at most `point_error`, on a surface with unit
+    /// normal `normal` (either orientation).
+    #[inline(always)]
+    #[must_use]
+    pub fn new(point: Vec3, point_error: Vec3, normal: Vec3) -> Self {
+        let offset = error_offset(point_error, normal);
+        Self {
+            point,
+            offset,
+            front: moved_off_surface(point, offset),
+            normal,
+        }
+    }
+
+    /// The origin of a ray leaving along `direction`: the same point as
+    /// `offset_ray_origin(point, point_error, normal, direction)`.
+    #[inline(always)]
+    #[must_use]
+    pub fn toward(&self, direction: Vec3) -> Vec3 {
+        if direction.dot(self.normal) < 0.0 {
+            moved_off_surface(self.point, -self.offset)
+        } else {
+            self.front
+        }
+    }
 }
 
 /// The sign bit of an `f32`.
@@ -213,6 +270,45 @@ mod tests {
             Vec3::X,
         );
         assert_eq!(moved.x, f32::INFINITY);
+    }
+
+    #[test]
+    fn spawn_origins_match_the_offset_of_each_direction() {
+        let cases = [
+            (Vec3::new(1.0, 2.0, 3.0), Vec3::splat(1e-6), Vec3::Y),
+            (
+                Vec3::new(-0.3, 1e-8, 7.5),
+                Vec3::new(1e-7, 1e-8, 2e-6),
+                Vec3::new(0.6, -0.8, 0.0),
+            ),
+            (Vec3::new(0.5, 0.5, 0.5), Vec3::ZERO, Vec3::Z),
+        ];
+        let directions = [
+            Vec3::X,
+            -Vec3::X,
+            Vec3::Y,
+            -Vec3::Y,
+            Vec3::Z,
+            Vec3::new(0.3, -0.9, 0.1),
+            Vec3::ZERO,
+            Vec3::NAN,
+        ];
+        for (point, error, normal) in cases {
+            let origins = SpawnOrigins::new(point, error, normal);
+            for direction in directions {
+                let expected = offset_ray_origin(point, error, normal, direction);
+                let origin = origins.toward(direction);
+                assert_eq!(
+                    [origin.x.to_bits(), origin.y.to_bits(), origin.z.to_bits()],
+                    [
+                        expected.x.to_bits(),
+                        expected.y.to_bits(),
+                        expected.z.to_bits()
+                    ],
+                    "{point} {direction}"
+                );
+            }
+        }
     }
 
     #[test]

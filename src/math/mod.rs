@@ -11,5 +11,6 @@ pub mod warp;
 
 pub use bounds::{Bounds3, Bounds4, RayLanes};
 pub use distribution::{Distribution1D, Distribution2D};
+pub use error_bounds::SpawnOrigins;
 pub use ray::{Ray, SurfacePoint};
 pub use transform::Transform;

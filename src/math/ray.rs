@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 
-use super::error_bounds::{gamma, offset_ray_origin};
+use super::error_bounds::{SpawnOrigins, gamma, offset_ray_origin};
 
 /// A half-line `origin + t · direction`, `t ≥ 0`. Directions of camera and secondary rays are unit length.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,6 +75,24 @@ impl Ray {
     #[must_use]
     pub fn spawn_to(from: SurfacePoint, to: SurfacePoint) -> Option<(Self, f32)> {
         let origin = offset_ray_origin(from.point, from.error, from.normal, to.point - from.point);
+        Self::spawn_from_origin_to(origin, to)
+    }
+
+    /// [`Ray::spawn_to`] from a surface point whose [`SpawnOrigins`] are at hand (`from_point` is the
+    /// unmoved point): the same ray and `t_max`, without computing the origin's offset again.
+    #[inline]
+    #[must_use]
+    pub fn spawn_to_from(
+        from_point: Vec3,
+        origins: &SpawnOrigins,
+        to: SurfacePoint,
+    ) -> Option<(Self, f32)> {
+        Self::spawn_from_origin_to(origins.toward(to.point - from_point), to)
+    }
+
+    /// The shadow ray from the already moved `origin` to the surface point `to` (see [`Ray::spawn_to`]).
+    #[inline(always)]
+    fn spawn_from_origin_to(origin: Vec3, to: SurfacePoint) -> Option<(Self, f32)> {
         let target = offset_ray_origin(to.point, to.error, to.normal, origin - to.point);
         let offset = target - origin;
         let length = offset.length();
