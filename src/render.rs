@@ -17,7 +17,9 @@ use glam::Vec2;
 use crate::adaptive::{self, AdaptiveSummary, StratifiedSums};
 use crate::film::{FilmSample, FrameBuffer, PixelSums, SpectralBins};
 use crate::integrators::{CountRays, Integrator, NoRecord, RayCounts, Recorder, TraceTree};
-use crate::math::sampling::{pixel_pattern, sample_rng, stratified_sample};
+use crate::math::sampling::{
+    PixelPattern, PixelStreams, StratifiedLayout, pixel_pattern, stratified_sample,
+};
 use crate::radiance::{Radiance, Rgb};
 use crate::reconstruction_filter::ReconstructionFilter;
 use crate::scene::Scene;
@@ -118,27 +120,34 @@ pub fn sample_pixel<R: Radiance, T: Recorder>(
     count: u32,
     recorder: &mut T,
 ) -> FilmSample {
-    let offset = stratified_sample(index, count, pixel_pattern(scene.settings.seed, x, y));
-    sample_pixel_at::<R, T>(scene, integrator, x, y, index, offset, recorder, &mut [])
+    let seed = scene.settings.seed;
+    let offset = stratified_sample(index, count, pixel_pattern(seed, x, y));
+    let streams = PixelStreams::new(seed, x, y);
+    sample_pixel_at::<R, T>(
+        scene,
+        integrator,
+        (x, y, &streams),
+        index,
+        offset,
+        recorder,
+        &mut [],
+    )
 }
 
 /// The camera sample of pixel `(x, y)` through `offset` inside the pixel (`[0, 1)²`, from the stratified
-/// set the sample belongs to), its random stream seeded by `(seed, x, y, index)`; its spectral estimate
-/// is added to `spectral_bins` when that is not empty.
+/// set the sample belongs to), its random stream seeded by `(seed, x, y, index)` (`streams`, the pixel's);
+/// its spectral estimate is added to `spectral_bins` when that is not empty.
 #[inline]
-#[allow(clippy::too_many_arguments)]
 fn sample_pixel_at<R: Radiance, T: Recorder>(
     scene: &Scene,
     integrator: &Integrator,
-    x: u32,
-    y: u32,
+    (x, y, streams): (u32, u32, &PixelStreams),
     index: u32,
     offset: Vec2,
     recorder: &mut T,
     spectral_bins: &mut [f64],
 ) -> FilmSample {
-    let seed = scene.settings.seed;
-    let mut rng = sample_rng(seed, x, y, index);
+    let mut rng = streams.sample(index);
     let u = if R::SAMPLES_WAVELENGTHS {
         rng.next_f32()
     } else {
@@ -313,6 +322,7 @@ fn render_with<R: Radiance, T: TileCounts>(
     let filter = scene.settings.filter;
     let seed = scene.settings.seed;
     let target_error = scene.settings.target_error;
+    let layout = StratifiedLayout::new(spp);
     type TileResult<T> = (
         Vec<PixelSums>,
         Vec<StratifiedSums>,
@@ -340,15 +350,13 @@ fn render_with<R: Radiance, T: TileCounts>(
                 let mut tile_bins = vec![0.0f64; tile_pixels * bins];
                 let mut take_sample = |pixel: &mut PixelSums,
                                        slot: usize,
-                                       x: u32,
-                                       y: u32,
+                                       (x, y, streams): (u32, u32, &PixelStreams),
                                        index: u32,
                                        offset: Vec2| {
                     let mut sample = sample_pixel_at::<R, T>(
                         scene,
                         integrator,
-                        x,
-                        y,
+                        (x, y, streams),
                         index,
                         offset,
                         &mut recorder,
@@ -375,11 +383,14 @@ fn render_with<R: Radiance, T: TileCounts>(
                         let mut pixel = PixelSums::default();
                         let slot = sums.len();
                         let pattern = pixel_pattern(seed, x, y);
+                        let streams = PixelStreams::new(seed, x, y);
+                        let pixel_at = (x, y, &streams);
                         match target_error {
                             None => {
+                                let pixel_pattern = PixelPattern::new(pattern);
                                 for index in 0..spp {
-                                    let offset = stratified_sample(index, spp, pattern);
-                                    take_sample(&mut pixel, slot, x, y, index, offset);
+                                    let offset = layout.offset(index, &pixel_pattern);
+                                    take_sample(&mut pixel, slot, pixel_at, index, offset);
                                 }
                             }
                             // Rounds of complete stratified sets until the pixel's own estimate reaches
@@ -394,8 +405,13 @@ fn render_with<R: Radiance, T: TileCounts>(
                                     for k in 0..length {
                                         let offset =
                                             adaptive::round_offset(k, length, round, pattern);
-                                        let radiance =
-                                            take_sample(&mut pixel, slot, x, y, first + k, offset);
+                                        let radiance = take_sample(
+                                            &mut pixel,
+                                            slot,
+                                            pixel_at,
+                                            first + k,
+                                            offset,
+                                        );
                                         if k % 2 == 1 {
                                             pixel_strata.add_pair(previous, radiance);
                                         }

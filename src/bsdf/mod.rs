@@ -171,6 +171,18 @@ pub enum Bsdf {
 }
 
 impl Bsdf {
+    /// Whether evaluating, sampling or taking the albedo of the BSDF reads the surface's uv: false for a
+    /// diffuse reflector of one colour or measured spectrum (and two-sided wrappers of such), whose hits can
+    /// skip the parameterisation; true, conservatively, for every other BSDF.
+    #[must_use]
+    pub fn reads_uv(&self) -> bool {
+        match self {
+            Self::Diffuse(diffuse) => !diffuse.reflectance().is_uniform(),
+            Self::TwoSided(two_sided) => two_sided.reads_uv(),
+            _ => true,
+        }
+    }
+
     /// `f(wo, wi)·|cos θi|`; 0 for delta lobes and for directions no lobe reaches.
     #[inline]
     #[must_use]

@@ -278,6 +278,14 @@ pub enum Texture2d {
 }
 
 impl Texture2d {
+    /// Whether the texture is the same at every uv (a constant colour or measured spectrum), so evaluating
+    /// it reads no uv.
+    #[inline]
+    #[must_use]
+    pub fn is_uniform(&self) -> bool {
+        matches!(self, Self::Constant(_) | Self::Measured(_))
+    }
+
     /// A constant grey.
     #[must_use]
     pub const fn grey(value: f32) -> Self {

@@ -25,6 +25,12 @@ fn flip(v: Vec3) -> Vec3 {
 }
 
 impl TwoSided {
+    /// Whether either side's BSDF reads the surface's uv ([`Bsdf::reads_uv`]).
+    #[must_use]
+    pub fn reads_uv(&self) -> bool {
+        self.front.reads_uv() || self.back.reads_uv()
+    }
+
     /// `front` on the side of the normal, `back` (or `front` again) on the other.
     ///
     /// # Errors

@@ -1,6 +1,8 @@
 //! Warps from the unit square used by the BSDF samplers, as Mitsuba 3 defines them
 //! (`include/mitsuba/core/warp.h`), so the same random numbers give the same directions.
 
+use std::hint::select_unpredictable;
+
 use glam::{Vec2, Vec3};
 
 /// Shirley–Chiu concentric map of `[0, 1)²` onto the unit disk, in Dave Cline's branch-reduced form (the
@@ -14,11 +16,11 @@ pub fn square_to_uniform_disk_concentric(u: Vec2) -> Vec2 {
         return Vec2::ZERO;
     }
     let quadrant_1_or_3 = x.abs() < y.abs();
-    let (r, rp) = if quadrant_1_or_3 { (y, x) } else { (x, y) };
-    let mut phi = 0.25 * std::f32::consts::PI * rp / r;
-    if quadrant_1_or_3 {
-        phi = 0.5 * std::f32::consts::PI - phi;
-    }
+    // The choices by quadrant as selects, not branches: which quadrant a sample falls in is a coin toss, and
+    // a branch on it mispredicts half the time.
+    let (r, rp) = select_unpredictable(quadrant_1_or_3, (y, x), (x, y));
+    let phi = 0.25 * std::f32::consts::PI * rp / r;
+    let phi = select_unpredictable(quadrant_1_or_3, 0.5 * std::f32::consts::PI - phi, phi);
     let (sin, cos) = phi.sin_cos();
     Vec2::new(r * cos, r * sin)
 }

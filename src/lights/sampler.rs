@@ -82,8 +82,10 @@ impl LightSampler {
             Some(d) => d.sample_discrete(u),
             None => {
                 let scaled = u * self.count_f32;
-                let index = (scaled as usize).min(self.count - 1);
-                let reused = (scaled - index as f32).clamp(0.0, 1.0 - f32::EPSILON * 0.5);
+                // Through u32, whose conversions to and from f32 are a few instructions on x86-64 (usize's
+                // take a dozen); `scaled < count`, which a scene's light count keeps far below 2³².
+                let index = (scaled as u32 as usize).min(self.count - 1);
+                let reused = (scaled - index as u32 as f32).clamp(0.0, 1.0 - f32::EPSILON * 0.5);
                 (index, self.uniform_probability, reused)
             }
         })

@@ -124,11 +124,13 @@ impl Material {
     }
 
     /// Whether shading reads the surface parameterisation (`uv`, `∂p/∂u`) of a hit: Mitsuba's BSDFs do
-    /// (textures, anisotropic frames); classic, Lambertian, conductor and dielectric materials evaluate their
-    /// textures at the 3-D texture point and need only the geometry.
+    /// where they are textured ([`crate::bsdf::Bsdf::reads_uv`]; a diffuse reflector of one colour does
+    /// not); classic, Lambertian, conductor and dielectric materials evaluate their textures at the 3-D
+    /// texture point and need only the geometry. (No shading reads `∂p/∂u`: every shading frame is built
+    /// around the shading normal alone.)
     #[must_use]
     pub fn reads_surface_parameters(&self) -> bool {
-        matches!(self, Self::Bsdf(_))
+        matches!(self, Self::Bsdf(bsdf) if bsdf.reads_uv())
     }
 
     /// Whether a shadow ray may pass through this material: filtered classic surfaces, and index-matched

@@ -9,11 +9,51 @@ use glam::Vec2;
 #[inline]
 #[must_use]
 pub fn hash_words(words: &[u64]) -> u64 {
-    let mut state = 0x9E37_79B9_7F4A_7C15u64;
-    for &word in words {
-        state = mix64(state ^ word.wrapping_mul(0xBF58_476D_1CE4_E5B9));
+    words
+        .iter()
+        .fold(WordHash::new(), |hash, &word| hash.then(word))
+        .value()
+}
+
+/// [`hash_words`] a word at a time, so that hashes sharing their leading words (every sample of a pixel)
+/// share the work of hashing them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct WordHash {
+    state: u64,
+}
+
+impl Default for WordHash {
+    /// The hash of no words.
+    fn default() -> Self {
+        Self::new()
     }
-    state
+}
+
+impl WordHash {
+    /// The hash of no words.
+    #[inline]
+    #[must_use]
+    pub const fn new() -> Self {
+        Self {
+            state: 0x9E37_79B9_7F4A_7C15,
+        }
+    }
+
+    /// The hash of the words so far followed by `word`.
+    #[inline]
+    #[must_use]
+    pub fn then(self, word: u64) -> Self {
+        Self {
+            state: mix64(self.state ^ word.wrapping_mul(0xBF58_476D_1CE4_E5B9)),
+        }
+    }
+
+    /// The hash value: `hash_words` of the words given.
+    #[inline]
+    #[must_use]
+    pub fn value(self) -> u64 {
+        self.state
+    }
 }
 
 #[inline]
@@ -145,35 +185,109 @@ pub fn correlated_multi_jitter(index: u32, count: u32, pattern: u32) -> Vec2 {
 #[inline]
 #[must_use]
 pub fn stratified_sample(index: u32, count: u32, pattern: u32) -> Vec2 {
-    // A single sample goes through the pixel centre, as POV-Ray's non-antialiased render does.
-    if count <= 1 {
-        return Vec2::splat(0.5);
+    StratifiedLayout::new(count).offset(index, &PixelPattern::new(pattern))
+}
+
+/// How [`stratified_sample`] lays out `count` samples, worked out once for every pixel that takes them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StratifiedLayout {
+    /// Samples in the set.
+    count: u32,
+    /// Cells per side of the jittered grid when `count` is a square, 0 otherwise.
+    side: u32,
+}
+
+impl StratifiedLayout {
+    /// The layout of a set of `count` samples.
+    #[must_use]
+    pub fn new(count: u32) -> Self {
+        let side = (count as f32).sqrt().round() as u32;
+        Self {
+            count,
+            side: if side * side == count { side } else { 0 },
+        }
     }
-    let side = (count as f32).sqrt().round() as u32;
-    if side * side != count || side == 0 {
-        return correlated_multi_jitter(index, count, pattern);
+
+    /// Sample `index` of the set in the pixel of `pattern`: [`stratified_sample`]`(index, count, pattern)`.
+    #[inline]
+    #[must_use]
+    pub fn offset(&self, index: u32, pattern: &PixelPattern) -> Vec2 {
+        // A single sample goes through the pixel centre, as POV-Ray's non-antialiased render does.
+        if self.count <= 1 {
+            return Vec2::splat(0.5);
+        }
+        let side = self.side;
+        if side == 0 {
+            return correlated_multi_jitter(index, self.count, pattern.pattern);
+        }
+        let (cell_x, cell_y) = (index % side, (index / side) % side);
+        let jitter = pattern.hashed.then(u64::from(index)).value();
+        let jx = (jitter >> 40) as f32 * (1.0 / 16_777_216.0);
+        let jy = ((jitter >> 16) & 0xFF_FFFF) as f32 * (1.0 / 16_777_216.0);
+        let inverse = 1.0 / side as f32;
+        Vec2::new(
+            ((cell_x as f32 + jx) * inverse).min(1.0 - f32::EPSILON),
+            ((cell_y as f32 + jy) * inverse).min(1.0 - f32::EPSILON),
+        )
     }
-    let (cell_x, cell_y) = (index % side, (index / side) % side);
-    let jitter = hash_words(&[u64::from(pattern), u64::from(index)]);
-    let jx = (jitter >> 40) as f32 * (1.0 / 16_777_216.0);
-    let jy = ((jitter >> 16) & 0xFF_FFFF) as f32 * (1.0 / 16_777_216.0);
-    let inverse = 1.0 / side as f32;
-    Vec2::new(
-        ((cell_x as f32 + jx) * inverse).min(1.0 - f32::EPSILON),
-        ((cell_y as f32 + jy) * inverse).min(1.0 - f32::EPSILON),
-    )
+}
+
+/// A pixel's decorrelation pattern ([`pixel_pattern`]) with its hash, which every jittered sample of the
+/// pixel extends by its index.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelPattern {
+    /// The pattern.
+    pattern: u32,
+    /// `hash_words(&[pattern])`, as a prefix.
+    hashed: WordHash,
+}
+
+impl PixelPattern {
+    /// The pattern `pattern` and its hash.
+    #[inline]
+    #[must_use]
+    pub fn new(pattern: u32) -> Self {
+        Self {
+            pattern,
+            hashed: WordHash::new().then(u64::from(pattern)),
+        }
+    }
 }
 
 /// The random stream of one pixel sample.
 #[must_use]
 pub fn sample_rng(seed: u64, pixel_x: u32, pixel_y: u32, sample_index: u32) -> Pcg32 {
-    let key = hash_words(&[
-        seed,
-        u64::from(pixel_x),
-        u64::from(pixel_y),
-        u64::from(sample_index),
-    ]);
-    Pcg32::new(key, hash_words(&[key]))
+    PixelStreams::new(seed, pixel_x, pixel_y).sample(sample_index)
+}
+
+/// The random streams of one pixel's samples ([`sample_rng`]), with the words every sample of the pixel
+/// shares (seed and position) hashed once.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelStreams {
+    /// `hash_words(&[seed, x, y])`, as a prefix.
+    prefix: WordHash,
+}
+
+impl PixelStreams {
+    /// The streams of pixel `(pixel_x, pixel_y)` under `seed`.
+    #[inline]
+    #[must_use]
+    pub fn new(seed: u64, pixel_x: u32, pixel_y: u32) -> Self {
+        Self {
+            prefix: WordHash::new()
+                .then(seed)
+                .then(u64::from(pixel_x))
+                .then(u64::from(pixel_y)),
+        }
+    }
+
+    /// The stream of sample `sample_index`: `sample_rng(seed, x, y, sample_index)`.
+    #[inline]
+    #[must_use]
+    pub fn sample(&self, sample_index: u32) -> Pcg32 {
+        let key = self.prefix.then(u64::from(sample_index)).value();
+        Pcg32::new(key, hash_words(&[key]))
+    }
 }
 
 /// The decorrelation pattern of one pixel for [`correlated_multi_jitter`].
@@ -224,6 +338,49 @@ mod tests {
                     (p.y * side as f32) as usize * side as usize + (p.x * side as f32) as usize;
                 assert!(!seen[cell]);
                 seen[cell] = true;
+            }
+        }
+    }
+
+    #[test]
+    fn shared_prefixes_hash_as_the_whole_words() {
+        for (seed, x, y) in [(0u64, 0u32, 0u32), (5, 17, 3), (u64::MAX, 1023, 767)] {
+            let streams = PixelStreams::new(seed, x, y);
+            for index in [0u32, 1, 63, 1000] {
+                let key = hash_words(&[seed, u64::from(x), u64::from(y), u64::from(index)]);
+                let mut expected = Pcg32::new(key, hash_words(&[key]));
+                let mut rng = streams.sample(index);
+                for _ in 0..4 {
+                    assert_eq!(rng.next_u32(), expected.next_u32());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn layouts_give_the_stratified_samples() {
+        for count in [1u32, 2, 4, 7, 9, 16, 64] {
+            let layout = StratifiedLayout::new(count);
+            for pattern in [0u32, 12345, u32::MAX] {
+                let pixel = PixelPattern::new(pattern);
+                for index in 0..count {
+                    let expected = if count <= 1 {
+                        Vec2::splat(0.5)
+                    } else if count.isqrt() * count.isqrt() == count {
+                        let side = count.isqrt();
+                        let jitter = hash_words(&[u64::from(pattern), u64::from(index)]);
+                        let jx = (jitter >> 40) as f32 * (1.0 / 16_777_216.0);
+                        let jy = ((jitter >> 16) & 0xFF_FFFF) as f32 * (1.0 / 16_777_216.0);
+                        let inverse = 1.0 / side as f32;
+                        Vec2::new(
+                            (((index % side) as f32 + jx) * inverse).min(1.0 - f32::EPSILON),
+                            (((index / side) as f32 + jy) * inverse).min(1.0 - f32::EPSILON),
+                        )
+                    } else {
+                        correlated_multi_jitter(index, count, pattern)
+                    };
+                    assert_eq!(layout.offset(index, &pixel), expected, "{count} {index}");
+                }
             }
         }
     }

@@ -183,6 +183,10 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
         .iter()
         .map(|&o| objects[o as usize].casts_shadows)
         .collect();
+    let primitive_reads_surface_parameters = primitive_objects
+        .iter()
+        .map(|&o| materials[objects[o as usize].material as usize].reads_surface_parameters())
+        .collect();
     let primitive_transmits_shadows = primitive_objects
         .iter()
         .map(|&o| {
@@ -244,6 +248,7 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
         aggregate: Aggregate::new(shapes, traversal),
         primitive_objects,
         primitive_casts_shadows,
+        primitive_reads_surface_parameters,
         objects,
         materials,
         material_bsdfs,

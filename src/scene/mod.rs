@@ -62,6 +62,9 @@ pub struct Scene {
     /// For each primitive, whether it blocks shadow rays (a compact copy of its object's flag, read by
     /// every shadow ray).
     pub primitive_casts_shadows: Vec<bool>,
+    /// For each primitive, whether its material reads the surface parameterisation
+    /// ([`Material::reads_surface_parameters`]), which [`Scene::surface_at`] computes only then.
+    pub primitive_reads_surface_parameters: Vec<bool>,
     /// Objects.
     pub objects: Vec<ObjectInstance>,
     /// Materials.
@@ -124,7 +127,7 @@ impl Scene {
         candidate: &crate::shapes::Candidate,
     ) -> crate::shapes::SurfaceHit {
         let shape = &self.aggregate.shapes[primitive as usize];
-        if self.materials[self.object_of(primitive).material as usize].reads_surface_parameters() {
+        if self.primitive_reads_surface_parameters[primitive as usize] {
             shape.surface(ray, candidate)
         } else {
             shape.surface_geometry(ray, candidate)
