@@ -223,6 +223,10 @@ impl PathTracer {
             let origins =
                 SpawnOrigins::new(surface.point, surface.point_error, surface.geometric_normal);
             // ---- Next-event estimation ----
+            // The light sample and its contribution come first (their random numbers are drawn before the
+            // BSDF's), the shadow ray last, after the continuation is set up: that work then does not wait
+            // behind the shadow ray's traversal, whose mispredicted branches would discard it.
+            let mut shadowed_contribution = None;
             if !bsdf.is_purely_delta()
                 && let Some((index, pick_probability, _)) = scene.light_sampler.pick(rng.next_f32())
             {
@@ -235,16 +239,14 @@ impl PathTracer {
                     let wi_local = frame.to_local(sample.wi);
                     let (f, bsdf_pdf) =
                         bsdf.eval_pdf::<R>(&ctx, wo, wi_local, surface.uv, wavelengths);
-                    if !f.is_black()
-                        && self.unoccluded(scene, surface.point, &origins, &sample, recorder)
-                    {
+                    if !f.is_black() {
                         let light_pdf = sample.pdf * pick_probability;
                         let weight = if sample.delta {
                             1.0
                         } else {
                             power_heuristic(light_pdf, bsdf_pdf)
                         };
-                        result += throughput
+                        let contribution = throughput
                             * f
                             * R::from_emission(
                                 sample.radiance,
@@ -252,14 +254,23 @@ impl PathTracer {
                                 wavelengths,
                             )
                             * (weight / light_pdf);
+                        shadowed_contribution = Some((
+                            self.shadow_test(scene, surface.point, &origins, &sample, recorder),
+                            contribution,
+                        ));
                     }
                 }
             }
             // ---- BSDF sampling ----
             let u_lobe = rng.next_f32();
             let u = rng.next_2d();
-            let Some(sample) = bsdf.sample::<R>(&ctx, wo, surface.uv, u_lobe, u, wavelengths)
-            else {
+            let continuation = bsdf.sample::<R>(&ctx, wo, surface.uv, u_lobe, u, wavelengths);
+            if let Some((visibility, contribution)) = shadowed_contribution
+                && visibility.holds(scene, recorder)
+            {
+                result += contribution;
+            }
+            let Some(sample) = continuation else {
                 break;
             };
             let wi = frame.to_world(sample.wi);
@@ -299,33 +310,56 @@ impl PathTracer {
         )
     }
 
-    /// Whether nothing blocks the way from the surface point `point` (whose ray origins are `origins`) to
-    /// the light sample.
-    fn unoccluded<T: Recorder>(
+    /// The test of whether nothing blocks the way from the surface point `point` (whose ray origins are
+    /// `origins`) to the light sample: its shadow ray, set up but not yet traced.
+    fn shadow_test<T: Recorder>(
         &self,
         scene: &Scene,
         point: Vec3,
         origins: &SpawnOrigins,
         sample: &crate::lights::LightSampleLi,
         recorder: &mut T,
-    ) -> bool {
+    ) -> Visibility {
         if !sample.casts_shadows || !scene.has_shadow_casters {
-            return true;
+            return Visibility::Seen;
         }
         recorder.count_ray(RayKind::Shadow);
-        let casts = |p: u32| scene.primitive_casts_shadows[p as usize];
         match sample.target {
             Some(target) => match Ray::spawn_to_from(point, origins, target) {
-                Some((ray, t_max)) => !scene
-                    .aggregate
-                    .any_hit_counted(&ray, t_max, casts, recorder),
-                None => false,
+                Some((ray, t_max)) => Visibility::Unless(ray, t_max),
+                None => Visibility::Hidden,
             },
-            None => {
-                let ray = Ray::new(origins.toward(sample.wi), sample.wi);
+            None => Visibility::Unless(
+                Ray::new(origins.toward(sample.wi), sample.wi),
+                sample.distance,
+            ),
+        }
+    }
+}
+
+/// Whether a light sample is seen from a path vertex, as far as is known before tracing its shadow ray.
+#[derive(Clone, Copy, Debug)]
+enum Visibility {
+    /// Seen without a test (the light casts no shadows, or nothing in the scene does).
+    Seen,
+    /// Hidden without a test (the shadow ray has no length).
+    Hidden,
+    /// Seen unless a shadow caster meets the ray before the parameter.
+    Unless(Ray, f32),
+}
+
+impl Visibility {
+    /// Whether the light sample is seen: the shadow ray traced, where there is one.
+    #[inline]
+    fn holds<T: Recorder>(self, scene: &Scene, recorder: &mut T) -> bool {
+        match self {
+            Self::Seen => true,
+            Self::Hidden => false,
+            Self::Unless(ray, t_max) => {
+                let casts = |p: u32| scene.primitive_casts_shadows[p as usize];
                 !scene
                     .aggregate
-                    .any_hit_counted(&ray, sample.distance, casts, recorder)
+                    .any_hit_counted(&ray, t_max, casts, recorder)
             }
         }
     }
