@@ -117,6 +117,22 @@ impl PathTracer {
         // `TerminateSecondary`: the hero wavelength goes on, weighted by the number of wavelengths).
         let mut wavelength_nm: Option<f32> = None;
         loop {
+            // Next-event estimation's random numbers for the vertex this ray finds, and the point they
+            // choose on an area light, drawn before the ray is traced: they do not depend on where it
+            // lands, and that work then does not wait behind the traversal. A vertex that does not
+            // estimate (a purely specular BSDF) puts the generator back, so every later number is the
+            // one it would have drawn; where the path ends first, none is drawn after them.
+            let before_light_draws = rng.clone();
+            let light_choice =
+                scene
+                    .light_sampler
+                    .pick(rng.next_f32())
+                    .map(|(index, pick_probability, _)| {
+                        let u_light = rng.next_2d();
+                        let point =
+                            scene.lights[index].sample_point(u_light, &scene.aggregate.shapes);
+                        (index, pick_probability, u_light, point)
+                    });
             let hit = scene
                 .aggregate
                 .closest_hit_counted(&ray, f32::INFINITY, |_| true, &mut *recorder)
@@ -227,13 +243,16 @@ impl PathTracer {
             // BSDF's), the shadow ray last, after the continuation is set up: that work then does not wait
             // behind the shadow ray's traversal, whose mispredicted branches would discard it.
             let mut shadowed_contribution = None;
-            if !bsdf.is_purely_delta()
-                && let Some((index, pick_probability, _)) = scene.light_sampler.pick(rng.next_f32())
-            {
+            if bsdf.is_purely_delta() {
+                *rng = before_light_draws;
+            } else if let Some((index, pick_probability, u_light, point)) = light_choice {
                 let light = &scene.lights[index];
-                if let Some(sample) =
-                    light.sample_li(surface.point, rng.next_2d(), &scene.aggregate.shapes)
-                    && sample.pdf > 0.0
+                if let Some(sample) = light.sample_li_from(
+                    surface.point,
+                    u_light,
+                    point.as_ref(),
+                    &scene.aggregate.shapes,
+                ) && sample.pdf > 0.0
                     && !sample.radiance.is_black()
                 {
                     let wi_local = frame.to_local(sample.wi);

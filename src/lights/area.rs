@@ -16,9 +16,20 @@ use glam::{Vec2, Vec3};
 
 use crate::math::{Distribution1D, SurfacePoint};
 use crate::radiance::{Rgb, Spectrum};
-use crate::shapes::Shape;
+use crate::shapes::{AreaSample, Shape};
 
 use super::{EmitterHit, LightSampleLi};
+
+/// A point drawn on a triangle of an area light before the receiving point is known
+/// ([`AreaLight::sample_point`]): the first half of [`AreaLight`]'s light sampling, which depends on the
+/// random numbers alone.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightPoint {
+    /// The point, its error bound, normal and area density.
+    surface: AreaSample,
+    /// Probability of the triangle it lies on.
+    probability: f32,
+}
 
 /// An area light on the primitives `primitives` (indices into the scene's shapes) of object `object`.
 #[derive(Clone, Debug, PartialEq)]
@@ -127,6 +138,63 @@ impl AreaLight {
                 point: sample.surface.point,
                 error: sample.surface.point_error,
                 normal: sample.surface.normal,
+            }),
+            casts_shadows: true,
+        })
+    }
+
+    /// The point [`Self::sample_li`] draws with `u` when it falls on a triangle (`None` for other
+    /// primitives, whose sampling may depend on the receiver: the cone of a sphere).
+    #[inline]
+    #[must_use]
+    pub fn sample_point(&self, u: Vec2, shapes: &[Shape]) -> Option<LightPoint> {
+        let (index, probability, reused) = self.selection.sample_discrete(u.x);
+        match &shapes[self.primitives.start as usize + index] {
+            Shape::Triangle(triangle) => Some(LightPoint {
+                surface: triangle.sample_area(Vec2::new(reused, u.y)),
+                probability,
+            }),
+            _ => None,
+        }
+    }
+
+    /// [`Self::sample_li`] from `reference` completed from the point it draws, `point`: the conversion
+    /// of [`Shape::sample_solid_angle`] from area to solid angle, operation for operation, then the same
+    /// checks.
+    #[inline]
+    #[must_use]
+    pub fn sample_li_at(&self, reference: Vec3, point: &LightPoint) -> Option<LightSampleLi> {
+        let surface = &point.surface;
+        let offset = surface.point - reference;
+        let distance_squared = offset.length_squared();
+        let distance = distance_squared.sqrt();
+        if !(distance > 0.0) || !distance.is_finite() {
+            return None;
+        }
+        let wi = offset / distance;
+        let cos = wi.dot(surface.normal).abs();
+        if !(cos > 0.0) {
+            return None;
+        }
+        let pdf = surface.pdf * distance_squared / cos;
+        if !pdf.is_finite() {
+            return None;
+        }
+        // Only the front side emits: the direction from the light to the receiver must leave through it.
+        if surface.normal.dot(-wi) <= 0.0 {
+            return None;
+        }
+        let pdf = pdf * point.probability;
+        (pdf > 0.0 && pdf.is_finite()).then_some(LightSampleLi {
+            wi,
+            distance,
+            radiance: self.radiance.rgb(),
+            pdf,
+            delta: false,
+            target: Some(SurfacePoint {
+                point: surface.point,
+                error: surface.point_error,
+                normal: surface.normal,
             }),
             casts_shadows: true,
         })

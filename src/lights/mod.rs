@@ -27,7 +27,7 @@ use crate::math::SurfacePoint;
 use crate::radiance::{MeasuredSpectrum, Rgb};
 use crate::shapes::Shape;
 
-pub use area::AreaLight;
+pub use area::{AreaLight, LightPoint};
 pub use delta::{Attenuation, DirectionalLight, PointLight};
 pub use environment::{ConstantEnvironment, EnvironmentMap};
 pub use sampler::LightSampler;
@@ -159,6 +159,34 @@ impl Light {
             Self::Area(light) => light.sample_li(reference, u, shapes),
             Self::Constant(light) => Some(light.sample_li(u)),
             Self::EnvironmentMap(light) => light.sample_li(u),
+        }
+    }
+
+    /// The point an area light's [`Self::sample_li`] draws with `u` before the receiver is known, where
+    /// that is possible ([`AreaLight::sample_point`]); `None` for every other light.
+    #[inline]
+    #[must_use]
+    pub fn sample_point(&self, u: Vec2, shapes: &[Shape]) -> Option<LightPoint> {
+        match self {
+            Self::Area(light) => light.sample_point(u, shapes),
+            _ => None,
+        }
+    }
+
+    /// [`Self::sample_li`] from `reference` with the random numbers `u` that drew `point`, if
+    /// [`Self::sample_point`] drew one: the same sample, bit for bit, either way.
+    #[inline]
+    #[must_use]
+    pub fn sample_li_from(
+        &self,
+        reference: Vec3,
+        u: Vec2,
+        point: Option<&LightPoint>,
+        shapes: &[Shape],
+    ) -> Option<LightSampleLi> {
+        match (self, point) {
+            (Self::Area(light), Some(point)) => light.sample_li_at(reference, point),
+            _ => self.sample_li(reference, u, shapes),
         }
     }
 

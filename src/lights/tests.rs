@@ -1136,3 +1136,36 @@ fn area_lights_refuse_shapes_they_cannot_sample() {
     assert!(AreaLight::new(Rgb::WHITE.into(), 0, 0..2, &shapes).is_err());
     assert!(AreaLight::new(Rgb::WHITE.into(), 0, 0..0, &shapes).is_err());
 }
+
+#[test]
+fn points_drawn_ahead_give_the_same_samples() {
+    // Triangles draw their point ahead; a sphere's cone and a box fall back to sampling whole.
+    let scenes = [
+        quad_mesh(),
+        vec![triangle()],
+        vec![sphere(DVec3::new(0.0, 0.0, 3.0), 0.5)],
+        vec![cuboid()],
+    ];
+    let mut rng = Pcg32::new(11, 5);
+    for shapes in &scenes {
+        let light = area(shapes, Rgb::new(1.0, 2.0, 3.0));
+        for _ in 0..200 {
+            let reference = Vec3::new(
+                rng.next_f32() - 0.5,
+                rng.next_f32() - 0.5,
+                rng.next_f32() - 0.5,
+            ) * 4.0;
+            let u = rng.next_2d();
+            let point = light.sample_point(u, shapes);
+            assert_eq!(
+                point.is_some(),
+                matches!(shapes[0], Shape::Triangle(_)),
+                "{shapes:?}"
+            );
+            let expected = light.sample_li(reference, u, shapes);
+            let sample = light.sample_li_from(reference, u, point.as_ref(), shapes);
+            // The same sample: every float equal (the shipped scenes check the rendered bits).
+            assert_eq!(sample, expected, "{reference} {u}");
+        }
+    }
+}
