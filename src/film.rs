@@ -124,6 +124,65 @@ pub struct FrameBuffer {
     pub spectral: Option<SpectralBins>,
 }
 
+/// One row of a [`FrameBuffer`]'s planes, borrowed for writing ([`FrameBuffer::rows_mut`]).
+#[derive(Debug)]
+pub struct FrameBufferRow<'a> {
+    /// Red, green, blue, alpha, albedo (3), normal (3), depth, variance (3), in that order.
+    planes: [&'a mut [f32]; 14],
+    sample_counts: &'a mut [u32],
+}
+
+impl FrameBufferRow<'_> {
+    /// Stores the means of `pixel` at column `x` of this row (an empty pixel stays 0, never NaN).
+    pub fn resolve_pixel(&mut self, x: usize, pixel: &PixelSums) {
+        let [
+            red,
+            green,
+            blue,
+            alpha,
+            albedo_r,
+            albedo_g,
+            albedo_b,
+            normal_x,
+            normal_y,
+            normal_z,
+            depth,
+            variance_r,
+            variance_g,
+            variance_b,
+        ] = &mut self.planes;
+        self.sample_counts[x] = pixel.samples;
+        if pixel.samples == 0 {
+            return;
+        }
+        let inverse = 1.0 / f64::from(pixel.samples);
+        red[x] = (pixel.radiance[0] * inverse) as f32;
+        green[x] = (pixel.radiance[1] * inverse) as f32;
+        blue[x] = (pixel.radiance[2] * inverse) as f32;
+        alpha[x] = (f64::from(pixel.hits) * inverse) as f32;
+        let variance = pixel.variance_of_mean();
+        variance_r[x] = variance[0] as f32;
+        variance_g[x] = variance[1] as f32;
+        variance_b[x] = variance[2] as f32;
+        if pixel.hits > 0 {
+            let inverse_hits = 1.0 / f64::from(pixel.hits);
+            albedo_r[x] = (pixel.albedo[0] * inverse_hits) as f32;
+            albedo_g[x] = (pixel.albedo[1] * inverse_hits) as f32;
+            albedo_b[x] = (pixel.albedo[2] * inverse_hits) as f32;
+            let n = Vec3::new(
+                pixel.normal[0] as f32,
+                pixel.normal[1] as f32,
+                pixel.normal[2] as f32,
+            )
+            .normalize_or_zero();
+            normal_x[x] = n.x;
+            normal_y[x] = n.y;
+            normal_z[x] = n.z;
+            depth[x] = (pixel.depth * inverse_hits) as f32;
+        }
+    }
+}
+
 /// Per-pixel mean spectral radiance in `N` equal bins over 360–830 nm, box-filtered over each pixel's own
 /// samples (whatever the reconstruction filter of the colour channels). Units: relative spectral radiance
 /// per nm, the scale on which white light (1, 1, 1) is D65 of luminance 1.
@@ -170,11 +229,12 @@ impl SpectralBins {
 }
 
 impl FrameBuffer {
-    /// Means of the given pixel sums (`width × height` of them); an empty pixel resolves to 0, never NaN.
+    /// An image of `width × height` pixels, every plane zero. The planes are zero-initialised allocations,
+    /// so their pages are committed where they are first written (by the threads that resolve them).
     #[must_use]
-    pub fn resolve(width: usize, height: usize, sums: &[PixelSums]) -> Self {
+    pub fn zeroed(width: usize, height: usize) -> Self {
         let count = width * height;
-        let mut fb = Self {
+        Self {
             width,
             height,
             red: vec![0.0; count],
@@ -187,38 +247,54 @@ impl FrameBuffer {
             variance: [vec![0.0; count], vec![0.0; count], vec![0.0; count]],
             sample_counts: vec![0; count],
             spectral: None,
-        };
-        for (i, pixel) in sums.iter().enumerate().take(count) {
-            fb.sample_counts[i] = pixel.samples;
-            if pixel.samples == 0 {
-                continue;
-            }
-            let inverse = 1.0 / f64::from(pixel.samples);
-            fb.red[i] = (pixel.radiance[0] * inverse) as f32;
-            fb.green[i] = (pixel.radiance[1] * inverse) as f32;
-            fb.blue[i] = (pixel.radiance[2] * inverse) as f32;
-            fb.alpha[i] = (f64::from(pixel.hits) * inverse) as f32;
-            for (c, v) in pixel.variance_of_mean().iter().enumerate() {
-                fb.variance[c][i] = *v as f32;
-            }
-            if pixel.hits > 0 {
-                let inverse_hits = 1.0 / f64::from(pixel.hits);
-                for c in 0..3 {
-                    fb.albedo[c][i] = (pixel.albedo[c] * inverse_hits) as f32;
+        }
+    }
+
+    /// Means of the given pixel sums (`width × height` of them); an empty pixel resolves to 0, never NaN.
+    #[must_use]
+    pub fn resolve(width: usize, height: usize, sums: &[PixelSums]) -> Self {
+        let mut fb = Self::zeroed(width, height);
+        if width > 0 {
+            for (mut row, row_sums) in fb.rows_mut().into_iter().zip(sums.chunks(width)) {
+                for (x, pixel) in row_sums.iter().enumerate() {
+                    row.resolve_pixel(x, pixel);
                 }
-                let n = Vec3::new(
-                    pixel.normal[0] as f32,
-                    pixel.normal[1] as f32,
-                    pixel.normal[2] as f32,
-                )
-                .normalize_or_zero();
-                fb.normal[0][i] = n.x;
-                fb.normal[1][i] = n.y;
-                fb.normal[2][i] = n.z;
-                fb.depth[i] = (pixel.depth * inverse_hits) as f32;
             }
         }
         fb
+    }
+
+    /// Every row of every plane, top row first, each as its own mutable view (so rows can be resolved
+    /// in parallel).
+    pub fn rows_mut(&mut self) -> Vec<FrameBufferRow<'_>> {
+        let width = self.width.max(1);
+        let [albedo_r, albedo_g, albedo_b] = &mut self.albedo;
+        let [normal_x, normal_y, normal_z] = &mut self.normal;
+        let [variance_r, variance_g, variance_b] = &mut self.variance;
+        let mut planes = [
+            &mut self.red,
+            &mut self.green,
+            &mut self.blue,
+            &mut self.alpha,
+            albedo_r,
+            albedo_g,
+            albedo_b,
+            normal_x,
+            normal_y,
+            normal_z,
+            &mut self.depth,
+            variance_r,
+            variance_g,
+            variance_b,
+        ]
+        .map(|plane| plane.chunks_mut(width));
+        let mut counts = self.sample_counts.chunks_mut(width);
+        (0..self.height)
+            .map(|_| FrameBufferRow {
+                planes: std::array::from_fn(|i| planes[i].next().unwrap_or_default()),
+                sample_counts: counts.next().unwrap_or_default(),
+            })
+            .collect()
     }
 
     /// Replaces the radiance planes by filter-weighted means `Σ w·L / Σ w` (pixels with no weight keep 0).

@@ -227,7 +227,7 @@ impl Splats {
 }
 
 /// What a render tile's recorder contributes to the render's ray counts: nothing for [`NoRecord`].
-trait TileCounts: Recorder + Default + Send {
+trait TileCounts: Recorder + Default + Send + Sync {
     fn add_to(&self, total: &mut RayCounts);
 }
 
@@ -436,7 +436,40 @@ fn render_with<R: Radiance, T: TileCounts>(
     });
     let elapsed = start.elapsed();
     progress.finish_and_clear();
-    let mut all = vec![PixelSums::default(); (width * height) as usize];
+    // The framebuffer is resolved row by row in parallel straight from the tiles' sums (tiles run
+    // row-major, `tiles_across` to a row of tiles). The whole image's sums are gathered only where
+    // something reads them: the adaptive summary and the spectral bins.
+    let mut framebuffer = FrameBuffer::zeroed(width as usize, height as usize);
+    let tiles_across = width.div_ceil(TILE_SIZE) as usize;
+    pool.install(|| {
+        framebuffer
+            .rows_mut()
+            .into_par_iter()
+            .enumerate()
+            .for_each(|(y, mut row)| {
+                let tile_row = y / TILE_SIZE as usize;
+                let first = tile_row * tiles_across;
+                for (tile, result) in tiles[first..first + tiles_across]
+                    .iter()
+                    .zip(&rendered[first..first + tiles_across])
+                {
+                    let Some((sums, ..)) = result else {
+                        continue;
+                    };
+                    let tile_width = (tile.x1 - tile.x0) as usize;
+                    let start = (y - tile.y0 as usize) * tile_width;
+                    for (k, pixel) in sums[start..start + tile_width].iter().enumerate() {
+                        row.resolve_pixel(tile.x0 as usize + k, pixel);
+                    }
+                }
+            });
+    });
+    let gather = target_error.is_some() || bins > 0;
+    let mut all = if gather {
+        vec![PixelSums::default(); (width * height) as usize]
+    } else {
+        Vec::new()
+    };
     let mut filtered =
         (!filter.is_box()).then(|| vec![([0.0f64; 3], 0.0f64); (width * height) as usize]);
     let mut all_strata = if target_error.is_some() {
@@ -454,17 +487,19 @@ fn render_with<R: Radiance, T: TileCounts>(
         };
         tiles_completed += 1;
         recorder.add_to(&mut counts);
-        let mut k = 0;
-        for y in tile.y0..tile.y1 {
-            for x in tile.x0..tile.x1 {
-                all[(y * width + x) as usize] = sums[k];
-                let pixel = (y * width + x) as usize;
-                all_bins[pixel * bins..(pixel + 1) * bins]
-                    .copy_from_slice(&tile_bins[k * bins..(k + 1) * bins]);
-                if let Some(strata) = tile_strata.get(k) {
-                    all_strata[(y * width + x) as usize] = *strata;
+        if gather {
+            let mut k = 0;
+            for y in tile.y0..tile.y1 {
+                for x in tile.x0..tile.x1 {
+                    let pixel = (y * width + x) as usize;
+                    all[pixel] = sums[k];
+                    all_bins[pixel * bins..(pixel + 1) * bins]
+                        .copy_from_slice(&tile_bins[k * bins..(k + 1) * bins]);
+                    if let Some(strata) = tile_strata.get(k) {
+                        all_strata[pixel] = *strata;
+                    }
+                    k += 1;
                 }
-                k += 1;
             }
         }
         if let (Some(filtered), Some(splats)) = (&mut filtered, splats) {
@@ -485,7 +520,6 @@ fn render_with<R: Radiance, T: TileCounts>(
         }
     }
     let adaptive = target_error.map(|target| AdaptiveSummary::of(&all, &all_strata, target, spp));
-    let mut framebuffer = FrameBuffer::resolve(width as usize, height as usize, &all);
     // Under a target error the variance AOV is the stratified estimate the stopping rule used.
     for (i, (pixel, strata)) in all.iter().zip(&all_strata).enumerate() {
         for (c, v) in strata.variance_of_mean(pixel).iter().enumerate() {
