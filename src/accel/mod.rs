@@ -86,13 +86,13 @@ impl Aggregate {
         index: u32,
         t_limit: f32,
         accept: &impl Fn(u32) -> bool,
-        best: &mut Option<(u32, Candidate)>,
+        best: &mut Best,
     ) -> f32 {
         if accept(index)
             && let Some(candidate) = self.shapes[index as usize].intersect(ray, t_limit)
             && candidate.t < t_limit
         {
-            *best = Some((index, candidate));
+            best.set(index, candidate);
             return candidate.t;
         }
         t_limit
@@ -130,7 +130,7 @@ impl Aggregate {
         accept: impl Fn(u32) -> bool,
         counter: &mut impl NodeCounter,
     ) -> Option<(u32, Candidate)> {
-        let mut best: Option<(u32, Candidate)> = None;
+        let mut best = Best::NONE;
         let mut t_limit = t_max;
         for &index in &self.unbounded {
             t_limit = self.test_closest(ray, index, t_limit, &accept, &mut best);
@@ -163,7 +163,7 @@ impl Aggregate {
                         let index = primitives[lane];
                         let candidate = hits.candidate(lane);
                         if accept(index) && hits.within(lane, t_limit) && candidate.t < t_limit {
-                            best = Some((index, candidate));
+                            best.set(index, candidate);
                             t_limit = candidate.t;
                         }
                     }
@@ -178,7 +178,7 @@ impl Aggregate {
                 }
             }
         }
-        best
+        best.get()
     }
 
     /// Whether any primitive that `accept` admits is hit with `0 < t < t_max` (shadow rays).
@@ -258,6 +258,54 @@ impl Aggregate {
     ) -> bool {
         self.any_hit_primitive_counted(ray, t_max, accept, counter)
             .is_some()
+    }
+}
+
+/// The closest hit found so far by a closest-hit query, its fields apart: stored one by one as traversal
+/// finds hits and read back one by one once it ends, so that no wide load of the whole record waits on
+/// several narrow stores just made (an `Option<(u32, Candidate)>` was copied out with 16-byte loads that
+/// straddled them, a store-forwarding stall per ray).
+#[derive(Clone, Copy)]
+struct Best {
+    /// The primitive, [`Best::NO_PRIMITIVE`] while there is none.
+    index: u32,
+    t: f32,
+    t_precise: f64,
+    payload: [f32; 2],
+}
+
+impl Best {
+    /// No primitive has this index (it would take 2³² shapes, far more than memory holds).
+    const NO_PRIMITIVE: u32 = u32::MAX;
+
+    /// No hit yet.
+    const NONE: Self = Self {
+        index: Self::NO_PRIMITIVE,
+        t: 0.0,
+        t_precise: 0.0,
+        payload: [0.0; 2],
+    };
+
+    /// Records primitive `index`'s hit.
+    #[inline(always)]
+    fn set(&mut self, index: u32, candidate: Candidate) {
+        self.index = index;
+        self.t = candidate.t;
+        self.t_precise = candidate.t_precise;
+        self.payload = candidate.payload;
+    }
+
+    /// The hit, if one was recorded.
+    #[inline(always)]
+    fn get(self) -> Option<(u32, Candidate)> {
+        (self.index != Self::NO_PRIMITIVE).then_some((
+            self.index,
+            Candidate {
+                t: self.t,
+                t_precise: self.t_precise,
+                payload: self.payload,
+            },
+        ))
     }
 }
 
