@@ -4,7 +4,7 @@
 //! 2008, "Shallow Bounding Volume Hierarchies for Fast SIMD Ray Tracing of Incoherent Rays"), flattened
 //! depth-first for traversal.
 
-use glam::Vec3;
+use glam::{BVec4A, Vec3, Vec4};
 
 use super::{NoNodeCount, NodeCounter};
 use crate::math::{Bounds3, Bounds4, Ray, RayLanes};
@@ -55,8 +55,8 @@ struct Node {
     /// itself (it spans every slab), hence `occupied`.
     bounds: Bounds4,
     children: [u32; WIDTH],
-    /// Bit `i` set when child `i` exists; the first `n` bits for `n` children.
-    occupied: u32,
+    /// Lane `i` set when child `i` exists; the first `n` lanes for `n` children.
+    occupied: BVec4A,
 }
 
 /// A BVH over primitive indices.
@@ -194,7 +194,7 @@ impl Bvh {
         self.nodes.push(Node {
             bounds: Bounds4::new(boxes),
             children: [0; WIDTH],
-            occupied: (1 << children.len()) - 1,
+            occupied: BVec4A::from_array(std::array::from_fn(|lane| lane < children.len())),
         });
         let mut depth = 1;
         for (slot, child) in children.into_iter().enumerate() {
@@ -230,7 +230,7 @@ impl Bvh {
         let mut leaves = vec![&self.primitives[..0]; self.leaf_count()];
         for node in &self.nodes {
             for (slot, &reference) in node.children.iter().enumerate() {
-                if node.occupied >> slot & 1 != 0 && reference & LEAF_FLAG != 0 {
+                if node.occupied.test(slot) && reference & LEAF_FLAG != 0 {
                     let (leaf, primitives) = self.leaf(reference);
                     leaves[leaf as usize] = primitives;
                 }
@@ -334,7 +334,8 @@ impl Bvh {
                 }
                 size -= 1;
                 let entry = stack[size];
-                if f32::from_bits((entry >> 32) as u32) <= t_max {
+                // The entry's high half is minus the child's entry distance (see `children_hit`).
+                if f32::from_bits((entry >> 32) as u32) >= -t_max {
                     break entry as u32;
                 }
             };
@@ -350,12 +351,14 @@ impl Bvh {
     }
 
     /// Tests node `index`'s four boxes at once; returns the stack entries of its children hit before
-    /// `t_max`, the farthest first, and how many there are. Entries are `entry distance bits << 32 | child
-    /// reference`: for distances ≥ 0 the integer order is the distance order, so one integer sort orders
-    /// the children, and pushing the first `count` entries puts the nearest child on top (children hit
-    /// after a closer primitive hit are skipped when popped). Branch-free: missed children get entry 0 (no
-    /// hit's entry is 0, as no child reference is the root's 0), which sorts after the hits, into stack
-    /// slots above the new top.
+    /// `t_max`, the farthest first, and how many there are. A hit child's entry is `(minus its entry
+    /// distance) bits << 32 | child reference`: distances are ≥ 0 (and not NaN), so their negations all have
+    /// the sign bit set, with the magnitude bits in distance order, and one integer sort orders the children
+    /// as `(distance, reference)` pairs; pushing the first `count` entries puts the nearest child on top
+    /// (children hit after a closer primitive hit are skipped when popped). Branch-free: a missed child's
+    /// entry is its bare reference, below 2³² and so below every hit's entry, and sorts after the hits,
+    /// into stack slots above the new top. The negation and the masking of missed lanes are two SIMD
+    /// operations for all four children.
     #[inline(always)]
     fn children_hit(
         &self,
@@ -366,17 +369,13 @@ impl Bvh {
     ) -> ([u64; WIDTH], usize) {
         let node = &self.nodes[index as usize];
         counter.visit_node();
-        let (hits, entry) = node.bounds.entry_distances(lanes, t_max);
+        let (hits, entry) = node.bounds.entry_lanes(lanes, t_max);
         let hits = hits & node.occupied;
-        let entry = entry.to_array();
-        let key = |lane: usize| {
-            let hit = u64::from(hits >> lane & 1);
-            (u64::from(entry[lane].to_bits()) << 32 | u64::from(node.children[lane]))
-                & 0u64.wrapping_sub(hit)
-        };
+        let high = Vec4::select(hits, -entry, Vec4::ZERO).to_array();
+        let key = |lane: usize| u64::from(high[lane].to_bits()) << 32 | u64::from(node.children[lane]);
         (
             sort_descending([key(0), key(1), key(2), key(3)]),
-            usize::from(HIT_COUNT[hits as usize]),
+            usize::from(HIT_COUNT[hits.bitmask() as usize]),
         )
     }
 
@@ -535,7 +534,7 @@ mod tests {
     fn children(bvh: &Bvh, index: usize) -> Vec<(Bounds3, u32)> {
         let node = &bvh.nodes[index];
         (0..WIDTH)
-            .filter(|&slot| node.occupied >> slot & 1 != 0)
+            .filter(|&slot| node.occupied.test(slot))
             .map(|slot| (node.bounds.lane(slot), node.children[slot]))
             .collect()
     }
@@ -603,7 +602,8 @@ mod tests {
         let mut leaf_primitives = 0;
         for index in 0..bvh.nodes.len() {
             let node = &bvh.nodes[index];
-            assert!(node.occupied != 0 && (node.occupied + 1).is_power_of_two());
+            let occupied = node.occupied.bitmask();
+            assert!(occupied != 0 && (occupied + 1).is_power_of_two());
             for (bounds, reference) in children(&bvh, index) {
                 if reference & LEAF_FLAG != 0 {
                     // Leaf boxes hold their primitives.

@@ -1,7 +1,7 @@
 //! Axis-aligned bounding boxes and the NaN-safe slab test used by the BVH, one box at a time
 //! ([`Bounds3`]) and four at once ([`Bounds4`], the node of the 4-wide BVH).
 
-use glam::{Vec3, Vec3A, Vec4};
+use glam::{BVec4A, Vec3, Vec3A, Vec4};
 
 use super::error_bounds::gamma;
 
@@ -219,6 +219,15 @@ impl Bounds4 {
     #[inline]
     #[must_use]
     pub fn entry_distances(&self, ray: &RayLanes, t_max: f32) -> (u32, Vec4) {
+        let (hits, entry) = self.entry_lanes(ray, t_max);
+        (hits.bitmask(), entry)
+    }
+
+    /// [`Bounds4::entry_distances`] with the hits as a lane mask, for work that stays in SIMD registers
+    /// (lane `i` of the returned vector is always at least 0 and never NaN).
+    #[inline]
+    #[must_use]
+    pub fn entry_lanes(&self, ray: &RayLanes, t_max: f32) -> (BVec4A, Vec4) {
         let mut t0 = Vec4::ZERO;
         let mut t1 = Vec4::splat(t_max);
         for axis in 0..3 {
@@ -231,7 +240,7 @@ impl Bounds4 {
             t0 = t_near.max(t0);
             t1 = t_far.min(t1);
         }
-        (t0.cmple(t1).bitmask(), t0)
+        (t0.cmple(t1), t0)
     }
 }
 
