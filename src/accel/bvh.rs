@@ -395,20 +395,110 @@ impl Bvh {
         counter: &mut impl NodeCounter,
     ) -> bool {
         let mut found = false;
-        self.traverse_closest_counted(
+        self.traverse_any_leaves_counted(
             ray,
             t_max,
-            |primitive, limit| {
-                if !found && test(primitive) {
-                    found = true;
-                    // A negative limit prunes every remaining node.
-                    return -1.0;
-                }
-                limit
+            |_, primitives| {
+                found = primitives.iter().any(|&primitive| test(primitive));
+                found
             },
             counter,
         );
         found
+    }
+
+    /// Visits the leaves whose boxes the ray meets before `t_max`, in no particular order of distance,
+    /// until `visit(leaf number, primitives)` returns true (it found what an any-hit query looks for).
+    /// Unlike [`Bvh::traverse_leaves_counted`] it neither sorts a node's children nor tests their
+    /// distances again when popping them: `t_max` never shrinks, so every child pushed is still entered.
+    /// Leaves are reached in depth-first order of the tree, a node's children in the order they were
+    /// built.
+    #[inline]
+    pub fn traverse_any_leaves_counted(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        mut visit: impl FnMut(u32, &[u32]) -> bool,
+        counter: &mut impl NodeCounter,
+    ) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let needed = self.stack_entries_needed;
+        if needed <= STACK_SIZES[0] {
+            self.traverse_any_with_stack::<{ STACK_SIZES[0] }>(ray, t_max, &mut visit, counter);
+        } else if needed <= STACK_SIZES[1] {
+            self.traverse_any_with_stack::<{ STACK_SIZES[1] }>(ray, t_max, &mut visit, counter);
+        } else if needed <= STACK_SIZES[2] {
+            self.traverse_any_with_stack::<{ STACK_SIZES[2] }>(ray, t_max, &mut visit, counter);
+        } else {
+            self.traverse_any_with_stack::<{ STACK_SIZES[3] }>(ray, t_max, &mut visit, counter);
+        }
+    }
+
+    /// The any-hit traversal with a stack of `STACK` references (at least [`Bvh::stack_entries_needed`]).
+    #[inline]
+    fn traverse_any_with_stack<const STACK: usize>(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        visit: &mut impl FnMut(u32, &[u32]) -> bool,
+        counter: &mut impl NodeCounter,
+    ) {
+        let lanes = RayLanes::new(ray.origin, ray.direction.recip());
+        // The root first, so that a ray missing all of its children pays no stack zeroing.
+        let hits = self.children_entered(0, &lanes, t_max, counter);
+        if hits == 0 {
+            return;
+        }
+        let mut stack = [0u32; STACK];
+        let mut size = self.push_children(0, hits, &mut stack[..WIDTH]);
+        loop {
+            if size == 0 {
+                return;
+            }
+            size -= 1;
+            let current = stack[size];
+            if current & LEAF_FLAG == 0 {
+                let hits = self.children_entered(current, &lanes, t_max, counter);
+                size += self.push_children(current, hits, &mut stack[size..size + WIDTH]);
+            } else {
+                let (leaf, primitives) = self.leaf(current);
+                if visit(leaf, primitives) {
+                    return;
+                }
+            }
+        }
+    }
+
+    /// Bit `i` set when the ray enters node `index`'s child `i` before `t_max`.
+    #[inline(always)]
+    fn children_entered(
+        &self,
+        index: u32,
+        lanes: &RayLanes,
+        t_max: f32,
+        counter: &mut impl NodeCounter,
+    ) -> u32 {
+        let node = &self.nodes[index as usize];
+        counter.visit_node();
+        let (hits, _) = node.bounds.entry_lanes(lanes, t_max);
+        (hits & node.occupied).bitmask()
+    }
+
+    /// Writes the references of node `index`'s children set in `hits` to `slots` (four), the first child
+    /// last so that it is popped first, and returns how many. Branch-free: every reference is written at
+    /// the current offset, which only moves past the hit ones (it never exceeds the lane, so masking it
+    /// only shows the compiler the bound).
+    #[inline(always)]
+    fn push_children(&self, index: u32, hits: u32, slots: &mut [u32]) -> usize {
+        let node = &self.nodes[index as usize];
+        let mut offset = 0;
+        for lane in (0..WIDTH).rev() {
+            slots[offset & (WIDTH - 1)] = node.children[lane];
+            offset += (hits >> lane & 1) as usize;
+        }
+        offset
     }
 }
 

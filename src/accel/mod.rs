@@ -205,40 +205,34 @@ impl Aggregate {
         }
         match self.traversal {
             Traversal::Bvh if self.packs.is_empty() => {
-                self.bvh.traverse_any_counted(
+                self.bvh.traverse_any_leaves_counted(
                     ray,
                     t_max,
-                    |index| {
-                        let hit = test(index);
-                        if hit {
-                            found = Some(index);
-                        }
-                        hit
+                    |_, primitives| {
+                        found = primitives.iter().copied().find(|&index| test(index));
+                        found.is_some()
                     },
                     counter,
                 );
             }
             Traversal::Bvh => {
                 let mut triangle_ray = None;
-                let visit = |leaf: u32, primitives: &[u32], limit: f32| {
+                let visit = |leaf: u32, primitives: &[u32]| {
                     let pack = &self.packs[leaf as usize];
-                    // The first primitive in leaf order that is admitted and hit, as the scalar loop;
-                    // a negative limit then prunes every remaining node.
+                    // The first primitive in leaf order that is admitted and hit, as the scalar loop.
                     if pack.is_empty() {
                         found = primitives.iter().copied().find(|&index| test(index));
-                        return if found.is_some() { -1.0 } else { limit };
+                        return found.is_some();
                     }
                     let triangle_ray = triangle_ray.get_or_insert_with(|| TriangleRay::new(ray));
                     let hits = pack.intersect(triangle_ray, t_max);
-                    for lane in lanes(hits.mask) {
-                        if accept(primitives[lane]) {
-                            found = Some(primitives[lane]);
-                            return -1.0;
-                        }
-                    }
-                    limit
+                    found = lanes(hits.mask)
+                        .map(|lane| primitives[lane])
+                        .find(|&index| accept(index));
+                    found.is_some()
                 };
-                self.bvh.traverse_leaves_counted(ray, t_max, visit, counter);
+                self.bvh
+                    .traverse_any_leaves_counted(ray, t_max, visit, counter);
             }
             Traversal::BruteForce => {
                 found = self.bounded.iter().copied().find(|&index| test(index));
