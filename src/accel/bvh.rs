@@ -325,10 +325,25 @@ impl Bvh {
         }
         let mut stack = [0u64; STACK];
         stack[..WIDTH].copy_from_slice(&keys);
-        let mut size = count;
+        // The nearest child hit is visited next without going through the stack (the others wait on
+        // it), so that descending does not wait for a store and the load that reads it back.
+        let mut size = count - 1;
+        let mut current = nearest(&keys, count);
         loop {
+            if current & LEAF_FLAG == 0 {
+                let (keys, count) = self.children_hit(current, &lanes, t_max, counter);
+                stack[size..size + WIDTH].copy_from_slice(&keys);
+                if count != 0 {
+                    size += count - 1;
+                    current = nearest(&keys, count);
+                    continue;
+                }
+            } else {
+                let (leaf, primitives) = self.leaf(current);
+                t_max = visit(leaf, primitives, t_max);
+            }
             // The next waiting child that the ray still enters before the closest hit found.
-            let current = loop {
+            current = loop {
                 if size == 0 {
                     return;
                 }
@@ -339,14 +354,6 @@ impl Bvh {
                     break entry as u32;
                 }
             };
-            if current & LEAF_FLAG == 0 {
-                let (keys, count) = self.children_hit(current, &lanes, t_max, counter);
-                stack[size..size + WIDTH].copy_from_slice(&keys);
-                size += count;
-            } else {
-                let (leaf, primitives) = self.leaf(current);
-                t_max = visit(leaf, primitives, t_max);
-            }
         }
     }
 
@@ -452,22 +459,33 @@ impl Bvh {
             return;
         }
         let mut stack = [0u32; STACK];
-        let mut size = self.push_children(0, hits, &mut stack[..WIDTH]);
+        // The first child hit is visited next without going through the stack, the others pushed.
+        let mut current = self.nodes[0].children[hits.trailing_zeros() as usize];
+        let mut size = self.push_children(0, hits & (hits - 1), &mut stack[..WIDTH]);
         loop {
-            if size == 0 {
-                return;
-            }
-            size -= 1;
-            let current = stack[size];
             if current & LEAF_FLAG == 0 {
                 let hits = self.children_entered(current, &lanes, t_max, counter);
-                size += self.push_children(current, hits, &mut stack[size..size + WIDTH]);
+                if hits != 0 {
+                    let next = self.nodes[current as usize].children[hits.trailing_zeros() as usize];
+                    size += self.push_children(
+                        current,
+                        hits & (hits - 1),
+                        &mut stack[size..size + WIDTH],
+                    );
+                    current = next;
+                    continue;
+                }
             } else {
                 let (leaf, primitives) = self.leaf(current);
                 if visit(leaf, primitives) {
                     return;
                 }
             }
+            if size == 0 {
+                return;
+            }
+            size -= 1;
+            current = stack[size];
         }
     }
 
@@ -500,6 +518,20 @@ impl Bvh {
         }
         offset
     }
+}
+
+/// The reference of the nearest of `count` (1 to 4) children hit, from their entries sorted as
+/// [`Bvh::children_hit`] returns them: entry `count − 1`, chosen by conditional moves rather than read
+/// back from the stack.
+#[inline(always)]
+fn nearest(keys: &[u64; WIDTH], count: usize) -> u32 {
+    let mut nearest = keys[0];
+    for (position, &key) in keys.iter().enumerate().skip(1) {
+        if count > position {
+            nearest = key;
+        }
+    }
+    nearest as u32
 }
 
 /// Sorts four keys, largest first, with the five compare-exchanges of the optimal sorting network (Knuth,
