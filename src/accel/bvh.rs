@@ -4,7 +4,7 @@
 //! 2008, "Shallow Bounding Volume Hierarchies for Fast SIMD Ray Tracing of Incoherent Rays"), flattened
 //! depth-first for traversal.
 
-use glam::{BVec4A, Vec3, Vec4};
+use glam::{BVec4A, Vec3, Vec3A, Vec4};
 
 use super::{NoNodeCount, NodeCounter};
 use crate::math::{Bounds3, Bounds4, Ray, RayLanes};
@@ -315,8 +315,7 @@ impl Bvh {
         visit: &mut impl FnMut(u32, &[u32], f32) -> f32,
         counter: &mut impl NodeCounter,
     ) {
-        // The ray in SIMD registers once, for every node's slab test.
-        let lanes = RayLanes::new(ray.origin, ray.direction.recip());
+        let lanes = ray_lanes(ray);
         // The root is tested before the stack exists, so that a ray missing all of the root's children
         // (as the old binary traversal's root-box test did) pays no zeroing.
         let (keys, count) = self.children_hit(0, &lanes, t_max, counter);
@@ -452,7 +451,7 @@ impl Bvh {
         visit: &mut impl FnMut(u32, &[u32]) -> bool,
         counter: &mut impl NodeCounter,
     ) {
-        let lanes = RayLanes::new(ray.origin, ray.direction.recip());
+        let lanes = ray_lanes(ray);
         // The root first, so that a ray missing all of its children pays no stack zeroing.
         let hits = self.children_entered(0, &lanes, t_max, counter);
         if hits == 0 {
@@ -518,6 +517,13 @@ impl Bvh {
         }
         offset
     }
+}
+
+/// The ray in SIMD registers for every node's slab test. Its inverse direction is one four-lane division
+/// (`Vec3A`) rather than three scalar ones: each lane is the same correctly rounded quotient.
+#[inline(always)]
+fn ray_lanes(ray: &Ray) -> RayLanes {
+    RayLanes::new(ray.origin, Vec3A::from(ray.direction).recip().into())
 }
 
 /// The reference of the nearest of `count` (1 to 4) children hit, from their entries sorted as
