@@ -378,7 +378,8 @@ impl Bvh {
         let (hits, entry) = node.bounds.entry_lanes(lanes, t_max);
         let hits = hits & node.occupied;
         let high = Vec4::select(hits, -entry, Vec4::ZERO).to_array();
-        let key = |lane: usize| u64::from(high[lane].to_bits()) << 32 | u64::from(node.children[lane]);
+        let key =
+            |lane: usize| u64::from(high[lane].to_bits()) << 32 | u64::from(node.children[lane]);
         (
             sort_descending([key(0), key(1), key(2), key(3)]),
             usize::from(HIT_COUNT[hits.bitmask() as usize]),
@@ -465,7 +466,8 @@ impl Bvh {
             if current & LEAF_FLAG == 0 {
                 let hits = self.children_entered(current, &lanes, t_max, counter);
                 if hits != 0 {
-                    let next = self.nodes[current as usize].children[hits.trailing_zeros() as usize];
+                    let next =
+                        self.nodes[current as usize].children[hits.trailing_zeros() as usize];
                     size += self.push_children(
                         current,
                         hits & (hits - 1),
