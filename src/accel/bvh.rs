@@ -4,7 +4,7 @@
 //! 2008, "Shallow Bounding Volume Hierarchies for Fast SIMD Ray Tracing of Incoherent Rays"), flattened
 //! depth-first for traversal.
 
-use glam::Vec3;
+use glam::{BVec4A, Vec3, Vec3A, Vec4};
 
 use super::{NoNodeCount, NodeCounter};
 use crate::math::{Bounds3, Bounds4, Ray, RayLanes};
@@ -55,8 +55,8 @@ struct Node {
     /// itself (it spans every slab), hence `occupied`.
     bounds: Bounds4,
     children: [u32; WIDTH],
-    /// Bit `i` set when child `i` exists; the first `n` bits for `n` children.
-    occupied: u32,
+    /// Lane `i` set when child `i` exists; the first `n` lanes for `n` children.
+    occupied: BVec4A,
 }
 
 /// A BVH over primitive indices.
@@ -194,7 +194,7 @@ impl Bvh {
         self.nodes.push(Node {
             bounds: Bounds4::new(boxes),
             children: [0; WIDTH],
-            occupied: (1 << children.len()) - 1,
+            occupied: BVec4A::from_array(std::array::from_fn(|lane| lane < children.len())),
         });
         let mut depth = 1;
         for (slot, child) in children.into_iter().enumerate() {
@@ -230,7 +230,7 @@ impl Bvh {
         let mut leaves = vec![&self.primitives[..0]; self.leaf_count()];
         for node in &self.nodes {
             for (slot, &reference) in node.children.iter().enumerate() {
-                if node.occupied >> slot & 1 != 0 && reference & LEAF_FLAG != 0 {
+                if node.occupied.test(slot) && reference & LEAF_FLAG != 0 {
                     let (leaf, primitives) = self.leaf(reference);
                     leaves[leaf as usize] = primitives;
                 }
@@ -315,8 +315,7 @@ impl Bvh {
         visit: &mut impl FnMut(u32, &[u32], f32) -> f32,
         counter: &mut impl NodeCounter,
     ) {
-        // The ray in SIMD registers once, for every node's slab test.
-        let lanes = RayLanes::new(ray.origin, ray.direction.recip());
+        let lanes = ray_lanes(ray);
         // The root is tested before the stack exists, so that a ray missing all of the root's children
         // (as the old binary traversal's root-box test did) pays no zeroing.
         let (keys, count) = self.children_hit(0, &lanes, t_max, counter);
@@ -325,37 +324,47 @@ impl Bvh {
         }
         let mut stack = [0u64; STACK];
         stack[..WIDTH].copy_from_slice(&keys);
-        let mut size = count;
+        // The nearest child hit is visited next without going through the stack (the others wait on
+        // it), so that descending does not wait for a store and the load that reads it back.
+        let mut size = count - 1;
+        let mut current = nearest(&keys, count);
         loop {
+            if current & LEAF_FLAG == 0 {
+                let (keys, count) = self.children_hit(current, &lanes, t_max, counter);
+                stack[size..size + WIDTH].copy_from_slice(&keys);
+                if count != 0 {
+                    size += count - 1;
+                    current = nearest(&keys, count);
+                    continue;
+                }
+            } else {
+                let (leaf, primitives) = self.leaf(current);
+                t_max = visit(leaf, primitives, t_max);
+            }
             // The next waiting child that the ray still enters before the closest hit found.
-            let current = loop {
+            current = loop {
                 if size == 0 {
                     return;
                 }
                 size -= 1;
                 let entry = stack[size];
-                if f32::from_bits((entry >> 32) as u32) <= t_max {
+                // The entry's high half is minus the child's entry distance (see `children_hit`).
+                if f32::from_bits((entry >> 32) as u32) >= -t_max {
                     break entry as u32;
                 }
             };
-            if current & LEAF_FLAG == 0 {
-                let (keys, count) = self.children_hit(current, &lanes, t_max, counter);
-                stack[size..size + WIDTH].copy_from_slice(&keys);
-                size += count;
-            } else {
-                let (leaf, primitives) = self.leaf(current);
-                t_max = visit(leaf, primitives, t_max);
-            }
         }
     }
 
     /// Tests node `index`'s four boxes at once; returns the stack entries of its children hit before
-    /// `t_max`, the farthest first, and how many there are. Entries are `entry distance bits << 32 | child
-    /// reference`: for distances ≥ 0 the integer order is the distance order, so one integer sort orders
-    /// the children, and pushing the first `count` entries puts the nearest child on top (children hit
-    /// after a closer primitive hit are skipped when popped). Branch-free: missed children get entry 0 (no
-    /// hit's entry is 0, as no child reference is the root's 0), which sorts after the hits, into stack
-    /// slots above the new top.
+    /// `t_max`, the farthest first, and how many there are. A hit child's entry is `(minus its entry
+    /// distance) bits << 32 | child reference`: distances are ≥ 0 (and not NaN), so their negations all have
+    /// the sign bit set, with the magnitude bits in distance order, and one integer sort orders the children
+    /// as `(distance, reference)` pairs; pushing the first `count` entries puts the nearest child on top
+    /// (children hit after a closer primitive hit are skipped when popped). Branch-free: a missed child's
+    /// entry is its bare reference, below 2³² and so below every hit's entry, and sorts after the hits,
+    /// into stack slots above the new top. The negation and the masking of missed lanes are two SIMD
+    /// operations for all four children.
     #[inline(always)]
     fn children_hit(
         &self,
@@ -366,17 +375,14 @@ impl Bvh {
     ) -> ([u64; WIDTH], usize) {
         let node = &self.nodes[index as usize];
         counter.visit_node();
-        let (hits, entry) = node.bounds.entry_distances(lanes, t_max);
+        let (hits, entry) = node.bounds.entry_lanes(lanes, t_max);
         let hits = hits & node.occupied;
-        let entry = entry.to_array();
-        let key = |lane: usize| {
-            let hit = u64::from(hits >> lane & 1);
-            (u64::from(entry[lane].to_bits()) << 32 | u64::from(node.children[lane]))
-                & 0u64.wrapping_sub(hit)
-        };
+        let high = Vec4::select(hits, -entry, Vec4::ZERO).to_array();
+        let key =
+            |lane: usize| u64::from(high[lane].to_bits()) << 32 | u64::from(node.children[lane]);
         (
             sort_descending([key(0), key(1), key(2), key(3)]),
-            usize::from(HIT_COUNT[hits as usize]),
+            usize::from(HIT_COUNT[hits.bitmask() as usize]),
         )
     }
 
@@ -396,21 +402,144 @@ impl Bvh {
         counter: &mut impl NodeCounter,
     ) -> bool {
         let mut found = false;
-        self.traverse_closest_counted(
+        self.traverse_any_leaves_counted(
             ray,
             t_max,
-            |primitive, limit| {
-                if !found && test(primitive) {
-                    found = true;
-                    // A negative limit prunes every remaining node.
-                    return -1.0;
-                }
-                limit
+            |_, primitives| {
+                found = primitives.iter().any(|&primitive| test(primitive));
+                found
             },
             counter,
         );
         found
     }
+
+    /// Visits the leaves whose boxes the ray meets before `t_max`, in no particular order of distance,
+    /// until `visit(leaf number, primitives)` returns true (it found what an any-hit query looks for).
+    /// Unlike [`Bvh::traverse_leaves_counted`] it neither sorts a node's children nor tests their
+    /// distances again when popping them: `t_max` never shrinks, so every child pushed is still entered.
+    /// Leaves are reached in depth-first order of the tree, a node's children in the order they were
+    /// built.
+    #[inline]
+    pub fn traverse_any_leaves_counted(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        mut visit: impl FnMut(u32, &[u32]) -> bool,
+        counter: &mut impl NodeCounter,
+    ) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let needed = self.stack_entries_needed;
+        if needed <= STACK_SIZES[0] {
+            self.traverse_any_with_stack::<{ STACK_SIZES[0] }>(ray, t_max, &mut visit, counter);
+        } else if needed <= STACK_SIZES[1] {
+            self.traverse_any_with_stack::<{ STACK_SIZES[1] }>(ray, t_max, &mut visit, counter);
+        } else if needed <= STACK_SIZES[2] {
+            self.traverse_any_with_stack::<{ STACK_SIZES[2] }>(ray, t_max, &mut visit, counter);
+        } else {
+            self.traverse_any_with_stack::<{ STACK_SIZES[3] }>(ray, t_max, &mut visit, counter);
+        }
+    }
+
+    /// The any-hit traversal with a stack of `STACK` references (at least [`Bvh::stack_entries_needed`]).
+    #[inline]
+    fn traverse_any_with_stack<const STACK: usize>(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        visit: &mut impl FnMut(u32, &[u32]) -> bool,
+        counter: &mut impl NodeCounter,
+    ) {
+        let lanes = ray_lanes(ray);
+        // The root first, so that a ray missing all of its children pays no stack zeroing.
+        let hits = self.children_entered(0, &lanes, t_max, counter);
+        if hits == 0 {
+            return;
+        }
+        let mut stack = [0u32; STACK];
+        // The first child hit is visited next without going through the stack, the others pushed.
+        let mut current = self.nodes[0].children[hits.trailing_zeros() as usize];
+        let mut size = self.push_children(0, hits & (hits - 1), &mut stack[..WIDTH]);
+        loop {
+            if current & LEAF_FLAG == 0 {
+                let hits = self.children_entered(current, &lanes, t_max, counter);
+                if hits != 0 {
+                    let next =
+                        self.nodes[current as usize].children[hits.trailing_zeros() as usize];
+                    size += self.push_children(
+                        current,
+                        hits & (hits - 1),
+                        &mut stack[size..size + WIDTH],
+                    );
+                    current = next;
+                    continue;
+                }
+            } else {
+                let (leaf, primitives) = self.leaf(current);
+                if visit(leaf, primitives) {
+                    return;
+                }
+            }
+            if size == 0 {
+                return;
+            }
+            size -= 1;
+            current = stack[size];
+        }
+    }
+
+    /// Bit `i` set when the ray enters node `index`'s child `i` before `t_max`.
+    #[inline(always)]
+    fn children_entered(
+        &self,
+        index: u32,
+        lanes: &RayLanes,
+        t_max: f32,
+        counter: &mut impl NodeCounter,
+    ) -> u32 {
+        let node = &self.nodes[index as usize];
+        counter.visit_node();
+        let (hits, _) = node.bounds.entry_lanes(lanes, t_max);
+        (hits & node.occupied).bitmask()
+    }
+
+    /// Writes the references of node `index`'s children set in `hits` to `slots` (four), the first child
+    /// last so that it is popped first, and returns how many. Branch-free: every reference is written at
+    /// the current offset, which only moves past the hit ones (it never exceeds the lane, so masking it
+    /// only shows the compiler the bound).
+    #[inline(always)]
+    fn push_children(&self, index: u32, hits: u32, slots: &mut [u32]) -> usize {
+        let node = &self.nodes[index as usize];
+        let mut offset = 0;
+        for lane in (0..WIDTH).rev() {
+            slots[offset & (WIDTH - 1)] = node.children[lane];
+            offset += (hits >> lane & 1) as usize;
+        }
+        offset
+    }
+}
+
+/// The ray in SIMD registers for every node's slab test. Its inverse direction is one four-lane division
+/// (`Vec3A`) rather than three scalar ones: each lane is the same correctly rounded quotient.
+#[inline(always)]
+fn ray_lanes(ray: &Ray) -> RayLanes {
+    RayLanes::new(ray.origin, Vec3A::from(ray.direction).recip().into())
+}
+
+/// The reference of the nearest of `count` (1 to 4) children hit, from their entries sorted as
+/// [`Bvh::children_hit`] returns them: entry `count − 1`, chosen by conditional moves rather than read
+/// back from the stack.
+#[inline(always)]
+fn nearest(keys: &[u64; WIDTH], count: usize) -> u32 {
+    let mut nearest = keys[0];
+    for (position, &key) in keys.iter().enumerate().skip(1) {
+        if count > position {
+            nearest = key;
+        }
+    }
+    nearest as u32
 }
 
 /// Sorts four keys, largest first, with the five compare-exchanges of the optimal sorting network (Knuth,
@@ -535,7 +664,7 @@ mod tests {
     fn children(bvh: &Bvh, index: usize) -> Vec<(Bounds3, u32)> {
         let node = &bvh.nodes[index];
         (0..WIDTH)
-            .filter(|&slot| node.occupied >> slot & 1 != 0)
+            .filter(|&slot| node.occupied.test(slot))
             .map(|slot| (node.bounds.lane(slot), node.children[slot]))
             .collect()
     }
@@ -603,7 +732,8 @@ mod tests {
         let mut leaf_primitives = 0;
         for index in 0..bvh.nodes.len() {
             let node = &bvh.nodes[index];
-            assert!(node.occupied != 0 && (node.occupied + 1).is_power_of_two());
+            let occupied = node.occupied.bitmask();
+            assert!(occupied != 0 && (occupied + 1).is_power_of_two());
             for (bounds, reference) in children(&bvh, index) {
                 if reference & LEAF_FLAG != 0 {
                     // Leaf boxes hold their primitives.
