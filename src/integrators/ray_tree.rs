@@ -35,8 +35,8 @@ use crate::lights::Light;
 use crate::materials::classic::{ShadingFrame, povray_greyscale};
 use crate::materials::fresnel::{fresnel_conductor, fresnel_dielectric, reflect, refract};
 use crate::materials::{ConductorFresnel, Interior, Material, SurfaceColor};
-use crate::math::Ray;
 use crate::math::error_bounds::next_float_up;
+use crate::math::{Ray, SpawnOrigins};
 use crate::radiance::{Radiance, Rgb};
 use crate::scene::Scene;
 use crate::scene::description::CutoffRule;
@@ -210,6 +210,9 @@ struct HitFrame {
     media_after: Media,
     /// Index beyond the surface over the index on the incident side, `η₂/η₁`.
     relative_ior: f32,
+    /// Origins of the rays leaving the hit (shadow rays, children), offset off the surface once, told
+    /// apart by `geometric_normal`.
+    origins: SpawnOrigins,
 }
 
 impl HitFrame {
@@ -222,12 +225,7 @@ impl HitFrame {
         }
         let direction = direction.normalize_or(self.geometric_normal);
         Spawn {
-            ray: Ray::spawn(
-                self.surface.point,
-                self.surface.point_error,
-                self.geometric_normal,
-                direction,
-            ),
+            ray: Ray::new(self.origins.toward(direction), direction),
             kind: NodeKind::Reflected,
             weight,
             media: self.media_before,
@@ -254,13 +252,9 @@ impl HitFrame {
                 refract(ray.direction, self.shading_normal, eta_ti)?,
             )
         };
+        // Spawned through the surface: offset as along the reversed normal.
         Some(Spawn {
-            ray: Ray::spawn(
-                self.surface.point,
-                self.surface.point_error,
-                -self.geometric_normal,
-                direction,
-            ),
+            ray: Ray::new(self.origins.toward_reversed(direction), direction),
             kind,
             weight,
             media: self.media_after,
@@ -478,6 +472,7 @@ impl RayTree {
             media_before,
             media_after,
             relative_ior,
+            origins: SpawnOrigins::new(surface.point, surface.point_error, geometric_normal),
         };
         if T::ENABLED {
             let name = format!(
@@ -782,14 +777,12 @@ impl RayTree {
         if sample.casts_shadows && scene.has_shadow_casters {
             // Toward a point light the segment is measured from the offset origin and ends just short of
             // the light (`Ray::spawn_to`), so a surface the light lies on does not shadow it.
-            let (point, error, normal) = (
-                frame.surface.point,
-                frame.surface.point_error,
-                frame.geometric_normal,
-            );
             let (shadow, distance) = match light.position() {
-                Some(position) => Ray::spawn_to_point(point, error, normal, position),
-                None => (Ray::spawn(point, error, normal, sample.wi), sample.distance),
+                Some(position) => Ray::spawn_to_point_from(&frame.origins, position),
+                None => (
+                    Ray::new(frame.origins.toward(sample.wi), sample.wi),
+                    sample.distance,
+                ),
             };
             recorder.count_ray(RayKind::Shadow);
             transmittance = self.shadow_transmittance::<R>(

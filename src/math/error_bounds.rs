@@ -110,6 +110,35 @@ impl SpawnOrigins {
             self.front
         }
     }
+
+    /// The origin of a ray leaving along `direction` when the surface is told by the reversed normal (a
+    /// transmitted ray, spawned with the normal pointing through the surface): the same point as
+    /// `offset_ray_origin(point, point_error, -normal, direction)`. Negating the normal negates the error
+    /// offset and `direction·normal` exactly, so that call moves along `+normal` exactly when
+    /// `direction·normal > 0`; a direction in the tangent plane (or NaN) goes to the back side.
+    #[inline(always)]
+    #[must_use]
+    pub fn toward_reversed(&self, direction: Vec3) -> Vec3 {
+        if direction.dot(self.normal) > 0.0 {
+            self.front
+        } else {
+            moved_off_surface(self.point, -self.offset)
+        }
+    }
+
+    /// The unmoved surface point.
+    #[inline(always)]
+    #[must_use]
+    pub fn point(&self) -> Vec3 {
+        self.point
+    }
+
+    /// The surface normal the sides are told by.
+    #[inline(always)]
+    #[must_use]
+    pub fn normal(&self) -> Vec3 {
+        self.normal
+    }
 }
 
 /// The sign bit of an `f32`.
@@ -306,6 +335,17 @@ mod tests {
                         expected.z.to_bits()
                     ],
                     "{point} {direction}"
+                );
+                let expected = offset_ray_origin(point, error, -normal, direction);
+                let origin = origins.toward_reversed(direction);
+                assert_eq!(
+                    [origin.x.to_bits(), origin.y.to_bits(), origin.z.to_bits()],
+                    [
+                        expected.x.to_bits(),
+                        expected.y.to_bits(),
+                        expected.z.to_bits()
+                    ],
+                    "reversed: {point} {direction}"
                 );
             }
         }

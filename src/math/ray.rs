@@ -56,6 +56,22 @@ impl Ray {
         target: Vec3,
     ) -> (Self, f32) {
         let origin = offset_ray_origin(point, point_error, normal, target - point);
+        Self::spawn_from_origin_to_point(origin, normal, target)
+    }
+
+    /// [`Ray::spawn_to_point`] from a surface point whose [`SpawnOrigins`] are at hand: the same ray and
+    /// length, without computing the origin's offset again.
+    #[inline]
+    #[must_use]
+    pub fn spawn_to_point_from(origins: &SpawnOrigins, target: Vec3) -> (Self, f32) {
+        let origin = origins.toward(target - origins.point());
+        Self::spawn_from_origin_to_point(origin, origins.normal(), target)
+    }
+
+    /// The ray from the already moved `origin` to `target` and its length (see [`Ray::spawn_to_point`]);
+    /// along `normal` with length 0 when the two coincide.
+    #[inline(always)]
+    fn spawn_from_origin_to_point(origin: Vec3, normal: Vec3, target: Vec3) -> (Self, f32) {
         let to_target = target - origin;
         let length = to_target.length();
         if !(length > 0.0) || !length.is_finite() {
@@ -119,4 +135,54 @@ pub struct SurfacePoint {
     pub error: Vec3,
     /// Unit surface normal at `point`.
     pub normal: Vec3,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bits of a ray and its length, for exact comparison (NaN included).
+    fn bits((ray, length): (Ray, f32)) -> [u32; 7] {
+        let (o, d) = (ray.origin, ray.direction);
+        [
+            o.x.to_bits(),
+            o.y.to_bits(),
+            o.z.to_bits(),
+            d.x.to_bits(),
+            d.y.to_bits(),
+            d.z.to_bits(),
+            length.to_bits(),
+        ]
+    }
+
+    #[test]
+    fn spawn_to_point_from_origins_matches_spawn_to_point() {
+        let cases = [
+            (Vec3::new(1.0, 2.0, 3.0), Vec3::splat(1e-6), Vec3::Y),
+            (
+                Vec3::new(-0.3, 1e-8, 7.5),
+                Vec3::new(1e-7, 1e-8, 2e-6),
+                Vec3::new(0.6, -0.8, 0.0),
+            ),
+            (Vec3::new(0.5, 0.5, 0.5), Vec3::ZERO, Vec3::Z),
+        ];
+        let targets = [
+            Vec3::new(-4.0, 6.0, 5.0),
+            Vec3::new(5.0, -4.0, 3.0),
+            Vec3::new(1.0, 2.0, 3.0),
+            Vec3::new(0.5, 0.5, 0.5),
+            Vec3::new(0.5, 0.5, 9.0),
+            Vec3::splat(f32::INFINITY),
+        ];
+        for (point, error, normal) in cases {
+            let origins = SpawnOrigins::new(point, error, normal);
+            for target in targets {
+                assert_eq!(
+                    bits(Ray::spawn_to_point_from(&origins, target)),
+                    bits(Ray::spawn_to_point(point, error, normal, target)),
+                    "{point} to {target}"
+                );
+            }
+        }
+    }
 }
