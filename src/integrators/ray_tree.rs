@@ -208,14 +208,23 @@ struct HitFrame {
     /// Media on the incident side (reflected children) and beyond the surface (transmitted children).
     media_before: Media,
     media_after: Media,
-    /// Index beyond the surface over the index on the incident side, `η₂/η₁`.
-    relative_ior: f32,
+    /// The one wavelength the branch carries (after a dispersive split), which the indices of refraction
+    /// are taken at; `None` while it carries them all.
+    wavelength_nm: Option<f32>,
     /// Origins of the rays leaving the hit (shadow rays, children), offset off the surface once, told
     /// apart by `geometric_normal`.
     origins: SpawnOrigins,
 }
 
 impl HitFrame {
+    /// Index beyond the surface over the index on the incident side, `η₂/η₁`, from the media on both
+    /// sides. Computed where a shading model asks for it: most classic hits (opaque, not reflective)
+    /// never do.
+    fn relative_ior(&self, scene: &Scene) -> f32 {
+        interior_ior(scene, self.media_after.innermost(), self.wavelength_nm)
+            / interior_ior(scene, self.media_before.innermost(), self.wavelength_nm)
+    }
+
     /// The mirror-reflected child, leaving on the viewer's side and staying in the current medium.
     fn reflected(&self, ray: &Ray, weight: f32, coefficient: Rgb) -> Spawn {
         let mut direction = reflect(ray.direction, self.shading_normal);
@@ -462,8 +471,6 @@ impl RayTree {
         let wavelength_nm = branch
             .wavelength
             .and_then(|index| R::wavelength_nm(wavelengths, usize::from(index)));
-        let relative_ior = interior_ior(scene, media_after.innermost(), wavelength_nm)
-            / interior_ior(scene, media_before.innermost(), wavelength_nm);
         let frame = HitFrame {
             surface,
             geometric_normal,
@@ -471,7 +478,7 @@ impl RayTree {
             exiting,
             media_before,
             media_after,
-            relative_ior,
+            wavelength_nm,
             origins: SpawnOrigins::new(surface.point, surface.point_error, geometric_normal),
         };
         if T::ENABLED {
@@ -537,10 +544,8 @@ impl RayTree {
             }
             let mut sum = R::default();
             for index in 0..splits {
-                let wavelength_nm = R::wavelength_nm(wavelengths, index);
                 let frame = HitFrame {
-                    relative_ior: interior_ior(scene, frame.media_after.innermost(), wavelength_nm)
-                        / interior_ior(scene, frame.media_before.innermost(), wavelength_nm),
+                    wavelength_nm: R::wavelength_nm(wavelengths, index),
                     ..frame
                 };
                 let branch = Branch {
@@ -1046,16 +1051,17 @@ impl RayTree {
 
         let interior = &material.interior;
         let cos_incidence = (-ray.direction.dot(frame.shading_normal)).clamp(0.0, 1.0);
-        // Relative index beyond the surface over the index here (η₂/η₁), from the media on both sides.
-        let relative_ior = frame.relative_ior;
         let reflective = material.reflection.is_reflective();
         let transparent = color.is_transparent();
         // An opaque surface that does not reflect (most hits) spawns no child, and its reflectivity
-        // weighs nothing: it is not computed.
-        let (reflectivity, reflection_weight) = if reflective || transparent {
-            material.reflectivity(color, cos_incidence, relative_ior)
+        // weighs nothing: it is not computed, nor is the relative index beyond the surface over the index
+        // here (η₂/η₁; unused then).
+        let (reflectivity, reflection_weight, relative_ior) = if reflective || transparent {
+            let relative_ior = frame.relative_ior(scene);
+            let (reflectivity, weight) = material.reflectivity(color, cos_incidence, relative_ior);
+            (reflectivity, weight, relative_ior)
         } else {
-            (Rgb::BLACK, 0.0)
+            (Rgb::BLACK, 0.0, 1.0)
         };
         let filter = material.transmission_filter(color, reflectivity);
         let transmitted_share = povray_greyscale(filter).abs().min(1.0);
@@ -1126,12 +1132,13 @@ impl RayTree {
     ) -> R {
         let cos_incidence = (-ray.direction.dot(frame.shading_normal)).clamp(0.0, 1.0);
         // The incident side is the "outside" of the interface, whose relative index is η₂/η₁.
-        let fresnel = fresnel_dielectric(cos_incidence, frame.relative_ior);
+        let relative_ior = frame.relative_ior(scene);
+        let fresnel = fresnel_dielectric(cos_incidence, relative_ior);
         let mut radiance = R::default();
         if fresnel.reflectance < 1.0 {
             let share = (1.0 - fresnel.reflectance) * fresnel.eta_ti * fresnel.eta_ti;
             let coefficient = Rgb::new(share, share, share);
-            let index_matched = frame.relative_ior == 1.0;
+            let index_matched = relative_ior == 1.0;
             if let Some(spawn) = frame.transmitted(
                 ray,
                 fresnel.eta_ti,
