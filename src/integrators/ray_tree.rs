@@ -141,6 +141,7 @@ impl Media {
     /// The media on both sides of a hit that crosses the surfaces of `crossings` (object, whether the ray
     /// leaves it) at one point: before (a left object the stack does not hold is added, since the segment
     /// ran inside it) and after.
+    #[inline(always)]
     fn across(self, crossings: &[(u32, bool)]) -> (Self, Self) {
         // One surface (all but coincident ones): the loops below, unrolled.
         if let [(object, leaving)] = *crossings {
