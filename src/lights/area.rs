@@ -16,7 +16,7 @@ use glam::{Vec2, Vec3};
 
 use crate::math::{Distribution1D, SurfacePoint};
 use crate::radiance::{Rgb, Spectrum};
-use crate::shapes::{AreaSample, Shape};
+use crate::shapes::{AreaSample, DirectionSample, Shape};
 
 use super::{EmitterHit, LightSampleLi};
 
@@ -159,27 +159,17 @@ impl AreaLight {
     }
 
     /// [`Self::sample_li`] from `reference` completed from the point it draws, `point`: the conversion
-    /// of [`Shape::sample_solid_angle`] from area to solid angle, operation for operation, then the same
-    /// checks.
+    /// from area to solid angle that [`Shape::sample_solid_angle`] makes ([`AreaSample::seen_from`]), then
+    /// the same checks.
     #[inline]
     #[must_use]
     pub fn sample_li_at(&self, reference: Vec3, point: &LightPoint) -> Option<LightSampleLi> {
-        let surface = &point.surface;
-        let offset = surface.point - reference;
-        let distance_squared = offset.length_squared();
-        let distance = distance_squared.sqrt();
-        if !(distance > 0.0) || !distance.is_finite() {
-            return None;
-        }
-        let wi = offset / distance;
-        let cos = wi.dot(surface.normal).abs();
-        if !(cos > 0.0) {
-            return None;
-        }
-        let pdf = surface.pdf * distance_squared / cos;
-        if !pdf.is_finite() {
-            return None;
-        }
+        let DirectionSample {
+            surface,
+            wi,
+            distance,
+            pdf,
+        } = point.surface.seen_from(reference)?;
         // Only the front side emits: the direction from the light to the receiver must leave through it.
         if surface.normal.dot(-wi) <= 0.0 {
             return None;

@@ -77,6 +77,35 @@ pub struct AreaSample {
     pub uv: Vec2,
 }
 
+impl AreaSample {
+    /// This point as a direction sample from `reference`: the unit direction toward it, its distance, and
+    /// the area density converted to solid angle, `p_A·d²/|cos θ|` (pbrt-v4 §6.1, `Shape::Sample(ctx, u)`'s
+    /// fallback). `None` when the point coincides with `reference`, is seen edge-on, or the density is not
+    /// finite.
+    #[inline]
+    #[must_use]
+    pub fn seen_from(self, reference: Vec3) -> Option<DirectionSample> {
+        let offset = self.point - reference;
+        let distance_squared = offset.length_squared();
+        let distance = distance_squared.sqrt();
+        if !(distance > 0.0) || !distance.is_finite() {
+            return None;
+        }
+        let wi = offset / distance;
+        let cos = wi.dot(self.normal).abs();
+        if !(cos > 0.0) {
+            return None;
+        }
+        let pdf = self.pdf * distance_squared / cos;
+        pdf.is_finite().then_some(DirectionSample {
+            surface: self,
+            wi,
+            distance,
+            pdf,
+        })
+    }
+}
+
 /// A point of a shape drawn as seen from a reference point by [`Shape::sample_solid_angle`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DirectionSample {
@@ -242,24 +271,7 @@ impl Shape {
         } else {
             self.sample_area(u)?
         };
-        let offset = surface.point - reference;
-        let distance_squared = offset.length_squared();
-        let distance = distance_squared.sqrt();
-        if !(distance > 0.0) || !distance.is_finite() {
-            return None;
-        }
-        let wi = offset / distance;
-        let cos = wi.dot(surface.normal).abs();
-        if !(cos > 0.0) {
-            return None;
-        }
-        let pdf = surface.pdf * distance_squared / cos;
-        pdf.is_finite().then_some(DirectionSample {
-            surface,
-            wi,
-            distance,
-            pdf,
-        })
+        surface.seen_from(reference)
     }
 
     /// Density per unit solid angle at `reference` of [`Shape::sample_solid_angle`] choosing the surface
