@@ -224,7 +224,7 @@ impl PathTracer {
                         Some(bsdf) if self.first_hit_albedo => bsdf.albedo(surface.uv),
                         _ => Rgb::BLACK,
                     },
-                    normal: surface.shading_normal,
+                    normal: Vec3::from(surface.shading_normal),
                     depth: surface.t,
                 });
             }
@@ -233,7 +233,7 @@ impl PathTracer {
                 break;
             }
             let Some(bsdf) = bsdf else { break };
-            let frame = ShadingFrame::from_normal(surface.shading_normal);
+            let frame = ShadingFrame::from_normal(Vec3::from(surface.shading_normal));
             let wo = frame.to_local(-ray.direction);
             // Where the shadow ray and the continuation start: both sides of the surface, offset once.
             let origins =

@@ -445,10 +445,10 @@ impl RayTree {
         } else {
             surface.geometric_normal
         };
-        let shading_normal = if ray.direction.dot(surface.shading_normal) > 0.0 {
-            -surface.shading_normal
+        let shading_normal = if ray.direction.dot(Vec3::from(surface.shading_normal)) > 0.0 {
+            -Vec3::from(surface.shading_normal)
         } else {
-            surface.shading_normal
+            Vec3::from(surface.shading_normal)
         };
         let mut surface = surface;
         // Objects with an interior bound media (a classic surface's Fresnel reflection uses its interior's
@@ -639,11 +639,13 @@ impl RayTree {
                 if branch.kind == NodeKind::Primary {
                     *first_hit = Some(FirstHit {
                         albedo: bsdf.albedo(uv),
-                        normal: frame.surface.shading_normal,
+                        normal: Vec3::from(frame.surface.shading_normal),
                         depth: frame.surface.t,
                     });
                 }
-                let shading = crate::bsdf::ShadingFrame::from_normal(frame.surface.shading_normal);
+                let shading = crate::bsdf::ShadingFrame::from_normal(Vec3::from(
+                    frame.surface.shading_normal,
+                ));
                 let ctx = crate::bsdf::BsdfContext::new(crate::bsdf::TransportMode::Radiance);
                 let wo = shading.to_local(-ray.direction);
                 let mut local = R::default();

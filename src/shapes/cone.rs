@@ -10,7 +10,7 @@ use super::axial::{
     BASE_CAP, SIDE, TOP_CAP, axial_parameterisation, canonical_transform, cap_point, hull_bounds,
     keep_nearer, local_ray, plane_crossing, radial_squared_at, world_normal, world_point,
 };
-use super::{Candidate, SurfaceHit};
+use super::{Candidate, Lane16, SurfaceHit};
 use crate::math::{Bounds3, Ray, Transform};
 
 /// A cone along canonical z from 0 (radius `base_radius`) to `height` (radius `cap_radius`), mapped to world
@@ -193,9 +193,12 @@ impl Cone {
             point,
             point_error,
             geometric_normal: normal,
-            shading_normal: normal,
+            shading_normal: normal.into(),
             uv,
             dpdu,
+            _lane1: Lane16,
+            _lane2: Lane16,
+            _lane3: Lane16,
         }
     }
 }

@@ -7,7 +7,7 @@
 
 use glam::{DVec3, Vec2, Vec3};
 
-use super::{AreaSample, Candidate, SurfaceHit};
+use super::{AreaSample, Candidate, Lane16, SurfaceHit};
 use crate::math::error_bounds::rounding_error;
 use crate::math::{Bounds3, Ray, Transform};
 
@@ -158,9 +158,12 @@ impl Cuboid {
             point,
             point_error,
             geometric_normal: normal,
-            shading_normal: normal,
+            shading_normal: normal.into(),
             uv,
             dpdu: self.transform.vector_to_world(dpdu_object).as_vec3(),
+            _lane1: Lane16,
+            _lane2: Lane16,
+            _lane3: Lane16,
         }
     }
 

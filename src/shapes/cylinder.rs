@@ -9,7 +9,7 @@ use super::axial::{
     BASE_CAP, SIDE, TOP_CAP, axial_parameterisation, canonical_transform, cap_point, hull_bounds,
     keep_nearer, local_ray, plane_crossing, radial_squared_at, world_normal, world_point,
 };
-use super::{Candidate, SurfaceHit};
+use super::{Candidate, Lane16, SurfaceHit};
 use crate::math::{Bounds3, Ray, Transform};
 
 /// A cylinder of `radius` along canonical z from 0 to `height`, mapped to world space.
@@ -160,9 +160,12 @@ impl Cylinder {
             point,
             point_error,
             geometric_normal: normal,
-            shading_normal: normal,
+            shading_normal: normal.into(),
             uv,
             dpdu,
+            _lane1: Lane16,
+            _lane2: Lane16,
+            _lane3: Lane16,
         }
     }
 }

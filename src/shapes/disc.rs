@@ -17,7 +17,7 @@ use glam::{DVec3, Vec2, Vec3};
 use super::axial::{
     azimuth, canonical_transform, disc_bounds, local_ray, world_normal, world_point,
 };
-use super::{AreaSample, Candidate, SurfaceHit};
+use super::{AreaSample, Candidate, Lane16, SurfaceHit};
 use crate::math::warp::square_to_uniform_disk_concentric;
 use crate::math::{Bounds3, Ray, Transform};
 
@@ -109,9 +109,12 @@ impl Disc {
             point,
             point_error,
             geometric_normal: normal,
-            shading_normal: normal,
+            shading_normal: normal.into(),
             uv,
             dpdu,
+            _lane1: Lane16,
+            _lane2: Lane16,
+            _lane3: Lane16,
         }
     }
 

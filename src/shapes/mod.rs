@@ -16,7 +16,7 @@ pub mod sphere;
 pub mod triangle;
 pub mod triangle_pack;
 
-use glam::{DVec3, Vec2, Vec3};
+use glam::{DVec3, Vec2, Vec3, Vec3A};
 
 use crate::math::error_bounds::f64_point_error;
 use crate::math::{Bounds3, Ray, Transform};
@@ -40,26 +40,49 @@ pub struct Candidate {
     pub payload: [f32; 2],
 }
 
+/// Zero-sized field of [`SurfaceHit`] that starts the vector after it on a 16-byte boundary.
+///
+/// With every vector in a lane of its own, no load of one vector can cover the end of the one before: the
+/// shape's `surface` writes the struct through memory and the integrators read it back with loads LLVM
+/// groups its own way, and a load spanning two of the callee's stores cannot be forwarded from them (a
+/// store-forwarding stall of about a dozen cycles; see [`SurfaceHit`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[repr(align(16))]
+pub struct Lane16;
+
 /// The local geometry at a ray–surface hit.
+///
+/// The vectors sit at 16-byte boundaries, separated by padding (the [`Lane16`] fields): `Scene::surface_at`
+/// returns the struct through memory, and in the tightly packed 72-byte layout the callee's 8 + 4-byte
+/// stores and the ray tree's wider loads of neighbouring vectors straddled each other, stalling store
+/// forwarding at the first reads of the normals.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(16))]
 pub struct SurfaceHit {
-    /// Distance along the (unit) ray direction.
-    pub t: f32,
-    /// Hit point, world space.
-    pub point: Vec3,
-    /// Per-component bound on the absolute rounding error of `point`.
-    pub point_error: Vec3,
     /// Unit geometric normal in the shape's outward orientation, world space.
     pub geometric_normal: Vec3,
-    /// Unit shading normal (interpolated for smooth triangles), same hemisphere as `geometric_normal`.
-    pub shading_normal: Vec3,
+    /// Unit shading normal (interpolated for smooth triangles), same hemisphere as `geometric_normal`; a
+    /// [`Vec3A`], written as one 16-byte store that every narrower read of it forwards from.
+    pub shading_normal: Vec3A,
+    /// Hit point, world space.
+    pub point: Vec3,
+    /// Aligns `point_error`.
+    pub _lane1: Lane16,
+    /// Per-component bound on the absolute rounding error of `point`.
+    pub point_error: Vec3,
+    /// Aligns `dpdu`.
+    pub _lane2: Lane16,
+    /// `∂p/∂u`, world space, not normalised (0 where the parameterisation is singular, such as a sphere's
+    /// poles).
+    pub dpdu: Vec3,
+    /// Aligns `uv`.
+    pub _lane3: Lane16,
     /// Surface parameterisation at the hit, Mitsuba 3's for every shape Mitsuba has (see each shape's
     /// `surface`): spheres `(φ/2π, θ/π)`, discs `(ρ/radius, φ/2π)`, triangles the interpolated vertex `uv`s or
     /// the barycentrics `(b₁, b₂)`, boxes each face onto `[0, 1]²` as Mitsuba's `cube`.
     pub uv: Vec2,
-    /// `∂p/∂u`, world space, not normalised (0 where the parameterisation is singular, such as a sphere's
-    /// poles).
-    pub dpdu: Vec3,
+    /// Distance along the (unit) ray direction.
+    pub t: f32,
 }
 
 /// A point drawn on a shape's surface by [`Shape::sample_area`].

@@ -6,7 +6,7 @@
 
 use glam::{DVec3, Vec2, Vec3};
 
-use super::{Candidate, SurfaceHit};
+use super::{Candidate, Lane16, SurfaceHit};
 use crate::math::error_bounds::f64_point_error;
 use crate::math::{Ray, Transform};
 
@@ -97,9 +97,12 @@ impl Plane {
             point: point_f32,
             point_error: f64_point_error(point_f32, magnitude),
             geometric_normal: normal,
-            shading_normal: normal,
+            shading_normal: normal.into(),
             uv,
             dpdu,
+            _lane1: Lane16,
+            _lane2: Lane16,
+            _lane3: Lane16,
         }
     }
 }

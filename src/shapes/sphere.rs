@@ -14,7 +14,7 @@ use std::f64::consts::{PI, TAU};
 
 use glam::{DMat3, DVec3, Vec2, Vec3};
 
-use super::{AreaSample, Candidate, DirectionSample, SurfaceHit};
+use super::{AreaSample, Candidate, DirectionSample, Lane16, SurfaceHit};
 use crate::math::error_bounds::{f64_point_error, rounding_error};
 use crate::math::warp::square_to_uniform_sphere;
 use crate::math::{Bounds3, Ray, Transform};
@@ -379,9 +379,12 @@ impl Sphere {
             point,
             point_error,
             geometric_normal: normal,
-            shading_normal: normal,
+            shading_normal: normal.into(),
             uv,
             dpdu,
+            _lane1: Lane16,
+            _lane2: Lane16,
+            _lane3: Lane16,
         }
     }
 }

@@ -8,7 +8,7 @@
 
 use glam::{DVec3, Vec2, Vec3};
 
-use super::{AreaSample, Candidate, SurfaceHit};
+use super::{AreaSample, Candidate, Lane16, SurfaceHit};
 use crate::math::error_bounds::gamma;
 use crate::math::warp::square_to_uniform_triangle;
 use crate::math::{Bounds3, Ray};
@@ -206,9 +206,12 @@ impl Triangle {
             point,
             point_error,
             geometric_normal,
-            shading_normal,
+            shading_normal: shading_normal.into(),
             uv: Vec2::ZERO,
             dpdu: Vec3::ZERO,
+            _lane1: Lane16,
+            _lane2: Lane16,
+            _lane3: Lane16,
         }
     }
 
