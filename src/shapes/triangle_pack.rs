@@ -74,19 +74,17 @@ impl Default for TrianglePack {
 }
 
 impl TrianglePack {
-    /// Packs up to four triangles, lane `i` holding `triangles[i]`.
+    /// Packs up to four triangles, lane `i` holding the `i`-th (no allocation: the BVH packs every leaf).
     ///
     /// # Panics
     ///
     /// With more than four triangles.
     #[must_use]
-    pub fn new(triangles: &[&Triangle]) -> Self {
-        assert!(triangles.len() <= 4, "a pack holds at most four triangles");
-        let mut pack = Self {
-            occupied: (1 << triangles.len()) - 1,
-            ..Self::default()
-        };
-        for (lane, triangle) in triangles.iter().enumerate() {
+    pub fn new<'a>(triangles: impl IntoIterator<Item = &'a Triangle>) -> Self {
+        let mut pack = Self::default();
+        for (lane, triangle) in triangles.into_iter().enumerate() {
+            assert!(lane < 4, "a pack holds at most four triangles");
+            pack.occupied |= 1 << lane;
             for (vertex, point) in triangle.vertices().iter().enumerate() {
                 for axis in 0..3 {
                     pack.vertices[vertex][axis][lane] = point[axis];
@@ -346,7 +344,7 @@ mod tests {
                 let next = triangle(&mut rng, triangles.last());
                 triangles.push(next);
             }
-            let pack = TrianglePack::new(&triangles.iter().collect::<Vec<_>>());
+            let pack = TrianglePack::new(triangles.iter());
             let aim = &triangles[(rng.next_f32() * count as f32) as usize % count];
             for _ in 0..4 {
                 let ray = ray(&mut rng, aim);
@@ -411,7 +409,7 @@ mod tests {
             None,
             None,
         );
-        let pack = TrianglePack::new(&[&a, &b]);
+        let pack = TrianglePack::new([&a, &b]);
         for k in 1..64 {
             let s = k as f32 / 64.0;
             let origin = Vec3::new(0.3, -0.2, -1.5);
