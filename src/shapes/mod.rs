@@ -48,11 +48,11 @@ pub struct Candidate {
 /// store-forwarding stall of about a dozen cycles; see [`SurfaceHit`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[repr(align(16))]
-pub struct Lane16;
+struct Lane16;
 
 /// The local geometry at a ray–surface hit.
 ///
-/// The vectors sit at 16-byte boundaries, separated by padding (the [`Lane16`] fields): `Scene::surface_at`
+/// The vectors sit at 16-byte boundaries, separated by private zero-sized padding fields: `Scene::surface_at`
 /// returns the struct through memory, and in the tightly packed 72-byte layout the callee's 8 + 4-byte
 /// stores and the ray tree's wider loads of neighbouring vectors straddled each other, stalling store
 /// forwarding at the first reads of the normals.
@@ -67,16 +67,16 @@ pub struct SurfaceHit {
     /// Hit point, world space.
     pub point: Vec3,
     /// Aligns `point_error`.
-    pub _lane1: Lane16,
+    _lane1: Lane16,
     /// Per-component bound on the absolute rounding error of `point`.
     pub point_error: Vec3,
     /// Aligns `dpdu`.
-    pub _lane2: Lane16,
+    _lane2: Lane16,
     /// `∂p/∂u`, world space, not normalised (0 where the parameterisation is singular, such as a sphere's
     /// poles).
     pub dpdu: Vec3,
     /// Aligns `uv`.
-    pub _lane3: Lane16,
+    _lane3: Lane16,
     /// Surface parameterisation at the hit, Mitsuba 3's for every shape Mitsuba has (see each shape's
     /// `surface`): spheres `(φ/2π, θ/π)`, discs `(ρ/radius, φ/2π)`, triangles the interpolated vertex `uv`s or
     /// the barycentrics `(b₁, b₂)`, boxes each face onto `[0, 1]²` as Mitsuba's `cube`.
