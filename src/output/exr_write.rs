@@ -6,6 +6,7 @@
 use std::io;
 use std::path::{Path, PathBuf};
 
+use exr::block::writer::ChunksWriter;
 use exr::meta::attribute::{AttributeValue, Chromaticities, Text};
 use exr::prelude::*;
 use glam::Mat4;
@@ -13,6 +14,7 @@ use thiserror::Error;
 
 use super::aov_selection::{Aov, AovSelection};
 use super::atomic_file::write_atomically;
+use super::exr_zip::{DEFLATE_LEVEL, zip_scanline_chunks};
 use crate::adaptive::AdaptiveSummary;
 use crate::film::FrameBuffer;
 use crate::radiance::color_space::ColorSpace;
@@ -277,8 +279,24 @@ pub fn write_exr(
         white: xy(c.white),
     });
     let clamped = report.clamped_to_half;
+    // The header as the crate lays it out; the blocks compressed here (see `exr_zip`).
+    let headers = image.write().infer_meta_data();
+    let layer = &image.layer_data;
+    let channel_samples: Vec<&FlatSamples> = layer
+        .channel_data
+        .list
+        .iter()
+        .map(|channel| &channel.sample_data)
+        .collect();
+    let chunks = zip_scanline_chunks(&channel_samples, layer.size.0, layer.size.1, DEFLATE_LEVEL);
     write_atomically(path, |writer| {
-        image.write().to_buffered(writer).map_err(WriteFailure::Exr)
+        exr::block::writer::write_chunks_with(writer, headers, true, |_, chunk_writer| {
+            for (index, chunk) in chunks.into_iter().enumerate() {
+                chunk_writer.write_chunk(index, chunk)?;
+            }
+            Ok(())
+        })
+        .map_err(WriteFailure::Exr)
     })
     .map_err(|failure| ExrWriteError::Exr {
         path: path.to_owned(),

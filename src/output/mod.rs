@@ -5,4 +5,5 @@ pub mod aov_selection;
 pub mod atomic_file;
 pub mod exr_read;
 pub mod exr_write;
+pub mod exr_zip;
 pub mod json_text;
