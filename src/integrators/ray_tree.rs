@@ -107,7 +107,10 @@ struct Spawn {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 struct Media {
     objects: [u32; 8],
-    len: u8,
+    /// Four bytes, as wide as the copies of the struct read it: a one-byte count, incremented in place and
+    /// then copied with the rest by a four-byte load, stalled that load (store forwarding fails when a
+    /// load is wider than the store it reads).
+    len: u32,
 }
 
 impl Media {
