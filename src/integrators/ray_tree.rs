@@ -230,6 +230,7 @@ impl HitFrame {
     }
 
     /// The mirror-reflected child, leaving on the viewer's side and staying in the current medium.
+    #[inline(always)]
     fn reflected(&self, ray: &Ray, weight: f32, coefficient: Rgb) -> Spawn {
         let mut direction = reflect(ray.direction, self.shading_normal);
         // A shading normal can send the mirror direction below the geometric surface: reflect it back.
@@ -249,6 +250,7 @@ impl HitFrame {
     /// The transmitted child through an interface with `eta_ti = η_i/η_t`: straight on (a continued ray,
     /// using up no depth) when the interface is index-matched, refracted otherwise; `None` under total
     /// internal reflection.
+    #[inline(always)]
     fn transmitted(
         &self,
         ray: &Ray,
