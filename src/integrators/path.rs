@@ -330,7 +330,10 @@ impl PathTracer {
     }
 
     /// The test of whether nothing blocks the way from the surface point `point` (whose ray origins are
-    /// `origins`) to the light sample: its shadow ray, set up but not yet traced.
+    /// `origins`) to the light sample: its shadow ray, set up but not yet traced. In line: returned
+    /// through memory, its ray was read back with wider loads than the stores that wrote it (a
+    /// store-forwarding stall).
+    #[inline(always)]
     fn shadow_test<T: Recorder>(
         &self,
         scene: &Scene,
