@@ -71,23 +71,89 @@ pub struct Bvh {
     stack_entries_needed: usize,
 }
 
-/// Build-time binary tree before collapsing and flattening.
-enum BuildNode {
-    Leaf {
-        bounds: Bounds3,
-        primitives: Vec<u32>,
-    },
-    Interior {
-        bounds: Bounds3,
-        children: Box<[BuildNode; 2]>,
-    },
+/// An interior node of the build-time binary tree, before collapsing and flattening. The binary tree over
+/// `n` items (partitioned in place, so that every subtree holds a contiguous range of them) keeps its
+/// interior nodes in `n − 1` slots of one array, without an allocation per node: a subtree over `count`
+/// items owns `count − 1` consecutive slots, its root in the first, then its left subtree's `left − 1`
+/// slots, then its right subtree's `count − left − 1` (`left` being the left subtree's item count). A
+/// leaf owns no slot: its bounds are its items' union, computed again when flattening (in the same order,
+/// so the same bits).
+#[derive(Clone, Copy)]
+struct BinaryNode {
+    bounds: Bounds3,
+    /// Items in the left subtree, with [`LEFT_IS_LEAF`] and [`RIGHT_IS_LEAF`] telling which children are
+    /// leaves.
+    split: u32,
 }
 
-impl BuildNode {
-    fn bounds(&self) -> Bounds3 {
-        match self {
-            Self::Leaf { bounds, .. } | Self::Interior { bounds, .. } => *bounds,
+impl BinaryNode {
+    /// What fills a slot until its node is built; all zero bits, so that the allocator can hand out
+    /// untouched zeroed pages and they are first written by the thread building the subtree.
+    const UNBUILT: Self = Self {
+        bounds: Bounds3 {
+            min: Vec3::ZERO,
+            max: Vec3::ZERO,
+        },
+        split: 0,
+    };
+}
+
+/// Set in a [`BinaryNode`]'s split when its left child is a leaf.
+const LEFT_IS_LEAF: u32 = 1 << 31;
+/// Set in a [`BinaryNode`]'s split when its right child is a leaf.
+const RIGHT_IS_LEAF: u32 = 1 << 30;
+const _: () = assert!(PRIMITIVE_LIMIT <= RIGHT_IS_LEAF as usize);
+
+/// A subtree of the binary tree while it is collapsed: the items `first..first + count`, and its root's
+/// slot among the [`BinaryNode`]s unless it is a leaf.
+#[derive(Clone, Copy)]
+struct Subtree {
+    bounds: Bounds3,
+    first: u32,
+    count: u32,
+    slot: Option<u32>,
+}
+
+/// The binary tree built over `items`: its interior nodes, laid out as [`BinaryNode`] describes.
+struct BinaryTree<'a> {
+    items: &'a [Item],
+    nodes: &'a [BinaryNode],
+}
+
+impl BinaryTree<'_> {
+    /// The subtree over `count` items from `first`: a leaf, or rooted at `slot`.
+    fn subtree(&self, first: u32, count: u32, leaf: bool, slot: u32) -> Subtree {
+        if leaf {
+            let items = &self.items[first as usize..(first + count) as usize];
+            Subtree {
+                bounds: items.iter().fold(Bounds3::EMPTY, |b, i| b.union(i.bounds)),
+                first,
+                count,
+                slot: None,
+            }
+        } else {
+            Subtree {
+                bounds: self.nodes[slot as usize].bounds,
+                first,
+                count,
+                slot: Some(slot),
+            }
         }
+    }
+
+    /// The two children of the interior subtree rooted at `slot` over `count` items from `first`.
+    fn children(&self, first: u32, count: u32, slot: u32) -> [Subtree; 2] {
+        let split = self.nodes[slot as usize].split;
+        let left = split & !(LEFT_IS_LEAF | RIGHT_IS_LEAF);
+        [
+            self.subtree(first, left, split & LEFT_IS_LEAF != 0, slot + 1),
+            self.subtree(
+                first + left,
+                count - left,
+                split & RIGHT_IS_LEAF != 0,
+                slot + left,
+            ),
+        ]
     }
 }
 
@@ -124,17 +190,26 @@ impl Bvh {
                 centroid: bounds.centroid(),
             })
             .collect();
-        let root = build_recursive(&mut items, 0);
+        let mut nodes = vec![BinaryNode::UNBUILT; primitives.len() - 1];
+        let leaves = build_recursive(&mut items, &mut nodes, 0);
+        let tree = BinaryTree {
+            items: &items,
+            nodes: &nodes,
+        };
+        let count = primitives.len() as u32;
+        let root = tree.subtree(0, count, leaves == 1, 0);
         let mut bvh = Self {
             nodes: Vec::with_capacity(primitives.len() / 2 + 1),
-            primitives: Vec::with_capacity(primitives.len()),
-            bounds: root.bounds(),
+            primitives: Vec::with_capacity(LEAF_SLOTS * leaves),
+            bounds: root.bounds,
             stack_entries_needed: 0,
         };
         // A leaf root becomes the only child of a root node, so that traversal always starts at a node.
-        let depth = match root {
-            BuildNode::Leaf { .. } => bvh.flatten_node(vec![root]),
-            BuildNode::Interior { children, .. } => bvh.flatten_node(Vec::from(*children)),
+        let depth = if root.slot.is_none() {
+            bvh.flatten_node(&tree, [root; WIDTH], 1)
+        } else {
+            let [left, right] = tree.children(0, count, 0);
+            bvh.flatten_node(&tree, [left, right, left, left], 2)
         };
         bvh.stack_entries_needed = 3 * (depth - 1) + WIDTH;
         assert!(
@@ -162,54 +237,69 @@ impl Bvh {
         self.stack_entries_needed
     }
 
-    /// Flattens one 4-wide node over `children` (one or two binary nodes at first): while there are fewer
-    /// than four, the interior child with the largest surface area (the one a random ray most likely
-    /// enters) gives way to its two children, as in Wald et al. 2008 ("Getting Rid of Packets", section
-    /// 3.1). Returns the depth of the subtree in 4-wide nodes.
-    fn flatten_node(&mut self, mut children: Vec<BuildNode>) -> usize {
-        while children.len() < WIDTH {
-            let largest = children
+    /// Flattens one 4-wide node over the first `count` of `children` (one or two binary subtrees at
+    /// first): while there are fewer than four, the interior child with the largest surface area (the one
+    /// a random ray most likely enters) gives way to its two children, as in Wald et al. 2008 ("Getting
+    /// Rid of Packets", section 3.1). Returns the depth of the subtree in 4-wide nodes.
+    fn flatten_node(
+        &mut self,
+        tree: &BinaryTree<'_>,
+        mut children: [Subtree; WIDTH],
+        mut count: usize,
+    ) -> usize {
+        while count < WIDTH {
+            let largest = children[..count]
                 .iter()
                 .enumerate()
-                .filter(|(_, child)| matches!(child, BuildNode::Interior { .. }))
+                .filter(|(_, child)| child.slot.is_some())
                 .max_by(|(_, a), (_, b)| {
-                    a.bounds()
-                        .surface_area()
-                        .total_cmp(&b.bounds().surface_area())
+                    a.bounds.surface_area().total_cmp(&b.bounds.surface_area())
                 })
                 .map(|(position, _)| position);
             let Some(position) = largest else { break };
+            let Subtree {
+                first,
+                count: items,
+                slot: Some(slot),
+                ..
+            } = children[position]
+            else {
+                unreachable!("only interior children are expanded")
+            };
             // In place, so that the children stay in depth-first order.
-            if let BuildNode::Interior { children: pair, .. } = children.remove(position) {
-                let [first, second] = *pair;
-                children.insert(position, second);
-                children.insert(position, first);
-            }
+            children.copy_within(position + 1..count, position + 2);
+            [children[position], children[position + 1]] = tree.children(first, items, slot);
+            count += 1;
         }
         let index = self.nodes.len();
         let mut boxes = [Bounds3::EMPTY; WIDTH];
-        for (slot, child) in children.iter().enumerate() {
-            boxes[slot] = child.bounds();
+        for (slot, child) in children[..count].iter().enumerate() {
+            boxes[slot] = child.bounds;
         }
         self.nodes.push(Node {
             bounds: Bounds4::new(boxes),
             children: [0; WIDTH],
-            occupied: BVec4A::from_array(std::array::from_fn(|lane| lane < children.len())),
+            occupied: BVec4A::from_array(std::array::from_fn(|lane| lane < count)),
         });
         let mut depth = 1;
-        for (slot, child) in children.into_iter().enumerate() {
-            let reference = match child {
-                BuildNode::Leaf { primitives, .. } => {
-                    debug_assert!((1..=MAX_LEAF_SIZE).contains(&primitives.len()));
+        for (slot, child) in children[..count].iter().enumerate() {
+            let reference = match child.slot {
+                None => {
+                    debug_assert!((1..=MAX_LEAF_SIZE).contains(&(child.count as usize)));
                     let leaf = (self.primitives.len() / LEAF_SLOTS) as u32;
-                    self.primitives.extend(&primitives);
-                    self.primitives
-                        .resize(LEAF_SLOTS * (leaf as usize + 1), PADDING);
-                    LEAF_FLAG | leaf << LEAF_COUNT_BITS | (primitives.len() as u32 - 1)
+                    let items =
+                        &tree.items[child.first as usize..(child.first + child.count) as usize];
+                    let mut primitives = [PADDING; LEAF_SLOTS];
+                    for (primitive, item) in primitives.iter_mut().zip(items) {
+                        *primitive = item.index;
+                    }
+                    self.primitives.extend_from_slice(&primitives);
+                    LEAF_FLAG | leaf << LEAF_COUNT_BITS | (child.count - 1)
                 }
-                BuildNode::Interior { children: pair, .. } => {
+                Some(child_slot) => {
                     let child_index = self.nodes.len() as u32;
-                    depth = depth.max(1 + self.flatten_node(Vec::from(*pair)));
+                    let [left, right] = tree.children(child.first, child.count, child_slot);
+                    depth = depth.max(1 + self.flatten_node(tree, [left, right, left, left], 2));
                     child_index
                 }
             };
@@ -554,17 +644,14 @@ fn sort_descending(mut keys: [u64; 4]) -> [u64; 4] {
     keys
 }
 
-fn leaf(items: &[Item], bounds: Bounds3) -> BuildNode {
-    BuildNode::Leaf {
-        bounds,
-        primitives: items.iter().map(|i| i.index).collect(),
-    }
-}
-
-fn build_recursive(items: &mut [Item], depth: usize) -> BuildNode {
+/// Builds the binary subtree over `items` (partitioning them), its interior nodes into `nodes` (one fewer
+/// than the items, laid out as [`BinaryNode`] describes); returns its number of leaves, 1 when it is a leaf
+/// itself.
+fn build_recursive(items: &mut [Item], nodes: &mut [BinaryNode], depth: usize) -> usize {
+    debug_assert_eq!(nodes.len() + 1, items.len());
     let bounds = items.iter().fold(Bounds3::EMPTY, |b, i| b.union(i.bounds));
     if items.len() <= 1 {
-        return leaf(items, bounds);
+        return 1;
     }
     let centroid_bounds = items
         .iter()
@@ -575,11 +662,11 @@ fn build_recursive(items: &mut [Item], depth: usize) -> BuildNode {
         // All centroids coincide, or the SAH has gone deep (geometrically spaced primitives): split the list
         // in half along the longest axis if the leaf would be too big.
         if items.len() <= MAX_LEAF_SIZE {
-            return leaf(items, bounds);
+            return 1;
         }
         let middle = items.len() / 2;
         items.select_nth_unstable_by(middle, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
-        return interior(items, middle, bounds, depth);
+        return interior(items, nodes, middle, bounds, depth);
     }
     // Bin the centroids and sweep for the cheapest split (surface area heuristic).
     let bin_of =
@@ -618,7 +705,7 @@ fn build_recursive(items: &mut [Item], depth: usize) -> BuildNode {
     let leaf_cost = items.len() as f32;
     let split_cost = TRAVERSAL_COST + best_cost / bounds.surface_area().max(f32::MIN_POSITIVE);
     if items.len() <= MAX_LEAF_SIZE && leaf_cost <= split_cost {
-        return leaf(items, bounds);
+        return 1;
     }
     // Partition by bin.
     let mut middle = 0;
@@ -631,27 +718,44 @@ fn build_recursive(items: &mut [Item], depth: usize) -> BuildNode {
     if middle == 0 || middle == items.len() {
         middle = items.len() / 2;
     }
-    interior(items, middle, bounds, depth)
+    interior(items, nodes, middle, bounds, depth)
 }
 
-fn interior(items: &mut [Item], middle: usize, bounds: Bounds3, depth: usize) -> BuildNode {
+/// Builds the interior node over `items` split at `middle` into `nodes[0]`, its subtrees into the rest of
+/// `nodes`; returns its number of leaves.
+fn interior(
+    items: &mut [Item],
+    nodes: &mut [BinaryNode],
+    middle: usize,
+    bounds: Bounds3,
+    depth: usize,
+) -> usize {
     let parallel = items.len() > PARALLEL_THRESHOLD;
     let (left_items, right_items) = items.split_at_mut(middle);
+    let (root, rest) = nodes
+        .split_first_mut()
+        .expect("an interior node over two items or more has a slot");
+    let (left_nodes, right_nodes) = rest.split_at_mut(middle - 1);
     let (left, right) = if parallel {
         rayon::join(
-            || build_recursive(left_items, depth + 1),
-            || build_recursive(right_items, depth + 1),
+            || build_recursive(left_items, left_nodes, depth + 1),
+            || build_recursive(right_items, right_nodes, depth + 1),
         )
     } else {
         (
-            build_recursive(left_items, depth + 1),
-            build_recursive(right_items, depth + 1),
+            build_recursive(left_items, left_nodes, depth + 1),
+            build_recursive(right_items, right_nodes, depth + 1),
         )
     };
-    BuildNode::Interior {
-        bounds,
-        children: Box::new([left, right]),
+    let mut split = middle as u32;
+    if left == 1 {
+        split |= LEFT_IS_LEAF;
     }
+    if right == 1 {
+        split |= RIGHT_IS_LEAF;
+    }
+    *root = BinaryNode { bounds, split };
+    left + right
 }
 
 #[cfg(test)]
