@@ -5,6 +5,7 @@
 //! depth-first for traversal.
 
 use glam::{BVec4A, Vec3, Vec3A, Vec4};
+use rayon::prelude::*;
 
 use super::{NoNodeCount, NodeCounter};
 use crate::math::{Bounds3, Bounds4, Ray, RayLanes};
@@ -42,7 +43,9 @@ const LEAF_COUNT_BITS: u32 = 2;
 /// numbers index per-leaf data of the tree's users (an [`Aggregate`](super::Aggregate)'s triangle packs).
 const LEAF_SLOTS: usize = 1 << LEAF_COUNT_BITS;
 const _: () = assert!(MAX_LEAF_SIZE <= LEAF_SLOTS);
-/// What fills the unused slots of a short leaf (never read: counts bound every leaf's range).
+/// What fills the unused slots of a short leaf: no primitive's index (see [`Bvh::build`]), so that a leaf's
+/// slots tell its primitives without its reference ([`Bvh::leaves`]); traversal reads only the slots that
+/// the counts in the references bound.
 const PADDING: u32 = u32::MAX;
 /// Primitive counts from this on do not fit the leaf references.
 const PRIMITIVE_LIMIT: usize = 1 << (31 - LEAF_COUNT_BITS);
@@ -172,7 +175,8 @@ impl Bvh {
     ///
     /// # Panics
     ///
-    /// With 2²⁹ primitives or more (far beyond what memory holds as shapes).
+    /// With 2²⁹ primitives or more (far beyond what memory holds as shapes), or with `u32::MAX` as a
+    /// primitive index (it marks the padding of short leaves).
     #[must_use]
     pub fn build(primitives: &[(u32, Bounds3)]) -> Self {
         if primitives.is_empty() {
@@ -184,10 +188,13 @@ impl Bvh {
         );
         let mut items: Vec<Item> = primitives
             .iter()
-            .map(|&(index, bounds)| Item {
-                index,
-                bounds,
-                centroid: bounds.centroid(),
+            .map(|&(index, bounds)| {
+                assert_ne!(index, PADDING, "u32::MAX is no primitive index of a BVH");
+                Item {
+                    index,
+                    bounds,
+                    centroid: bounds.centroid(),
+                }
             })
             .collect();
         let mut nodes = vec![BinaryNode::UNBUILT; primitives.len() - 1];
@@ -317,16 +324,19 @@ impl Bvh {
     /// Every leaf's primitives, indexed by leaf number (as [`Bvh::traverse_leaves_counted`] names them).
     #[must_use]
     pub fn leaves(&self) -> Vec<&[u32]> {
-        let mut leaves = vec![&self.primitives[..0]; self.leaf_count()];
-        for node in &self.nodes {
-            for (slot, &reference) in node.children.iter().enumerate() {
-                if node.occupied.test(slot) && reference & LEAF_FLAG != 0 {
-                    let (leaf, primitives) = self.leaf(reference);
-                    leaves[leaf as usize] = primitives;
-                }
-            }
-        }
-        leaves
+        self.leaf_slots().iter().map(leaf_primitives).collect()
+    }
+
+    /// [`Bvh::leaves`] as a parallel iterator, indexed by leaf number, that collects nothing: for building
+    /// per-leaf data.
+    #[must_use]
+    pub fn parallel_leaves(&self) -> impl IndexedParallelIterator<Item = &[u32]> {
+        self.leaf_slots().par_iter().map(leaf_primitives)
+    }
+
+    /// Every leaf's [`LEAF_SLOTS`] slots of [`Bvh::primitives`], indexed by leaf number.
+    fn leaf_slots(&self) -> &[[u32; LEAF_SLOTS]] {
+        self.primitives.as_chunks().0
     }
 
     /// The number and primitives of the leaf of `reference` (one with [`LEAF_FLAG`] set).
@@ -611,6 +621,15 @@ impl Bvh {
     }
 }
 
+/// A leaf's primitives among its slots: those before the first padding.
+fn leaf_primitives(slots: &[u32; LEAF_SLOTS]) -> &[u32] {
+    let count = slots
+        .iter()
+        .position(|&primitive| primitive == PADDING)
+        .unwrap_or(LEAF_SLOTS);
+    &slots[..count]
+}
+
 /// The ray in SIMD registers for every node's slab test. Its inverse direction is one four-lane division
 /// (`Vec3A`) rather than three scalar ones: each lane is the same correctly rounded quotient.
 #[inline(always)]
@@ -833,6 +852,8 @@ mod tests {
         // Only padding lies outside the leaves.
         let padding = bvh.primitives.iter().filter(|&&p| p == PADDING).count();
         assert_eq!(padding + prims.len(), bvh.primitives.len());
+        let leaves = bvh.leaves();
+        assert_eq!(leaves, bvh.parallel_leaves().collect::<Vec<_>>());
         let mut leaf_primitives = 0;
         for index in 0..bvh.nodes.len() {
             let node = &bvh.nodes[index];
@@ -841,7 +862,9 @@ mod tests {
             for (bounds, reference) in children(&bvh, index) {
                 if reference & LEAF_FLAG != 0 {
                     // Leaf boxes hold their primitives.
-                    let (_, primitives) = bvh.leaf(reference);
+                    let (leaf, primitives) = bvh.leaf(reference);
+                    // The slots tell the same primitives as the reference.
+                    assert_eq!(leaves[leaf as usize], primitives);
                     for &p in primitives {
                         assert_eq!(bounds.union(prims[p as usize].1), bounds);
                     }

@@ -311,8 +311,7 @@ fn triangle_packs(shapes: &[Shape], bvh: &Bvh) -> Vec<TrianglePack> {
     // Leaves are packed in parallel, like the tree was built (a serial pass took ~30 ms, 70 % of the build,
     // for 159 600 triangles).
     let packs: Vec<TrianglePack> = bvh
-        .leaves()
-        .par_iter()
+        .parallel_leaves()
         .map(|primitives| {
             let triangle = |&index: &u32| match &shapes[index as usize] {
                 Shape::Triangle(triangle) => Some(triangle),
