@@ -179,34 +179,45 @@ impl Bvh {
     /// primitive index (it marks the padding of short leaves).
     #[must_use]
     pub fn build(primitives: &[(u32, Bounds3)]) -> Self {
-        if primitives.is_empty() {
+        Self::build_from(primitives.iter().copied())
+    }
+
+    /// [`Bvh::build`] over the pairs as an iterator yields them, so that no list of them need be made
+    /// first; its size hint's upper bound, when it has one, sets the capacity of the build's working list.
+    ///
+    /// # Panics
+    ///
+    /// As [`Bvh::build`].
+    #[must_use]
+    pub fn build_from(primitives: impl Iterator<Item = (u32, Bounds3)>) -> Self {
+        let (lower, upper) = primitives.size_hint();
+        let mut items = Vec::with_capacity(upper.unwrap_or(lower));
+        items.extend(primitives.map(|(index, bounds)| {
+            assert_ne!(index, PADDING, "u32::MAX is no primitive index of a BVH");
+            Item {
+                index,
+                bounds,
+                centroid: bounds.centroid(),
+            }
+        }));
+        if items.is_empty() {
             return Self::default();
         }
         assert!(
-            primitives.len() < PRIMITIVE_LIMIT,
+            items.len() < PRIMITIVE_LIMIT,
             "a BVH holds fewer than {PRIMITIVE_LIMIT} primitives"
         );
-        let mut items: Vec<Item> = primitives
-            .iter()
-            .map(|&(index, bounds)| {
-                assert_ne!(index, PADDING, "u32::MAX is no primitive index of a BVH");
-                Item {
-                    index,
-                    bounds,
-                    centroid: bounds.centroid(),
-                }
-            })
-            .collect();
-        let mut nodes = vec![BinaryNode::UNBUILT; primitives.len() - 1];
+        let primitive_count = items.len();
+        let mut nodes = vec![BinaryNode::UNBUILT; primitive_count - 1];
         let leaves = build_recursive(&mut items, &mut nodes, 0);
         let tree = BinaryTree {
             items: &items,
             nodes: &nodes,
         };
-        let count = primitives.len() as u32;
+        let count = primitive_count as u32;
         let root = tree.subtree(0, count, leaves == 1, 0);
         let mut bvh = Self {
-            nodes: Vec::with_capacity(primitives.len() / 2 + 1),
+            nodes: Vec::with_capacity(primitive_count / 2 + 1),
             primitives: Vec::with_capacity(LEAF_SLOTS * leaves),
             bounds: root.bounds,
             stack_entries_needed: 0,

@@ -55,23 +55,21 @@ impl Aggregate {
     /// Builds the BVH over the bounded shapes (in parallel for large scenes).
     #[must_use]
     pub fn new(shapes: Vec<Shape>, traversal: Traversal) -> Self {
-        let mut bounded = Vec::new();
-        let mut bounded_indices = Vec::new();
+        let mut bounded = Vec::with_capacity(shapes.len());
         let mut unbounded = Vec::new();
-        for (index, shape) in shapes.iter().enumerate() {
-            match shape.bounds() {
-                Some(bounds) => {
-                    bounded.push((index as u32, bounds));
-                    bounded_indices.push(index as u32);
-                }
+        // The BVH takes the bounds as they are computed, without a list of them.
+        let bvh = Bvh::build_from(shapes.iter().enumerate().filter_map(|(index, shape)| {
+            let bounds = shape.bounds();
+            match bounds {
+                Some(_) => bounded.push(index as u32),
                 None => unbounded.push(index as u32),
             }
-        }
-        let bvh = Bvh::build(&bounded);
+            bounds.map(|bounds| (index as u32, bounds))
+        }));
         let packs = triangle_packs(&shapes, &bvh);
         Self {
             shapes,
-            bounded: bounded_indices,
+            bounded,
             unbounded,
             bvh,
             packs,
