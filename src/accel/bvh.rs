@@ -189,7 +189,25 @@ impl Bvh {
     ///
     /// As [`Bvh::build`].
     #[must_use]
-    pub fn build_from(primitives: impl Iterator<Item = (u32, Bounds3)>) -> Self {
+    pub fn build_from(primitives: impl Iterator<Item = (u32, Bounds3)> + Send) -> Self {
+        // A large build runs on the thread pool, its serial parts too, so that its working memory (the items
+        // and binary nodes, several times the finished tree) is taken from and given back to the pool
+        // threads' allocator arenas rather than the caller's. With glibc the caller's heap then stays below
+        // the trim threshold when builds repeat (as in the criterion bench, with a 19 MB clone of the shapes
+        // each time), and is not handed back to the system and faulted in again at every build.
+        if primitives
+            .size_hint()
+            .1
+            .is_none_or(|upper| upper > PARALLEL_THRESHOLD)
+        {
+            rayon::scope(|_| Self::build_here(primitives))
+        } else {
+            Self::build_here(primitives)
+        }
+    }
+
+    /// [`Bvh::build_from`] on the calling thread (its parallel parts still on the pool).
+    fn build_here(primitives: impl Iterator<Item = (u32, Bounds3)>) -> Self {
         let (lower, upper) = primitives.size_hint();
         let mut items = Vec::with_capacity(upper.unwrap_or(lower));
         items.extend(primitives.map(|(index, bounds)| {
