@@ -12,6 +12,7 @@ use crate::math::{Bounds3, Bounds4, Ray, RayLanes};
 
 /// Number of SAH bins per split.
 const BIN_COUNT: usize = 16;
+const _: () = assert!(BIN_COUNT <= u8::MAX as usize + 1);
 /// Largest number of primitives in a leaf.
 const MAX_LEAF_SIZE: usize = 4;
 /// Relative cost of a traversal step against one primitive test.
@@ -227,7 +228,7 @@ impl Bvh {
         );
         let primitive_count = items.len();
         let mut nodes = vec![BinaryNode::UNBUILT; primitive_count - 1];
-        let leaves = build_recursive(&mut items, &mut nodes, 0);
+        let leaves = build_recursive(&mut items, &mut nodes, &mut vec![0; primitive_count], 0);
         let tree = BinaryTree {
             items: &items,
             nodes: &nodes,
@@ -694,16 +695,24 @@ fn sort_descending(mut keys: [u64; 4]) -> [u64; 4] {
 
 /// Builds the binary subtree over `items` (partitioning them), its interior nodes into `nodes` (one fewer
 /// than the items, laid out as [`BinaryNode`] describes); returns its number of leaves, 1 when it is a leaf
-/// itself.
-fn build_recursive(items: &mut [Item], nodes: &mut [BinaryNode], depth: usize) -> usize {
+/// itself. `bins` (one per item) is scratch space for the items' SAH bins.
+fn build_recursive(
+    items: &mut [Item],
+    nodes: &mut [BinaryNode],
+    bins: &mut [u8],
+    depth: usize,
+) -> usize {
     debug_assert_eq!(nodes.len() + 1, items.len());
-    let bounds = items.iter().fold(Bounds3::EMPTY, |b, i| b.union(i.bounds));
+    debug_assert_eq!(bins.len(), items.len());
+    // Both folds in one pass, each in item order as before: two independent chains of dependent steps.
+    let (bounds, centroid_bounds) = items
+        .iter()
+        .fold((Bounds3::EMPTY, Bounds3::EMPTY), |(b, c), i| {
+            (b.union(i.bounds), c.with_point(i.centroid))
+        });
     if items.len() <= 1 {
         return 1;
     }
-    let centroid_bounds = items
-        .iter()
-        .fold(Bounds3::EMPTY, |b, i| b.with_point(i.centroid));
     let axis = centroid_bounds.longest_axis();
     let (low, high) = (centroid_bounds.min[axis], centroid_bounds.max[axis]);
     if !(high > low) || depth >= SAH_DEPTH_LIMIT {
@@ -714,15 +723,17 @@ fn build_recursive(items: &mut [Item], nodes: &mut [BinaryNode], depth: usize) -
         }
         let middle = items.len() / 2;
         items.select_nth_unstable_by(middle, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
-        return interior(items, nodes, middle, bounds, depth);
+        return interior(items, nodes, bins, middle, bounds, depth);
     }
     // Bin the centroids and sweep for the cheapest split (surface area heuristic).
     let bin_of =
         |c: Vec3| (((c[axis] - low) / (high - low) * BIN_COUNT as f32) as usize).min(BIN_COUNT - 1);
     let mut bin_bounds = [Bounds3::EMPTY; BIN_COUNT];
     let mut bin_counts = [0usize; BIN_COUNT];
-    for item in items.iter() {
+    for (item, item_bin) in items.iter().zip(bins.iter_mut()) {
         let bin = bin_of(item.centroid);
+        // Kept for the partition, which would otherwise divide again.
+        *item_bin = bin as u8;
         bin_counts[bin] += 1;
         bin_bounds[bin] = bin_bounds[bin].union(item.bounds);
     }
@@ -755,10 +766,11 @@ fn build_recursive(items: &mut [Item], nodes: &mut [BinaryNode], depth: usize) -
     if items.len() <= MAX_LEAF_SIZE && leaf_cost <= split_cost {
         return 1;
     }
-    // Partition by bin.
+    // Partition by bin. The item at `i` when the loop reaches it has not moved yet (swaps only touch
+    // positions up to `i`), so its bin is still `bins[i]`.
     let mut middle = 0;
-    for i in 0..items.len() {
-        if bin_of(items[i].centroid) < best_split {
+    for (i, &bin) in bins.iter().enumerate() {
+        if usize::from(bin) < best_split {
             items.swap(i, middle);
             middle += 1;
         }
@@ -766,7 +778,7 @@ fn build_recursive(items: &mut [Item], nodes: &mut [BinaryNode], depth: usize) -
     if middle == 0 || middle == items.len() {
         middle = items.len() / 2;
     }
-    interior(items, nodes, middle, bounds, depth)
+    interior(items, nodes, bins, middle, bounds, depth)
 }
 
 /// Builds the interior node over `items` split at `middle` into `nodes[0]`, its subtrees into the rest of
@@ -774,6 +786,7 @@ fn build_recursive(items: &mut [Item], nodes: &mut [BinaryNode], depth: usize) -
 fn interior(
     items: &mut [Item],
     nodes: &mut [BinaryNode],
+    bins: &mut [u8],
     middle: usize,
     bounds: Bounds3,
     depth: usize,
@@ -784,15 +797,16 @@ fn interior(
         .split_first_mut()
         .expect("an interior node over two items or more has a slot");
     let (left_nodes, right_nodes) = rest.split_at_mut(middle - 1);
+    let (left_bins, right_bins) = bins.split_at_mut(middle);
     let (left, right) = if parallel {
         rayon::join(
-            || build_recursive(left_items, left_nodes, depth + 1),
-            || build_recursive(right_items, right_nodes, depth + 1),
+            || build_recursive(left_items, left_nodes, left_bins, depth + 1),
+            || build_recursive(right_items, right_nodes, right_bins, depth + 1),
         )
     } else {
         (
-            build_recursive(left_items, left_nodes, depth + 1),
-            build_recursive(right_items, right_nodes, depth + 1),
+            build_recursive(left_items, left_nodes, left_bins, depth + 1),
+            build_recursive(right_items, right_nodes, right_bins, depth + 1),
         )
     };
     let mut split = middle as u32;
