@@ -55,23 +55,21 @@ impl Aggregate {
     /// Builds the BVH over the bounded shapes (in parallel for large scenes).
     #[must_use]
     pub fn new(shapes: Vec<Shape>, traversal: Traversal) -> Self {
-        let mut bounded = Vec::new();
-        let mut bounded_indices = Vec::new();
+        let mut bounded = Vec::with_capacity(shapes.len());
         let mut unbounded = Vec::new();
-        for (index, shape) in shapes.iter().enumerate() {
-            match shape.bounds() {
-                Some(bounds) => {
-                    bounded.push((index as u32, bounds));
-                    bounded_indices.push(index as u32);
-                }
+        // The BVH takes the bounds as they are computed, without a list of them.
+        let bvh = Bvh::build_from(shapes.iter().enumerate().filter_map(|(index, shape)| {
+            let bounds = shape.bounds();
+            match bounds {
+                Some(_) => bounded.push(index as u32),
                 None => unbounded.push(index as u32),
             }
-        }
-        let bvh = Bvh::build(&bounded);
+            bounds.map(|bounds| (index as u32, bounds))
+        }));
         let packs = triangle_packs(&shapes, &bvh);
         Self {
             shapes,
-            bounded: bounded_indices,
+            bounded,
             unbounded,
             bvh,
             packs,
@@ -311,8 +309,7 @@ fn triangle_packs(shapes: &[Shape], bvh: &Bvh) -> Vec<TrianglePack> {
     // Leaves are packed in parallel, like the tree was built (a serial pass took ~30 ms, 70 % of the build,
     // for 159 600 triangles).
     let packs: Vec<TrianglePack> = bvh
-        .leaves()
-        .par_iter()
+        .parallel_leaves()
         .map(|primitives| {
             let triangle = |&index: &u32| match &shapes[index as usize] {
                 Shape::Triangle(triangle) => Some(triangle),
