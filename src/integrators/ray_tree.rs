@@ -122,23 +122,37 @@ impl Media {
         self.objects[..self.len as usize].contains(&object)
     }
 
-    fn with(mut self, object: u32) -> Self {
-        if !self.contains(object) && (self.len as usize) < self.objects.len() {
-            self.objects[self.len as usize] = object;
-            self.len += 1;
+    // `with` and `without` build the new stack whole (element by element as selects, which the compiler
+    // keeps in vector registers) instead of writing one element in place: the struct is copied right
+    // after with 16-byte loads, and a load spanning a narrower store just made stalls (store forwarding).
+
+    fn with(self, object: u32) -> Self {
+        let len = self.len as usize;
+        if self.contains(object) || len >= self.objects.len() {
+            return self;
         }
-        self
+        Self {
+            objects: std::array::from_fn(|k| if k == len { object } else { self.objects[k] }),
+            len: self.len + 1,
+        }
     }
 
-    fn without(mut self, object: u32) -> Self {
-        if let Some(i) = self.objects[..self.len as usize]
-            .iter()
-            .position(|&o| o == object)
-        {
-            self.objects.copy_within(i + 1..self.len as usize, i);
-            self.len -= 1;
+    fn without(self, object: u32) -> Self {
+        let len = self.len as usize;
+        let Some(i) = self.objects[..len].iter().position(|&o| o == object) else {
+            return self;
+        };
+        // The elements after `i` move down one (what `copy_within(i + 1..len, i)` leaves).
+        Self {
+            objects: std::array::from_fn(|k| {
+                if k >= i && k + 1 < len {
+                    self.objects[k + 1]
+                } else {
+                    self.objects[k]
+                }
+            }),
+            len: self.len - 1,
         }
-        self
     }
 
     /// The media on both sides of a hit that crosses the surfaces of `crossings` (object, whether the ray
