@@ -14,7 +14,7 @@ use thiserror::Error;
 
 use super::aov_selection::{Aov, AovSelection};
 use super::atomic_file::write_atomically;
-use super::exr_zip::{DEFLATE_LEVEL, zip_scanline_chunks};
+use super::exr_zip::{DEFLATE_LEVEL, ZIP_COMPRESSION, zip_scanline_chunks};
 use crate::adaptive::AdaptiveSummary;
 use crate::film::FrameBuffer;
 use crate::radiance::color_space::ColorSpace;
@@ -263,7 +263,7 @@ pub fn write_exr(
         ..LayerAttributes::default()
     };
     let encoding = Encoding {
-        compression: Compression::ZIP16,
+        compression: ZIP_COMPRESSION,
         blocks: Blocks::ScanLines,
         line_order: LineOrder::Increasing,
     };

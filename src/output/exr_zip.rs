@@ -12,11 +12,15 @@
 //! that does not shrink is stored as it is, which readers recognise by its uncompressed length.
 
 use exr::block::chunk::{Chunk, CompressedBlock, CompressedScanLineBlock};
+use exr::compression::Compression;
 use exr::prelude::FlatSamples;
 use rayon::prelude::*;
 
-/// Scan lines per block of OpenEXR's ZIP compression (`ZIP_COMPRESSION`; `ZIPS` has one).
-pub const ZIP_LINES_PER_BLOCK: usize = 16;
+/// The compression these chunks are in, for the header that goes with them (OpenEXR's `ZIP_COMPRESSION`).
+pub const ZIP_COMPRESSION: Compression = Compression::ZIP16;
+
+/// Scan lines per block of [`ZIP_COMPRESSION`], as the crate lays the file out.
+pub const ZIP_LINES_PER_BLOCK: usize = ZIP_COMPRESSION.scan_lines_per_block();
 
 /// Deflate level prism writes ZIP blocks at: `miniz_oxide`'s fastest (level 1, greedy matching).
 /// Measured on scenes/whitted.toml at 640×480 (`R G B A` float): 15.7 ms and 2.37 MB against level 4's
