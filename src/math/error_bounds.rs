@@ -203,6 +203,19 @@ pub fn f64_point_error(point: Vec3, magnitude: DVec3) -> Vec3 {
     rounding_error(point) + (magnitude * F64_WORK).as_vec3()
 }
 
+/// Surface points for the ray-spawning tests here and in `math::ray`: `(point, error bound, normal)`, a
+/// plain case, one with tiny and uneven error bounds and a tilted normal, and one with no error.
+#[cfg(test)]
+pub(crate) const SPAWN_TEST_SURFACES: [(Vec3, Vec3, Vec3); 3] = [
+    (Vec3::new(1.0, 2.0, 3.0), Vec3::splat(1e-6), Vec3::Y),
+    (
+        Vec3::new(-0.3, 1e-8, 7.5),
+        Vec3::new(1e-7, 1e-8, 2e-6),
+        Vec3::new(0.6, -0.8, 0.0),
+    ),
+    (Vec3::new(0.5, 0.5, 0.5), Vec3::ZERO, Vec3::Z),
+];
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -303,15 +316,7 @@ mod tests {
 
     #[test]
     fn spawn_origins_match_the_offset_of_each_direction() {
-        let cases = [
-            (Vec3::new(1.0, 2.0, 3.0), Vec3::splat(1e-6), Vec3::Y),
-            (
-                Vec3::new(-0.3, 1e-8, 7.5),
-                Vec3::new(1e-7, 1e-8, 2e-6),
-                Vec3::new(0.6, -0.8, 0.0),
-            ),
-            (Vec3::new(0.5, 0.5, 0.5), Vec3::ZERO, Vec3::Z),
-        ];
+        let cases = SPAWN_TEST_SURFACES;
         let directions = [
             Vec3::X,
             -Vec3::X,

@@ -157,15 +157,7 @@ mod tests {
 
     #[test]
     fn spawn_to_point_from_origins_matches_spawn_to_point() {
-        let cases = [
-            (Vec3::new(1.0, 2.0, 3.0), Vec3::splat(1e-6), Vec3::Y),
-            (
-                Vec3::new(-0.3, 1e-8, 7.5),
-                Vec3::new(1e-7, 1e-8, 2e-6),
-                Vec3::new(0.6, -0.8, 0.0),
-            ),
-            (Vec3::new(0.5, 0.5, 0.5), Vec3::ZERO, Vec3::Z),
-        ];
+        let cases = crate::math::error_bounds::SPAWN_TEST_SURFACES;
         let targets = [
             Vec3::new(-4.0, 6.0, 5.0),
             Vec3::new(5.0, -4.0, 3.0),
