@@ -24,7 +24,9 @@ fn table_position(wavelength_nm: f32) -> Option<(usize, f32)> {
         return None;
     }
     let offset = wavelength_nm - WAVELENGTH_MIN_NM;
-    let index = (offset as usize).min(CIE_XYZ.len() - 2);
+    // `offset` is in [0, 470] here: through `i32` the conversion is one instruction and a clamp, where
+    // `as usize` (no unsigned conversion on x86-64) costs about ten.
+    let index = (offset as i32 as usize).min(CIE_XYZ.len() - 2);
     Some((index, offset - index as f32))
 }
 
@@ -39,6 +41,33 @@ pub fn cie_xyz(wavelength_nm: f32) -> [f32; 3] {
             a[1] + (b[1] - a[1]) * t,
             a[2] + (b[2] - a[2]) * t,
         ]
+    })
+}
+
+/// `x̄, ȳ, z̄` and D65 side by side at each 1 nm sample (built at compile time from the generated
+/// tables), so that a sampled wavelength needs one table lookup for both.
+const CIE_XYZ_D65: [[f32; 4]; CIE_XYZ.len()] = {
+    let mut table = [[0.0; 4]; CIE_XYZ.len()];
+    let mut i = 0;
+    while i < table.len() {
+        table[i] = [CIE_XYZ[i][0], CIE_XYZ[i][1], CIE_XYZ[i][2], CIE_D65[i]];
+        i += 1;
+    }
+    table
+};
+
+/// [`cie_xyz`] and [`d65_normalised`] at one wavelength (the same values), from one table lookup: what
+/// each camera sample of a spectral render needs at each of its wavelengths.
+#[inline]
+#[must_use]
+pub fn cie_xyz_and_white(wavelength_nm: f32) -> ([f32; 3], f32) {
+    table_position(wavelength_nm).map_or(([0.0; 3], 0.0), |(i, t)| {
+        let (a, b) = (CIE_XYZ_D65[i], CIE_XYZ_D65[i + 1]);
+        let value: [f32; 4] = std::array::from_fn(|c| a[c] + (b[c] - a[c]) * t);
+        (
+            [value[0], value[1], value[2]],
+            value[3] * (CIE_Y_INTEGRAL / D65_Y_INTEGRAL),
+        )
     })
 }
 
@@ -105,6 +134,22 @@ pub fn lab_of_chromaticity(xyz: [f64; 3], white_xyz: [f64; 3]) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_combined_lookup_gives_the_matching_functions_and_white_light_exactly() {
+        // Every 1/8 nm over the range and beyond both ends, the nodes and the last interval included.
+        for step in -80..=4 * 8 * 130 {
+            let wavelength_nm = 350.0 + step as f32 / 8.0;
+            let (matching, white) = cie_xyz_and_white(wavelength_nm);
+            assert_eq!(matching, cie_xyz(wavelength_nm), "{wavelength_nm} nm");
+            assert_eq!(
+                white.to_bits(),
+                d65_normalised(wavelength_nm).to_bits(),
+                "{wavelength_nm} nm"
+            );
+        }
+        assert_eq!(cie_xyz_and_white(f32::NAN), ([0.0; 3], 0.0));
+    }
 
     /// `∫ f(λ) dλ` over 360–830 nm by the trapezoidal rule at 0.25 nm, in f64.
     fn integrate(f: impl Fn(f32) -> f64) -> f64 {

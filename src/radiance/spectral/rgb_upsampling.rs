@@ -9,6 +9,7 @@
 //! upsampled at half their largest component and scaled back, since a reflectance cannot exceed 1; greys are
 //! exactly constant spectra.
 
+use std::cell::Cell;
 use std::sync::LazyLock;
 
 use super::cie::{WAVELENGTH_MAX_NM, WAVELENGTH_MIN_NM};
@@ -143,13 +144,18 @@ static TABLE: LazyLock<CoefficientTable> = LazyLock::new(|| {
     )
 });
 
-/// The sigmoid `S(x) = 1/2 + x / (2√(1 + x²))` mapping the real line onto (0, 1) (Jakob & Hanika eq. 3).
-#[inline]
+/// The sigmoid `S(x) = 1/2 + x / (2√(1 + x²))` mapping the real line onto (0, 1) (Jakob & Hanika eq. 3);
+/// its limits 0 and 1 beyond `|x| = 10⁹`, for infinities, and 0 for NaN.
+///
+/// Branch-free: the formula is evaluated whatever `x` is and the limit chosen after, so that a spectrum's
+/// values at a sample's wavelengths are computed together in vector registers (the same operations lane
+/// by lane, so the same bits as one at a time).
+#[inline(always)]
 fn sigmoid(x: f32) -> f32 {
-    if !x.is_finite() || x.abs() > 1e9 {
-        return if x > 0.0 { 1.0 } else { 0.0 };
-    }
-    0.5 + 0.5 * x / (1.0 + x * x).sqrt()
+    let value = 0.5 + 0.5 * x / (1.0 + x * x).sqrt();
+    let limit = if x > 0.0 { 1.0 } else { 0.0 };
+    // False for NaN and the infinities too.
+    if x.abs() <= 1e9 { value } else { limit }
 }
 
 /// How many recently upsampled colours each thread remembers.
@@ -163,10 +169,10 @@ thread_local! {
     /// has few distinct colours (a Cornell box has five) but a render upsamples them millions of times
     /// (every BSDF evaluation and light sample in spectral mode); a hit here skips the table's
     /// interpolation, and returns exactly what the lookup would (it is a pure function of the colour).
-    static RECENT: std::cell::RefCell<[([u32; 3], RgbSpectrum); RECENT_COLOURS]> = const {
-        std::cell::RefCell::new(
-            [(NO_COLOUR, RgbSpectrum { coefficients: None, scale: 0.0 }); RECENT_COLOURS],
-        )
+    /// One `Cell` per entry: a hit is one copy out, with no borrow flag to set and clear.
+    static RECENT: [Cell<([u32; 3], RgbSpectrum)>; RECENT_COLOURS] = const {
+        [const { Cell::new((NO_COLOUR, RgbSpectrum { coefficients: None, scale: 0.0 })) };
+            RECENT_COLOURS]
     };
 }
 
@@ -191,6 +197,7 @@ pub struct RgbSpectrum {
 
 impl RgbSpectrum {
     /// The spectrum of a linear Rec.709 colour; negative components are taken as 0.
+    #[inline]
     #[must_use]
     pub fn new(rgb: Rgb) -> Self {
         let rgb = rgb.to_array().map(|c| c.max(0.0));
@@ -203,15 +210,30 @@ impl RgbSpectrum {
         }
         let key = rgb.map(f32::to_bits);
         RECENT.with(|recent| {
-            let slot = recent_slot(key);
-            let mut entries = recent.borrow_mut();
-            if entries[slot].0 == key {
-                return entries[slot].1;
+            let entry = &recent[recent_slot(key)];
+            let (entry_key, spectrum) = entry.get();
+            if entry_key == key {
+                spectrum
+            } else {
+                Self::fit_and_remember(rgb, key, entry)
             }
-            let spectrum = Self::fit(rgb);
-            entries[slot] = (key, spectrum);
-            spectrum
         })
+    }
+
+    /// [`RgbSpectrum::fit`] of a colour not in [`RECENT`], remembered in its slot there. Out of line, so
+    /// that the cache hit of `new` stays small enough to inline: returned from a call, the spectrum came
+    /// back through memory written with narrow stores and read with a wider load (a store-forwarding
+    /// stall, 20 % of `from_rgb_illuminant`'s time in a spectral render of scenes/whitted.toml).
+    #[inline(never)]
+    #[cold]
+    fn fit_and_remember(
+        rgb: [f32; 3],
+        key: [u32; 3],
+        entry: &Cell<([u32; 3], RgbSpectrum)>,
+    ) -> Self {
+        let spectrum = Self::fit(rgb);
+        entry.set((key, spectrum));
+        spectrum
     }
 
     /// The table lookup for a non-grey, non-negative colour.
@@ -244,6 +266,19 @@ impl RgbSpectrum {
             Some([c0, c1, c2]) => self.scale * sigmoid((c0 * t + c1) * t + c2),
         }
     }
+
+    /// The spectrum's values at several normalised wavelengths (a sample's hero wavelengths): what
+    /// [`RgbSpectrum::evaluate_normalised`] gives at each, computed side by side.
+    #[inline]
+    #[must_use]
+    pub fn evaluate_normalised_at<const N: usize>(&self, t: &[f32; N]) -> [f32; N] {
+        match self.coefficients {
+            None => [self.scale; N],
+            Some([c0, c1, c2]) => {
+                std::array::from_fn(|i| self.scale * sigmoid((c0 * t[i] + c1) * t[i] + c2))
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -270,6 +305,31 @@ mod tests {
                     continue;
                 }
                 assert_eq!(RgbSpectrum::new(c), RgbSpectrum::fit(rgb), "{c:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_sigmoid_keeps_its_limits_and_lanes_match_single_values() {
+        assert_eq!(sigmoid(0.0), 0.5);
+        assert_eq!(sigmoid(f32::INFINITY), 1.0);
+        assert_eq!(sigmoid(f32::NEG_INFINITY), 0.0);
+        assert_eq!(sigmoid(f32::NAN), 0.0);
+        assert_eq!(sigmoid(2e9), 1.0);
+        assert_eq!(sigmoid(-2e9), 0.0);
+        assert!((sigmoid(1.0) - (0.5 + 0.5 / 2f32.sqrt())).abs() < 1e-7);
+        assert!((sigmoid(-3.0) - (0.5 - 1.5 / 10f32.sqrt())).abs() < 1e-7);
+        for rgb in [
+            Rgb::new(0.9, 0.1, 0.2),
+            Rgb::new(0.05, 0.4, 0.95),
+            Rgb::new(3.0, 0.5, 0.0),
+            Rgb::new(0.3, 0.3, 0.3),
+        ] {
+            let spectrum = RgbSpectrum::new(rgb);
+            let t = [-0.1, 0.0, 0.123, 0.5, 0.77, 1.0, 1.2, 0.999];
+            let lanes = spectrum.evaluate_normalised_at(&t);
+            for (value, t) in lanes.into_iter().zip(t) {
+                assert_eq!(value.to_bits(), spectrum.evaluate_normalised(t).to_bits());
             }
         }
     }

@@ -40,14 +40,17 @@ impl<const N: usize> HeroSpectrum<N> {
     #[inline]
     #[must_use]
     pub fn from_fn(wavelengths: &HeroWavelengths<N>, spectrum: impl Fn(f32) -> f32) -> Self {
-        Self::new(wavelengths.wavelength_nm().map(spectrum))
+        let wavelength_nm = wavelengths.wavelength_nm();
+        Self::new(std::array::from_fn(|i| spectrum(wavelength_nm[i])))
     }
 
     /// Component-wise map.
+    // `std::array::from_fn` rather than `<[f32; N]>::map`, which the compiler kept out of line (as
+    // `try_map`, 3 % of a spectral render) where this is used for `spectrum * scalar`.
     #[inline]
     #[must_use]
     pub fn map(self, f: impl Fn(f32) -> f32) -> Self {
-        Self::new(self.values.map(f))
+        Self::new(std::array::from_fn(|i| f(self.values[i])))
     }
 
     /// The sample's estimate of CIE XYZ, normalised so that a spectrum of constant 1 has Y = 1: the Monte
@@ -122,11 +125,7 @@ impl<const N: usize> Radiance for HeroSpectrum<N> {
             return Self::splat(rgb.r.max(0.0));
         }
         let spectrum = RgbSpectrum::new(rgb);
-        Self::new(
-            wavelengths
-                .normalised()
-                .map(|t| spectrum.evaluate_normalised(t)),
-        )
+        Self::new(spectrum.evaluate_normalised_at(&wavelengths.normalised()))
     }
 
     #[inline]
@@ -138,12 +137,7 @@ impl<const N: usize> Radiance for HeroSpectrum<N> {
             return white * rgb.r.max(0.0);
         }
         let spectrum = RgbSpectrum::new(rgb);
-        white
-            * Self::new(
-                wavelengths
-                    .normalised()
-                    .map(|t| spectrum.evaluate_normalised(t)),
-            )
+        white * Self::new(spectrum.evaluate_normalised_at(&wavelengths.normalised()))
     }
 
     #[inline]

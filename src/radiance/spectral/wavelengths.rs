@@ -3,9 +3,7 @@
 //! importance-sampled over the visible range with the density of Radziszewski, Boryczko and Alda 2009, "An
 //! improved technique for full spectral rendering", as pbrt-v4 does.
 
-use super::cie::{
-    CIE_Y_INTEGRAL_NM, WAVELENGTH_MAX_NM, WAVELENGTH_MIN_NM, cie_xyz, d65_normalised,
-};
+use super::cie::{CIE_Y_INTEGRAL_NM, WAVELENGTH_MAX_NM, WAVELENGTH_MIN_NM, cie_xyz_and_white};
 
 /// Wavelengths per sample of the default spectral variant, and so components of a
 /// [`super::SampledSpectrum`] (and of [`SampledWavelengths`]).
@@ -84,6 +82,22 @@ fn pdf_from_tanh(tanh: f32) -> f32 {
     VISIBLE_RATE_PER_NM * (1.0 - tanh * tanh) / (VISIBLE_TANH_MAX - VISIBLE_TANH_MIN)
 }
 
+/// The film's weight `x̄ȳz̄(λ) / (N p(λ) ∫ȳ)` of a wavelength drawn with density `pdf` among `count`
+/// (a zero density weighs nothing).
+#[inline]
+fn film_weight(matching: [f32; 3], pdf: f32, count: usize) -> [f32; 3] {
+    if pdf > 0.0 {
+        let scale = 1.0 / (count as f32 * pdf * CIE_Y_INTEGRAL_NM);
+        [
+            matching[0] * scale,
+            matching[1] * scale,
+            matching[2] * scale,
+        ]
+    } else {
+        [0.0; 3]
+    }
+}
+
 /// `atanh(v) = ½ ln((1 + v)/(1 − v))`, one logarithm.
 #[inline]
 fn atanh(v: f32) -> f32 {
@@ -134,38 +148,30 @@ impl<const N: usize> HeroWavelengths<N> {
     /// film's estimate `(1/N) Σᵢ L(λᵢ) x̄ȳz̄(λᵢ) / p(λᵢ)` is unbiased for every `N`.
     #[must_use]
     pub fn sample_visible(u: f32) -> Self {
-        let mut wavelength_nm = [0.0; N];
-        let mut pdf_per_nm = [0.0; N];
+        let mut wavelengths = Self {
+            wavelength_nm: [0.0; N],
+            pdf_per_nm: [0.0; N],
+            normalised: [0.0; N],
+            white_light: [0.0; N],
+            film_weight: [[0.0; 3]; N],
+        };
+        // Each wavelength's values in one pass, with one table lookup for its matching functions and its
+        // white light.
         for i in 0..N {
             let mut shifted = u + i as f32 / N as f32;
             if shifted >= 1.0 {
                 shifted -= 1.0;
             }
-            (wavelength_nm[i], pdf_per_nm[i]) = sample_visible_with_pdf(shifted);
+            let (wavelength_nm, pdf) = sample_visible_with_pdf(shifted);
+            let (matching, white_light) = cie_xyz_and_white(wavelength_nm);
+            wavelengths.wavelength_nm[i] = wavelength_nm;
+            wavelengths.pdf_per_nm[i] = pdf;
+            wavelengths.normalised[i] =
+                (wavelength_nm - WAVELENGTH_MIN_NM) / (WAVELENGTH_MAX_NM - WAVELENGTH_MIN_NM);
+            wavelengths.white_light[i] = white_light;
+            wavelengths.film_weight[i] = film_weight(matching, pdf, N);
         }
-        let mut wavelengths = Self {
-            wavelength_nm,
-            pdf_per_nm,
-            normalised: wavelength_nm
-                .map(|w| (w - WAVELENGTH_MIN_NM) / (WAVELENGTH_MAX_NM - WAVELENGTH_MIN_NM)),
-            white_light: wavelength_nm.map(d65_normalised),
-            film_weight: [[0.0; 3]; N],
-        };
-        wavelengths.update_film_weights();
         wavelengths
-    }
-
-    /// Recomputes [`Self::film_weight`] from the densities (a zero density weighs nothing).
-    fn update_film_weights(&mut self) {
-        for i in 0..N {
-            let pdf = self.pdf_per_nm[i];
-            self.film_weight[i] = if pdf > 0.0 {
-                let scale = 1.0 / (N as f32 * pdf * CIE_Y_INTEGRAL_NM);
-                cie_xyz(self.wavelength_nm[i]).map(|m| m * scale)
-            } else {
-                [0.0; 3]
-            };
-        }
     }
 
     /// Each wavelength as `(λ − 360 nm)/(470 nm)`.
@@ -208,6 +214,7 @@ impl<const N: usize> HeroWavelengths<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::radiance::spectral::cie::cie_xyz;
 
     #[test]
     fn the_written_out_constants_are_the_formula() {
