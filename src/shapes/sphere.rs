@@ -285,7 +285,18 @@ impl Sphere {
             return None;
         }
         let inverse_a = 1.0 / a;
-        let discriminant = hearn_baker_discriminant(origin, direction, a, half_b, inverse_a, r);
+        let closest_squared =
+            closest_approach(origin, direction, half_b, inverse_a).length_squared();
+        // A ray passing clearly outside the sphere (most box hits that miss it) is told by the squared
+        // closest approach, before the square root the discriminant takes: the miss branch then no longer
+        // waits on its latency (it was mispredicted ~1 in 8 times). Exact: past this bound `√` rounds above
+        // `r`, so `r − |v|` is negative and the discriminant below would be too (the second test keeps its
+        // product clear of underflow, where a zero discriminant would not have been rejected).
+        let bound = r * r * (1.0 + 1e-12);
+        if closest_squared > bound && a * bound > 1e-200 {
+            return None;
+        }
+        let discriminant = hearn_baker_discriminant(closest_squared, a, r);
         // A negative discriminant: no hit. An infinite or NaN one needs no test of its own (the test's bit
         // manipulation costs ~20 instructions): its root makes `q` infinite or NaN below, so `t` is
         // infinite (≥ `t_max`), zero (`c/±∞`) or NaN, all rejected by the range test.
@@ -389,19 +400,18 @@ impl Sphere {
     }
 }
 
-/// The discriminant `a·(r + |v|)(r − |v|)`, with `v` the ray's closest approach to the centre (Hearn &
-/// Baker; pbrt-v4 `Sphere::BasicIntersect`): no cancellation of `b′² − a·c` for small or distant spheres.
+/// The ray's closest approach `v` to the centre: the origin less its projection on the direction.
 #[inline(always)]
-fn hearn_baker_discriminant(
-    origin: DVec3,
-    direction: DVec3,
-    a: f64,
-    half_b: f64,
-    inverse_a: f64,
-    r: f64,
-) -> f64 {
-    let closest = origin - (half_b * inverse_a) * direction;
-    let distance = closest.length();
+fn closest_approach(origin: DVec3, direction: DVec3, half_b: f64, inverse_a: f64) -> DVec3 {
+    origin - (half_b * inverse_a) * direction
+}
+
+/// The discriminant `a·(r + |v|)(r − |v|)` from `|v|²`, with `v` the ray's closest approach to the centre
+/// (Hearn & Baker; pbrt-v4 `Sphere::BasicIntersect`): no cancellation of `b′² − a·c` for small or distant
+/// spheres.
+#[inline(always)]
+fn hearn_baker_discriminant(closest_squared: f64, a: f64, r: f64) -> f64 {
+    let distance = closest_squared.sqrt();
     a * (r + distance) * (r - distance)
 }
 
