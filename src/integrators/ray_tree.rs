@@ -633,11 +633,7 @@ impl RayTree {
             Material::Classic(classic) => {
                 let color = classic.pigment.evaluate(texture_point);
                 if branch.kind == NodeKind::Primary {
-                    *first_hit = Some(FirstHit {
-                        albedo: color.rgb,
-                        normal: frame.shading_normal,
-                        depth: frame.surface.t,
-                    });
+                    record_first_hit(first_hit, color.rgb, frame.shading_normal, frame.surface.t);
                 }
                 self.shade_classic::<R, T>(
                     scene,
@@ -656,11 +652,12 @@ impl RayTree {
                 // orientation (Mitsuba's one-sided BSDFs are black from behind); no recursion.
                 let uv = frame.surface.uv;
                 if branch.kind == NodeKind::Primary {
-                    *first_hit = Some(FirstHit {
-                        albedo: bsdf.albedo(uv),
-                        normal: Vec3::from(frame.surface.shading_normal),
-                        depth: frame.surface.t,
-                    });
+                    record_first_hit(
+                        first_hit,
+                        bsdf.albedo(uv),
+                        Vec3::from(frame.surface.shading_normal),
+                        frame.surface.t,
+                    );
                 }
                 let shading = crate::bsdf::ShadingFrame::from_normal(Vec3::from(
                     frame.surface.shading_normal,
@@ -687,11 +684,7 @@ impl RayTree {
             Material::Lambertian(lambertian) => {
                 let albedo = lambertian.albedo.evaluate(texture_point).rgb;
                 if branch.kind == NodeKind::Primary {
-                    *first_hit = Some(FirstHit {
-                        albedo,
-                        normal: frame.shading_normal,
-                        depth: frame.surface.t,
-                    });
+                    record_first_hit(first_hit, albedo, frame.shading_normal, frame.surface.t);
                 }
                 let albedo_over_pi: R = lambertian.reflectance_over_pi(albedo, wavelengths);
                 let mut local = R::default();
@@ -744,11 +737,12 @@ impl RayTree {
                     }
                 };
                 if branch.kind == NodeKind::Primary {
-                    *first_hit = Some(FirstHit {
-                        albedo: reflectance,
-                        normal: frame.shading_normal,
-                        depth: frame.surface.t,
-                    });
+                    record_first_hit(
+                        first_hit,
+                        reflectance,
+                        frame.shading_normal,
+                        frame.surface.t,
+                    );
                 }
                 let weight = branch.weight * reflectance.max_value();
                 let spawn = frame.reflected(ray, weight, reflectance);
@@ -757,11 +751,7 @@ impl RayTree {
             }
             Material::Dielectric(_) => {
                 if branch.kind == NodeKind::Primary {
-                    *first_hit = Some(FirstHit {
-                        albedo: Rgb::WHITE,
-                        normal: frame.shading_normal,
-                        depth: frame.surface.t,
-                    });
+                    record_first_hit(first_hit, Rgb::WHITE, frame.shading_normal, frame.surface.t);
                 }
                 self.shade_dielectric::<R, T>(
                     scene,
@@ -1223,6 +1213,18 @@ fn coincident_surface(
         ray.direction.dot(other_surface.geometric_normal) > 0.0,
         surface.point_error + other_surface.point_error + gap,
     ))
+}
+
+/// Records a camera ray's first hit in `first_hit`, field by field in place. Building the `FirstHit` in
+/// a temporary and storing it whole had the compiler copy it with loads wider than the stores that had
+/// just filled the temporary, which stalled (store forwarding fails for a load spanning two stores);
+/// the sample reads the record back only after the whole ray tree, long after these stores.
+#[inline(always)]
+fn record_first_hit(first_hit: &mut Option<FirstHit>, albedo: Rgb, normal: Vec3, depth: f32) {
+    let hit = first_hit.get_or_insert_with(FirstHit::default);
+    hit.albedo = albedo;
+    hit.normal = normal;
+    hit.depth = depth;
 }
 
 /// A node with the branch's data and nothing hit yet.
