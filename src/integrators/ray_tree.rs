@@ -142,7 +142,23 @@ impl Media {
         let Some(i) = self.objects[..len].iter().position(|&o| o == object) else {
             return self;
         };
-        // The elements after `i` move down one (what `copy_within(i + 1..len, i)` leaves).
+        if i + 1 == len {
+            // The innermost object (a ray leaving the object it is in: every exit but from overlapping
+            // objects): only the length changes, and the selects of the shift below are not needed.
+            return Self {
+                len: self.len - 1,
+                ..self
+            };
+        }
+        self.without_below_top(i)
+    }
+
+    /// [`Media::without`] for an object below the innermost, at `i`: the elements after it move down one
+    /// (what `copy_within(i + 1..len, i)` leaves). Out of line: overlapping objects are rare.
+    #[cold]
+    #[inline(never)]
+    fn without_below_top(self, i: usize) -> Self {
+        let len = self.len as usize;
         Self {
             objects: std::array::from_fn(|k| {
                 if k >= i && k + 1 < len {
@@ -160,15 +176,28 @@ impl Media {
     /// ran inside it) and after.
     #[inline(always)]
     fn across(self, crossings: &[(u32, bool)]) -> (Self, Self) {
-        // One surface (all but coincident ones): the loops below, unrolled.
-        if let [(object, leaving)] = *crossings {
-            return if leaving {
-                let before = self.with(object);
-                (before, before.without(object))
-            } else {
-                (self, self.with(object))
-            };
+        // One surface (all but coincident ones): the loops of `across_coincident`, unrolled.
+        match *crossings {
+            [] => (self, self),
+            [(object, leaving)] => {
+                if leaving {
+                    let before = self.with(object);
+                    (before, before.without(object))
+                } else {
+                    (self, self.with(object))
+                }
+            }
+            _ => self.across_coincident(crossings),
         }
+    }
+
+    /// [`Media::across`] for coincident surfaces, out of line: its loops, in line, had the compiler split
+    /// every stack it holds in registers as `objects[0]`, `objects[1..5]` and the rest, and reload the
+    /// stacks of the common one-surface case with a 16-byte load at offset 4 spanning the two 16-byte
+    /// stores of their copy (a store-forwarding stall, ~6 % of `RayTree::trace`'s samples).
+    #[cold]
+    #[inline(never)]
+    fn across_coincident(self, crossings: &[(u32, bool)]) -> (Self, Self) {
         let mut before = self;
         for &(object, leaving) in crossings {
             if leaving {
