@@ -446,7 +446,7 @@ impl RayTree {
         &self,
         scene: &Scene,
         ray: &Ray,
-        branch: Branch,
+        mut branch: Branch,
         wavelengths: &R::Wavelengths,
         recorder: &mut T,
         first_hit: &mut Option<FirstHit>,
@@ -498,7 +498,10 @@ impl RayTree {
         } else {
             Vec3::from(surface.shading_normal)
         };
-        let mut surface = surface;
+        // With a coincident surface, the error bound of both hit points, which children are offset by.
+        // Kept apart from `surface` (not written into a mutable copy of it) so that the frame below takes
+        // the shape's record as it is (the copy was one more move of the whole record per hit).
+        let mut coincident_error = None;
         // Objects with an interior bound media (a classic surface's Fresnel reflection uses its interior's
         // index even when opaque, as in POV-Ray); Lambertian and conductor hits leave the stack as it is.
         let mut crossings = [(object_index, exiting), (u32::MAX, false)];
@@ -513,14 +516,14 @@ impl RayTree {
                 crossings[1] = (partner, partner_exiting);
                 crossing_count = 2;
                 // Children leave both surfaces: offset them by the error of either hit point.
-                surface.point_error = error;
+                coincident_error = Some(error);
             }
         }
         let (media_before, media_after) = branch.media.across(&crossings[..crossing_count]);
         let wavelength_nm = branch
             .wavelength
             .and_then(|index| R::wavelength_nm(wavelengths, usize::from(index)));
-        let frame = HitFrame {
+        let mut frame = HitFrame {
             surface,
             geometric_normal,
             shading_normal,
@@ -528,8 +531,15 @@ impl RayTree {
             media_before,
             media_after,
             wavelength_nm,
-            origins: SpawnOrigins::new(surface.point, surface.point_error, geometric_normal),
+            origins: SpawnOrigins::new(
+                surface.point,
+                coincident_error.unwrap_or(surface.point_error),
+                geometric_normal,
+            ),
         };
+        if let Some(error) = coincident_error {
+            frame.surface.point_error = error;
+        }
         if T::ENABLED {
             let name = format!(
                 "{} ({} material '{}')",
@@ -543,10 +553,8 @@ impl RayTree {
             });
         }
         let texture_point = object.texture_point(frame.surface.point);
-        let branch = Branch {
-            depth: branch.depth + u32::from(branch.kind != NodeKind::Continued),
-            ..branch
-        };
+        // In place rather than into a copy of the whole branch (one move of it less per hit).
+        branch.depth += u32::from(branch.kind != NodeKind::Continued);
         // A transmitting interface whose index varies with wavelength, met by a branch that still carries
         // every wavelength: the tree splits deterministically, one branch per wavelength, each refracting
         // (and Fresnel-weighting) with its own index and carrying its wavelength alone from here on.
