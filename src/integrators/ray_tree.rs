@@ -244,8 +244,10 @@ fn interior_is_dispersive(scene: &Scene, object: Option<u32>) -> bool {
 
 /// The local frame at a hit, oriented toward the viewer.
 #[derive(Clone, Copy)]
-struct HitFrame {
-    surface: SurfaceHit,
+struct HitFrame<'a> {
+    /// The shape's record of the hit, borrowed (not copied into every frame: a move of the whole record
+    /// per hit).
+    surface: &'a SurfaceHit,
     /// Geometric normal on the side the ray came from.
     geometric_normal: Vec3,
     /// Shading normal on the side the ray came from.
@@ -263,7 +265,7 @@ struct HitFrame {
     origins: SpawnOrigins,
 }
 
-impl HitFrame {
+impl HitFrame<'_> {
     /// Index beyond the surface over the index on the incident side, `η₂/η₁`, from the media on both
     /// sides. Computed where a shading model asks for it: most classic hits (opaque, not reflective)
     /// never do.
@@ -472,7 +474,8 @@ impl RayTree {
         let object_index = scene.primitive_objects[primitive as usize];
         let object = &scene.objects[object_index as usize];
         let material = &scene.materials[object.material as usize];
-        let surface = scene.surface_at(primitive, ray, &candidate);
+        // Mutable for a coincident surface's error bound alone (below): the frame borrows it.
+        let mut surface = scene.surface_at(primitive, ray, &candidate);
         // Depth 0 (Mitsuba's `max_depth` 1): only emitters seen directly, no lighting at all.
         if self.max_depth == 0 {
             let emitted = match scene.emitted(
@@ -498,10 +501,6 @@ impl RayTree {
         } else {
             Vec3::from(surface.shading_normal)
         };
-        // With a coincident surface, the error bound of both hit points, which children are offset by.
-        // Kept apart from `surface` (not written into a mutable copy of it) so that the frame below takes
-        // the shape's record as it is (the copy was one more move of the whole record per hit).
-        let mut coincident_error = None;
         // Objects with an interior bound media (a classic surface's Fresnel reflection uses its interior's
         // index even when opaque, as in POV-Ray); Lambertian and conductor hits leave the stack as it is.
         let mut crossings = [(object_index, exiting), (u32::MAX, false)];
@@ -516,30 +515,23 @@ impl RayTree {
                 crossings[1] = (partner, partner_exiting);
                 crossing_count = 2;
                 // Children leave both surfaces: offset them by the error of either hit point.
-                coincident_error = Some(error);
+                surface.point_error = error;
             }
         }
         let (media_before, media_after) = branch.media.across(&crossings[..crossing_count]);
         let wavelength_nm = branch
             .wavelength
             .and_then(|index| R::wavelength_nm(wavelengths, usize::from(index)));
-        let mut frame = HitFrame {
-            surface,
+        let frame = HitFrame {
+            surface: &surface,
             geometric_normal,
             shading_normal,
             exiting,
             media_before,
             media_after,
             wavelength_nm,
-            origins: SpawnOrigins::new(
-                surface.point,
-                coincident_error.unwrap_or(surface.point_error),
-                geometric_normal,
-            ),
+            origins: SpawnOrigins::new(surface.point, surface.point_error, geometric_normal),
         };
-        if let Some(error) = coincident_error {
-            frame.surface.point_error = error;
-        }
         if T::ENABLED {
             let name = format!(
                 "{} ({} material '{}')",
