@@ -171,7 +171,7 @@ thread_local! {
     /// interpolation, and returns exactly what the lookup would (it is a pure function of the colour).
     /// One `Cell` per entry: a hit is one copy out, with no borrow flag to set and clear.
     static RECENT: [Cell<([u32; 3], RgbSpectrum)>; RECENT_COLOURS] = const {
-        [const { Cell::new((NO_COLOUR, RgbSpectrum { coefficients: None, scale: 0.0 })) };
+        [const { Cell::new((NO_COLOUR, RgbSpectrum::constant(0.0))) };
             RECENT_COLOURS]
     };
 }
@@ -187,15 +187,33 @@ fn recent_slot(key: [u32; 3]) -> usize {
 }
 
 /// A colour as a spectrum: `scale · S(c₀t² + c₁t + c₂)`, or the constant `scale` for greys.
+// Four floats in one aligned 16-byte block, the constant case marked by c₂ = +∞ rather than an `Option`:
+// copied out of the cache, the `Option`'s tag and floats were stored in pieces and the coefficients read
+// back with a 16-byte load spanning two of those stores (a store-forwarding stall, a quarter of
+// `from_rgb`'s time in a spectral render of the Cornell box).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(16))]
 pub struct RgbSpectrum {
-    /// `c₀, c₁, c₂` in the normalised wavelength `t`; `None` for a constant spectrum.
-    coefficients: Option<[f32; 3]>,
-    /// Factor on the sigmoid (1 for reflectances, twice the largest component for brighter colours).
-    scale: f32,
+    /// `c₀, c₁, c₂` in the normalised wavelength `t`, then `scale`, the factor on the sigmoid (1 for
+    /// reflectances, twice the largest component for brighter colours). A constant spectrum has
+    /// `c₂ = +∞` (a fitted coefficient is finite) and is `scale` everywhere.
+    terms: [f32; 4],
 }
 
 impl RgbSpectrum {
+    /// The spectrum of constant value `value`.
+    const fn constant(value: f32) -> Self {
+        Self {
+            terms: [0.0, 0.0, f32::INFINITY, value],
+        }
+    }
+
+    /// Whether the spectrum is constant.
+    #[inline(always)]
+    fn is_constant(&self) -> bool {
+        self.terms[2] == f32::INFINITY
+    }
+
     /// The spectrum of a linear Rec.709 colour; negative components are taken as 0.
     #[inline]
     #[must_use]
@@ -203,10 +221,7 @@ impl RgbSpectrum {
         let rgb = rgb.to_array().map(|c| c.max(0.0));
         // Greys (white and black included) are flat: exact, and no table lookup.
         if rgb[0] == rgb[1] && rgb[1] == rgb[2] {
-            return Self {
-                coefficients: None,
-                scale: rgb[0],
-            };
+            return Self::constant(rgb[0]);
         }
         let key = rgb.map(f32::to_bits);
         RECENT.with(|recent| {
@@ -242,9 +257,9 @@ impl RgbSpectrum {
         // A colour brighter than any reflectance is fitted at half its largest component (well inside the
         // reflectance gamut) and scaled back up.
         let scale = if largest <= 1.0 { 1.0 } else { 2.0 * largest };
+        let [c0, c1, c2] = TABLE.lookup(rgb.map(|c| c / scale));
         Self {
-            coefficients: Some(TABLE.lookup(rgb.map(|c| c / scale))),
-            scale,
+            terms: [c0, c1, c2, scale],
         }
     }
 
@@ -261,9 +276,11 @@ impl RgbSpectrum {
     #[inline]
     #[must_use]
     pub fn evaluate_normalised(&self, t: f32) -> f32 {
-        match self.coefficients {
-            None => self.scale,
-            Some([c0, c1, c2]) => self.scale * sigmoid((c0 * t + c1) * t + c2),
+        let [c0, c1, c2, scale] = self.terms;
+        if self.is_constant() {
+            scale
+        } else {
+            scale * sigmoid((c0 * t + c1) * t + c2)
         }
     }
 
@@ -272,11 +289,11 @@ impl RgbSpectrum {
     #[inline]
     #[must_use]
     pub fn evaluate_normalised_at<const N: usize>(&self, t: &[f32; N]) -> [f32; N] {
-        match self.coefficients {
-            None => [self.scale; N],
-            Some([c0, c1, c2]) => {
-                std::array::from_fn(|i| self.scale * sigmoid((c0 * t[i] + c1) * t[i] + c2))
-            }
+        let [c0, c1, c2, scale] = self.terms;
+        if self.is_constant() {
+            [scale; N]
+        } else {
+            std::array::from_fn(|i| scale * sigmoid((c0 * t[i] + c1) * t[i] + c2))
         }
     }
 }
