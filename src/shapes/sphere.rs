@@ -468,6 +468,79 @@ mod tests {
         }
     }
 
+    /// The sphere test as it was before its early reject of clear misses: the discriminant formed for
+    /// every ray that is not outside and moving away.
+    fn intersect_without_early_reject(
+        sphere: &Sphere,
+        ray: &Ray,
+        t_max: f32,
+    ) -> Option<(u32, u64)> {
+        let (origin, direction) = sphere.local_ray(ray);
+        let r = sphere.radius;
+        let a = direction.length_squared();
+        let half_b = origin.dot(direction);
+        let c = origin.length_squared() - r * r;
+        if c > 0.0 && half_b >= 0.0 {
+            return None;
+        }
+        let inverse_a = 1.0 / a;
+        let distance = (origin - (half_b * inverse_a) * direction).length();
+        let discriminant = a * (r + distance) * (r - distance);
+        if discriminant < 0.0 {
+            return None;
+        }
+        let root = discriminant.sqrt();
+        let t = if half_b < 0.0 {
+            let q = root - half_b;
+            if c > 0.0 { c / q } else { q * inverse_a }
+        } else {
+            let q = -root - half_b;
+            if q == 0.0 {
+                return None;
+            }
+            c / q
+        };
+        let t_rounded = t as f32;
+        if !(t > 0.0) || t >= f64::from(t_max) || t_rounded <= 0.0 {
+            return None;
+        }
+        Some((t_rounded.to_bits(), t.to_bits()))
+    }
+
+    #[test]
+    fn the_early_reject_of_clear_misses_changes_no_result() {
+        // Rays aimed within a few parts in 10⁷ of the silhouette (the f32 ray's own resolution), at scales
+        // from 10⁻⁶ to 10¹², from outside and from just inside: hit or miss and both distances must be what
+        // the test without the early reject gives, bit for bit.
+        let mut rng = crate::math::sampling::Pcg32::new(7, 11);
+        let mut misses = 0;
+        for scale in [1e-6f64, 1e-3, 1.0, 37.0, 1e3, 1e6, 1e12] {
+            let center = DVec3::new(0.3, -0.2, 0.1) * scale;
+            let sphere = Sphere::new(center, scale, &Transform::IDENTITY);
+            for _ in 0..20_000 {
+                let angle = f64::from(rng.next_f32()) * std::f64::consts::TAU;
+                let offset = 1.0 + (f64::from(rng.next_f32()) - 0.5) * 1e-6;
+                let side = DVec3::new(angle.cos(), angle.sin(), 0.0) * scale * offset;
+                let distance = if rng.next_f32() < 0.9 { 10.0 } else { 0.999 };
+                let origin = center + side - DVec3::Z * scale * distance;
+                let tilt = DVec3::new(
+                    f64::from(rng.next_f32()) - 0.5,
+                    f64::from(rng.next_f32()) - 0.5,
+                    0.0,
+                ) * 1e-7;
+                let ray = Ray::new(origin.as_vec3(), (DVec3::Z + tilt).as_vec3());
+                let expected = intersect_without_early_reject(&sphere, &ray, f32::INFINITY);
+                let got = sphere
+                    .intersect(&ray, f32::INFINITY)
+                    .map(|c| (c.t.to_bits(), c.t_precise.to_bits()));
+                assert_eq!(got, expected, "scale {scale}, ray {ray:?}");
+                misses += usize::from(expected.is_none());
+            }
+        }
+        // Both outcomes were exercised.
+        assert!(misses > 10_000 && misses < 130_000, "{misses} misses");
+    }
+
     #[test]
     fn tangent_and_inside_rays() {
         let sphere = unit_sphere();
