@@ -297,34 +297,7 @@ impl Sphere {
             return None;
         }
         let discriminant = hearn_baker_discriminant(closest_squared, a, r);
-        // A negative discriminant: no hit. An infinite or NaN one needs no test of its own (the test's bit
-        // manipulation costs ~20 instructions): its root makes `q` infinite or NaN below, so `t` is
-        // infinite (≥ `t_max`), zero (`c/±∞`) or NaN, all rejected by the range test.
-        if discriminant < 0.0 {
-            return None;
-        }
-        let root = discriminant.sqrt();
-        // Roots are q/a and c/q with q = −(b′ + sign(b′)·√Δ). With b′ < 0, q > 0: c/q is the near root and
-        // q/a the far one. With b′ ≥ 0 (so c ≤ 0 here), c/q is the only non-negative root.
-        let t = if half_b < 0.0 {
-            let q = root - half_b;
-            if c > 0.0 { c / q } else { q * inverse_a }
-        } else {
-            let q = -root - half_b;
-            if q == 0.0 {
-                return None;
-            }
-            c / q
-        };
-        let t_rounded = t as f32;
-        if !(t > 0.0) || t >= f64::from(t_max) || t_rounded <= 0.0 {
-            return None;
-        }
-        Some(Candidate {
-            t: t_rounded,
-            t_precise: t,
-            payload: [0.0; 2],
-        })
+        nearest_root(discriminant, half_b, c, inverse_a, t_max)
     }
 
     /// Surface geometry and parameterisation at an accepted candidate; the point is re-projected onto the
@@ -398,6 +371,46 @@ impl Sphere {
             _lane3: Lane16,
         }
     }
+}
+
+/// The nearest root in `(0, t_max)` of the ray's quadratic, from its discriminant `Δ`, `b′` (`half_b`), `c`
+/// and `1/a`, as a candidate.
+#[inline(always)]
+fn nearest_root(
+    discriminant: f64,
+    half_b: f64,
+    c: f64,
+    inverse_a: f64,
+    t_max: f32,
+) -> Option<Candidate> {
+    // A negative discriminant: no hit. An infinite or NaN one needs no test of its own (the test's bit
+    // manipulation costs ~20 instructions): its root makes `q` infinite or NaN below, so `t` is
+    // infinite (≥ `t_max`), zero (`c/±∞`) or NaN, all rejected by the range test.
+    if discriminant < 0.0 {
+        return None;
+    }
+    let root = discriminant.sqrt();
+    // Roots are q/a and c/q with q = −(b′ + sign(b′)·√Δ). With b′ < 0, q > 0: c/q is the near root and
+    // q/a the far one. With b′ ≥ 0 (so c ≤ 0 here), c/q is the only non-negative root.
+    let t = if half_b < 0.0 {
+        let q = root - half_b;
+        if c > 0.0 { c / q } else { q * inverse_a }
+    } else {
+        let q = -root - half_b;
+        if q == 0.0 {
+            return None;
+        }
+        c / q
+    };
+    let t_rounded = t as f32;
+    if !(t > 0.0) || t >= f64::from(t_max) || t_rounded <= 0.0 {
+        return None;
+    }
+    Some(Candidate {
+        t: t_rounded,
+        t_precise: t,
+        payload: [0.0; 2],
+    })
 }
 
 /// The ray's closest approach `v` to the centre: the origin less its projection on the direction.
@@ -486,25 +499,8 @@ mod tests {
         let inverse_a = 1.0 / a;
         let distance = (origin - (half_b * inverse_a) * direction).length();
         let discriminant = a * (r + distance) * (r - distance);
-        if discriminant < 0.0 {
-            return None;
-        }
-        let root = discriminant.sqrt();
-        let t = if half_b < 0.0 {
-            let q = root - half_b;
-            if c > 0.0 { c / q } else { q * inverse_a }
-        } else {
-            let q = -root - half_b;
-            if q == 0.0 {
-                return None;
-            }
-            c / q
-        };
-        let t_rounded = t as f32;
-        if !(t > 0.0) || t >= f64::from(t_max) || t_rounded <= 0.0 {
-            return None;
-        }
-        Some((t_rounded.to_bits(), t.to_bits()))
+        nearest_root(discriminant, half_b, c, inverse_a, t_max)
+            .map(|candidate| (candidate.t.to_bits(), candidate.t_precise.to_bits()))
     }
 
     #[test]

@@ -276,12 +276,7 @@ impl RgbSpectrum {
     #[inline]
     #[must_use]
     pub fn evaluate_normalised(&self, t: f32) -> f32 {
-        let [c0, c1, c2, scale] = self.terms;
-        if self.is_constant() {
-            scale
-        } else {
-            scale * sigmoid((c0 * t + c1) * t + c2)
-        }
+        self.evaluate_normalised_at(&[t])[0]
     }
 
     /// The spectrum's values at several normalised wavelengths (a sample's hero wavelengths): what
