@@ -133,17 +133,13 @@ impl PathTracer {
                             scene.lights[index].sample_point(u_light, &scene.aggregate.shapes);
                         (index, pick_probability, u_light, point)
                     });
-            let hit = scene
-                .aggregate
-                .closest_hit_counted(&ray, f32::INFINITY, |_| true, &mut *recorder)
-                // Only Mitsuba's BSDFs read uv (their textures); the physical materials' BSDFs are
-                // uniform or textured at the 3-D point, so their hits skip the parameterisation.
-                .map(|(primitive, candidate)| {
-                    (primitive, scene.surface_at(primitive, &ray, &candidate))
-                });
+            let hit =
+                scene
+                    .aggregate
+                    .closest_hit_counted(&ray, f32::INFINITY, |_| true, &mut *recorder);
             let emitter_visible = depth > 0 || !self.hide_emitters;
             // ---- Emission seen by this ray (area light hit, or the environment on a miss) ----
-            let Some((primitive, surface)) = hit else {
+            let Some((primitive, candidate)) = hit else {
                 if emitter_visible && let Some(index) = scene.environment_light {
                     let light = &scene.lights[index as usize];
                     let radiance = light.environment_radiance(ray.direction);
@@ -164,6 +160,11 @@ impl PathTracer {
                 }
                 break;
             };
+            // Only Mitsuba's BSDFs read uv (their textures); the physical materials' BSDFs are uniform or
+            // textured at the 3-D point, so their hits skip the parameterisation. Computed into its own
+            // variable, not into an `Option` with the primitive: moved out of that, the record was copied
+            // with loads that straddled the stores `surface_at` had just made (a store-forwarding stall).
+            let surface = scene.surface_at(primitive, &ray, &candidate);
             if emitter_visible
                 && let Some((index, radiance, emitter_hit)) = scene.emitted(
                     primitive,
