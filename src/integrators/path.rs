@@ -237,8 +237,11 @@ impl PathTracer {
             let frame = ShadingFrame::from_normal(Vec3::from(surface.shading_normal));
             let wo = frame.to_local(-ray.direction);
             // Where the shadow ray and the continuation start: both sides of the surface, offset once.
-            let origins =
-                SpawnOrigins::new(surface.point, surface.point_error, surface.geometric_normal);
+            let origins = SpawnOrigins::new(
+                surface.point,
+                surface.point_error.into(),
+                surface.geometric_normal,
+            );
             // ---- Next-event estimation ----
             // The light sample and its contribution come first (their random numbers are drawn before the
             // BSDF's), the shadow ray last, after the continuation is set up: that work then does not wait

@@ -515,7 +515,7 @@ impl RayTree {
                 crossings[1] = (partner, partner_exiting);
                 crossing_count = 2;
                 // Children leave both surfaces: offset them by the error of either hit point.
-                surface.point_error = error;
+                surface.point_error = error.into();
             }
         }
         let (media_before, media_after) = branch.media.across(&crossings[..crossing_count]);
@@ -530,7 +530,7 @@ impl RayTree {
             media_before,
             media_after,
             wavelength_nm,
-            origins: SpawnOrigins::new(surface.point, surface.point_error, geometric_normal),
+            origins: SpawnOrigins::new(surface.point, surface.point_error.into(), geometric_normal),
         };
         if T::ENABLED {
             let name = format!(
@@ -1021,7 +1021,12 @@ impl RayTree {
             } else {
                 surface.geometric_normal
             };
-            ray = Ray::spawn(surface.point, surface.point_error, normal, ray.direction);
+            ray = Ray::spawn(
+                surface.point,
+                surface.point_error.into(),
+                normal,
+                ray.direction,
+            );
         }
         // More crossings than any real stack of transparent surfaces: treat the segment as blocked
         // rather than lit by what the walk has not reached.
@@ -1231,16 +1236,14 @@ fn coincident_surface(
         .closest_hit_counted(ray, reach, accept, counter)?;
     let other_surface = scene.aggregate.shapes[primitive as usize].surface_geometry(ray, &other);
     let gap = (other_surface.point - surface.point).abs();
-    if gap
-        .cmpgt(surface.point_error + other_surface.point_error)
-        .any()
-    {
+    let error = Vec3::from(surface.point_error + other_surface.point_error);
+    if gap.cmpgt(error).any() {
         return None;
     }
     Some((
         scene.primitive_objects[primitive as usize],
         ray.direction.dot(other_surface.geometric_normal) > 0.0,
-        surface.point_error + other_surface.point_error + gap,
+        error + gap,
     ))
 }
 

@@ -191,7 +191,7 @@ impl Cone {
         SurfaceHit {
             t: candidate.t,
             point,
-            point_error,
+            point_error: point_error.into(),
             geometric_normal: normal,
             shading_normal: normal.into(),
             uv,
@@ -568,12 +568,13 @@ mod tests {
                         let n = hit.geometric_normal;
                         assert!(contains(&bounds, hit.point));
                         let reflected = ray.direction - 2.0 * ray.direction.dot(n) * n;
-                        let spawned = Ray::spawn(hit.point, hit.point_error, n, reflected);
+                        let spawned = Ray::spawn(hit.point, hit.point_error.into(), n, reflected);
                         assert!(
                             cone.intersect(&spawned, f32::INFINITY).is_none(),
                             "reflected ray re-hit at scale {scale}, radii ({r0}, {r1})"
                         );
-                        let spawned = Ray::spawn(hit.point, hit.point_error, n, ray.direction);
+                        let spawned =
+                            Ray::spawn(hit.point, hit.point_error.into(), n, ray.direction);
                         let next = cone
                             .intersect(&spawned, f32::INFINITY)
                             .expect("the far side");
@@ -652,7 +653,8 @@ mod tests {
                         assert!(contains(&bounds, surface.point));
                         let n = surface.geometric_normal;
                         let reflected = ray.direction - 2.0 * ray.direction.dot(n) * n;
-                        let spawned = Ray::spawn(surface.point, surface.point_error, n, reflected);
+                        let spawned =
+                            Ray::spawn(surface.point, surface.point_error.into(), n, reflected);
                         assert!(
                             shape.intersect(&spawned, f32::INFINITY).is_none(),
                             "re-hit, radius {radius}"

@@ -156,7 +156,7 @@ impl Cuboid {
         SurfaceHit {
             t: candidate.t,
             point,
-            point_error,
+            point_error: point_error.into(),
             geometric_normal: normal,
             shading_normal: normal.into(),
             uv,

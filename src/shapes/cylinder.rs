@@ -158,7 +158,7 @@ impl Cylinder {
         SurfaceHit {
             t: candidate.t,
             point,
-            point_error,
+            point_error: point_error.into(),
             geometric_normal: normal,
             shading_normal: normal.into(),
             uv,
@@ -490,13 +490,14 @@ mod tests {
                         assert!(contains(&bounds, hit.point));
                         // Reflected off the outside of a convex solid (or wall): nothing more to hit.
                         let reflected = ray.direction - 2.0 * ray.direction.dot(n) * n;
-                        let spawned = Ray::spawn(hit.point, hit.point_error, n, reflected);
+                        let spawned = Ray::spawn(hit.point, hit.point_error.into(), n, reflected);
                         assert!(
                             cylinder.intersect(&spawned, f32::INFINITY).is_none(),
                             "reflected ray re-hit at scale {scale}, open {open}"
                         );
                         // Transmitted: the next hit is the far side, never the entry point.
-                        let spawned = Ray::spawn(hit.point, hit.point_error, n, ray.direction);
+                        let spawned =
+                            Ray::spawn(hit.point, hit.point_error.into(), n, ray.direction);
                         let next = cylinder.intersect(&spawned, f32::INFINITY);
                         if open {
                             if let Some(next) = next {
@@ -599,7 +600,8 @@ mod tests {
                         assert!(contains(&bounds, surface.point));
                         let n = surface.geometric_normal;
                         let reflected = ray.direction - 2.0 * ray.direction.dot(n) * n;
-                        let spawned = Ray::spawn(surface.point, surface.point_error, n, reflected);
+                        let spawned =
+                            Ray::spawn(surface.point, surface.point_error.into(), n, reflected);
                         assert!(
                             shape.intersect(&spawned, f32::INFINITY).is_none(),
                             "re-hit, radius {radius}"

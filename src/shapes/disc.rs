@@ -107,7 +107,7 @@ impl Disc {
         SurfaceHit {
             t: candidate.t,
             point,
-            point_error,
+            point_error: point_error.into(),
             geometric_normal: normal,
             shading_normal: normal.into(),
             uv,
@@ -333,7 +333,7 @@ mod tests {
                     let n = hit.geometric_normal;
                     let reflected = ray.direction - 2.0 * ray.direction.dot(n) * n;
                     for direction in [reflected, ray.direction] {
-                        let spawned = Ray::spawn(hit.point, hit.point_error, n, direction);
+                        let spawned = Ray::spawn(hit.point, hit.point_error.into(), n, direction);
                         assert!(
                             disc.intersect(&spawned, f32::INFINITY).is_none(),
                             "re-hit at scale {scale}"

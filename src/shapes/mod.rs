@@ -68,8 +68,10 @@ pub struct SurfaceHit {
     pub point: Vec3,
     /// Aligns `point_error`.
     _lane1: Lane16,
-    /// Per-component bound on the absolute rounding error of `point`.
-    pub point_error: Vec3,
+    /// Per-component bound on the absolute rounding error of `point`; a [`Vec3A`], like the shading
+    /// normal: stored as a `Vec3`, it was written as an 8-byte and a 4-byte store and read back with loads
+    /// of 4 and 8 bytes (the second straddling both stores, a store-forwarding stall at every spawn).
+    pub point_error: Vec3A,
     /// Aligns `dpdu`.
     _lane2: Lane16,
     /// `∂p/∂u`, world space, not normalised (0 where the parameterisation is singular, such as a sphere's

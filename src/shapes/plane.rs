@@ -95,7 +95,7 @@ impl Plane {
         SurfaceHit {
             t: candidate.t,
             point: point_f32,
-            point_error: f64_point_error(point_f32, magnitude),
+            point_error: f64_point_error(point_f32, magnitude).into(),
             geometric_normal: normal,
             shading_normal: normal.into(),
             uv,
@@ -138,7 +138,12 @@ mod tests {
             let c = plane.intersect(&ray, f32::INFINITY).expect("hit");
             let hit = plane.surface(&ray, &c);
             let grazing = Vec3::new(1.0, 1e-4, 0.0).normalize();
-            let spawned = Ray::spawn(hit.point, hit.point_error, hit.geometric_normal, grazing);
+            let spawned = Ray::spawn(
+                hit.point,
+                hit.point_error.into(),
+                hit.geometric_normal,
+                grazing,
+            );
             assert!(plane.intersect(&spawned, f32::INFINITY).is_none());
         }
     }

@@ -361,7 +361,7 @@ impl Sphere {
         SurfaceHit {
             t: candidate.t,
             point,
-            point_error,
+            point_error: point_error.into(),
             geometric_normal: normal,
             shading_normal: normal.into(),
             uv,
@@ -603,8 +603,12 @@ mod tests {
                 let hit = sphere.surface(&ray, &c);
                 let reflected = ray.direction
                     - 2.0 * ray.direction.dot(hit.geometric_normal) * hit.geometric_normal;
-                let spawned =
-                    Ray::spawn(hit.point, hit.point_error, hit.geometric_normal, reflected);
+                let spawned = Ray::spawn(
+                    hit.point,
+                    hit.point_error.into(),
+                    hit.geometric_normal,
+                    reflected,
+                );
                 assert!(
                     sphere.intersect(&spawned, f32::INFINITY).is_none(),
                     "re-hit at scale {scale}"

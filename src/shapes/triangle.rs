@@ -204,7 +204,7 @@ impl Triangle {
         SurfaceHit {
             t: candidate.t,
             point,
-            point_error,
+            point_error: point_error.into(),
             geometric_normal,
             shading_normal: shading_normal.into(),
             uv: Vec2::ZERO,
@@ -367,7 +367,8 @@ mod tests {
                 for _ in 0..10 {
                     let w = (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) - 0.5)
                         .normalize_or(Vec3::Z);
-                    let spawned = Ray::spawn(hit.point, hit.point_error, hit.geometric_normal, w);
+                    let spawned =
+                        Ray::spawn(hit.point, hit.point_error.into(), hit.geometric_normal, w);
                     assert!(
                         tri.intersect(&spawned, f32::INFINITY).is_none(),
                         "re-hit at scale {s}"

@@ -77,7 +77,7 @@ proptest! {
             let radial = (hit.point.as_dvec3() - center).length();
             prop_assert!((radial - r).abs() <= f64::from(hit.point_error.length()));
             let w = if out.dot(hit.geometric_normal) < 0.0 { -out } else { out };
-            let spawned = Ray::spawn(hit.point, hit.point_error, hit.geometric_normal, w);
+            let spawned = Ray::spawn(hit.point, hit.point_error.into(), hit.geometric_normal, w);
             prop_assert!(sphere.intersect(&spawned, f32::INFINITY).is_none());
         }
     }
@@ -119,7 +119,7 @@ proptest! {
                 for side in [1.0f32, -1.0] {
                     let normal = hit.geometric_normal * side;
                     let dir = if w.dot(normal) < 0.0 { -w } else { w };
-                    let spawned = Ray::spawn(hit.point, hit.point_error, normal, dir);
+                    let spawned = Ray::spawn(hit.point, hit.point_error.into(), normal, dir);
                     let rehit = if again == 0 {
                         plane.intersect(&spawned, f32::INFINITY).is_some()
                     } else {

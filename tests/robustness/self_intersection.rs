@@ -174,7 +174,7 @@ fn check_hit(shape: &Shape, solid: bool, ray: &Ray, rng: &mut Pcg32, size: f64, 
     let inward_of_solid = |side_is_arrival: bool| solid && (side_is_arrival != from_outside);
     for (directions, side_is_arrival, normal) in [(&same_side, true, n), (&other_side, false, -n)] {
         for &direction in directions {
-            let spawned = Ray::spawn(hit.point, hit.point_error, normal, direction);
+            let spawned = Ray::spawn(hit.point, hit.point_error.into(), normal, direction);
             tally.spawned += 1;
             let found = shape.intersect(&spawned, f32::INFINITY);
             if inward_of_solid(side_is_arrival) {
@@ -201,7 +201,7 @@ fn check_hit(shape: &Shape, solid: bool, ray: &Ray, rng: &mut Pcg32, size: f64, 
         for target in shadow_targets {
             let origin = prism::math::error_bounds::offset_ray_origin(
                 hit.point,
-                hit.point_error,
+                hit.point_error.into(),
                 n,
                 target - hit.point,
             );

@@ -249,7 +249,7 @@ fn huge_ground_sphere_rays_leave_it() {
             if w.dot(n) <= 0.0 {
                 continue;
             }
-            let spawned = Ray::spawn(hit.point, hit.point_error, n, w);
+            let spawned = Ray::spawn(hit.point, hit.point_error.into(), n, w);
             rehits += u32::from(ground.intersect(&spawned, f32::INFINITY).is_some());
         }
     }
