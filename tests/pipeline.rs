@@ -187,7 +187,7 @@ fn bundled_icosphere_is_closed_and_faces_outward() {
     for t in &triangles {
         let [a, b, c] = t.vertices();
         let geometric = (b - a).cross(c - a);
-        let normals = t.normals.expect("the file has vertex normals");
+        let normals = t.normals().expect("the file has vertex normals");
         assert!(
             normals.iter().all(|n| n.dot(geometric) > 0.0),
             "a face winds inward"

@@ -424,7 +424,7 @@ impl FaceReference for Shape {
             Self::Triangle(t) => {
                 let [a, b, c] = t.vertices();
                 if (b - a).cross(c - a).dot(reference - a) < 0.0 {
-                    Self::Triangle(Triangle::new([a, c, b], t.normals, t.uvs))
+                    Self::Triangle(Triangle::new([a, c, b], t.normals(), t.uvs))
                 } else {
                     Self::Triangle(t)
                 }

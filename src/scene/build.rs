@@ -124,7 +124,7 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
                     } else {
                         Triangle::new(
                             triangle.vertices().map(|v| transform.point_to_world_f32(v)),
-                            triangle.normals.map(|ns| {
+                            triangle.normals().map(|ns| {
                                 ns.map(|n| transform.normal_to_world(n.as_dvec3()).as_vec3())
                             }),
                             triangle.uvs,

@@ -178,8 +178,8 @@ mod tests {
             "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\nf -4 -3 -2\n";
         let triangles = parse(text, Path::new("quad.obj")).expect("valid");
         assert_eq!(triangles.len(), 3);
-        assert!(triangles[0].normals.is_some());
-        assert!(triangles[2].normals.is_none());
+        assert!(triangles[0].normals().is_some());
+        assert!(triangles[2].normals().is_none());
     }
 
     #[test]

@@ -1460,7 +1460,7 @@ impl SceneFile {
                 Err(other) => return Err(other),
             };
             if !e.smooth {
-                triangles.iter_mut().for_each(|t| t.normals = None);
+                triangles.iter_mut().for_each(|t| t.clear_normals());
             }
             if triangles.is_empty() {
                 return context.error(

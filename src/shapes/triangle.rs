@@ -23,7 +23,12 @@ pub struct Triangle {
     /// Vertices, counter-clockwise seen from the side the geometric normal points to.
     vertices: [Vec3; 3],
     /// Per-vertex unit shading normals (smooth triangles).
-    pub normals: Option<[Vec3; 3]>,
+    normals: Option<[Vec3; 3]>,
+    /// The shading normal of every hit when the three vertex normals are equal (a flat face, such as
+    /// Mitsuba's `rectangle` and `cube`): their normalised common value on the geometric normal's side,
+    /// what interpolating and normalising them gives up to rounding, without the square root and division
+    /// per hit.
+    flat_normal: Option<Vec3>,
     /// Per-vertex texture coordinates (kept for textured materials).
     pub uvs: Option<[Vec2; 3]>,
     /// Unit geometric normal: the double-precision `(p₁ − p₀) × (p₂ − p₀)`, normalised (`+z` when it is
@@ -42,13 +47,35 @@ impl Triangle {
         let [p0, p1, p2] = vertices;
         // The cross product in double precision: thin triangles keep a usable normal.
         let cross: DVec3 = (p1 - p0).as_dvec3().cross((p2 - p0).as_dvec3());
+        let geometric_normal = cross.normalize_or(DVec3::Z).as_vec3();
+        let flat_normal = match normals {
+            Some([n0, n1, n2]) if n0 == n1 && n0 == n2 => Some(on_side_of(
+                n0.normalize_or(geometric_normal),
+                geometric_normal,
+            )),
+            _ => None,
+        };
         Self {
             vertices,
             normals,
+            flat_normal,
             uvs,
-            geometric_normal: cross.normalize_or(DVec3::Z).as_vec3(),
+            geometric_normal,
             area_pdf: (1.0 / (0.5 * cross.length())) as f32,
         }
+    }
+
+    /// The per-vertex shading normals, if the triangle has them.
+    #[inline]
+    #[must_use]
+    pub fn normals(&self) -> Option<[Vec3; 3]> {
+        self.normals
+    }
+
+    /// Drops the per-vertex shading normals: the face is shaded with its geometric normal.
+    pub fn clear_normals(&mut self) {
+        self.normals = None;
+        self.flat_normal = None;
     }
 
     /// The vertices, counter-clockwise seen from the side the geometric normal points to.
@@ -193,13 +220,13 @@ impl Triangle {
         let point = b0 * p0 + b1 * p1 + b2 * p2;
         let point_error = gamma(7) * ((b0 * p0).abs() + (b1 * p1).abs() + (b2 * p2).abs());
         let geometric_normal = self.geometric_normal;
-        let shading_normal = match self.normals {
-            Some([n0, n1, n2]) => {
-                let n = (b0 * n0 + b1 * n1 + b2 * n2).normalize_or(geometric_normal);
-                // Keep the shading normal on the geometric side the mesh author chose.
-                if n.dot(geometric_normal) < 0.0 { -n } else { n }
-            }
-            None => geometric_normal,
+        let shading_normal = match (self.flat_normal, self.normals) {
+            (Some(flat), _) => flat,
+            (None, Some([n0, n1, n2])) => on_side_of(
+                (b0 * n0 + b1 * n1 + b2 * n2).normalize_or(geometric_normal),
+                geometric_normal,
+            ),
+            (None, None) => geometric_normal,
         };
         SurfaceHit {
             t: candidate.t,
@@ -275,6 +302,13 @@ pub(super) const CYCLIC_AXES: [[usize; 3]; 3] = [[1, 2, 0], [2, 0, 1], [0, 1, 2]
 #[must_use]
 pub(super) fn difference_of_products(a: f32, b: f32, c: f32, d: f32) -> f32 {
     (f64::from(a) * f64::from(b) - f64::from(c) * f64::from(d)) as f32
+}
+
+/// The unit shading normal `n` on the side of the geometric normal the mesh author chose (negated if it
+/// points away from it).
+#[inline(always)]
+fn on_side_of(n: Vec3, geometric_normal: Vec3) -> Vec3 {
+    if n.dot(geometric_normal) < 0.0 { -n } else { n }
 }
 
 #[cfg(test)]
@@ -375,6 +409,62 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn equal_vertex_normals_shade_with_their_normalised_value() {
+        use crate::math::sampling::Pcg32;
+        let vertices = [
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(2.0, 0.0, 0.1),
+            Vec3::new(0.3, 1.5, -0.2),
+        ];
+        let geometric = Triangle::new(vertices, None, None).geometric_normal();
+        let tilted = Vec3::new(0.2, -0.1, 1.0).normalize();
+        // A face normal, a tilted one, one facing away from the geometric side (flipped onto it) and
+        // one not quite unit: each the normalised interpolation of three copies of itself, to rounding.
+        for normal in [geometric, tilted, -tilted, 1.5 * tilted] {
+            let flat = Triangle::new(vertices, Some([normal; 3]), None);
+            let expected = normal.normalize();
+            let expected = if expected.dot(geometric) < 0.0 {
+                -expected
+            } else {
+                expected
+            };
+            let mut rng = Pcg32::new(5, 1);
+            for _ in 0..1_000 {
+                let (b1, b2) = (rng.next_f32() * 0.5, rng.next_f32() * 0.5);
+                let candidate = Candidate {
+                    t: 1.0,
+                    t_precise: 1.0,
+                    payload: [b1, b2],
+                };
+                let ray = Ray::new(Vec3::new(0.5, 0.5, 2.0), Vec3::NEG_Z);
+                let shading = Vec3::from(flat.surface_geometry(&ray, &candidate).shading_normal);
+                assert_eq!(shading, expected, "{normal:?} at ({b1}, {b2})");
+                // What interpolating the three copies gives, to a few ulps.
+                let b0 = (1.0 - b1 - b2).max(0.0);
+                let interpolated = (b0 * normal + b1 * normal + b2 * normal).normalize();
+                let interpolated = if interpolated.dot(geometric) < 0.0 {
+                    -interpolated
+                } else {
+                    interpolated
+                };
+                assert!((shading - interpolated).abs().max_element() < 4e-7);
+            }
+            // Cleared, the face shades with its geometric normal.
+            let mut cleared = flat.clone();
+            cleared.clear_normals();
+            assert_eq!(cleared.normals(), None);
+            let candidate = Candidate {
+                t: 1.0,
+                t_precise: 1.0,
+                payload: [0.2, 0.3],
+            };
+            let ray = Ray::new(Vec3::new(0.5, 0.5, 2.0), Vec3::NEG_Z);
+            let shading = cleared.surface_geometry(&ray, &candidate).shading_normal;
+            assert_eq!(Vec3::from(shading), geometric);
         }
     }
 

@@ -879,8 +879,8 @@ fn adjust_mesh(
 ) -> Result<(), String> {
     for t in triangles.iter_mut() {
         if face_normals {
-            t.normals = None;
-        } else if t.normals.is_none() {
+            t.clear_normals();
+        } else if t.normals().is_none() {
             return Err(
                 "a mesh without vertex normals (Mitsuba computes smooth ones; set face_normals=true for flat shading)"
                     .to_owned(),

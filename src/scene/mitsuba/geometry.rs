@@ -97,7 +97,7 @@ pub fn flipped(triangles: Vec<Triangle>) -> Vec<Triangle> {
             let [a, b, c] = t.vertices();
             Triangle::new(
                 [a, c, b],
-                t.normals.map(|[na, nb, nc]| [-na, -nc, -nb]),
+                t.normals().map(|[na, nb, nc]| [-na, -nc, -nb]),
                 t.uvs.map(|[ua, ub, uc]| [ua, uc, ub]),
             )
         })
@@ -116,11 +116,11 @@ mod tests {
     #[test]
     fn winding_agrees_with_the_authored_normals() {
         for t in rectangle().iter().chain(&cube()) {
-            let n = t.normals.expect("normals")[0];
+            let n = t.normals().expect("normals")[0];
             assert!((geometric_normal(t) - n).length() < 1e-6, "{t:?}");
         }
         for t in flipped(cube()) {
-            let n = t.normals.expect("normals")[0];
+            let n = t.normals().expect("normals")[0];
             assert!((geometric_normal(&t) - n).length() < 1e-6);
         }
     }

@@ -524,7 +524,7 @@ fn conversion_to_the_description() {
     // flip_normals: inward normals.
     assert!(triangles.iter().all(|t| {
         let c = (t.vertices()[0] + t.vertices()[1] + t.vertices()[2]) / 3.0;
-        t.normals.is_some_and(|n| n[0].dot(c) < 0.0)
+        t.normals().is_some_and(|n| n[0].dot(c) < 0.0)
     }));
     let material = |i: usize| &d.materials[d.objects[i].material].1;
     assert!(matches!(material(0), Material::Lambertian(_)));

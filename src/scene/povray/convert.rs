@@ -107,7 +107,7 @@ pub fn mirror_shape(shape: &ShapeDescription) -> ShapeDescription {
                     .map(|t| {
                         crate::shapes::Triangle::new(
                             t.vertices().map(m32),
-                            t.normals.map(|ns| ns.map(m32)),
+                            t.normals().map(|ns| ns.map(m32)),
                             t.uvs,
                         )
                     })

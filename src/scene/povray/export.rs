@@ -303,7 +303,7 @@ fn write_shape(out: &mut String, shape: &ShapeDescription) {
             out.push_str("mesh {\n");
             for t in triangles {
                 let [a, b, c] = t.vertices();
-                match t.normals {
+                match t.normals() {
                     // POV-Ray shades a smooth triangle with three equal normals flat; so does the importer.
                     Some([na, nb, nc]) if na != nb || na != nc => {
                         let _ = writeln!(

@@ -591,10 +591,10 @@ impl Parser<'_> {
 /// three equal normals it is flat, shaded with its geometric normal.
 fn flatten_uniform_normals(mut triangles: Vec<Triangle>) -> Vec<Triangle> {
     for t in &mut triangles {
-        if let Some([a, b, c]) = t.normals {
+        if let Some([a, b, c]) = t.normals() {
             let differ = |p: Vec3, q: Vec3| (p - q).length_squared() > 1e-10;
             if !differ(a, b) && !differ(a, c) {
-                t.normals = None;
+                t.clear_normals();
             }
         }
     }

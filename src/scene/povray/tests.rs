@@ -212,7 +212,7 @@ fn every_object_kind_and_modifier() {
     let ShapeDescription::Mesh { triangles } = &s.objects[4].shape else {
         panic!()
     };
-    assert!(triangles[0].normals.is_some());
+    assert!(triangles[0].normals().is_some());
     let ShapeDescription::Mesh { triangles } = &s.objects[5].shape else {
         panic!()
     };
@@ -221,7 +221,7 @@ fn every_object_kind_and_modifier() {
         panic!()
     };
     // Three equal normals: POV-Ray makes the triangle flat.
-    assert_eq!(triangles[0].normals, None);
+    assert_eq!(triangles[0].normals(), None);
     assert!(matches!(
         s.objects[7].shape,
         ShapeDescription::Disc {
@@ -637,8 +637,8 @@ fn review_findings_follow_povray() {
     let ShapeDescription::Mesh { triangles } = &s.objects[0].shape else {
         panic!()
     };
-    assert!(triangles[0].normals.is_none());
-    assert!(triangles[1].normals.is_some());
+    assert!(triangles[0].normals().is_none());
+    assert!(triangles[1].normals().is_some());
     // A declared finish's fresnel does not clear the minimum of a new reflection block.
     let s = scene(
         "#version 3.7; #declare F = finish { reflection { 0.5 fresnel on } }
