@@ -466,6 +466,29 @@ mod tests {
             let shading = cleared.surface_geometry(&ray, &candidate).shading_normal;
             assert_eq!(Vec3::from(shading), geometric);
         }
+        // Normals that differ, even in one vertex by one ulp, are still interpolated, bit for bit as the
+        // formula gives.
+        let bent = Vec3::from_array(tilted.to_array().map(|c| f32::from_bits(c.to_bits() + 1)));
+        for normals in [[tilted, Vec3::Y, geometric], [tilted, tilted, bent]] {
+            let smooth = Triangle::new(vertices, Some(normals), None);
+            let [n0, n1, n2] = normals;
+            let (b1, b2) = (0.25, 0.5);
+            let candidate = Candidate {
+                t: 1.0,
+                t_precise: 1.0,
+                payload: [b1, b2],
+            };
+            let ray = Ray::new(Vec3::new(0.5, 0.5, 2.0), Vec3::NEG_Z);
+            let shading = Vec3::from(smooth.surface_geometry(&ray, &candidate).shading_normal);
+            let b0 = (1.0 - b1 - b2).max(0.0);
+            let interpolated = (b0 * n0 + b1 * n1 + b2 * n2).normalize();
+            let interpolated = if interpolated.dot(geometric) < 0.0 {
+                -interpolated
+            } else {
+                interpolated
+            };
+            assert_eq!(shading, interpolated, "{normals:?}");
+        }
     }
 
     #[test]
