@@ -412,6 +412,25 @@ mod tests {
         }
     }
 
+    /// The shading normal `triangle` gives at barycentrics `(b₁, b₂)`.
+    fn shading_at(triangle: &Triangle, b1: f32, b2: f32) -> Vec3 {
+        let candidate = Candidate {
+            t: 1.0,
+            t_precise: 1.0,
+            payload: [b1, b2],
+        };
+        let ray = Ray::new(Vec3::new(0.5, 0.5, 2.0), Vec3::NEG_Z);
+        Vec3::from(triangle.surface_geometry(&ray, &candidate).shading_normal)
+    }
+
+    /// The vertex normals interpolated at `(b₁, b₂)`, normalised and put on the side of `geometric`.
+    fn interpolated(normals: [Vec3; 3], b1: f32, b2: f32, geometric: Vec3) -> Vec3 {
+        let [n0, n1, n2] = normals;
+        let b0 = (1.0 - b1 - b2).max(0.0);
+        let n = (b0 * n0 + b1 * n1 + b2 * n2).normalize();
+        if n.dot(geometric) < 0.0 { -n } else { n }
+    }
+
     #[test]
     fn equal_vertex_normals_shade_with_their_normalised_value() {
         use crate::math::sampling::Pcg32;
@@ -435,59 +454,28 @@ mod tests {
             let mut rng = Pcg32::new(5, 1);
             for _ in 0..1_000 {
                 let (b1, b2) = (rng.next_f32() * 0.5, rng.next_f32() * 0.5);
-                let candidate = Candidate {
-                    t: 1.0,
-                    t_precise: 1.0,
-                    payload: [b1, b2],
-                };
-                let ray = Ray::new(Vec3::new(0.5, 0.5, 2.0), Vec3::NEG_Z);
-                let shading = Vec3::from(flat.surface_geometry(&ray, &candidate).shading_normal);
+                let shading = shading_at(&flat, b1, b2);
                 assert_eq!(shading, expected, "{normal:?} at ({b1}, {b2})");
                 // What interpolating the three copies gives, to a few ulps.
-                let b0 = (1.0 - b1 - b2).max(0.0);
-                let interpolated = (b0 * normal + b1 * normal + b2 * normal).normalize();
-                let interpolated = if interpolated.dot(geometric) < 0.0 {
-                    -interpolated
-                } else {
-                    interpolated
-                };
+                let interpolated = interpolated([normal; 3], b1, b2, geometric);
                 assert!((shading - interpolated).abs().max_element() < 4e-7);
             }
             // Cleared, the face shades with its geometric normal.
             let mut cleared = flat.clone();
             cleared.clear_normals();
             assert_eq!(cleared.normals(), None);
-            let candidate = Candidate {
-                t: 1.0,
-                t_precise: 1.0,
-                payload: [0.2, 0.3],
-            };
-            let ray = Ray::new(Vec3::new(0.5, 0.5, 2.0), Vec3::NEG_Z);
-            let shading = cleared.surface_geometry(&ray, &candidate).shading_normal;
-            assert_eq!(Vec3::from(shading), geometric);
+            assert_eq!(shading_at(&cleared, 0.2, 0.3), geometric);
         }
         // Normals that differ, even in one vertex by one ulp, are still interpolated, bit for bit as the
         // formula gives.
         let bent = Vec3::from_array(tilted.to_array().map(|c| f32::from_bits(c.to_bits() + 1)));
         for normals in [[tilted, Vec3::Y, geometric], [tilted, tilted, bent]] {
             let smooth = Triangle::new(vertices, Some(normals), None);
-            let [n0, n1, n2] = normals;
-            let (b1, b2) = (0.25, 0.5);
-            let candidate = Candidate {
-                t: 1.0,
-                t_precise: 1.0,
-                payload: [b1, b2],
-            };
-            let ray = Ray::new(Vec3::new(0.5, 0.5, 2.0), Vec3::NEG_Z);
-            let shading = Vec3::from(smooth.surface_geometry(&ray, &candidate).shading_normal);
-            let b0 = (1.0 - b1 - b2).max(0.0);
-            let interpolated = (b0 * n0 + b1 * n1 + b2 * n2).normalize();
-            let interpolated = if interpolated.dot(geometric) < 0.0 {
-                -interpolated
-            } else {
-                interpolated
-            };
-            assert_eq!(shading, interpolated, "{normals:?}");
+            assert_eq!(
+                shading_at(&smooth, 0.25, 0.5),
+                interpolated(normals, 0.25, 0.5, geometric),
+                "{normals:?}"
+            );
         }
     }
 
