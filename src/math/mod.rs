@@ -6,6 +6,7 @@ pub mod distribution;
 pub mod error_bounds;
 pub mod ray;
 pub mod sampling;
+pub mod sin_cos;
 pub mod transform;
 pub mod warp;
 

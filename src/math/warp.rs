@@ -5,9 +5,12 @@
 //! points with respect to the domain's own measure (area on the disc and the triangle, solid angle on the
 //! sphere, hemisphere and cone).
 
-use std::f32::consts::{FRAC_1_PI, FRAC_PI_2, FRAC_PI_4, PI};
+use std::f32::consts::{FRAC_1_PI, FRAC_PI_4, PI};
+use std::hint::select_unpredictable;
 
 use glam::{Vec2, Vec3};
+
+use super::sin_cos::sin_cos_within_quarter_pi;
 
 /// `1/(4π)`.
 pub const INV_FOUR_PI: f32 = 0.25 * FRAC_1_PI;
@@ -30,7 +33,8 @@ pub fn uniform_sphere_pdf() -> f32 {
 }
 
 /// A uniformly distributed point of the unit disc by Shirley and Chiu's concentric map (Mitsuba
-/// `square_to_uniform_disk_concentric`), which keeps strata compact.
+/// `square_to_uniform_disk_concentric`, in Dave Cline's branch-reduced form, which Mitsuba uses), which keeps
+/// strata compact.
 #[inline]
 #[must_use]
 pub fn square_to_uniform_disk_concentric(sample: Vec2) -> Vec2 {
@@ -39,12 +43,14 @@ pub fn square_to_uniform_disk_concentric(sample: Vec2) -> Vec2 {
     if x == 0.0 && y == 0.0 {
         return Vec2::ZERO;
     }
-    let (r, phi) = if x.abs() > y.abs() {
-        (x, FRAC_PI_4 * (y / x))
-    } else {
-        (y, FRAC_PI_2 - FRAC_PI_4 * (x / y))
-    };
-    let (sin_phi, cos_phi) = phi.sin_cos();
+    let quadrant_1_or_3 = x.abs() < y.abs();
+    // The choices by quadrant as selects, not branches: which quadrant a sample falls in is a coin toss, and
+    // a branch on it mispredicts half the time.
+    let (r, rp) = select_unpredictable(quadrant_1_or_3, (y, x), (x, y));
+    // The angle is θ = π/4·rp/r, within a quarter turn of zero, in quadrants 0 and 2, and π/2 − θ in 1
+    // and 3, whose sine is cos θ and cosine sin θ.
+    let (sin, cos) = sin_cos_within_quarter_pi(FRAC_PI_4 * (rp / r));
+    let (sin_phi, cos_phi) = select_unpredictable(quadrant_1_or_3, (cos, sin), (sin, cos));
     Vec2::new(r * cos_phi, r * sin_phi)
 }
 
