@@ -445,12 +445,9 @@ mod tests {
         // one not quite unit: each the normalised interpolation of three copies of itself, to rounding.
         for normal in [geometric, tilted, -tilted, 1.5 * tilted] {
             let flat = Triangle::new(vertices, Some([normal; 3]), None);
-            let expected = normal.normalize();
-            let expected = if expected.dot(geometric) < 0.0 {
-                -expected
-            } else {
-                expected
-            };
+            // The normal itself, normalised and put on the geometric side (at the first vertex the
+            // interpolation is exactly the normal).
+            let expected = interpolated([normal; 3], 0.0, 0.0, geometric);
             let mut rng = Pcg32::new(5, 1);
             for _ in 0..1_000 {
                 let (b1, b2) = (rng.next_f32() * 0.5, rng.next_f32() * 0.5);
