@@ -5,9 +5,9 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use common::{prism, render_to};
+use common::{prism, render_to, scratch};
 
 use prism::accel::Traversal;
 use prism::adaptive::{AdaptiveSummary, ROUND_SAMPLES};
@@ -17,12 +17,6 @@ use prism::output::exr_read::LinearImage;
 use prism::radiance::Rgb;
 use prism::render::{RenderOptions, RenderResult, render};
 use prism::scene::{SceneDescription, build::build, load_description};
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("prism-adaptive-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir.join(name)
-}
 
 /// A sphere lit by a directional light over a black background, rendered by the ray tree: the background
 /// is exactly constant, only the silhouette and the terminator vary inside a pixel.
@@ -90,7 +84,8 @@ emission = [20.0, 20.0, 20.0]
 "#;
 
 fn description(text: &str, name: &str) -> SceneDescription {
-    let path = scratch(name);
+    let dir = scratch(name);
+    let path = dir.join(name);
     std::fs::write(&path, text).expect("scene written");
     load_description(&path).expect("test scene loads")
 }
@@ -247,9 +242,10 @@ fn target_error_output_has_the_aovs_and_attributes() {
     use exr::meta::attribute::{AttributeValue, Text};
     use exr::prelude::FlatSamples;
 
-    let scene = scratch("cli.toml");
+    let dir = scratch("cli");
+    let scene = dir.join("cli.toml");
     std::fs::write(&scene, SPHERE_SCENE).expect("scene written");
-    let output = scratch("cli.exr");
+    let output = dir.join("cli.exr");
     let run = render_to(
         &scene,
         &output,
@@ -317,7 +313,7 @@ fn target_error_output_has_the_aovs_and_attributes() {
     }
 
     // A uniform render has neither the channel nor the attributes.
-    let uniform = scratch("uniform.exr");
+    let uniform = dir.join("uniform.exr");
     let run = render_to(&scene, &uniform, &["--quiet"]);
     assert!(run.status.success());
     let attributes = attributes(&uniform);
@@ -330,9 +326,10 @@ fn target_error_output_has_the_aovs_and_attributes() {
 
 #[test]
 fn bad_target_errors_are_refused() {
-    let scene = scratch("bad.toml");
+    let dir = scratch("bad");
+    let scene = dir.join("bad.toml");
     std::fs::write(&scene, SPHERE_SCENE).expect("scene written");
-    let output = scratch("bad.exr");
+    let output = dir.join("bad.exr");
     let scene = scene.to_str().expect("utf-8");
     let out = output.to_str().expect("utf-8");
     for (args, message) in [

@@ -447,7 +447,6 @@ fn povray_scenes_render_and_export() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot export to POV-Ray"));
     assert!(!refused.exists());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -494,7 +493,6 @@ fn mitsuba_scenes_render_or_name_what_is_not_supported() {
         "{stderr}"
     );
     assert!(!stderr.contains("panicked"));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -647,5 +645,4 @@ fn the_wavelengths_flag_sets_records_and_counts_the_hero_wavelengths() {
         "{}",
         String::from_utf8_lossy(&output.stderr)
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -4,9 +4,12 @@
 //! keeps the hero wavelength alone; the plan picks spectral radiance for a dispersive scene and warns
 //! when RGB is forced; a dispersive prism in white light makes colour where a non-dispersive one does not.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use common::{ScratchFile, scratch};
 use glam::{DVec3, Vec3};
 use prism::accel::Traversal;
 use prism::integrators::trace_record::NodeKind;
@@ -24,14 +27,9 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("prism-dispersion-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("scratch directory");
-    dir
-}
-
-/// A scene with the prism mesh in `material`, written next to a copy of the mesh.
-fn prism_scene(name: &str, material: &str, integrator: &str, extra: &str) -> PathBuf {
+/// A scene with the prism mesh in `material`, written next to a copy of the mesh in a scratch directory
+/// (removed when the returned file is dropped).
+fn prism_scene(name: &str, material: &str, integrator: &str, extra: &str) -> ScratchFile {
     prism_scene_seen_from(name, material, integrator, extra, FRONT_CAMERA)
 }
 
@@ -50,7 +48,7 @@ fn prism_scene_seen_from(
     integrator: &str,
     extra: &str,
     camera: &str,
-) -> PathBuf {
+) -> ScratchFile {
     let dir = scratch(name);
     std::fs::copy(
         root().join("scenes/meshes/prism.obj"),
@@ -77,7 +75,7 @@ name = "prism"
 {extra}
 "#
     );
-    let path = dir.join(format!("{name}.toml"));
+    let path = dir.file(format!("{name}.toml"));
     std::fs::write(&path, text).expect("scene written");
     path
 }
@@ -334,7 +332,7 @@ fn a_dispersive_prism_makes_colour_in_both_integrators_and_a_plain_one_does_not(
 #[test]
 fn forcing_rgb_on_a_dispersive_scene_warns_and_names_the_material() {
     let path = prism_scene("warn", r#"ior = "diamond""#, "whitted", "");
-    let out = scratch("warn").join("out.exr");
+    let out = path.with_file_name("out.exr");
     let output = Command::new(env!("CARGO_BIN_EXE_prism"))
         .args(["render", path.to_str().expect("utf-8"), "-o"])
         .arg(&out)

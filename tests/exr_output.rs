@@ -1,6 +1,8 @@
 //! The EXR writer: values and attributes survive a round trip, half output clamps and counts, the
 //! reader used by `prism tonemap` sees the same pixels, and a failed write never clobbers a previous file.
 
+mod common;
+
 use exr::meta::attribute::{AttributeValue, Text};
 use exr::prelude::*;
 use glam::{Mat4, Vec3};
@@ -53,10 +55,9 @@ fn metadata() -> ExrMetadata {
     }
 }
 
-fn path(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("prism-exr-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir.join(name)
+/// `name` in a fresh scratch directory, removed when the returned file is dropped.
+fn path(name: &str) -> common::ScratchFile {
+    common::scratch(name).file(name)
 }
 
 fn read_image(path: &std::path::Path) -> Image<Layers<AnyChannels<FlatSamples>>> {

@@ -41,9 +41,12 @@ fn interrupt_render(
     use exr::meta::attribute::{AttributeValue, Text};
     use exr::prelude::*;
 
-    let dir = std::env::temp_dir().join(format!("prism-interrupt-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("dir");
-    let output = dir.join("partial.exr");
+    // Removed when dropped, on return or on a failed assertion.
+    let dir = tempfile::Builder::new()
+        .prefix(&format!("prism-interrupt-{name}-"))
+        .tempdir()
+        .expect("dir");
+    let output = dir.path().join("partial.exr");
     let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/whitted.toml");
     let child = Command::new(env!("CARGO_BIN_EXE_prism"))
         .args([
@@ -112,6 +115,5 @@ fn interrupt_render(
         values.contains(&0.0),
         "the whole image finished; the interrupt came too late to test anything"
     );
-    std::fs::remove_dir_all(&dir).expect("cleanup");
     image
 }

@@ -8,7 +8,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::prism;
+use common::{ScratchFile, prism, scratch};
 
 use prism::accel::Traversal;
 use prism::compare::{CompareOptions, compare};
@@ -25,12 +25,6 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("prism-plan-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("scratch directory");
-    dir
-}
-
 /// A scene built from a file, at `width × height` and `spp`, its plan applied.
 fn scene_at(path: &Path, width: u32, height: u32, spp: u32) -> (Scene, Plan) {
     let mut description = load_description(path).unwrap_or_else(|e| panic!("{e}"));
@@ -42,9 +36,9 @@ fn scene_at(path: &Path, width: u32, height: u32, spp: u32) -> (Scene, Plan) {
     (scene, plan)
 }
 
-/// A TOML scene from text, written to a scratch file.
-fn toml_scene(name: &str, text: &str) -> PathBuf {
-    let path = scratch(name).join(format!("{name}.toml"));
+/// A TOML scene from text, written to a scratch file (removed, with its directory, when dropped).
+fn toml_scene(name: &str, text: &str) -> ScratchFile {
+    let path = scratch(name).file(format!("{name}.toml"));
     std::fs::write(&path, text).expect("scene written");
     path
 }
@@ -454,7 +448,6 @@ fn forcing_whitted_on_the_cornell_box_warns_naming_area_lights() {
     ] {
         assert!(stats.contains(key), "{key} in {stats}");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 fn image(scene: &Scene) -> LinearImage {
@@ -534,7 +527,7 @@ fn a_closed_shape_seen_from_inside_calls_for_global_illumination() {
 </scene>"#
         )
     };
-    let path = scratch("dome").join("dome.xml");
+    let path = scratch("dome").file("dome.xml");
     std::fs::write(&path, dome("0, 0, 0")).expect("scene written");
     let (_, plan) = scene_at(&path, 8, 8, 1);
     assert!(

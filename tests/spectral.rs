@@ -102,8 +102,7 @@ fn the_spectral_white_furnace_is_one_everywhere() {
     // An albedo-1 diffuse sphere under a uniform white environment: every pixel, sphere or sky, is 1 in
     // every channel (white light is D65 spectrally and films as (1, 1, 1); a grey reflectance is flat).
     // A tint would show in the mean (measured: within 1.2e-3 of 1 in every channel).
-    let directory = std::env::temp_dir().join(format!("prism-furnace-{}", std::process::id()));
-    std::fs::create_dir_all(&directory).expect("temporary directory");
+    let directory = common::scratch("furnace");
     let path = directory.join("furnace.xml");
     std::fs::write(
         &path,
@@ -128,7 +127,7 @@ fn the_spectral_white_furnace_is_one_everywhere() {
     )
     .expect("scene written");
     let description = load(&path, 32, 32, 256);
-    let _ = std::fs::remove_dir_all(&directory);
+    drop(directory);
     let fb = render(&description, RadianceMode::Spectral);
     let mut sum = [0.0f64; 3];
     let mut worst = 0.0f32;
@@ -162,8 +161,7 @@ fn a_blackbody_emitter_films_on_the_planckian_locus() {
     // (importer → measured spectrum → emission at the hero wavelengths → film XYZ → Rec.709): its
     // chromaticity lies on the Planckian locus, ΔE*ab < 0.5 (issue 6), against published CIE 1931
     // locus chromaticities. Rec.709 → XYZ is the BT.709 matrix (D65 white).
-    let directory = std::env::temp_dir().join(format!("prism-blackbody-{}", std::process::id()));
-    std::fs::create_dir_all(&directory).expect("temporary directory");
+    let directory = common::scratch("blackbody");
     let published = [(2700.0, 0.4599, 0.4106), (6500.0, 0.3135, 0.3237)];
     for (temperature_k, x_locus, y_locus) in published {
         let path = directory.join(format!("blackbody-{temperature_k}.xml"));
@@ -231,13 +229,11 @@ fn a_blackbody_emitter_films_on_the_planckian_locus() {
         eprintln!("  Y {:.1} (expected {expected_y:.1})", xyz[1]);
         assert!((xyz[1] / expected_y - 1.0).abs() < 0.01, "Y {}", xyz[1]);
     }
-    let _ = std::fs::remove_dir_all(&directory);
 }
 
 #[test]
 fn the_exr_records_the_radiance_mode() {
-    let directory = std::env::temp_dir().join(format!("prism-mode-{}", std::process::id()));
-    std::fs::create_dir_all(&directory).expect("temporary directory");
+    let directory = common::scratch("mode");
     for (flag, name) in [("on", "spectral"), ("off", "rgb")] {
         let output = directory.join(format!("{flag}.exr"));
         let status = std::process::Command::new(env!("CARGO_BIN_EXE_prism"))
@@ -264,18 +260,16 @@ fn the_exr_records_the_radiance_mode() {
             String::from_utf8_lossy(tail)
         );
     }
-    let _ = std::fs::remove_dir_all(&directory);
 }
 
-/// A white plane under one point light whose `spectrum` is given by shape (TOML).
-fn lit_plane(spectrum: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("prism-light-spectrum-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("scratch directory");
+/// A white plane under one point light whose `spectrum` is given by shape (TOML), in a scratch directory
+/// removed when the returned file is dropped.
+fn lit_plane(spectrum: &str) -> common::ScratchFile {
     let name: String = spectrum
         .chars()
         .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
         .collect();
-    let path = dir.join(format!("{name}.toml"));
+    let path = common::scratch("light-spectrum").file(format!("{name}.toml"));
     let text = format!(
         r#"
 [camera]

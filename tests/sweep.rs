@@ -119,7 +119,6 @@ fn an_spp_ladder_writes_csv_markdown_and_plot_and_error_falls_with_samples() {
     assert!(markdown.contains("Reference: prism's converged render"));
     let png = std::fs::read(out.join("sweep.png")).expect("sweep.png");
     assert_eq!(&png[1..4], b"PNG");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -174,7 +173,6 @@ fn a_cutoff_ladder_saves_rays_against_the_untruncated_tree_within_its_bound() {
         markdown.contains("bound of the radiance any ray can return"),
         "{markdown}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The CSV's rows as fields, and the index of each named column.
@@ -268,7 +266,6 @@ fn a_wavelengths_ladder_renders_spectrally_and_colour_noise_falls_with_more_wave
         rows.iter().all(|r| r[column("radiance")] == "spectral"),
         "{csv}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -343,5 +340,4 @@ fn bad_requests_fail_clearly_and_write_nothing() {
         );
         assert!(!out.exists(), "{extra:?} must write nothing");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }

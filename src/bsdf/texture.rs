@@ -607,8 +607,11 @@ mod tests {
 
     #[test]
     fn png_and_exr_round_trip_through_the_loader() {
-        let dir = std::env::temp_dir().join(format!("prism-bsdf-texture-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("temporary directory");
+        let temporary = tempfile::Builder::new()
+            .prefix("prism-bsdf-texture-")
+            .tempdir()
+            .expect("temporary directory");
+        let dir = temporary.path();
         let png_path = dir.join("t.png");
         let buffer = image::RgbImage::from_fn(2, 1, |x, _| {
             if x == 0 {
@@ -639,7 +642,6 @@ mod tests {
             RgbImage::load(&dir.join("missing.png"), false),
             Err(TextureError::Image { .. })
         ));
-        std::fs::remove_dir_all(&dir).expect("remove temporary directory");
     }
 
     #[test]

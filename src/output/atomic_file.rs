@@ -101,8 +101,11 @@ mod tests {
 
     #[test]
     fn failed_write_keeps_the_previous_file_and_leaves_no_temporary() {
-        let directory = std::env::temp_dir().join(format!("prism-atomic-{}", std::process::id()));
-        std::fs::create_dir_all(&directory).expect("temp dir");
+        let temporary = tempfile::Builder::new()
+            .prefix("prism-atomic-")
+            .tempdir()
+            .expect("temp dir");
+        let directory = temporary.path();
         let target = directory.join("image.bin");
         std::fs::write(&target, b"previous").expect("seed file");
         let result: Result<(), io::Error> = write_atomically(&target, |w| {
@@ -124,7 +127,6 @@ mod tests {
         assert!(panicked.is_err());
         assert!(!temporary_path(&target).exists());
         assert_eq!(std::fs::read(&target).expect("kept"), b"new");
-        std::fs::remove_dir_all(&directory).expect("cleanup");
     }
 
     #[cfg(unix)]

@@ -405,12 +405,15 @@ mod tests {
         LayerAttributes, LineOrder, SmallVec, Vec2, WritableImage, f16,
     };
 
-    /// A fresh path in the system temporary directory for one test.
-    fn temporary_path(name: &str) -> PathBuf {
-        let directory =
-            std::env::temp_dir().join(format!("prism-exr-read-test-{}", std::process::id()));
-        std::fs::create_dir_all(&directory).expect("create test directory");
-        directory.join(name)
+    /// A fresh path in its own directory in the system temporary directory, for one test; the directory
+    /// is removed when the returned guard is dropped.
+    fn temporary_path(name: &str) -> (tempfile::TempDir, PathBuf) {
+        let directory = tempfile::Builder::new()
+            .prefix("prism-exr-read-test-")
+            .tempdir()
+            .expect("create test directory");
+        let path = directory.path().join(name);
+        (directory, path)
     }
 
     /// Test pattern value of channel `channel` at pixel `index`.
@@ -458,7 +461,7 @@ mod tests {
 
     #[test]
     fn reads_half_rgb() {
-        let path = temporary_path("half-rgb.exr");
+        let (_directory, path) = temporary_path("half-rgb.exr");
         let size = (3, 2);
         let count = size.0 * size.1;
         write_channels(
@@ -476,7 +479,7 @@ mod tests {
 
     #[test]
     fn reads_half_rgba() {
-        let path = temporary_path("half-rgba.exr");
+        let (_directory, path) = temporary_path("half-rgba.exr");
         let size = (4, 3);
         let count = size.0 * size.1;
         write_channels(
@@ -497,7 +500,7 @@ mod tests {
     fn reads_float_rgb_and_rgba() {
         let size = (5, 2);
         let count = size.0 * size.1;
-        let path = temporary_path("float-rgb.exr");
+        let (_directory, path) = temporary_path("float-rgb.exr");
         write_channels(
             &path,
             size,
@@ -509,7 +512,7 @@ mod tests {
         );
         assert_pattern(&read_rgba(&path).expect("read float RGB"), size, false);
 
-        let path = temporary_path("float-rgba.exr");
+        let (_directory, path) = temporary_path("float-rgba.exr");
         write_channels(
             &path,
             size,
@@ -525,7 +528,7 @@ mod tests {
 
     #[test]
     fn reads_tiled_compressed_file() {
-        let path = temporary_path("tiled-piz.exr");
+        let (_directory, path) = temporary_path("tiled-piz.exr");
         let size = (37, 21);
         let count = size.0 * size.1;
         let channels = AnyChannels::sort(SmallVec::from_vec(vec![
@@ -550,7 +553,7 @@ mod tests {
 
     #[test]
     fn uses_data_window_size() {
-        let path = temporary_path("data-window.exr");
+        let (_directory, path) = temporary_path("data-window.exr");
         let size = (3, 2);
         let count = size.0 * size.1;
         let channels = AnyChannels::sort(SmallVec::from_vec(vec![
@@ -574,7 +577,7 @@ mod tests {
 
     #[test]
     fn reads_prefixed_layer() {
-        let path = temporary_path("combined.exr");
+        let (_directory, path) = temporary_path("combined.exr");
         let size = (2, 2);
         let count = size.0 * size.1;
         write_channels(
@@ -594,7 +597,7 @@ mod tests {
 
     #[test]
     fn prefers_unprefixed_channels() {
-        let path = temporary_path("unprefixed-and-prefixed.exr");
+        let (_directory, path) = temporary_path("unprefixed-and-prefixed.exr");
         let size = (2, 1);
         let count = size.0 * size.1;
         write_channels(
@@ -615,7 +618,7 @@ mod tests {
 
     #[test]
     fn reads_grey_and_uint_channels() {
-        let path = temporary_path("grey.exr");
+        let (_directory, path) = temporary_path("grey.exr");
         let size = (3, 1);
         let count = size.0 * size.1;
         write_channels(&path, size, vec![float_channel("Y", count, 0)]);
@@ -625,7 +628,7 @@ mod tests {
             assert_eq!(*pixel, [value, value, value, 1.0]);
         }
 
-        let path = temporary_path("uint.exr");
+        let (_directory, path) = temporary_path("uint.exr");
         let channel = |name: &str, offset: u32| {
             AnyChannel::new(name, FlatSamples::U32((0..3).map(|i| i + offset).collect()))
         };
@@ -640,7 +643,7 @@ mod tests {
 
     #[test]
     fn file_without_rgb_is_an_error() {
-        let path = temporary_path("no-rgb.exr");
+        let (_directory, path) = temporary_path("no-rgb.exr");
         write_channels(
             &path,
             (2, 2),
@@ -661,14 +664,14 @@ mod tests {
 
     #[test]
     fn garbage_file_is_an_error() {
-        let path = temporary_path("garbage.exr");
+        let (_directory, path) = temporary_path("garbage.exr");
         std::fs::write(&path, b"this is not an OpenEXR file at all").expect("write garbage");
         let error = read_rgba(&path).expect_err("garbage");
         assert!(matches!(error, ExrReadError::Exr { .. }), "{error}");
         assert!(error.to_string().contains("garbage.exr"));
 
         // A valid header followed by truncated pixel data.
-        let valid = temporary_path("to-truncate.exr");
+        let (_valid_directory, valid) = temporary_path("to-truncate.exr");
         write_channels(
             &valid,
             (64, 64),
@@ -679,7 +682,7 @@ mod tests {
             ],
         );
         let bytes = std::fs::read(&valid).expect("read valid EXR");
-        let truncated = temporary_path("truncated.exr");
+        let (_truncated_directory, truncated) = temporary_path("truncated.exr");
         for length in [4, 40, bytes.len() / 3, bytes.len() - 10] {
             std::fs::write(&truncated, &bytes[..length]).expect("write truncated EXR");
             assert!(read_rgba(&truncated).is_err(), "truncated to {length}");
@@ -695,7 +698,7 @@ mod tests {
 
     #[test]
     fn missing_file_is_an_error() {
-        let path = temporary_path("does-not-exist.exr");
+        let (_directory, path) = temporary_path("does-not-exist.exr");
         let error = read_rgba(&path).expect_err("missing file");
         assert!(error.to_string().contains("does-not-exist.exr"), "{error}");
     }

@@ -2382,9 +2382,11 @@ material = "white"
 
     #[test]
     fn environment_map_from_an_exr_file() {
-        let directory =
-            std::env::temp_dir().join(format!("prism-envmap-test-{}", std::process::id()));
-        std::fs::create_dir_all(&directory).expect("create test directory");
+        let temporary = tempfile::Builder::new()
+            .prefix("prism-envmap-test-")
+            .tempdir()
+            .expect("create test directory");
+        let directory = temporary.path();
         let map = directory.join("sky.exr");
         // 8 × 4: the top row bright, the rest dim.
         exr::prelude::write_rgb_file(&map, 8, 4, |_, y| {
@@ -2399,7 +2401,8 @@ material = "white"
             "{MINIMAL}\n[environment]\nfile = \"sky.exr\"\nscale = 2\ntransform = [{{ rotate = [0, 90, 0] }}]\n"
         );
         let scene = parse(&text, &directory.join("scene.toml")).expect("valid");
-        std::fs::remove_dir_all(&directory).expect("clean up");
+        // The map is read while parsing: nothing below needs the file.
+        temporary.close().expect("clean up");
         let [_, Light::EnvironmentMap(environment)] = scene.lights.as_slice() else {
             panic!("an environment map expected: {:?}", scene.lights)
         };

@@ -793,10 +793,11 @@ mod tests {
             pixels,
         };
         let result = tonemap(&image, &TonemapOptions::default());
-        let directory =
-            std::env::temp_dir().join(format!("prism-tonemap-test-{}", std::process::id()));
-        std::fs::create_dir_all(&directory).expect("create test directory");
-        let path = directory.join("tonemapped.png");
+        let directory = tempfile::Builder::new()
+            .prefix("prism-tonemap-test-")
+            .tempdir()
+            .expect("create test directory");
+        let path = directory.path().join("tonemapped.png");
         write_png(&path, &result.image).expect("write PNG");
         let LdrImage::Rgb8(buffer) = &result.image else {
             panic!("expected 8-bit RGB");

@@ -135,15 +135,12 @@ fn big_endian(samples: &[u16]) -> Vec<u8> {
 mod tests {
     use super::*;
 
-    /// A fresh, empty directory in the system temporary directory.
-    fn temporary_directory(name: &str) -> PathBuf {
-        let directory = std::env::temp_dir().join(format!(
-            "prism-png-write-test-{}-{name}",
-            std::process::id()
-        ));
-        let _ = std::fs::remove_dir_all(&directory);
-        std::fs::create_dir_all(&directory).expect("create test directory");
-        directory
+    /// A fresh, empty directory in the system temporary directory, removed when dropped.
+    fn temporary_directory(name: &str) -> tempfile::TempDir {
+        tempfile::Builder::new()
+            .prefix(&format!("prism-png-write-test-{name}-"))
+            .tempdir()
+            .expect("create test directory")
     }
 
     fn directory_entries(directory: &Path) -> Vec<String> {
@@ -182,7 +179,8 @@ mod tests {
 
     #[test]
     fn round_trips_8_bit_rgb_and_rgba() {
-        let directory = temporary_directory("eight");
+        let temporary = temporary_directory("eight");
+        let directory = temporary.path();
         let (width, height) = (7, 5);
 
         let rgb = image::RgbImage::from_raw(width, height, test_pattern_8(width, height, 3))
@@ -206,12 +204,13 @@ mod tests {
         assert_eq!(read.to_rgba8(), rgba);
         assert!(srgb_chunk(&path).is_some());
 
-        assert_eq!(directory_entries(&directory), ["rgb.png", "rgba.png"]);
+        assert_eq!(directory_entries(directory), ["rgb.png", "rgba.png"]);
     }
 
     #[test]
     fn round_trips_16_bit_rgb_and_rgba() {
-        let directory = temporary_directory("sixteen");
+        let temporary = temporary_directory("sixteen");
+        let directory = temporary.path();
         let (width, height) = (6, 4);
 
         let rgb = image::ImageBuffer::<image::Rgb<u16>, Vec<u16>>::from_raw(
@@ -243,7 +242,8 @@ mod tests {
 
     #[test]
     fn writes_gamma_and_chromaticity_fallbacks() {
-        let directory = temporary_directory("fallbacks");
+        let temporary = temporary_directory("fallbacks");
+        let directory = temporary.path();
         let path = directory.join("fallbacks.png");
         write_png(&path, &LdrImage::Rgb8(image::RgbImage::new(2, 2))).expect("write PNG");
         let bytes = std::fs::read(&path).expect("read PNG bytes");
@@ -258,18 +258,20 @@ mod tests {
 
     #[test]
     fn replaces_existing_file_and_leaves_no_temporary() {
-        let directory = temporary_directory("replace");
+        let temporary = temporary_directory("replace");
+        let directory = temporary.path();
         let path = directory.join("out.png");
         std::fs::write(&path, b"old contents").expect("write old file");
         let image = image::RgbImage::from_pixel(3, 3, image::Rgb([10, 20, 30]));
         write_png(&path, &LdrImage::Rgb8(image.clone())).expect("replace PNG");
         assert_eq!(image::open(&path).expect("read PNG").to_rgb8(), image);
-        assert_eq!(directory_entries(&directory), ["out.png"]);
+        assert_eq!(directory_entries(directory), ["out.png"]);
     }
 
     #[test]
     fn failed_write_leaves_nothing_behind() {
-        let directory = temporary_directory("failures");
+        let temporary = temporary_directory("failures");
+        let directory = temporary.path();
         let image = LdrImage::Rgb8(image::RgbImage::new(2, 2));
 
         // Missing directory: creating the temporary fails.
@@ -296,6 +298,6 @@ mod tests {
             Err(PngWriteError::NoFileName { .. })
         ));
 
-        assert_eq!(directory_entries(&directory), ["blocked.png"]);
+        assert_eq!(directory_entries(directory), ["blocked.png"]);
     }
 }

@@ -1,9 +1,11 @@
 //! Scaffolding shared by the integration tests (`mod common;` in each file that uses it): running the
-//! `prism` binary, a fresh scratch directory, and rendering a built scene with default options.
+//! `prism` binary, a fresh scratch directory (removed when the test ends, pass or panic), and rendering a
+//! built scene with default options.
 //!
 //! Each test file is its own crate and uses only some of these, hence the crate-wide `dead_code` allow.
 #![allow(dead_code)]
 
+use std::ops::Deref;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -38,17 +40,66 @@ pub fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
-/// An empty directory `prism-<test file>-<pid>-<name>` under the system's temporary directory (whatever
-/// an earlier run left there is removed first).
-pub fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "prism-{}-{}-{name}",
-        env!("CARGO_CRATE_NAME"),
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
+/// An empty directory `prism-<test file>-<name>-<random>` under the system's temporary directory, removed
+/// with everything in it when this guard is dropped: at the end of the test, whether it passes or panics.
+/// It derefs to its path, so `dir.join(..)` and `&dir` as a `&Path` work; keep it in a named binding for
+/// as long as the directory is used (`scratch(..).join(..)` alone would remove it at once).
+pub struct Scratch(tempfile::TempDir);
+
+impl Scratch {
+    /// The path `name` inside this directory, as a guard that keeps the directory: for a helper that
+    /// writes one file and hands back its path.
+    pub fn file(self, name: impl AsRef<Path>) -> ScratchFile {
+        let path = self.join(name);
+        ScratchFile {
+            path,
+            _directory: self,
+        }
+    }
+}
+
+impl Deref for Scratch {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        self
+    }
+}
+
+/// A path inside its own [`Scratch`] directory, which is removed when this is dropped. It derefs to the
+/// path.
+pub struct ScratchFile {
+    path: PathBuf,
+    _directory: Scratch,
+}
+
+impl Deref for ScratchFile {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        &self.path
+    }
+}
+
+impl AsRef<Path> for ScratchFile {
+    fn as_ref(&self) -> &Path {
+        &self.path
+    }
+}
+
+/// A fresh, empty [`Scratch`] directory for the test's `name`.
+pub fn scratch(name: &str) -> Scratch {
+    let directory = tempfile::Builder::new()
+        .prefix(&format!("prism-{}-{name}-", env!("CARGO_CRATE_NAME")))
+        .tempdir()
+        .expect("scratch dir");
+    Scratch(directory)
 }
 
 /// Renders a built `scene` in `mode` with its own integrator and default options (all threads, no progress,

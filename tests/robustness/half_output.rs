@@ -59,12 +59,14 @@ fn values_beyond_the_largest_half_read_back_as_65504_with_a_count() {
         text_attributes: Vec::new(),
         aovs: prism::output::aov_selection::AovSelection::ALL,
     };
-    let dir = std::env::temp_dir().join(format!("prism-robustness-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let path = dir.join("half.exr");
+    // Removed when dropped, at the end of the test whether it passes or panics.
+    let dir = tempfile::Builder::new()
+        .prefix("prism-robustness-half-")
+        .tempdir()
+        .expect("temp dir");
+    let path = dir.path().join("half.exr");
     let report = write_exr(&path, &framebuffer, &metadata, Precision::Half).expect("writes");
     let image = read_rgba(&path).expect("reads back");
-    std::fs::remove_dir_all(&dir).expect("clean up");
     assert_eq!(
         report.clamped_to_half, 6,
         "1e5, 65519.99, 65520, ∞, −1e5 and f32::MAX"
