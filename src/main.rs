@@ -753,14 +753,20 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
                 n => format!("spectral radiance ({n} wavelengths per sample)"),
             },
         };
+        let counted = |count: usize, noun: &str| {
+            format!("{count} {noun}{}", if count == 1 { "" } else { "s" })
+        };
+        let search = match scene.aggregate.bounding_spheres() {
+            Some(spheres) => counted(spheres.len(), "bounding sphere"),
+            None => counted(scene.aggregate.bvh().node_count(), "BVH node"),
+        };
         eprintln!(
-            "rendering {} at {}×{}, {sampling}, max depth {}, {} primitives ({} BVH nodes), {radiance}",
+            "rendering {} at {}×{}, {sampling}, max depth {}, {} primitives ({search}), {radiance}",
             args.scene.display(),
             settings.width,
             settings.height,
             settings.max_depth,
             scene.aggregate.shapes.len(),
-            scene.aggregate.bvh().node_count(),
         );
     }
     let options = RenderOptions {

@@ -1,6 +1,7 @@
 //! Acceleration structures: a SAH-binned BVH over every bounded primitive, with unbounded planes kept aside,
 //! and a brute-force mode kept for tests (both give identical hits).
 
+pub mod bounding_spheres;
 pub mod bvh;
 
 use rayon::prelude::*;
@@ -9,6 +10,7 @@ use crate::math::Ray;
 use crate::shapes::triangle_pack::{TrianglePack, TriangleRay, lanes};
 use crate::shapes::{Candidate, Shape};
 
+pub use bounding_spheres::BoundingSpheres;
 pub use bvh::Bvh;
 
 /// Told of every BVH node a traversal tests, for `prism render --stats`. Traversal is generic over it, so
@@ -48,6 +50,8 @@ pub struct Aggregate {
     /// Per BVH leaf number, its triangles packed for the four-lane test when the leaf holds only
     /// triangles, else an empty pack; no packs at all when no leaf is all triangles.
     packs: Vec<TrianglePack>,
+    /// For a scene of a few bounded primitives, their bounding spheres, searched instead of the BVH.
+    spheres: Option<BoundingSpheres>,
     traversal: Traversal,
 }
 
@@ -67,12 +71,16 @@ impl Aggregate {
             bounds.map(|bounds| (index as u32, bounds))
         }));
         let packs = triangle_packs(&shapes, &bvh);
+        let spheres = (traversal == Traversal::Bvh)
+            .then(|| BoundingSpheres::new(&shapes, &bounded))
+            .flatten();
         Self {
             shapes,
             bounded,
             unbounded,
             bvh,
             packs,
+            spheres,
             traversal,
         }
     }
@@ -102,6 +110,13 @@ impl Aggregate {
     #[must_use]
     pub fn bvh(&self) -> &Bvh {
         &self.bvh
+    }
+
+    /// The bounding spheres searched instead of the BVH, for a scene of a few primitives
+    /// ([`BoundingSpheres::new`]).
+    #[must_use]
+    pub fn bounding_spheres(&self) -> Option<&BoundingSpheres> {
+        self.spheres.as_ref()
     }
 
     /// How this aggregate searches.
@@ -134,6 +149,13 @@ impl Aggregate {
         let mut t_limit = t_max;
         for &index in &self.unbounded {
             t_limit = self.test_closest(ray, index, t_limit, &accept, &mut best);
+        }
+        if let Some(spheres) = &self.spheres {
+            spheres.visit_candidates(ray, t_limit, counter, |index| {
+                t_limit = self.test_closest(ray, index, t_limit, &accept, &mut best);
+                false
+            });
+            return best.get();
         }
         match self.traversal {
             Traversal::Bvh if self.packs.is_empty() => {
@@ -201,6 +223,13 @@ impl Aggregate {
         };
         let mut found = self.unbounded.iter().copied().find(|&index| test(index));
         if found.is_some() {
+            return found;
+        }
+        if let Some(spheres) = &self.spheres {
+            spheres.visit_candidates(ray, t_max, counter, |index| {
+                found = test(index).then_some(index);
+                found.is_some()
+            });
             return found;
         }
         match self.traversal {
