@@ -761,12 +761,12 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
             None => counted(scene.aggregate.bvh().node_count(), "BVH node"),
         };
         eprintln!(
-            "rendering {} at {}×{}, {sampling}, max depth {}, {} primitives ({search}), {radiance}",
+            "rendering {} at {}×{}, {sampling}, max depth {}, {} ({search}), {radiance}",
             args.scene.display(),
             settings.width,
             settings.height,
             settings.max_depth,
-            scene.aggregate.shapes.len(),
+            counted(scene.aggregate.shapes.len(), "primitive"),
         );
     }
     let options = RenderOptions {

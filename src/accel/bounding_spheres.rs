@@ -1,25 +1,28 @@
-//! The search of a scene of a few bounded primitives: their bounding spheres side by side, four to a SIMD
-//! register, instead of a BVH.
+//! The search of a scene of a few spheres: the spheres side by side, four to a SIMD register, instead of
+//! a BVH.
 //!
-//! A BVH over a handful of primitives is one node whose four boxes every ray tests, sorting the boxes it
-//! enters by distance. A box passes many rays that miss the primitive inside (a sphere's cross-section is
-//! about half its box's, averaged over directions), and each of those pays the primitive's exact test.
-//! Here each ray asks, for four primitives at once, whether its segment comes within a primitive's
-//! bounding sphere: the distance from the centre to the ray's line (through a cross product, which keeps
-//! its precision for rays from far away) and the extent along it. For a sphere the bounding sphere is the
-//! sphere itself, so the exact test runs only for rays whose line meets it. The test is conservative
-//! (every radius is padded beyond the test's own rounding), and it only chooses which primitives the exact
-//! tests see, so a query finds the hit the BVH finds (of two primitives at exactly the same distance, the
-//! first given, where the BVH reports the first it reaches).
+//! A BVH over a handful of primitives is one node (or a few) whose four boxes every ray tests, sorting the
+//! boxes it enters by distance. A box passes many rays that miss the sphere inside (a sphere's
+//! cross-section is about half its box's, averaged over directions), and each of those pays the sphere's
+//! exact test in double precision. Here each ray asks, for four spheres at once, whether its segment comes
+//! within a sphere: the distance from the centre to the ray's line (through a cross product, which keeps
+//! its precision for rays from far away) and the extent along it, so the exact test runs only for rays
+//! whose line meets the sphere. The test is conservative (every radius is padded beyond the test's own
+//! rounding; a NaN or an underflow culls nothing), and it only chooses which spheres the exact tests see,
+//! so a query finds the hit the BVH finds (of two primitives at exactly the same distance, the first
+//! given, where the BVH reports the first it reaches).
+//!
+//! Only spheres: other shapes' bounding spheres are looser than their boxes (a floor rectangle's holds
+//! the whole room; a version that took every shape with a box-corner sphere made scenes with rectangles
+//! up to 24 % slower).
 
 use glam::{Vec3, Vec4};
 
 use super::NodeCounter;
 use crate::math::Ray;
-use crate::shapes::Shape;
+use crate::shapes::{Shape, Sphere};
 
-/// Four primitives' bounding spheres in structure-of-arrays form: lane `i` of every vector belongs to
-/// `primitives[i]`.
+/// Four spheres in structure-of-arrays form: lane `i` of every vector belongs to `primitives[i]`.
 #[derive(Clone, Copy, Debug)]
 struct SphereQuad {
     /// Centres, per axis.
@@ -32,16 +35,22 @@ struct SphereQuad {
     occupied: u32,
 }
 
-/// The bounding spheres of a few primitives, four to a group ([`BoundingSpheres::MAX_PRIMITIVES`] at
-/// most), searched by every ray in place of a BVH.
+/// A few spheres, four to a group ([`BoundingSpheres::MAX_PRIMITIVES`] at most), searched by every ray
+/// in place of a BVH.
 #[derive(Clone, Debug, Default)]
 pub struct BoundingSpheres {
     quads: Vec<SphereQuad>,
 }
 
 /// Relative padding of every radius: far beyond the few `f32` roundings of a centre, an origin's
-/// difference from it and a cross product (each ~6·10⁻⁸ relative).
+/// difference from it and a cross product (each ~6·10⁻⁸ relative). The unit tests still pass with 10⁻⁷
+/// and fail with none.
 const RELATIVE_MARGIN: f32 = 1e-5;
+
+/// Below this `r²·|d|²` a lane culls nothing: products that small may have lost bits to underflow (a
+/// sphere of radius 10⁻¹⁵ or a direction of length 10⁻¹⁵ and below; the integrators' rays have unit
+/// directions).
+const SMALLEST_CULLED_SCALE: f32 = 1e-30;
 
 impl BoundingSpheres {
     /// Most primitives searched this way. Measured on scenes/whitted.toml's floor with a grid of spheres
@@ -49,10 +58,9 @@ impl BoundingSpheres {
     /// through the BVH, 12 and 16 spheres 10–11 %; 32 spheres 9 % slower, 64 spheres 10 % slower.
     pub const MAX_PRIMITIVES: usize = 16;
 
-    /// The bounding spheres of `shapes[i]` for every `i` of `bounded`, or `None` unless there are one to
-    /// [`Self::MAX_PRIMITIVES`] of them, each about as tight as its box ([`bounding_sphere`]): a flat
-    /// shape's sphere is far looser (a floor rectangle's holds the whole room), and a scene with one
-    /// traces faster through the BVH.
+    /// The spheres `shapes[i]` for every `i` of `bounded`, or `None` unless there are one to
+    /// [`Self::MAX_PRIMITIVES`] of them and all are spheres (untransformed or under a similarity transform,
+    /// which [`Sphere::new`] bakes into centre and radius; not ellipsoids).
     #[must_use]
     pub fn new(shapes: &[Shape], bounded: &[u32]) -> Option<Self> {
         if bounded.is_empty() || bounded.len() > Self::MAX_PRIMITIVES {
@@ -67,7 +75,10 @@ impl BoundingSpheres {
                 occupied: 0,
             };
             for (lane, &index) in group.iter().enumerate() {
-                let (center, radius) = bounding_sphere(&shapes[index as usize])?;
+                let Shape::Sphere(sphere) = &shapes[index as usize] else {
+                    return None;
+                };
+                let (center, radius) = padded_sphere(sphere)?;
                 for axis in 0..3 {
                     quad.center[axis][lane] = center[axis];
                 }
@@ -89,7 +100,8 @@ impl BoundingSpheres {
             .sum()
     }
 
-    /// Whether no primitive is (never: [`BoundingSpheres::new`] makes none for an empty scene).
+    /// Whether it holds no sphere (only the `Default` one: [`BoundingSpheres::new`] makes none for an
+    /// empty scene).
     #[must_use]
     pub fn is_empty(&self) -> bool {
         self.quads.is_empty()
@@ -124,15 +136,18 @@ impl BoundingSpheres {
             let cz = vx * dy - vy * dx;
             let distance_squared = cx * cx + cy * cy + cz * cz;
             let radius = quad.radius + RELATIVE_MARGIN * (vx.abs() + vy.abs() + vz.abs());
-            let off_line = distance_squared.cmpgt(radius * radius * length_squared);
+            let scale = radius * radius * length_squared;
+            let off_line = distance_squared.cmpgt(scale);
             // v·d is the closest approach's parameter times |d|²; the sphere spans ±r·|d| around it.
             let along = vx * dx + vy * dy + vz * dz;
             let reach = radius * length;
             let behind = (along + reach).cmplt(Vec4::ZERO);
             let beyond = (along - reach).cmpgt(reach_limit);
-            // Culled only where a comparison says so: a NaN (a degenerate ray) leaves the primitive to its
-            // exact test.
-            let mut candidates = !(off_line | behind | beyond).bitmask() & quad.occupied;
+            // Culled only where a comparison says so: a NaN (a degenerate ray) or a scale small enough for
+            // underflow leaves the sphere to its exact test.
+            let cullable = scale.cmpge(Vec4::splat(SMALLEST_CULLED_SCALE));
+            let culled = (off_line | behind | beyond) & cullable;
+            let mut candidates = !culled.bitmask() & quad.occupied;
             while candidates != 0 {
                 let lane = candidates.trailing_zeros() as usize;
                 if visit(quad.primitives[lane]) {
@@ -145,30 +160,13 @@ impl BoundingSpheres {
     }
 }
 
-/// Most a bounding sphere's cross-section may exceed the mean cross-section of the primitive's box (a
-/// quarter of its surface area: Cauchy's formula for convex bodies), as a measure of how many more rays
-/// it lets through to the exact test. A sphere's own is 0.52 of its box's and a cube's 1.57; a square's
-/// is 3.14 (its box is flat).
-const MOST_LOOSENESS: f32 = 1.6;
-
-/// A sphere around `shape` in `f32`, padded: a sphere's own (untransformed, or under a similarity
-/// transform, which is baked into it), else the sphere through the corners of its bounding box; `None`
-/// for unbounded shapes and where that sphere is much looser than the box ([`MOST_LOOSENESS`]).
-fn bounding_sphere(shape: &Shape) -> Option<(Vec3, f32)> {
-    let bounds = shape.bounds()?;
-    let (center, radius) = match shape {
-        Shape::Sphere(sphere) if sphere.transform.is_none() => {
-            (sphere.center.as_vec3(), sphere.radius as f32)
-        }
-        _ => (
-            (bounds.min + bounds.max) * 0.5,
-            (bounds.max - bounds.min).length() * 0.5,
-        ),
-    };
-    let box_cross_section = bounds.surface_area() / 4.0;
-    if !(std::f32::consts::PI * radius * radius <= MOST_LOOSENESS * box_cross_section) {
+/// A sphere's centre and radius in `f32`, the radius padded to cover their rounding; `None` for an
+/// ellipsoid (a sphere under a transform that is not a similarity) and a non-finite sphere.
+fn padded_sphere(sphere: &Sphere) -> Option<(Vec3, f32)> {
+    if sphere.transform.is_some() {
         return None;
     }
+    let (center, radius) = (sphere.center.as_vec3(), sphere.radius as f32);
     // The centre's rounding to f32 (half an ulp of each coordinate) and the radius's, with room to spare.
     let padding = RELATIVE_MARGIN * (radius + center.abs().element_sum());
     let radius = radius + padding;
@@ -177,14 +175,14 @@ fn bounding_sphere(shape: &Shape) -> Option<(Vec3, f32)> {
 
 #[cfg(test)]
 mod tests {
-    use glam::DVec3;
+    use glam::{DAffine3, DMat3, DVec3};
 
     use super::*;
     use crate::accel::{Aggregate, NoNodeCount, Traversal};
     use crate::math::Transform;
     use crate::math::error_bounds::offset_ray_origin;
     use crate::math::sampling::Pcg32;
-    use crate::shapes::{Cuboid, Plane, Sphere, Triangle};
+    use crate::shapes::{Cuboid, Plane, Triangle};
 
     fn sphere(center: DVec3, radius: f64) -> Shape {
         Shape::Sphere(Sphere::new(center, radius, &Transform::IDENTITY))
@@ -209,20 +207,24 @@ mod tests {
         found
     }
 
-    /// A ray the sphere test is hard on: grazing the silhouette, starting on the surface (offset off it as
-    /// the integrators spawn), inside, or from far away.
-    fn hard_ray(rng: &mut Pcg32, center: Vec3, radius: f32, k: usize) -> Ray {
-        match k % 4 {
+    /// A ray the search is hard on, of kind `kind % 4`: grazing the silhouette from outside (its line
+    /// within ±2·10⁻⁵ of the radius from the centre), leaving the surface (offset off it as the
+    /// integrators spawn), from inside, or from 10⁴ radii away at the silhouette. Every other ray's
+    /// direction is scaled by up to 10⁶ either way, as `Ray` allows.
+    fn hard_ray(rng: &mut Pcg32, center: Vec3, radius: f32, kind: usize) -> Ray {
+        let ray = match kind % 4 {
             0 => {
-                // Aimed at a point just inside or outside the silhouette seen from a random origin.
-                let origin = center + unit_vector(rng) * radius * (1.5 + 20.0 * rng.next_f32());
+                let distance = radius * (1.5 + 20.0 * rng.next_f32());
+                let origin = center + unit_vector(rng) * distance;
                 let to_center = (center - origin).normalize();
                 let side = to_center.any_orthonormal_vector();
-                let offset = radius * (1.0 + (rng.next_f32() - 0.5) * 2e-5);
-                Ray::new(origin, (center + side * offset - origin).normalize())
+                // The angle at which the line passes the centre at r·(1 + ε).
+                let epsilon = (rng.next_f32() - 0.5) * 4e-5;
+                let sine = (radius * (1.0 + epsilon) / distance).min(1.0);
+                let cosine = (1.0 - sine * sine).sqrt();
+                Ray::new(origin, (to_center * cosine + side * sine).normalize())
             }
             1 => {
-                // Leaving the surface, outward or into the sphere.
                 let normal = unit_vector(rng);
                 let point = center + normal * radius;
                 let direction = unit_vector(rng);
@@ -237,60 +239,69 @@ mod tests {
                 unit_vector(rng),
             ),
             _ => {
-                let origin = center + unit_vector(rng) * 1e4;
-                let target = center + unit_vector(rng) * radius * 1.001;
+                let origin = center + unit_vector(rng) * radius * 1e4;
+                let target = center + unit_vector(rng) * radius * 1.000_01;
                 Ray::new(origin, (target - origin).normalize())
             }
+        };
+        if kind.is_multiple_of(2) {
+            let scale = 10f32.powf((rng.next_f32() - 0.5) * 12.0);
+            Ray::new(ray.origin, ray.direction * scale)
+        } else {
+            ray
         }
     }
 
     #[test]
     fn every_sphere_a_ray_hits_is_a_candidate() {
         let mut rng = Pcg32::new(3, 11);
-        let mut hits = 0;
-        let mut misses = 0;
-        for scene in 0..400 {
-            // Scales from tiny spheres near the origin to large ones far from it.
-            let scale = [1e-3, 1.0, 50.0, 1e3][scene % 4];
-            let shapes: Vec<Shape> = (0..1 + scene % 8)
+        let (mut hits, mut grazing_hits, mut culled) = (0, 0, 0);
+        for scene_index in 0..400 {
+            // Scales from tiny spheres near the origin to large ones far from it; centres and radii not
+            // exactly representable in f32.
+            let scale = [1e-3, 1.0, 50.0, 1e3][scene_index % 4];
+            let shapes: Vec<Shape> = (0..1 + scene_index % 8)
                 .map(|_| {
-                    let center = (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 6.0
-                        - 3.0)
-                        * scale;
-                    sphere(
-                        center.as_dvec3(),
-                        f64::from((0.01 + 2.0 * rng.next_f32()) * scale),
-                    )
+                    let unit = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
+                    let jitter = DVec3::splat(f64::from(rng.next_f32()) * 1e-9);
+                    let center = ((unit * 6.0 - 3.0).as_dvec3() + jitter) * scale;
+                    let radius = (f64::from(rng.next_f32()) * 2.0 + 0.01 + 1e-9) * scale;
+                    sphere(center, radius)
                 })
                 .collect();
             let bounded: Vec<u32> = (0..shapes.len() as u32).collect();
             let spheres = BoundingSpheres::new(&shapes, &bounded).expect("spheres are searched so");
             assert_eq!(spheres.len(), shapes.len());
-            for k in 0..200 {
+            for ray_index in 0..200 {
                 let target = (rng.next_f32() * shapes.len() as f32) as usize % shapes.len();
-                let Shape::Sphere(s) = &shapes[target] else {
+                let Shape::Sphere(target_sphere) = &shapes[target] else {
                     unreachable!()
                 };
-                let ray = hard_ray(&mut rng, s.center.as_vec3(), s.radius as f32, k);
-                let t_max = [f32::INFINITY, 1.0 * scale, 0.1 * scale][k % 3];
+                let (center, radius) =
+                    (target_sphere.center.as_vec3(), target_sphere.radius as f32);
+                let ray = hard_ray(&mut rng, center, radius, ray_index);
+                let t_max = [f32::INFINITY, 1.0 * scale as f32, 0.1 * scale as f32][ray_index % 3]
+                    / ray.direction.length();
                 let found = candidates(&spheres, &ray, t_max);
                 for (index, shape) in shapes.iter().enumerate() {
+                    let is_candidate = found.contains(&(index as u32));
                     if shape.intersect(&ray, t_max).is_some() {
                         hits += 1;
+                        grazing_hits += usize::from(index == target && ray_index % 4 == 0);
                         assert!(
-                            found.contains(&(index as u32)),
+                            is_candidate,
                             "sphere {index} of {shapes:?} hit by {ray:?} before {t_max} but not a candidate"
                         );
-                    } else if !found.contains(&(index as u32)) {
-                        misses += 1;
+                    } else if !is_candidate {
+                        culled += 1;
                     }
                 }
             }
         }
-        // Both outcomes were exercised, and the test culls.
+        // Every kind of ray hit, grazing ones included, and the search culls.
         assert!(
-            hits > 20_000 && misses > 20_000,
-            "{hits} hits, {misses} culled"
+            hits > 20_000 && grazing_hits > 2_000 && culled > 20_000,
+            "{hits} hits ({grazing_hits} grazing), {culled} culled"
         );
     }
 
@@ -314,12 +325,14 @@ mod tests {
             assert!(searched.bounding_spheres().is_some());
             let reference = Aggregate::new(shapes, Traversal::BruteForce);
             assert!(reference.bounding_spheres().is_none());
-            for k in 0..4000 {
+            for ray_index in 0..4000 {
                 let origin = unit_vector(&mut rng) * (1.0 + 4.0 * rng.next_f32());
                 let ray = Ray::new(origin, unit_vector(&mut rng));
-                let t_max = [f32::INFINITY, 2.0, 0.5][k % 3];
+                let t_max = [f32::INFINITY, 2.0, 0.5][ray_index % 3];
                 let bits = |hit: Option<(u32, crate::shapes::Candidate)>| {
-                    hit.map(|(index, c)| (index, c.t.to_bits(), c.t_precise.to_bits()))
+                    hit.map(|(index, candidate)| {
+                        (index, candidate.t.to_bits(), candidate.t_precise.to_bits())
+                    })
                 };
                 assert_eq!(
                     bits(searched.closest_hit(&ray, t_max, |_| true)),
@@ -343,11 +356,11 @@ mod tests {
     }
 
     #[test]
-    fn degenerate_rays_cull_nothing() {
+    fn degenerate_and_underflowing_rays_cull_nothing() {
         let shapes = [sphere(DVec3::ZERO, 1.0), sphere(DVec3::X * 5.0, 1.0)];
         let spheres = BoundingSpheres::new(&shapes, &[0, 1]).expect("spheres");
         // A zero direction makes the extent test 0·∞ = NaN, a NaN origin every test NaN: both leave the
-        // primitives to their exact tests rather than culling them.
+        // spheres to their exact tests rather than culling them.
         for ray in [
             Ray::new(Vec3::new(0.0, 3.0, 0.0), Vec3::ZERO),
             Ray::new(Vec3::NAN, Vec3::X),
@@ -357,10 +370,22 @@ mod tests {
         // A clear miss is culled.
         let ray = Ray::new(Vec3::new(0.0, 3.0, 0.0), Vec3::X);
         assert!(candidates(&spheres, &ray, f32::INFINITY).is_empty());
+        // A direction so short that |d|² underflows to 0 (the exact test still hits, at t ≈ 10²⁶), and a
+        // sphere so small that r² is subnormal.
+        let far = [sphere(DVec3::new(0.0, 0.0, 1000.0), 100.0)];
+        let spheres = BoundingSpheres::new(&far, &[0]).expect("spheres");
+        let ray = Ray::new(Vec3::new(90.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 1e-23));
+        assert!(far[0].intersect(&ray, f32::INFINITY).is_some());
+        assert_eq!(candidates(&spheres, &ray, f32::INFINITY), [0]);
+        let tiny = [sphere(DVec3::new(0.0, 0.0, 3e-21), 1e-21)];
+        let spheres = BoundingSpheres::new(&tiny, &[0]).expect("spheres");
+        let ray = Ray::new(Vec3::new(0.9e-21, 0.0, 0.0), Vec3::Z);
+        assert!(tiny[0].intersect(&ray, f32::INFINITY).is_some());
+        assert_eq!(candidates(&spheres, &ray, f32::INFINITY), [0]);
     }
 
     #[test]
-    fn many_or_flat_primitives_keep_the_bvh() {
+    fn many_spheres_or_other_shapes_keep_the_bvh() {
         let spheres: Vec<Shape> = (0..=BoundingSpheres::MAX_PRIMITIVES)
             .map(|k| sphere(DVec3::new(k as f64 * 3.0, 0.0, 0.0), 1.0))
             .collect();
@@ -368,10 +393,22 @@ mod tests {
         assert!(BoundingSpheres::new(&spheres, &all).is_none());
         assert!(BoundingSpheres::new(&spheres, &all[..all.len() - 1]).is_some());
         assert!(BoundingSpheres::new(&spheres, &[]).is_none());
-        // A cube's bounding sphere is about as tight as its box; a triangle's (a flat box) is not.
+        // A scaled and rotated sphere is still a sphere; an ellipsoid, a box or a triangle is not.
+        let transform = |matrix: DMat3| {
+            Transform::from_world_from_object(DAffine3::from_mat3(matrix)).expect("invertible")
+        };
+        let similar = transform(DMat3::from_rotation_z(0.5) * 2.0);
+        let turned = Shape::Sphere(Sphere::new(DVec3::X, 1.0, &similar));
+        assert!(BoundingSpheres::new(&[turned], &[0]).is_some());
+        let stretched = transform(DMat3::from_diagonal(DVec3::new(1.0, 2.0, 1.0)));
+        let ellipsoid = Shape::Sphere(Sphere::new(DVec3::ZERO, 1.0, &stretched));
         let cube = Shape::Cuboid(Cuboid::new(DVec3::ZERO, DVec3::ONE, &Transform::IDENTITY));
-        assert!(BoundingSpheres::new(&[cube], &[0]).is_some());
         let triangle = Shape::Triangle(Triangle::new([Vec3::ZERO, Vec3::X, Vec3::Y], None, None));
-        assert!(BoundingSpheres::new(&[spheres[0].clone(), triangle], &[0, 1]).is_none());
+        for other in [ellipsoid, cube, triangle] {
+            assert!(
+                BoundingSpheres::new(&[spheres[0].clone(), other.clone()], &[0, 1]).is_none(),
+                "{other:?}"
+            );
+        }
     }
 }

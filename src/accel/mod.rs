@@ -1,5 +1,6 @@
-//! Acceleration structures: a SAH-binned BVH over every bounded primitive, with unbounded planes kept aside,
-//! and a brute-force mode kept for tests (both give identical hits).
+//! Acceleration structures: a SAH-binned BVH over every bounded primitive, with unbounded planes kept aside;
+//! for a scene of a few spheres, their SIMD-tested bounding spheres instead ([`bounding_spheres`]); and a
+//! brute-force mode kept for tests (all give identical hits).
 
 pub mod bounding_spheres;
 pub mod bvh;
@@ -13,8 +14,9 @@ use crate::shapes::{Candidate, Shape};
 pub use bounding_spheres::BoundingSpheres;
 pub use bvh::Bvh;
 
-/// Told of every BVH node a traversal tests, for `prism render --stats`. Traversal is generic over it, so
-/// [`NoNodeCount`] costs nothing: plain renders run the same code as before counters existed.
+/// Told of every BVH node a traversal tests (or group of four spheres a [`BoundingSpheres`] search tests,
+/// the same work), for `prism render --stats`. Traversal is generic over it, so [`NoNodeCount`] costs
+/// nothing: plain renders run the same code as before counters existed.
 pub trait NodeCounter {
     /// One more node tested against the ray.
     fn visit_node(&mut self);
@@ -32,7 +34,8 @@ impl NodeCounter for NoNodeCount {
 /// How [`Aggregate`] searches its primitives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Traversal {
-    /// Through the BVH.
+    /// Through the BVH, or for a scene of a few spheres through their bounding spheres
+    /// ([`BoundingSpheres::new`]).
     #[default]
     Bvh,
     /// Every primitive, for reference tests.
@@ -50,7 +53,7 @@ pub struct Aggregate {
     /// Per BVH leaf number, its triangles packed for the four-lane test when the leaf holds only
     /// triangles, else an empty pack; no packs at all when no leaf is all triangles.
     packs: Vec<TrianglePack>,
-    /// For a scene of a few bounded primitives, their bounding spheres, searched instead of the BVH.
+    /// For a scene of a few spheres, the spheres searched instead of the BVH.
     spheres: Option<BoundingSpheres>,
     traversal: Traversal,
 }
@@ -112,8 +115,7 @@ impl Aggregate {
         &self.bvh
     }
 
-    /// The bounding spheres searched instead of the BVH, for a scene of a few primitives
-    /// ([`BoundingSpheres::new`]).
+    /// The spheres searched instead of the BVH, for a scene of a few spheres ([`BoundingSpheres::new`]).
     #[must_use]
     pub fn bounding_spheres(&self) -> Option<&BoundingSpheres> {
         self.spheres.as_ref()
@@ -136,7 +138,7 @@ impl Aggregate {
         self.closest_hit_counted(ray, t_max, accept, &mut NoNodeCount)
     }
 
-    /// [`Aggregate::closest_hit`] telling `counter` of every BVH node it tests.
+    /// [`Aggregate::closest_hit`] telling `counter` of every BVH node (or group of four spheres) it tests.
     #[inline]
     pub fn closest_hit_counted(
         &self,
@@ -270,7 +272,7 @@ impl Aggregate {
         found
     }
 
-    /// [`Aggregate::any_hit`] telling `counter` of every BVH node it tests.
+    /// [`Aggregate::any_hit`] telling `counter` of every BVH node (or group of four spheres) it tests.
     #[inline]
     pub fn any_hit_counted(
         &self,
