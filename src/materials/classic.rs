@@ -114,6 +114,36 @@ pub fn povray_greyscale(c: Rgb) -> f32 {
     0.297 * c.r + 0.589 * c.g + 0.114 * c.b
 }
 
+/// Below this power of two a power is returned as 0 without `powf`: far below half the least subnormal
+/// (2⁻¹⁵⁰), so that any `powf` accurate to 0.99 ulp (glibc's is to 0.82) rounds it to 0 as well.
+const UNDERFLOW_EXPONENT: f32 = -160.0;
+
+/// `base^exponent` for `base ≥ 0`, as `powf` computes it, but 0 without calling it where
+/// [`power_underflows`]: there `powf` returns 0 through its underflow path, which sets `errno` (~2.5 % of
+/// scenes/whitted.toml's time, whose Phong exponents of 60–200 make every cosine below 0.6 underflow at
+/// 200).
+#[inline]
+fn power_above_underflow(base: f32, exponent: f32) -> f32 {
+    if power_underflows(base, exponent) {
+        0.0
+    } else {
+        base.powf(exponent)
+    }
+}
+
+/// Whether `base^exponent` surely lies below 2⁻¹⁶⁰ ([`UNDERFLOW_EXPONENT`]): `log2(base)` is bounded from
+/// above by its bits, `e + (m − 1)/ln 2` for `base = m·2^e` with `m ∈ [1, 2)` (the tangent of `log2 m` at
+/// 1; subnormals and 0, read as `e = −127`, lie below their bound too, and a negative base, whose sign
+/// bit lands in `e`, never underflows here), so a non-zero power is never taken for 0.
+#[inline]
+fn power_underflows(base: f32, exponent: f32) -> bool {
+    let bits = base.to_bits();
+    let binary_exponent = (bits >> 23) as i32 - 127;
+    let mantissa = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let log2_bound = binary_exponent as f32 + (mantissa - 1.0) * std::f32::consts::LOG2_E;
+    exponent * log2_bound < UNDERFLOW_EXPONENT
+}
+
 /// POV-Ray's empirical Fresnel-like term for metallic tinting, `x` the angle over π/2.
 #[must_use]
 fn empirical_fresnel(cos: f32) -> f32 {
@@ -214,7 +244,7 @@ impl ClassicMaterial {
             let intensity = if self.brilliance == 1.0 {
                 cos_light
             } else {
-                cos_light.powf(self.brilliance)
+                power_above_underflow(cos_light, self.brilliance)
             };
             weights.pigment += intensity * self.diffuse * opacity;
         }
@@ -237,7 +267,7 @@ impl ClassicMaterial {
             let cos = mirrored.dot(wi);
             // POV-Ray skips tiny cosines for large exponents.
             if cos > 0.0 && (self.phong_size < 60.0 || cos > 0.0008) {
-                add_highlight(self.phong * cos.powf(self.phong_size));
+                add_highlight(self.phong * power_above_underflow(cos, self.phong_size));
             }
         }
         if self.specular > 0.0 {
@@ -246,7 +276,7 @@ impl ClassicMaterial {
             if length > 0.0 {
                 let cos = half.dot(frame.normal) / length;
                 if cos > 0.0 {
-                    add_highlight(self.specular * cos.powf(1.0 / self.roughness));
+                    add_highlight(self.specular * power_above_underflow(cos, 1.0 / self.roughness));
                 }
             }
         }
@@ -412,5 +442,35 @@ mod tests {
             ClassicMaterial::fade_attenuation(1.0, 2.0, Rgb::BLACK),
             InteriorAttenuation::Fade { .. }
         ));
+    }
+
+    #[test]
+    fn powers_skip_powf_only_where_it_returns_zero() {
+        // Bases from 0 through subnormals to 1 (every 997th float below 1, so all exponents and many
+        // mantissas), exponents from the square root to beyond POV-Ray's largest phong_size.
+        let exponents = [0.5f32, 1.0, 2.5, 20.0, 60.0, 120.0, 200.0, 1000.0, 1e4];
+        let mut skipped = 0;
+        for exponent in exponents {
+            let mut zeros = 0;
+            for bits in (0..0x3f80_0000u32).step_by(997).chain([0x3f80_0000]) {
+                let base = f32::from_bits(bits);
+                let expected = base.powf(exponent);
+                assert_eq!(
+                    power_above_underflow(base, exponent).to_bits(),
+                    expected.to_bits(),
+                    "{base}^{exponent}"
+                );
+                zeros += usize::from(expected == 0.0);
+                skipped += usize::from(power_underflows(base, exponent));
+            }
+            assert!(zeros > 0 || exponent < 20.0, "{exponent}");
+        }
+        assert!(skipped > 0);
+        // At whitted.toml's glass exponent the shortcut covers the cosines up to about 0.57 (powf
+        // returns 0 below 0.595), and not where the power is representable.
+        assert!(power_underflows(0.55, 200.0));
+        assert!(!power_underflows(0.6, 200.0) && 0.6f32.powf(200.0) > 0.0);
+        // A negative base keeps powf's NaN.
+        assert!(power_above_underflow(-1e-30, 200.5).is_nan());
     }
 }
