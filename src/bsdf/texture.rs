@@ -339,6 +339,10 @@ impl Texture2d {
     #[must_use]
     pub fn eval_radiance<R: Radiance>(&self, uv: Vec2, wavelengths: &R::Wavelengths) -> R {
         match self {
+            // A constant's colour read straight from the texture: through `eval`, whose arms meet in one
+            // value, it was copied to the stack as 8 + 4 bytes and read back by the spectral conversion
+            // as 4 + 8 (a store-forwarding stall, 8 % of a portable build's spectral Cornell box).
+            Self::Constant(rgb) => R::from_rgb(*rgb, wavelengths),
             Self::Measured(m) => R::from_measured(m, wavelengths),
             _ => R::from_rgb(self.eval(uv), wavelengths),
         }
