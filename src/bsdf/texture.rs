@@ -360,6 +360,8 @@ impl Texture2d {
         wavelengths: &R::Wavelengths,
     ) -> R {
         match self {
+            // Read straight from the texture, as in `eval_radiance`.
+            Self::Constant(rgb) => R::from_rgb(*rgb * scale, wavelengths),
             Self::Measured(m) => R::from_measured(m, wavelengths) * scale,
             _ => R::from_rgb(self.eval(uv) * scale, wavelengths),
         }
