@@ -131,17 +131,20 @@ fn power_above_underflow(base: f32, exponent: f32) -> f32 {
     }
 }
 
-/// Whether `base^exponent` surely lies below 2⁻¹⁶⁰ ([`UNDERFLOW_EXPONENT`]): `log2(base)` is bounded from
-/// above by its bits, `e + (m − 1)/ln 2` for `base = m·2^e` with `m ∈ [1, 2)` (the tangent of `log2 m` at
-/// 1; subnormals and 0, read as `e = −127`, lie below their bound too, and a negative base, whose sign
-/// bit lands in `e`, never underflows here), so a non-zero power is never taken for 0.
+/// Whether `base^exponent` surely lies below 2⁻¹⁶⁰ ([`UNDERFLOW_EXPONENT`]), for a positive exponent (never
+/// otherwise): `log2(base)` is bounded from above by its bits, `e + (m − 1)/ln 2` for `base = m·2^e` with
+/// `m ∈ [1, 2)` (the tangent of `log2 m` at 1, up to the bound's own f32 rounding, a few 10⁻⁶ at most,
+/// which the margin from −150 to −160 covers; subnormals and 0, read as `e = −127`, lie below their
+/// bound too, and a negative base, whose sign bit lands in `e`, never underflows here), so a non-zero
+/// power is never taken for 0.
 #[inline]
 fn power_underflows(base: f32, exponent: f32) -> bool {
     let bits = base.to_bits();
     let binary_exponent = (bits >> 23) as i32 - 127;
     let mantissa = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
     let log2_bound = binary_exponent as f32 + (mantissa - 1.0) * std::f32::consts::LOG2_E;
-    exponent * log2_bound < UNDERFLOW_EXPONENT
+    // Only a positive exponent keeps the bound's direction (POV-Ray files may give any phong_size).
+    exponent > 0.0 && exponent * log2_bound < UNDERFLOW_EXPONENT
 }
 
 /// POV-Ray's empirical Fresnel-like term for metallic tinting, `x` the angle over π/2.
@@ -449,6 +452,20 @@ mod tests {
         // Bases from 0 through subnormals to 1 (every 997th float below 1, so all exponents and many
         // mantissas), exponents from the square root to beyond POV-Ray's largest phong_size.
         let exponents = [0.5f32, 1.0, 2.5, 20.0, 60.0, 120.0, 200.0, 1000.0, 1e4];
+        // Negative exponents (a POV-Ray phong_size may be one) and bases above 1 never take the shortcut:
+        // 0.99^−400 and 1.99^−113 are far from 0.
+        for (base, exponent) in [
+            (0.99f32, -400.0f32),
+            (1.99, -113.0),
+            (0.5, -300.0),
+            (3.0, -200.0),
+        ] {
+            assert!(!power_underflows(base, exponent), "{base}^{exponent}");
+            assert_eq!(
+                power_above_underflow(base, exponent).to_bits(),
+                base.powf(exponent).to_bits()
+            );
+        }
         let mut skipped = 0;
         for exponent in exponents {
             let mut zeros = 0;
@@ -466,8 +483,9 @@ mod tests {
             assert!(zeros > 0 || exponent < 20.0, "{exponent}");
         }
         assert!(skipped > 0);
-        // At whitted.toml's glass exponent the shortcut covers the cosines up to about 0.57 (powf
-        // returns 0 below 0.595), and not where the power is representable.
+        // At whitted.toml's glass exponent the shortcut covers most cosines below about 0.57 (powf
+        // returns 0 below 0.595; the bound is loosest just below each power of two, so [0.458, 0.5) is
+        // left to powf), and not where the power is representable.
         assert!(power_underflows(0.55, 200.0));
         assert!(!power_underflows(0.6, 200.0) && 0.6f32.powf(200.0) > 0.0);
         // A negative base keeps powf's NaN.
