@@ -20,6 +20,7 @@ use glam::{Vec3, Vec4};
 
 use super::NodeCounter;
 use crate::math::Ray;
+use crate::shapes::triangle_pack::lanes;
 use crate::shapes::{Shape, Sphere};
 
 /// Four spheres in structure-of-arrays form: lane `i` of every vector belongs to `primitives[i]`.
@@ -147,13 +148,10 @@ impl BoundingSpheres {
             // underflow leaves the sphere to its exact test.
             let cullable = scale.cmpge(Vec4::splat(SMALLEST_CULLED_SCALE));
             let culled = (off_line | behind | beyond) & cullable;
-            let mut candidates = !culled.bitmask() & quad.occupied;
-            while candidates != 0 {
-                let lane = candidates.trailing_zeros() as usize;
+            for lane in lanes(!culled.bitmask() & quad.occupied) {
                 if visit(quad.primitives[lane]) {
                     return true;
                 }
-                candidates &= candidates - 1;
             }
         }
         false
