@@ -49,6 +49,9 @@ const SHADOW_CACHE_SLOTS: usize = 16;
 /// A [`SHADOW_CACHE`] entry holding no primitive.
 const NO_BLOCKER: u32 = u32::MAX;
 
+/// A ray's [`Branch::unhittable`] when every primitive may be hit.
+const NO_PRIMITIVE: u32 = u32::MAX;
+
 thread_local! {
     /// Per light, the primitive that last blocked a shadow ray toward it on this thread (an opaque
     /// shadow caster), or [`NO_BLOCKER`].
@@ -87,6 +90,9 @@ struct Branch {
     /// The one wavelength (index into the sample's) the branch carries after a dispersive split; `None`
     /// while it carries them all.
     wavelength: Option<u8>,
+    /// The primitive the ray leaves and cannot hit again ([`crate::shapes::Shape::cannot_meet_again`]),
+    /// whose exact test its query skips; [`NO_PRIMITIVE`] for none.
+    unhittable: u32,
 }
 
 /// A child ray about to be traced.
@@ -100,6 +106,8 @@ struct Spawn {
     media: Media,
     /// Factor of the child's radiance in the parent's sum (recorded trees only).
     coefficient: Rgb,
+    /// The primitive the child cannot hit again ([`Branch::unhittable`]).
+    unhittable: u32,
 }
 
 /// The objects a ray is inside, innermost last: a fixed stack, so branches copy it without allocating
@@ -263,6 +271,11 @@ struct HitFrame<'a> {
     /// Origins of the rays leaving the hit (shadow rays, children), offset off the surface once, told
     /// apart by `geometric_normal`.
     origins: SpawnOrigins,
+    /// The primitive hit, when a ray leaving on the side `geometric_normal` points to (shadow rays,
+    /// reflections) cannot hit it again; [`NO_PRIMITIVE`] otherwise.
+    unhittable_front: u32,
+    /// The same for rays leaving through the surface, to the other side.
+    unhittable_back: u32,
 }
 
 impl HitFrame<'_> {
@@ -283,12 +296,19 @@ impl HitFrame<'_> {
             direction = reflect(direction, self.geometric_normal);
         }
         let direction = direction.normalize_or(self.geometric_normal);
+        // The side `SpawnOrigins::toward` moves the origin to.
+        let unhittable = if direction.dot(self.geometric_normal) < 0.0 {
+            self.unhittable_back
+        } else {
+            self.unhittable_front
+        };
         Spawn {
             ray: Ray::new(self.origins.toward(direction), direction),
             kind: NodeKind::Reflected,
             weight,
             media: self.media_before,
             coefficient,
+            unhittable,
         }
     }
 
@@ -312,13 +332,20 @@ impl HitFrame<'_> {
                 refract(ray.direction, self.shading_normal, eta_ti)?,
             )
         };
-        // Spawned through the surface: offset as along the reversed normal.
+        // Spawned through the surface: offset as along the reversed normal (and the origin's side as
+        // `SpawnOrigins::toward_reversed` chooses it).
+        let unhittable = if direction.dot(self.geometric_normal) > 0.0 {
+            self.unhittable_front
+        } else {
+            self.unhittable_back
+        };
         Some(Spawn {
             ray: Ray::new(self.origins.toward_reversed(direction), direction),
             kind,
             weight,
             media: self.media_after,
             coefficient,
+            unhittable,
         })
     }
 }
@@ -384,6 +411,7 @@ impl RayTree {
             parent: None,
             coefficient: Rgb::WHITE,
             wavelength: None,
+            unhittable: NO_PRIMITIVE,
         };
         let mut first_hit = None;
         let radiance = self.trace::<R, T>(scene, ray, root, wavelengths, recorder, &mut first_hit);
@@ -412,6 +440,7 @@ impl RayTree {
             weight,
             media,
             coefficient,
+            unhittable,
         } = spawn;
         // `parent.depth` is the level of the parent's hit; the child's own hit adds one unless it is a
         // continued ray. The limit is checked at the parent's level either way (POV-Ray's `TraceRay`).
@@ -423,6 +452,7 @@ impl RayTree {
             parent: Some(node),
             coefficient,
             wavelength: parent.wavelength,
+            unhittable,
         };
         let cut_off = !(weight > 0.0) || self.cut_off(weight, parent.depth);
         if parent.depth >= self.max_depth || cut_off {
@@ -462,11 +492,13 @@ impl RayTree {
         } else {
             0
         };
-        let Some((primitive, candidate)) =
-            scene
-                .aggregate
-                .closest_hit_counted(ray, f32::INFINITY, |_| true, recorder)
-        else {
+        let unhittable = branch.unhittable;
+        let Some((primitive, candidate)) = scene.aggregate.closest_hit_counted(
+            ray,
+            f32::INFINITY,
+            |index| index != unhittable,
+            recorder,
+        ) else {
             let background = scene.escaped::<R>(ray.direction, wavelengths);
             recorder.finish(node, background.to_rgb(wavelengths));
             return background;
@@ -491,6 +523,18 @@ impl RayTree {
             return emitted;
         }
         let exiting = ray.direction.dot(surface.geometric_normal) > 0.0;
+        // The side the ray came from is the outside unless it was exiting.
+        let shape = &scene.aggregate.shapes[primitive as usize];
+        let unhittable_front = if shape.cannot_meet_again(!exiting) {
+            primitive
+        } else {
+            NO_PRIMITIVE
+        };
+        let unhittable_back = if shape.cannot_meet_again(exiting) {
+            primitive
+        } else {
+            NO_PRIMITIVE
+        };
         let geometric_normal = if exiting {
             -surface.geometric_normal
         } else {
@@ -531,6 +575,8 @@ impl RayTree {
             media_after,
             wavelength_nm,
             origins: SpawnOrigins::new(surface.point, surface.point_error.into(), geometric_normal),
+            unhittable_front,
+            unhittable_back,
         };
         if T::ENABLED {
             let name = format!(
@@ -831,10 +877,12 @@ impl RayTree {
                 ),
             };
             recorder.count_ray(RayKind::Shadow);
+            // Both leave on the side `geometric_normal` points to (checked above).
             transmittance = self.shadow_transmittance::<R>(
                 scene,
                 shadow,
                 distance,
+                frame.unhittable_front,
                 light_index,
                 wavelengths,
                 &mut blocker,
@@ -852,6 +900,7 @@ impl RayTree {
                 parent: Some(node),
                 coefficient: Rgb::WHITE,
                 wavelength: None,
+                unhittable: NO_PRIMITIVE,
             };
             let origin_ray = Ray::new(frame.surface.point, sample.wi);
             let hit = if blocker.is_empty() {
@@ -887,6 +936,7 @@ impl RayTree {
         scene: &Scene,
         mut ray: Ray,
         distance: f32,
+        mut unhittable: u32,
         light_index: usize,
         wavelengths: &R::Wavelengths,
         blocker: &mut String,
@@ -904,7 +954,8 @@ impl RayTree {
                 // The entry may be from another scene rendered on this thread: use it only where it names
                 // an opaque shadow caster of this one.
                 let index = cached as usize;
-                if index < scene.primitive_casts_shadows.len()
+                if cached != unhittable
+                    && index < scene.primitive_casts_shadows.len()
                     && scene.primitive_casts_shadows[index]
                     && !scene.primitive_transmits_shadows[index]
                     && scene.aggregate.shapes[index]
@@ -921,8 +972,10 @@ impl RayTree {
                 SHADOW_CACHE.with(|cache| cache[slot].set(primitive));
             }
         };
-        let casts = |primitive: u32| scene.primitive_casts_shadows[primitive as usize];
         if !scene.has_transmitting_shadow_casters {
+            let casts = |primitive: u32| {
+                primitive != unhittable && scene.primitive_casts_shadows[primitive as usize]
+            };
             return if let Some(primitive) = scene
                 .aggregate
                 .any_hit_primitive_counted(&ray, distance, casts, counter)
@@ -947,6 +1000,9 @@ impl RayTree {
         let mut inside_count = 0usize;
         let mut travelled = 0.0f32;
         for _ in 0..1024 {
+            let casts = |primitive: u32| {
+                primitive != unhittable && scene.primitive_casts_shadows[primitive as usize]
+            };
             let Some((primitive, candidate)) = scene
                 .aggregate
                 .closest_hit_counted(&ray, remaining, casts, counter)
@@ -1027,6 +1083,13 @@ impl RayTree {
                 normal,
                 ray.direction,
             );
+            // Beyond the surface is its outside where the ray was exiting (`Ray::spawn` then moves the
+            // origin along the outward normal, as `exiting` is a strict `direction·normal > 0`).
+            unhittable = if scene.aggregate.shapes[primitive as usize].cannot_meet_again(exiting) {
+                primitive
+            } else {
+                NO_PRIMITIVE
+            };
         }
         // More crossings than any real stack of transparent surfaces: treat the segment as blocked
         // rather than lit by what the walk has not reached.

@@ -178,6 +178,23 @@ impl Shape {
         }
     }
 
+    /// Whether a ray spawned off this shape's surface (its origin offset to the side it leaves by,
+    /// `outside` when that is the side the outward normal points to) can never hit the shape again: a flat
+    /// shape (plane, triangle, disc) lies in the plane the ray leaves, and a convex solid (sphere or
+    /// ellipsoid, box) lies behind the tangent plane a ray leaving its outside moves away from. Queries then
+    /// skip the shape's exact test, whose answer is known (`RayTree`: every shadow ray and mirror ray off a
+    /// sphere's outside asked it).
+    #[inline]
+    #[must_use]
+    pub fn cannot_meet_again(&self, outside: bool) -> bool {
+        match self {
+            Self::Plane(_) | Self::Triangle(_) | Self::Disc(_) => true,
+            Self::Sphere(_) | Self::Cuboid(_) => outside,
+            // Open ones are not convex; closed ones are left to their exact test.
+            Self::Cylinder(_) | Self::Cone(_) => false,
+        }
+    }
+
     /// The nearest hit with `0 < t < t_max`, if any.
     #[inline]
     #[must_use]
