@@ -41,15 +41,21 @@ impl PixelSums {
     /// Adds one sample; its radiance must already be finite.
     #[inline]
     pub fn add(&mut self, sample: &FilmSample) {
+        self.add_parts(sample.radiance, sample.first_hit.as_ref());
+    }
+
+    /// [`PixelSums::add`] of a sample given as its parts (the renderer's: it never builds the record).
+    #[inline]
+    pub fn add_parts(&mut self, radiance: Rgb, first_hit: Option<&FirstHit>) {
         self.samples += 1;
-        let r = sample.radiance;
+        let r = radiance;
         self.radiance[0] += f64::from(r.r);
         self.radiance[1] += f64::from(r.g);
         self.radiance[2] += f64::from(r.b);
         self.radiance_squared[0] += f64::from(r.r) * f64::from(r.r);
         self.radiance_squared[1] += f64::from(r.g) * f64::from(r.g);
         self.radiance_squared[2] += f64::from(r.b) * f64::from(r.b);
-        if let Some(hit) = sample.first_hit {
+        if let Some(hit) = first_hit {
             self.hits += 1;
             self.albedo[0] += f64::from(hit.albedo.r);
             self.albedo[1] += f64::from(hit.albedo.g);

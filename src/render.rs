@@ -15,7 +15,7 @@ use thiserror::Error;
 use glam::Vec2;
 
 use crate::adaptive::{self, AdaptiveSummary, StratifiedSums};
-use crate::film::{FilmSample, FrameBuffer, PixelSums, SpectralBins};
+use crate::film::{FilmSample, FirstHit, FrameBuffer, PixelSums, SpectralBins};
 use crate::integrators::{CountRays, Integrator, NoRecord, RayCounts, Recorder, TraceTree};
 use crate::math::sampling::{
     PixelPattern, PixelStreams, StratifiedLayout, pixel_pattern, stratified_sample,
@@ -123,7 +123,8 @@ pub fn sample_pixel<R: Radiance, T: Recorder>(
     let seed = scene.settings.seed;
     let offset = stratified_sample(index, count, pixel_pattern(seed, x, y));
     let streams = PixelStreams::new(seed, x, y);
-    sample_pixel_at::<R, T>(
+    let mut first_hit = None;
+    let radiance = sample_pixel_at::<R, T>(
         scene,
         integrator,
         (x, y, &streams),
@@ -131,13 +132,20 @@ pub fn sample_pixel<R: Radiance, T: Recorder>(
         offset,
         recorder,
         &mut [],
-    )
+        &mut first_hit,
+    );
+    FilmSample {
+        radiance,
+        first_hit,
+    }
 }
 
 /// The camera sample of pixel `(x, y)` through `offset` inside the pixel (`[0, 1)²`, from the stratified
 /// set the sample belongs to), its random stream seeded by `(seed, x, y, index)` (`streams`, the pixel's);
-/// its spectral estimate is added to `spectral_bins` when that is not empty.
+/// its spectral estimate is added to `spectral_bins` when that is not empty. Returns the radiance; the
+/// first-hit AOVs go to `first_hit` (see [`Integrator::sample`]).
 #[inline]
+#[allow(clippy::too_many_arguments)]
 fn sample_pixel_at<R: Radiance, T: Recorder>(
     scene: &Scene,
     integrator: &Integrator,
@@ -146,7 +154,8 @@ fn sample_pixel_at<R: Radiance, T: Recorder>(
     offset: Vec2,
     recorder: &mut T,
     spectral_bins: &mut [f64],
-) -> FilmSample {
+    first_hit: &mut Option<FirstHit>,
+) -> Rgb {
     let mut rng = streams.sample(index);
     let u = if R::SAMPLES_WAVELENGTHS {
         rng.next_f32()
@@ -157,11 +166,11 @@ fn sample_pixel_at<R: Radiance, T: Recorder>(
     let ray = scene
         .camera
         .generate_ray(x as f32 + offset.x, y as f32 + offset.y);
-    let (value, sample) = integrator.sample::<R, T>(scene, &ray, &wavelengths, &mut rng, recorder);
+    let value = integrator.sample::<R, T>(scene, &ray, &wavelengths, &mut rng, recorder, first_hit);
     if !spectral_bins.is_empty() && value.is_finite() {
         value.add_to_spectral_bins(&wavelengths, spectral_bins);
     }
-    sample
+    value.to_rgb(&wavelengths)
 }
 
 /// Weighted radiance sums of a tile and the border its filter reaches into (filters wider than a pixel).
@@ -353,7 +362,8 @@ fn render_with<R: Radiance, T: TileCounts>(
                                        (x, y, streams): (u32, u32, &PixelStreams),
                                        index: u32,
                                        offset: Vec2| {
-                    let mut sample = sample_pixel_at::<R, T>(
+                    let mut first_hit = None;
+                    let mut radiance = sample_pixel_at::<R, T>(
                         scene,
                         integrator,
                         (x, y, streams),
@@ -361,22 +371,23 @@ fn render_with<R: Radiance, T: TileCounts>(
                         offset,
                         &mut recorder,
                         &mut tile_bins[slot * bins..(slot + 1) * bins],
+                        &mut first_hit,
                     );
-                    if !sample.radiance.is_finite() {
+                    if !radiance.is_finite() {
                         tile_non_finite += 1;
-                        sample.radiance = Rgb::BLACK;
+                        radiance = Rgb::BLACK;
                     }
                     if let Some(splats) = &mut splats {
                         splats.add(
                             &filter,
                             x as f32 + offset.x,
                             y as f32 + offset.y,
-                            sample.radiance,
+                            radiance,
                             (width, height),
                         );
                     }
-                    pixel.add(&sample);
-                    sample.radiance
+                    pixel.add_parts(radiance, first_hit.as_ref());
+                    radiance
                 };
                 for y in tile.y0..tile.y1 {
                     for x in tile.x0..tile.x1 {

@@ -192,6 +192,7 @@ fn each_wavelength_leaves_the_prism_as_snells_law_on_the_sellmeier_curve_says() 
             &wavelengths,
             &mut rng,
             &mut tree,
+            &mut None,
         );
         let exits = exit_rays(&tree);
         assert_eq!(
@@ -253,6 +254,7 @@ fn a_non_dispersive_glass_is_not_split() {
         &wavelengths,
         &mut Pcg32::new(1, 2),
         &mut tree,
+        &mut None,
     );
     assert!(tree.nodes.iter().all(|n| n.wavelength_nm.is_none()));
 }

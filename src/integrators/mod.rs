@@ -7,7 +7,7 @@ pub mod ray_counts;
 pub mod ray_tree;
 pub mod trace_record;
 
-use crate::film::FilmSample;
+use crate::film::FirstHit;
 use crate::math::Ray;
 use crate::math::sampling::Pcg32;
 use crate::radiance::Radiance;
@@ -63,8 +63,11 @@ impl Integrator {
         }
     }
 
-    /// Radiance and first-hit AOVs along one camera ray; `recorder` sees every node of the ray tree; `rng`
-    /// is the sample's own random stream (the path tracer's; the ray tree is deterministic).
+    /// Radiance along one camera ray, its first-hit AOVs written to `first_hit` (left `None` when the ray
+    /// escapes): written in place rather than returned with the radiance, which had the sample's 44-byte
+    /// record built and then copied whole by wide loads overlapping the narrow stores that built it, a
+    /// store-forwarding stall per camera sample. `recorder` sees every node of the ray tree; `rng` is the
+    /// sample's own random stream (the path tracer's; the ray tree is deterministic).
     #[inline]
     pub fn sample<R: Radiance, T: Recorder>(
         &self,
@@ -73,12 +76,17 @@ impl Integrator {
         wavelengths: &R::Wavelengths,
         rng: &mut Pcg32,
         recorder: &mut T,
-    ) -> (R, FilmSample) {
+        first_hit: &mut Option<FirstHit>,
+    ) -> R {
         recorder.count_ray(RayKind::Primary);
         recorder.count_wavelengths(R::WAVELENGTH_COUNT as u64);
         match self {
-            Self::RayTree(tree) => tree.sample::<R, T>(scene, ray, wavelengths, recorder),
-            Self::Path(path) => path.sample::<R, T>(scene, ray, wavelengths, rng, recorder),
+            Self::RayTree(tree) => {
+                tree.sample::<R, T>(scene, ray, wavelengths, recorder, first_hit)
+            }
+            Self::Path(path) => {
+                path.sample::<R, T>(scene, ray, wavelengths, rng, recorder, first_hit)
+            }
         }
     }
 }

@@ -16,7 +16,7 @@ use crate::bsdf::{
     Bsdf, BsdfContext, Dielectric, DielectricParameters, Diffuse, ShadingFrame, Texture2d,
     TransportMode,
 };
-use crate::film::{FilmSample, FirstHit};
+use crate::film::FirstHit;
 use crate::materials::Material;
 use crate::math::sampling::Pcg32;
 use crate::math::{Ray, SpawnOrigins};
@@ -93,7 +93,7 @@ fn bsdf_at<'a>(
 }
 
 impl PathTracer {
-    /// Radiance along a camera ray and its first-hit AOVs.
+    /// Radiance along a camera ray; its first-hit AOVs go to `first_hit` (left `None` when the ray escapes).
     pub fn sample<R: Radiance, T: Recorder>(
         &self,
         scene: &Scene,
@@ -101,13 +101,13 @@ impl PathTracer {
         wavelengths: &R::Wavelengths,
         rng: &mut Pcg32,
         recorder: &mut T,
-    ) -> (R, FilmSample) {
+        first_hit: &mut Option<FirstHit>,
+    ) -> R {
         let ctx = BsdfContext::new(TransportMode::Radiance);
         let mut result = R::default();
         let mut throughput = R::splat(1.0);
         let mut eta = 1.0f32;
         let mut ray = *camera_ray;
-        let mut first_hit = None;
         // The previous vertex, for MIS on emitters hit by a BSDF-sampled ray.
         let mut previous_point = ray.origin;
         let mut previous_bsdf_pdf = 1.0f32;
@@ -220,7 +220,7 @@ impl PathTracer {
                 &mut bsdf_storage,
             );
             if depth == 0 {
-                first_hit = Some(FirstHit {
+                *first_hit = Some(FirstHit {
                     albedo: match bsdf {
                         Some(bsdf) if self.first_hit_albedo => bsdf.albedo(surface.uv),
                         _ => Rgb::BLACK,
@@ -324,13 +324,7 @@ impl PathTracer {
                 throughput = throughput * (1.0 / q);
             }
         }
-        (
-            result,
-            FilmSample {
-                radiance: result.to_rgb(wavelengths),
-                first_hit,
-            },
-        )
+        result
     }
 
     /// The test of whether nothing blocks the way from the surface point `point` (whose ray origins are

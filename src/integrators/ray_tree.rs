@@ -30,7 +30,7 @@ use super::radiance_bound::RadianceBounds;
 use super::ray_counts::RayKind;
 use super::trace_record::{NodeKind, Recorder, TraceNode};
 use crate::accel::NodeCounter;
-use crate::film::{FilmSample, FirstHit};
+use crate::film::FirstHit;
 use crate::lights::Light;
 use crate::materials::classic::{ShadingFrame, povray_greyscale};
 use crate::materials::fresnel::{fresnel_conductor, fresnel_dielectric, reflect, refract};
@@ -395,14 +395,15 @@ impl RayTree {
         }
     }
 
-    /// Radiance along a camera ray and its first-hit AOVs.
+    /// Radiance along a camera ray; its first-hit AOVs go to `first_hit` (left `None` when the ray escapes).
     pub fn sample<R: Radiance, T: Recorder>(
         &self,
         scene: &Scene,
         ray: &Ray,
         wavelengths: &R::Wavelengths,
         recorder: &mut T,
-    ) -> (R, FilmSample) {
+        first_hit: &mut Option<FirstHit>,
+    ) -> R {
         let root = Branch {
             kind: NodeKind::Primary,
             depth: 0,
@@ -413,15 +414,7 @@ impl RayTree {
             wavelength: None,
             unhittable: NO_PRIMITIVE,
         };
-        let mut first_hit = None;
-        let radiance = self.trace::<R, T>(scene, ray, root, wavelengths, recorder, &mut first_hit);
-        (
-            radiance,
-            FilmSample {
-                radiance: radiance.to_rgb(wavelengths),
-                first_hit,
-            },
-        )
+        self.trace::<R, T>(scene, ray, root, wavelengths, recorder, first_hit)
     }
 
     /// Traces a child branch if the depth limit and cutoff allow it; black otherwise.
