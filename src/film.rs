@@ -44,7 +44,8 @@ impl PixelSums {
         self.add_parts(sample.radiance, sample.first_hit.as_ref());
     }
 
-    /// [`PixelSums::add`] of a sample given as its parts (the renderer's: it never builds the record).
+    /// [`PixelSums::add`] of a sample given as its parts (the renderer's: it never builds the record);
+    /// `radiance` must already be finite.
     #[inline]
     pub fn add_parts(&mut self, radiance: Rgb, first_hit: Option<&FirstHit>) {
         self.samples += 1;

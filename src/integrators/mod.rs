@@ -63,11 +63,10 @@ impl Integrator {
         }
     }
 
-    /// Radiance along one camera ray, its first-hit AOVs written to `first_hit` (left `None` when the ray
-    /// escapes): written in place rather than returned with the radiance, which had the sample's 44-byte
-    /// record built and then copied whole by wide loads overlapping the narrow stores that built it, a
-    /// store-forwarding stall per camera sample. `recorder` sees every node of the ray tree; `rng` is the
-    /// sample's own random stream (the path tracer's; the ray tree is deterministic).
+    /// Radiance along one camera ray, its first-hit AOVs written to `first_hit`, which must be `None` on
+    /// entry and stays so when the ray escapes (written in place, not returned with the radiance: see
+    /// docs/performance.md, 2026-12-24's third session). `recorder` sees every node of the ray tree; `rng`
+    /// is the sample's own random stream (the path tracer's; the ray tree is deterministic).
     #[inline]
     pub fn sample<R: Radiance, T: Recorder>(
         &self,

@@ -93,7 +93,8 @@ fn bsdf_at<'a>(
 }
 
 impl PathTracer {
-    /// Radiance along a camera ray; its first-hit AOVs go to `first_hit` (left `None` when the ray escapes).
+    /// Radiance along a camera ray; its first-hit AOVs go to `first_hit` (`None` on entry, and left so
+    /// when the ray escapes).
     pub fn sample<R: Radiance, T: Recorder>(
         &self,
         scene: &Scene,

@@ -40,7 +40,7 @@ use crate::math::{Ray, SpawnOrigins};
 use crate::radiance::{Radiance, Rgb};
 use crate::scene::Scene;
 use crate::scene::description::CutoffRule;
-use crate::shapes::SurfaceHit;
+use crate::shapes::{GRAZING_COSINE, SurfaceHit};
 
 /// Lights whose last opaque shadow blocker each thread remembers (POV-Ray's shadow cache); shadow rays
 /// toward lights beyond these search the scene alone.
@@ -90,8 +90,9 @@ struct Branch {
     /// The one wavelength (index into the sample's) the branch carries after a dispersive split; `None`
     /// while it carries them all.
     wavelength: Option<u8>,
-    /// The primitive the ray leaves and cannot hit again ([`crate::shapes::Shape::cannot_meet_again`]),
-    /// whose exact test its query skips; [`NO_PRIMITIVE`] for none.
+    /// The primitive the ray leaves and cannot hit again
+    /// ([`crate::shapes::Shape::cannot_meet_again`]), which its query refuses (skipping its exact test; a
+    /// four-triangle leaf test still runs for its lane); [`NO_PRIMITIVE`] for none.
     unhittable: u32,
 }
 
@@ -271,14 +272,32 @@ struct HitFrame<'a> {
     /// Origins of the rays leaving the hit (shadow rays, children), offset off the surface once, told
     /// apart by `geometric_normal`.
     origins: SpawnOrigins,
-    /// The primitive hit, when a ray leaving on the side `geometric_normal` points to (shadow rays,
-    /// reflections) cannot hit it again; [`NO_PRIMITIVE`] otherwise.
+    /// The primitive hit where a ray leaving it (beyond the grazing margin) on the side
+    /// `geometric_normal` points to cannot hit it again
+    /// ([`crate::shapes::Shape::cannot_meet_again`]), [`NO_PRIMITIVE`] otherwise; worked out once per hit
+    /// for [`HitFrame::unhittable_toward`].
     unhittable_front: u32,
-    /// The same for rays leaving through the surface, to the other side.
+    /// The same for rays leaving to the other side.
     unhittable_back: u32,
 }
 
 impl HitFrame<'_> {
+    /// The primitive a ray leaving the hit along `direction` cannot hit again
+    /// ([`crate::shapes::Shape::cannot_meet_again`]), [`NO_PRIMITIVE`] where it may. Outside the grazing
+    /// margin the cosine's sign is the side `SpawnOrigins::toward` and `toward_reversed` move the origin
+    /// to, and also the sign of a point light's unnormalised offset from the hit.
+    #[inline(always)]
+    fn unhittable_toward(&self, direction: Vec3) -> u32 {
+        let cos = direction.dot(self.geometric_normal);
+        if cos > GRAZING_COSINE {
+            self.unhittable_front
+        } else if cos < -GRAZING_COSINE {
+            self.unhittable_back
+        } else {
+            NO_PRIMITIVE
+        }
+    }
+
     /// Index beyond the surface over the index on the incident side, `η₂/η₁`, from the media on both
     /// sides. Computed where a shading model asks for it: most classic hits (opaque, not reflective)
     /// never do.
@@ -296,12 +315,7 @@ impl HitFrame<'_> {
             direction = reflect(direction, self.geometric_normal);
         }
         let direction = direction.normalize_or(self.geometric_normal);
-        // The side `SpawnOrigins::toward` moves the origin to.
-        let unhittable = if direction.dot(self.geometric_normal) < 0.0 {
-            self.unhittable_back
-        } else {
-            self.unhittable_front
-        };
+        let unhittable = self.unhittable_toward(direction);
         Spawn {
             ray: Ray::new(self.origins.toward(direction), direction),
             kind: NodeKind::Reflected,
@@ -332,13 +346,8 @@ impl HitFrame<'_> {
                 refract(ray.direction, self.shading_normal, eta_ti)?,
             )
         };
-        // Spawned through the surface: offset as along the reversed normal (and the origin's side as
-        // `SpawnOrigins::toward_reversed` chooses it).
-        let unhittable = if direction.dot(self.geometric_normal) > 0.0 {
-            self.unhittable_front
-        } else {
-            self.unhittable_back
-        };
+        // Spawned through the surface: offset as along the reversed normal.
+        let unhittable = self.unhittable_toward(direction);
         Some(Spawn {
             ray: Ray::new(self.origins.toward_reversed(direction), direction),
             kind,
@@ -395,7 +404,8 @@ impl RayTree {
         }
     }
 
-    /// Radiance along a camera ray; its first-hit AOVs go to `first_hit` (left `None` when the ray escapes).
+    /// Radiance along a camera ray; its first-hit AOVs go to `first_hit` (`None` on entry, and left so
+    /// when the ray escapes).
     pub fn sample<R: Radiance, T: Recorder>(
         &self,
         scene: &Scene,
@@ -516,14 +526,16 @@ impl RayTree {
             return emitted;
         }
         let exiting = ray.direction.dot(surface.geometric_normal) > 0.0;
-        // The side the ray came from is the outside unless it was exiting.
+        // The rule for each side, beyond its grazing margin (where it depends on the cosine's sign
+        // alone): `geometric_normal` below faces the incident side, the outside unless exiting.
         let shape = &scene.aggregate.shapes[primitive as usize];
-        let unhittable_front = if shape.cannot_meet_again(!exiting) {
+        let outward_sign = if exiting { -1.0 } else { 1.0 };
+        let unhittable_front = if shape.cannot_meet_again(outward_sign) {
             primitive
         } else {
             NO_PRIMITIVE
         };
-        let unhittable_back = if shape.cannot_meet_again(exiting) {
+        let unhittable_back = if shape.cannot_meet_again(-outward_sign) {
             primitive
         } else {
             NO_PRIMITIVE
@@ -869,13 +881,15 @@ impl RayTree {
                     sample.distance,
                 ),
             };
+            // Toward a point light the origin's side is that of the unnormalised `position − point`,
+            // whose sign against the normal can differ from `wi`'s only within the grazing margin.
+            let unhittable = frame.unhittable_toward(sample.wi);
             recorder.count_ray(RayKind::Shadow);
-            // Both leave on the side `geometric_normal` points to (checked above).
             transmittance = self.shadow_transmittance::<R>(
                 scene,
                 shadow,
                 distance,
-                frame.unhittable_front,
+                unhittable,
                 light_index,
                 wavelengths,
                 &mut blocker,
@@ -919,7 +933,9 @@ impl RayTree {
 
     /// Fraction of light passing from the shadow ray's origin to `distance` along it: 0 behind an opaque
     /// shadow caster; through transparent classic surfaces, filtered by `P·f + t` at every crossing and
-    /// faded inside them (POV-Ray's filtered shadows; shadow rays are not refracted).
+    /// faded inside them (POV-Ray's filtered shadows; shadow rays are not refracted). `unhittable` is the
+    /// primitive the ray leaves and cannot hit again ([`Branch::unhittable`]); at every crossing the walk
+    /// goes on with the primitive crossed in its place where the rule holds for it.
     // Kept out of line, as before shadow rays were counted (inlining it into `light_arriving` costs ~1 %
     // more instructions on scenes/whitted.toml).
     #[inline(never)]
@@ -1076,13 +1092,15 @@ impl RayTree {
                 normal,
                 ray.direction,
             );
-            // Beyond the surface is its outside where the ray was exiting (`Ray::spawn` then moves the
-            // origin along the outward normal, as `exiting` is a strict `direction·normal > 0`).
-            unhittable = if scene.aggregate.shapes[primitive as usize].cannot_meet_again(exiting) {
-                primitive
-            } else {
-                NO_PRIMITIVE
-            };
+            // `Ray::spawn` moves the origin to the side the direction points to, the outside where the
+            // ray was exiting (a strict `direction·normal > 0`; the rule's margin keeps this exact).
+            let cos_outward = ray.direction.dot(surface.geometric_normal);
+            unhittable =
+                if scene.aggregate.shapes[primitive as usize].cannot_meet_again(cos_outward) {
+                    primitive
+                } else {
+                    NO_PRIMITIVE
+                };
         }
         // More crossings than any real stack of transparent surfaces: treat the segment as blocked
         // rather than lit by what the walk has not reached.

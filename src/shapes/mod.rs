@@ -144,6 +144,10 @@ pub struct DirectionSample {
     pub pdf: f32,
 }
 
+/// [`Shape::cannot_meet_again`]'s margin: rays leaving a surface with a smaller cosine against its normal
+/// (grazing it) keep their exact test of it.
+pub const GRAZING_COSINE: f32 = 1e-5;
+
 /// Every kind of primitive prism intersects.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
@@ -178,18 +182,22 @@ impl Shape {
         }
     }
 
-    /// Whether a ray spawned off this shape's surface (its origin offset to the side it leaves by,
-    /// `outside` when that is the side the outward normal points to) can never hit the shape again: a flat
-    /// shape (plane, triangle, disc) lies in the plane the ray leaves, and a convex solid (sphere or
-    /// ellipsoid, box) lies behind the tangent plane a ray leaving its outside moves away from. Queries then
-    /// skip the shape's exact test, whose answer is known (`RayTree`: every shadow ray and mirror ray off a
-    /// sphere's outside asked it).
+    /// Whether a ray spawned off this shape's surface, its origin offset to the side its direction points
+    /// to, can never hit the shape again, given `cos_outward`, the direction's cosine against the hit's
+    /// (outward) geometric normal: a flat shape (plane, triangle, disc) lies in the plane the ray leaves,
+    /// and a convex solid (sphere or ellipsoid, box) behind the tangent plane a ray leaving its outside
+    /// moves away from. Queries then skip the shape's exact test, whose answer is known. Rays within
+    /// [`GRAZING_COSINE`] of the tangent plane keep it: the `f32` normal the cosine is measured against is
+    /// off the shape's own (the `f64` plane of a plane or box face, the triangle's exact plane) by ~10⁻⁷,
+    /// so such a ray may in fact cross the surface far away, which the test, not this rule, decides.
     #[inline]
     #[must_use]
-    pub fn cannot_meet_again(&self, outside: bool) -> bool {
+    pub fn cannot_meet_again(&self, cos_outward: f32) -> bool {
         match self {
-            Self::Plane(_) | Self::Triangle(_) | Self::Disc(_) => true,
-            Self::Sphere(_) | Self::Cuboid(_) => outside,
+            Self::Plane(_) | Self::Triangle(_) | Self::Disc(_) => {
+                cos_outward.abs() > GRAZING_COSINE
+            }
+            Self::Sphere(_) | Self::Cuboid(_) => cos_outward > GRAZING_COSINE,
             // Open ones are not convex; closed ones are left to their exact test.
             Self::Cylinder(_) | Self::Cone(_) => false,
         }
@@ -391,5 +399,169 @@ pub(crate) fn clamp_inside(value: f64, low: f64, high: f64, margin: f64) -> f64 
         value.clamp(low + margin, high - margin)
     } else {
         0.5 * (low + high)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::{DAffine3, DMat3};
+
+    use super::*;
+    use crate::math::sampling::Pcg32;
+    use crate::math::{Ray, SpawnOrigins, Transform};
+
+    fn unit_vector(rng: &mut Pcg32) -> Vec3 {
+        loop {
+            let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+            if v.length_squared() > 1e-4 && v.length_squared() <= 1.0 {
+                return v.normalize();
+            }
+        }
+    }
+
+    fn transform(matrix: DMat3, offset: DVec3) -> Transform {
+        Transform::from_world_from_object(DAffine3::from_mat3_translation(matrix, offset))
+            .expect("invertible")
+    }
+
+    /// Every shape kind `cannot_meet_again` answers for, some under rotations, non-uniform scales and
+    /// mirroring transforms (a negative determinant must not turn a solid's outside in).
+    fn shapes() -> Vec<Shape> {
+        let skew = DMat3::from_cols(
+            DVec3::new(1.7, 0.2, 0.0),
+            DVec3::new(-0.3, 0.6, 0.4),
+            DVec3::new(0.1, -0.2, 1.2),
+        );
+        let mirror = DMat3::from_diagonal(DVec3::new(-1.0, 1.0, 1.0)) * skew;
+        let offset = DVec3::new(0.3, -0.2, 0.5);
+        vec![
+            Shape::Sphere(Sphere::new(offset, 1.3, &Transform::IDENTITY)),
+            Shape::Sphere(Sphere::new(DVec3::ZERO, 1.0, &transform(skew, offset))),
+            Shape::Sphere(Sphere::new(DVec3::ZERO, 1.0, &transform(mirror, offset))),
+            Shape::Cuboid(Cuboid::new(-DVec3::ONE, DVec3::ONE, &Transform::IDENTITY)),
+            Shape::Cuboid(Cuboid::new(
+                -DVec3::ONE,
+                DVec3::ONE,
+                &transform(skew, offset),
+            )),
+            Shape::Cuboid(Cuboid::new(
+                -DVec3::ONE,
+                DVec3::ONE,
+                &transform(mirror, offset),
+            )),
+            Shape::Triangle(Triangle::new(
+                [
+                    Vec3::new(-1.0, -0.8, 0.2),
+                    Vec3::new(1.3, -0.5, -0.4),
+                    Vec3::new(0.1, 1.2, 0.6),
+                ],
+                None,
+                None,
+            )),
+            Shape::Disc(Disc::new(
+                offset,
+                DVec3::new(0.3, 1.0, -0.2),
+                1.1,
+                0.0,
+                &Transform::IDENTITY,
+            )),
+            Shape::Plane(Plane::new(
+                DVec3::new(0.2, 1.0, 0.1),
+                0.4,
+                &Transform::IDENTITY,
+            )),
+        ]
+    }
+
+    /// Where `cannot_meet_again` says a ray spawned off a hit cannot hit its shape again, the shape's own
+    /// test agrees: for rays from far away and from inside the solids, the mirror and shadow-like rays the
+    /// integrators spawn on either side, grazing ones among them, and segments toward point targets.
+    #[test]
+    fn rays_leaving_a_shape_where_it_says_they_cannot_meet_it_again_miss_it() {
+        let mut rng = Pcg32::new(3, 9);
+        let mut checked = 0;
+        for (kind, shape) in shapes().iter().enumerate() {
+            for _ in 0..2000 {
+                // Aimed at a point near the shape, from far away or (for the solids) from inside.
+                let target = Vec3::new(0.3, -0.2, 0.5) + unit_vector(&mut rng) * 0.9;
+                let origin = if rng.next_f32() < 0.3 {
+                    Vec3::new(0.3, -0.2, 0.5) + unit_vector(&mut rng) * 0.2
+                } else {
+                    target + unit_vector(&mut rng) * 8.0
+                };
+                let ray = Ray::new(origin, (target - origin).normalize());
+                let Some(candidate) = shape.intersect(&ray, f32::INFINITY) else {
+                    continue;
+                };
+                let surface = shape.surface(&ray, &candidate);
+                let outward = surface.geometric_normal;
+                let exiting = ray.direction.dot(outward) > 0.0;
+                let facing = if exiting { -outward } else { outward };
+                let origins = SpawnOrigins::new(surface.point, surface.point_error.into(), facing);
+                for _ in 0..8 {
+                    let mut direction = unit_vector(&mut rng);
+                    if rng.next_f32() < 0.3 {
+                        // Grazing: nearly in the tangent plane, on either side.
+                        let tangent =
+                            (direction - direction.dot(facing) * facing).normalize_or(Vec3::X);
+                        // Across the grazing margin, and exactly in the plane.
+                        let lift = (rng.next_f32() - 0.5) * 1e-4 * f32::from(rng.next_f32() < 0.9);
+                        direction = (tangent + lift * facing).normalize();
+                    }
+                    // Offset to the side the direction points to, as the integrators spawn.
+                    let leaving = Ray::new(origins.toward(direction), direction);
+                    let cos_outward = direction.dot(outward);
+                    if shape.cannot_meet_again(cos_outward) {
+                        assert!(
+                            shape.intersect(&leaving, f32::INFINITY).is_none(),
+                            "shape {kind} ({}) hit again by a ray leaving it at cosine \
+                             {cos_outward}: {leaving:?}",
+                            shape.kind_name(),
+                        );
+                        checked += 1;
+                    }
+                    // A shadow segment toward a point (`Ray::spawn_to_point_from` takes the side of
+                    // the unnormalised offset), the rule asked with the unit direction, as `RayTree`.
+                    let light = surface.point + direction * (0.01 + 5.0 * rng.next_f32());
+                    let (segment, length) = Ray::spawn_to_point_from(&origins, light);
+                    let cos_outward = (light - surface.point).normalize().dot(outward);
+                    if shape.cannot_meet_again(cos_outward) {
+                        assert!(
+                            shape.intersect(&segment, length).is_none(),
+                            "shape {kind} ({}) blocks a shadow segment leaving it: {segment:?}",
+                            shape.kind_name(),
+                        );
+                    }
+                }
+            }
+        }
+        assert!(checked > 50_000, "only {checked} rays checked");
+    }
+
+    #[test]
+    fn only_flat_shapes_and_convex_solids_left_outward_and_not_grazing_cannot_be_met_again() {
+        for shape in shapes() {
+            let flat = matches!(shape, Shape::Plane(_) | Shape::Triangle(_) | Shape::Disc(_));
+            assert!(shape.cannot_meet_again(0.5));
+            assert_eq!(shape.cannot_meet_again(-0.5), flat, "{}", shape.kind_name());
+            // Grazing rays keep their test, on either side.
+            for cos in [0.0, 1e-6, -1e-6, GRAZING_COSINE, -GRAZING_COSINE, f32::NAN] {
+                assert!(
+                    !shape.cannot_meet_again(cos),
+                    "{} at {cos}",
+                    shape.kind_name()
+                );
+            }
+        }
+        for open in [true, false] {
+            let cylinder = Shape::Cylinder(Cylinder::new(
+                DVec3::ZERO,
+                DVec3::Y,
+                1.0,
+                open,
+                &Transform::IDENTITY,
+            ));
+            assert!(!cylinder.cannot_meet_again(0.5) && !cylinder.cannot_meet_again(-0.5));
+        }
     }
 }
