@@ -52,6 +52,17 @@ const NO_BLOCKER: u32 = u32::MAX;
 /// A ray's [`Branch::unhittable`] when every primitive may be hit.
 const NO_PRIMITIVE: u32 = u32::MAX;
 
+/// `primitive` where a ray leaving it with cosine `cos_outward` against its outward geometric normal
+/// cannot hit it again ([`crate::shapes::Shape::cannot_meet_again`]), [`NO_PRIMITIVE`] otherwise.
+#[inline(always)]
+fn unhittable_leaving(scene: &Scene, primitive: u32, cos_outward: f32) -> u32 {
+    if scene.aggregate.shapes[primitive as usize].cannot_meet_again(cos_outward) {
+        primitive
+    } else {
+        NO_PRIMITIVE
+    }
+}
+
 thread_local! {
     /// Per light, the primitive that last blocked a shadow ray toward it on this thread (an opaque
     /// shadow caster), or [`NO_BLOCKER`].
@@ -528,18 +539,9 @@ impl RayTree {
         let exiting = ray.direction.dot(surface.geometric_normal) > 0.0;
         // The rule for each side, beyond its grazing margin (where it depends on the cosine's sign
         // alone): `geometric_normal` below faces the incident side, the outside unless exiting.
-        let shape = &scene.aggregate.shapes[primitive as usize];
         let outward_sign = if exiting { -1.0 } else { 1.0 };
-        let unhittable_front = if shape.cannot_meet_again(outward_sign) {
-            primitive
-        } else {
-            NO_PRIMITIVE
-        };
-        let unhittable_back = if shape.cannot_meet_again(-outward_sign) {
-            primitive
-        } else {
-            NO_PRIMITIVE
-        };
+        let unhittable_front = unhittable_leaving(scene, primitive, outward_sign);
+        let unhittable_back = unhittable_leaving(scene, primitive, -outward_sign);
         let geometric_normal = if exiting {
             -surface.geometric_normal
         } else {
@@ -981,14 +983,19 @@ impl RayTree {
                 SHADOW_CACHE.with(|cache| cache[slot].set(primitive));
             }
         };
-        if !scene.has_transmitting_shadow_casters {
-            let casts = |primitive: u32| {
+        // The shadow casters a query from a ray that cannot hit `unhittable` again admits.
+        let casts = |unhittable: u32| {
+            move |primitive: u32| {
                 primitive != unhittable && scene.primitive_casts_shadows[primitive as usize]
-            };
-            return if let Some(primitive) = scene
-                .aggregate
-                .any_hit_primitive_counted(&ray, distance, casts, counter)
-            {
+            }
+        };
+        if !scene.has_transmitting_shadow_casters {
+            return if let Some(primitive) = scene.aggregate.any_hit_primitive_counted(
+                &ray,
+                distance,
+                casts(unhittable),
+                counter,
+            ) {
                 remember(primitive);
                 if describe {
                     *blocker = "blocked".to_owned();
@@ -1009,12 +1016,10 @@ impl RayTree {
         let mut inside_count = 0usize;
         let mut travelled = 0.0f32;
         for _ in 0..1024 {
-            let casts = |primitive: u32| {
-                primitive != unhittable && scene.primitive_casts_shadows[primitive as usize]
-            };
-            let Some((primitive, candidate)) = scene
-                .aggregate
-                .closest_hit_counted(&ray, remaining, casts, counter)
+            let Some((primitive, candidate)) =
+                scene
+                    .aggregate
+                    .closest_hit_counted(&ray, remaining, casts(unhittable), counter)
             else {
                 return transmittance;
             };
@@ -1052,7 +1057,8 @@ impl RayTree {
                     return R::default();
                 }
             };
-            let exiting = ray.direction.dot(surface.geometric_normal) > 0.0;
+            let cos_outward = ray.direction.dot(surface.geometric_normal);
+            let exiting = cos_outward > 0.0;
             travelled += surface.t;
             if exiting {
                 let open = &inside[..inside_count];
@@ -1094,13 +1100,7 @@ impl RayTree {
             );
             // `Ray::spawn` moves the origin to the side the direction points to, the outside where the
             // ray was exiting (a strict `direction·normal > 0`; the rule's margin keeps this exact).
-            let cos_outward = ray.direction.dot(surface.geometric_normal);
-            unhittable =
-                if scene.aggregate.shapes[primitive as usize].cannot_meet_again(cos_outward) {
-                    primitive
-                } else {
-                    NO_PRIMITIVE
-                };
+            unhittable = unhittable_leaving(scene, primitive, cos_outward);
         }
         // More crossings than any real stack of transparent surfaces: treat the segment as blocked
         // rather than lit by what the walk has not reached.
