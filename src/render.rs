@@ -4,8 +4,8 @@
 //! samples in rounds until its own estimate says stop, which keeps the images independent of threads.
 
 use std::io::IsTerminal;
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, PoisonError};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
@@ -15,7 +15,7 @@ use thiserror::Error;
 use glam::Vec2;
 
 use crate::adaptive::{self, AdaptiveSummary, StratifiedSums};
-use crate::film::{FilmSample, FirstHit, FrameBuffer, PixelSums, SpectralBins};
+use crate::film::{FilmSample, FirstHit, FrameBuffer, FrameBufferRow, PixelSums, SpectralBins};
 use crate::integrators::{CountRays, Integrator, NoRecord, RayCounts, Recorder, TraceTree};
 use crate::math::sampling::{
     PixelPattern, PixelStreams, StratifiedLayout, pixel_pattern, stratified_sample,
@@ -340,6 +340,20 @@ fn render_with<R: Radiance, T: TileCounts>(
         Vec<f64>,
     );
     let bins = scene.settings.spectral_channels as usize;
+    // The whole image's sums are gathered only where something reads them after the render: the adaptive
+    // summary and the spectral bins. Otherwise each tile resolves its pixels into the framebuffer as it
+    // finishes and its sums die with it, so their memory is reused by the next tile instead of being
+    // committed afresh for the whole image (112 bytes a pixel).
+    let gather = target_error.is_some() || bins > 0;
+    let mut framebuffer = FrameBuffer::zeroed(width as usize, height as usize);
+    // One lock per row of tiles: a tile writes only its own rows' columns, and the threads rarely work
+    // on the same row of tiles at once.
+    let tile_rows: Vec<Mutex<Vec<FrameBufferRow<'_>>>> = {
+        let mut rows = framebuffer.rows_mut().into_iter();
+        (0..height.div_ceil(TILE_SIZE))
+            .map(|_| Mutex::new(rows.by_ref().take(TILE_SIZE as usize).collect()))
+            .collect()
+    };
     let rendered: Vec<Option<TileResult<T>>> = pool.install(|| {
         tiles
             .par_iter()
@@ -439,43 +453,29 @@ fn render_with<R: Radiance, T: TileCounts>(
                         sums.push(pixel);
                     }
                 }
+                {
+                    let mut rows = tile_rows[(tile.y0 / TILE_SIZE) as usize]
+                        .lock()
+                        .unwrap_or_else(PoisonError::into_inner);
+                    let tile_width = (tile.x1 - tile.x0) as usize;
+                    for (row, row_sums) in rows.iter_mut().zip(sums.chunks(tile_width)) {
+                        for (k, pixel) in row_sums.iter().enumerate() {
+                            row.resolve_pixel(tile.x0 as usize + k, pixel);
+                        }
+                    }
+                }
                 non_finite.fetch_add(tile_non_finite, Ordering::Relaxed);
                 progress.inc(sums.len() as u64);
+                if !gather {
+                    sums = Vec::new();
+                }
                 Some((sums, strata, splats, recorder, tile_bins))
             })
             .collect()
     });
     let elapsed = start.elapsed();
     progress.finish_and_clear();
-    // The framebuffer is resolved row by row in parallel straight from the tiles' sums (tiles run
-    // row-major, `tiles_across` to a row of tiles). The whole image's sums are gathered only where
-    // something reads them: the adaptive summary and the spectral bins.
-    let mut framebuffer = FrameBuffer::zeroed(width as usize, height as usize);
-    let tiles_across = width.div_ceil(TILE_SIZE) as usize;
-    pool.install(|| {
-        framebuffer
-            .rows_mut()
-            .into_par_iter()
-            .enumerate()
-            .for_each(|(y, mut row)| {
-                let tile_row = y / TILE_SIZE as usize;
-                let first = tile_row * tiles_across;
-                for (tile, result) in tiles[first..first + tiles_across]
-                    .iter()
-                    .zip(&rendered[first..first + tiles_across])
-                {
-                    let Some((sums, ..)) = result else {
-                        continue;
-                    };
-                    let tile_width = (tile.x1 - tile.x0) as usize;
-                    let start = (y - tile.y0 as usize) * tile_width;
-                    for (k, pixel) in sums[start..start + tile_width].iter().enumerate() {
-                        row.resolve_pixel(tile.x0 as usize + k, pixel);
-                    }
-                }
-            });
-    });
-    let gather = target_error.is_some() || bins > 0;
+    drop(tile_rows);
     let mut all = if gather {
         vec![PixelSums::default(); (width * height) as usize]
     } else {
