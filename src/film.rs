@@ -1,7 +1,11 @@
 //! The film: per-pixel sums of linear radiance and the first-hit AOVs, accumulated in double precision so
 //! that large sample counts keep their precision, and resolved to the framebuffer written as EXR.
 
+pub mod aov_selection;
+
 use glam::Vec3;
+
+use self::aov_selection::{Aov, AovSelection};
 
 use crate::radiance::Rgb;
 
@@ -101,7 +105,8 @@ impl PixelSums {
     }
 }
 
-/// The resolved image: one `f32` plane per channel, row-major, top row first.
+/// The resolved image: one `f32` plane per channel, row-major, top row first. A render resolves only the
+/// AOV planes its options select ([`crate::render::RenderOptions::aovs`]); the others hold zeros.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FrameBuffer {
     /// Width in pixels.
@@ -140,8 +145,10 @@ pub struct FrameBufferRow<'a> {
 }
 
 impl FrameBufferRow<'_> {
-    /// Stores the means of `pixel` at column `x` of this row (an empty pixel stays 0, never NaN).
-    pub fn resolve_pixel(&mut self, x: usize, pixel: &PixelSums) {
+    /// Stores the means of `pixel` at column `x` of this row (an empty pixel stays 0, never NaN): the
+    /// radiance, alpha and sample count always, and of the AOV planes those `aovs` selects (the others
+    /// keep what they hold).
+    pub fn resolve_pixel(&mut self, x: usize, pixel: &PixelSums, aovs: AovSelection) {
         let [
             red,
             green,
@@ -167,15 +174,22 @@ impl FrameBufferRow<'_> {
         green[x] = (pixel.radiance[1] * inverse) as f32;
         blue[x] = (pixel.radiance[2] * inverse) as f32;
         alpha[x] = (f64::from(pixel.hits) * inverse) as f32;
-        let variance = pixel.variance_of_mean();
-        variance_r[x] = variance[0] as f32;
-        variance_g[x] = variance[1] as f32;
-        variance_b[x] = variance[2] as f32;
-        if pixel.hits > 0 {
-            let inverse_hits = 1.0 / f64::from(pixel.hits);
+        if aovs.contains(Aov::Variance) {
+            let variance = pixel.variance_of_mean();
+            variance_r[x] = variance[0] as f32;
+            variance_g[x] = variance[1] as f32;
+            variance_b[x] = variance[2] as f32;
+        }
+        if pixel.hits == 0 {
+            return;
+        }
+        let inverse_hits = 1.0 / f64::from(pixel.hits);
+        if aovs.contains(Aov::Albedo) {
             albedo_r[x] = (pixel.albedo[0] * inverse_hits) as f32;
             albedo_g[x] = (pixel.albedo[1] * inverse_hits) as f32;
             albedo_b[x] = (pixel.albedo[2] * inverse_hits) as f32;
+        }
+        if aovs.contains(Aov::Normal) {
             let n = Vec3::new(
                 pixel.normal[0] as f32,
                 pixel.normal[1] as f32,
@@ -185,6 +199,8 @@ impl FrameBufferRow<'_> {
             normal_x[x] = n.x;
             normal_y[x] = n.y;
             normal_z[x] = n.z;
+        }
+        if aovs.contains(Aov::Depth) {
             depth[x] = (pixel.depth * inverse_hits) as f32;
         }
     }
@@ -264,7 +280,7 @@ impl FrameBuffer {
         if width > 0 {
             for (mut row, row_sums) in fb.rows_mut().into_iter().zip(sums.chunks(width)) {
                 for (x, pixel) in row_sums.iter().enumerate() {
-                    row.resolve_pixel(x, pixel);
+                    row.resolve_pixel(x, pixel, AovSelection::ALL);
                 }
             }
         }

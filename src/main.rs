@@ -12,8 +12,8 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use prism::accel::Traversal;
 use prism::compare::report::significant;
 use prism::compare::{CompareOptions, compare, heatmap, json_report, text_report};
+use prism::film::aov_selection::{Aov, AovSelection};
 use prism::integrators::{Integrator, RayCounts};
-use prism::output::aov_selection::{Aov, AovSelection};
 use prism::output::exr_read::read_rgba;
 use prism::output::exr_write::{ExrMetadata, Precision, write_exr};
 use prism::plan::{Plan, integrator_name, plan_json, plan_summary_json};
@@ -773,6 +773,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         threads: args.threads,
         progress: !args.quiet,
         cancel: Some(Arc::clone(&cancel)),
+        aovs: args.aovs,
     };
     let counting = args.stats || args.stats_json.is_some();
     let (result, counts) = if counting {

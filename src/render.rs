@@ -15,6 +15,7 @@ use thiserror::Error;
 use glam::Vec2;
 
 use crate::adaptive::{self, AdaptiveSummary, StratifiedSums};
+use crate::film::aov_selection::AovSelection;
 use crate::film::{FilmSample, FirstHit, FrameBuffer, FrameBufferRow, PixelSums, SpectralBins};
 use crate::integrators::{CountRays, Integrator, NoRecord, RayCounts, Recorder, TraceTree};
 use crate::math::sampling::{
@@ -36,6 +37,9 @@ pub struct RenderOptions {
     pub progress: bool,
     /// Set to stop the render after the tiles in flight; finished tiles are kept.
     pub cancel: Option<Arc<AtomicBool>>,
+    /// The AOV planes to resolve into the framebuffer (all by default); the others stay zero, so a render
+    /// that writes only `R G B A` never commits their memory.
+    pub aovs: AovSelection,
 }
 
 /// Facts about a finished (or interrupted) render.
@@ -460,7 +464,7 @@ fn render_with<R: Radiance, T: TileCounts>(
                     let tile_width = (tile.x1 - tile.x0) as usize;
                     for (row, row_sums) in rows.iter_mut().zip(sums.chunks(tile_width)) {
                         for (k, pixel) in row_sums.iter().enumerate() {
-                            row.resolve_pixel(tile.x0 as usize + k, pixel);
+                            row.resolve_pixel(tile.x0 as usize + k, pixel, options.aovs);
                         }
                     }
                 }

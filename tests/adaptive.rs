@@ -97,6 +97,7 @@ fn render_with(description: &SceneDescription, threads: usize) -> RenderResult {
         threads: Some(threads),
         progress: false,
         cancel: None,
+        aovs: prism::film::aov_selection::AovSelection::ALL,
     };
     let result = render::<Rgb>(&scene, &integrator, &options).expect("render runs");
     assert!(result.stats.complete());

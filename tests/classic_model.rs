@@ -29,6 +29,7 @@ fn pixel(camera: &str, scene: &str, max_depth: u32) -> Rgb {
         threads: Some(1),
         progress: false,
         cancel: None,
+        aovs: prism::film::aov_selection::AovSelection::ALL,
     };
     render::<Rgb>(&scene, &Integrator::for_scene(&scene), &options)
         .expect("renders")

@@ -294,6 +294,7 @@ fn render_prism(name: &str, material: &str, integrator: &str, mode: RadianceMode
         threads: Some(2),
         progress: false,
         cancel: None,
+        aovs: prism::film::aov_selection::AovSelection::ALL,
     };
     let result = mode
         .render(&scene, &Integrator::for_scene(&scene), &options)

@@ -51,7 +51,7 @@ fn metadata() -> ExrMetadata {
         horizontal_fov_degrees: 51.0,
         adaptive: None,
         text_attributes: Vec::new(),
-        aovs: prism::output::aov_selection::AovSelection::ALL,
+        aovs: prism::film::aov_selection::AovSelection::ALL,
     }
 }
 
@@ -261,7 +261,7 @@ fn other_colour_spaces_are_written_with_their_chromaticities_and_read_back_as_re
 
 #[test]
 fn an_aov_selection_writes_only_its_channels_and_records_them() {
-    use prism::output::aov_selection::AovSelection;
+    use prism::film::aov_selection::AovSelection;
     let values = [0.5f32, 2.0];
     for (text, expected) in [
         ("none", vec!["A", "B", "G", "R"]),

@@ -84,6 +84,7 @@ fn render_with_prism(name: &str) -> (LinearImage, LinearImage) {
         threads: None,
         progress: false,
         cancel: None,
+        aovs: prism::film::aov_selection::AovSelection::ALL,
     };
     let mode = if spectral {
         // A spectral reference: the plan must call for spectral radiance too.

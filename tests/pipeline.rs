@@ -5,6 +5,7 @@ use std::path::Path;
 
 use prism::accel::Traversal;
 use prism::film::FrameBuffer;
+use prism::film::aov_selection::AovSelection;
 use prism::integrators::Integrator;
 use prism::radiance::Rgb;
 use prism::render::{RenderOptions, render};
@@ -29,12 +30,22 @@ fn render_description(
     traversal: Traversal,
     threads: usize,
 ) -> FrameBuffer {
+    render_selected(description, traversal, threads, AovSelection::ALL)
+}
+
+fn render_selected(
+    description: &SceneDescription,
+    traversal: Traversal,
+    threads: usize,
+    aovs: AovSelection,
+) -> FrameBuffer {
     let scene = build(description, traversal).expect("scene builds");
     let integrator = Integrator::for_scene(&scene);
     let options = RenderOptions {
         threads: Some(threads),
         progress: false,
         cancel: None,
+        aovs,
     };
     let result = render::<Rgb>(&scene, &integrator, &options).expect("render runs");
     assert!(result.stats.complete());
@@ -104,6 +115,52 @@ fn image_is_bit_identical_for_any_thread_count() {
     let mut reseeded = description.clone();
     reseeded.settings.seed = 7;
     assert_ne!(render_description(&reseeded, Traversal::Bvh, 2), one);
+}
+
+#[test]
+fn a_render_resolves_only_the_aov_planes_it_selects() {
+    // The default scene has hits, misses and glass, so every AOV plane of a full render holds non-zero values.
+    let description = load("whitted.toml", 40, 30, 2);
+    let all = render_selected(&description, Traversal::Bvh, 2, AovSelection::ALL);
+    let some = render_selected(
+        &description,
+        Traversal::Bvh,
+        2,
+        AovSelection::parse("depth,variance").expect("a selection"),
+    );
+    let none = render_selected(&description, Traversal::Bvh, 2, AovSelection::NONE);
+    let nonzero = |plane: &[f32]| plane.iter().any(|&v| v != 0.0);
+    for plane in all.albedo.iter().chain(&all.normal).chain(&all.variance) {
+        assert!(nonzero(plane));
+    }
+    assert!(nonzero(&all.depth));
+    // Beauty, alpha and sample counts never depend on the selection.
+    for fb in [&some, &none] {
+        assert_eq!(
+            (&fb.red, &fb.green, &fb.blue, &fb.alpha, &fb.sample_counts),
+            (
+                &all.red,
+                &all.green,
+                &all.blue,
+                &all.alpha,
+                &all.sample_counts
+            )
+        );
+    }
+    // Selected planes are the full render's; the others stay zero.
+    assert_eq!((&some.depth, &some.variance), (&all.depth, &all.variance));
+    for plane in some.albedo.iter().chain(&some.normal) {
+        assert!(!nonzero(plane));
+    }
+    for plane in none
+        .albedo
+        .iter()
+        .chain(&none.normal)
+        .chain(&none.variance)
+        .chain(std::iter::once(&none.depth))
+    {
+        assert!(!nonzero(plane));
+    }
 }
 
 #[test]

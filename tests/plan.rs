@@ -47,6 +47,7 @@ const OPTIONS: RenderOptions = RenderOptions {
     threads: Some(2),
     progress: false,
     cancel: None,
+    aovs: prism::film::aov_selection::AovSelection::ALL,
 };
 
 fn counts(scene: &Scene) -> RayCounts {

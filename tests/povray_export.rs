@@ -28,6 +28,7 @@ fn render_small(description: &mut SceneDescription, width: u32, height: u32) -> 
         threads: None,
         progress: false,
         cancel: None,
+        aovs: prism::film::aov_selection::AovSelection::ALL,
     };
     render::<Rgb>(&scene, &integrator, &options)
         .expect("renders")

@@ -58,6 +58,7 @@ fn render_with_prism(scene: &Path, width: usize, height: usize) -> LinearImage {
         threads: None,
         progress: false,
         cancel: None,
+        aovs: prism::film::aov_selection::AovSelection::ALL,
     };
     let result = render::<Rgb>(&scene, &integrator, &options).expect("renders");
     assert_eq!(result.stats.non_finite_samples, 0);

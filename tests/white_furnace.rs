@@ -50,6 +50,7 @@ fn render_furnace(bsdf: &str) -> (Vec<(f64, f64)>, f64, f64) {
         threads: None,
         progress: false,
         cancel: None,
+        aovs: prism::film::aov_selection::AovSelection::ALL,
     };
     let result = render::<Rgb>(&scene, &integrator, &options).expect("renders");
     assert_eq!(result.stats.non_finite_samples, 0, "{bsdf}");
@@ -165,6 +166,7 @@ fn toml_mean(text: &str, integrator: &str, samples_per_pixel: u32, spectral: boo
         threads: None,
         progress: false,
         cancel: None,
+        aovs: prism::film::aov_selection::AovSelection::ALL,
     };
     let fb = if spectral {
         render::<SampledSpectrum>(&scene, &integrator, &options)

@@ -12,11 +12,11 @@ use exr::prelude::*;
 use glam::Mat4;
 use thiserror::Error;
 
-use super::aov_selection::{Aov, AovSelection};
 use super::atomic_file::write_atomically;
 use super::exr_zip::{DEFLATE_LEVEL, ZIP_COMPRESSION, zip_scanline_chunks};
 use crate::adaptive::AdaptiveSummary;
 use crate::film::FrameBuffer;
+use crate::film::aov_selection::{Aov, AovSelection};
 use crate::radiance::color_space::ColorSpace;
 
 /// Largest finite half-precision value.

@@ -1,7 +1,6 @@
 //! File output and input: linear OpenEXR written atomically with the attributes that record how an image was
 //! made, and the EXR reader the tonemapping and comparison stages use.
 
-pub mod aov_selection;
 pub mod atomic_file;
 pub mod exr_read;
 pub mod exr_write;

@@ -13,6 +13,7 @@ use super::parameter::Parameter;
 use super::pareto::pareto_front;
 use crate::accel::Traversal;
 use crate::film::FrameBuffer;
+use crate::film::aov_selection::AovSelection;
 use crate::integrators::Integrator;
 use crate::output::exr_read::LinearImage;
 use crate::radiance_mode::RadianceMode;
@@ -177,6 +178,7 @@ fn render_settings(
         threads: options.threads,
         progress: false,
         cancel: options.cancel.clone(),
+        aovs: AovSelection::NONE,
     };
     let mut best: Option<Rendered> = None;
     for _ in 0..repeats.max(1) {

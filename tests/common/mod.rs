@@ -109,6 +109,7 @@ pub fn render_scene(scene: &Scene, mode: RadianceMode) -> FrameBuffer {
         threads: None,
         progress: false,
         cancel: None,
+        aovs: prism::film::aov_selection::AovSelection::ALL,
     };
     let result = mode
         .render(scene, &Integrator::for_scene(scene), &options)

@@ -57,7 +57,7 @@ fn values_beyond_the_largest_half_read_back_as_65504_with_a_count() {
         horizontal_fov_degrees: 45.0,
         adaptive: None,
         text_attributes: Vec::new(),
-        aovs: prism::output::aov_selection::AovSelection::ALL,
+        aovs: prism::film::aov_selection::AovSelection::ALL,
     };
     // Removed when dropped, at the end of the test whether it passes or panics.
     let dir = tempfile::Builder::new()

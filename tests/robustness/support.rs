@@ -37,6 +37,7 @@ pub fn render_scene(scene: &Scene) -> FrameBuffer {
         threads: Some(2),
         progress: false,
         cancel: None,
+        aovs: prism::film::aov_selection::AovSelection::ALL,
     };
     let result = render::<Rgb>(scene, &Integrator::for_scene(scene), &options).expect("renders");
     assert!(result.stats.complete());
