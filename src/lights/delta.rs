@@ -34,6 +34,9 @@ impl Attenuation {
     #[must_use]
     pub fn factor(&self, distance: f32) -> f32 {
         match *self {
+            // Without a distance term (POV-Ray's lights without fade) the factor is 1/a0: the same value
+            // the polynomial gives at any finite distance, without waiting for the distance's square root.
+            Self::Polynomial([a0, 0.0, 0.0]) => 1.0 / a0,
             Self::Polynomial([a0, a1, a2]) => 1.0 / (a0 + distance * (a1 + distance * a2)),
             Self::Fade {
                 distance: scale,
