@@ -7,20 +7,21 @@ use std::io;
 use std::path::{Path, PathBuf};
 
 use exr::block::writer::ChunksWriter;
-use exr::meta::attribute::{AttributeValue, Chromaticities, Text};
+use exr::meta::attribute::{AttributeValue, ChannelDescription, Chromaticities, Text};
+use exr::meta::header::Header;
+use exr::meta::{BlockDescription, Headers};
 use exr::prelude::*;
 use glam::Mat4;
 use thiserror::Error;
 
 use super::atomic_file::write_atomically;
-use super::exr_zip::{DEFLATE_LEVEL, ZIP_COMPRESSION, zip_scanline_chunks};
+use super::exr_zip::{ChannelSamples, DEFLATE_LEVEL, ZIP_COMPRESSION, zip_scanline_chunks};
 use crate::adaptive::AdaptiveSummary;
 use crate::film::FrameBuffer;
 use crate::film::aov_selection::{Aov, AovSelection};
 use crate::radiance::color_space::ColorSpace;
 
-/// Largest finite half-precision value.
-pub const HALF_MAX: f32 = 65504.0;
+pub use super::exr_zip::HALF_MAX;
 
 /// Sample precision of the written channels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -106,6 +107,24 @@ fn imath_matrix(m: Mat4) -> [f32; 16] {
     m.to_cols_array()
 }
 
+/// One float channel of the file, borrowing its samples; a half channel's clamped values are counted into
+/// `clamped_to_half` (they are converted block by block as they are compressed).
+fn channel<'a>(
+    precision: Precision,
+    clamped_to_half: &mut u64,
+    name: &str,
+    values: &'a [f32],
+) -> (Text, ChannelSamples<'a>) {
+    let samples = match precision {
+        Precision::Float => ChannelSamples::Float(values),
+        Precision::Half => {
+            *clamped_to_half += values.iter().filter(|v| v.abs() > HALF_MAX).count() as u64;
+            ChannelSamples::Half(values)
+        }
+    };
+    (Text::from(name), samples)
+}
+
 /// Writes `framebuffer` to `path` atomically (temporary file, then rename).
 pub fn write_exr(
     path: &Path,
@@ -113,69 +132,57 @@ pub fn write_exr(
     metadata: &ExrMetadata,
     precision: Precision,
 ) -> std::result::Result<WriteReport, ExrWriteError> {
-    let mut report = WriteReport::default();
-    let mut samples = |name: &str, values: &[f32]| -> AnyChannel<FlatSamples> {
-        let data = match precision {
-            Precision::Float => FlatSamples::F32(values.to_vec()),
-            Precision::Half => FlatSamples::F16(
-                values
-                    .iter()
-                    .map(|&v| {
-                        if v.abs() > HALF_MAX {
-                            report.clamped_to_half += 1;
-                        }
-                        f16::from_f32(v.clamp(-HALF_MAX, HALF_MAX))
-                    })
-                    .collect(),
-            ),
-        };
-        AnyChannel::new(name, data)
-    };
+    // The channels borrow the framebuffer's planes (or their conversion to another colour space): the
+    // blocks read them in place, and half samples are converted block by block.
+    let mut clamped_to_half = 0u64;
     let fb = framebuffer;
     let space = metadata.color_space;
     let [red, green, blue] = converted(space, [&fb.red, &fb.green, &fb.blue], false);
     let aovs = metadata.aovs;
+    let albedo = aovs
+        .contains(Aov::Albedo)
+        .then(|| converted(space, [&fb.albedo[0], &fb.albedo[1], &fb.albedo[2]], false));
+    let variance = aovs.contains(Aov::Variance).then(|| {
+        converted(
+            space,
+            [&fb.variance[0], &fb.variance[1], &fb.variance[2]],
+            true,
+        )
+    });
     let mut channel_list = vec![
-        samples("R", &red),
-        samples("G", &green),
-        samples("B", &blue),
-        samples("A", &fb.alpha),
+        channel(precision, &mut clamped_to_half, "R", &red),
+        channel(precision, &mut clamped_to_half, "G", &green),
+        channel(precision, &mut clamped_to_half, "B", &blue),
+        channel(precision, &mut clamped_to_half, "A", &fb.alpha),
     ];
-    if aovs.contains(Aov::Albedo) {
-        let albedo = converted(space, [&fb.albedo[0], &fb.albedo[1], &fb.albedo[2]], false);
+    if let Some(albedo) = &albedo {
         channel_list.extend([
-            samples("albedo.R", &albedo[0]),
-            samples("albedo.G", &albedo[1]),
-            samples("albedo.B", &albedo[2]),
+            channel(precision, &mut clamped_to_half, "albedo.R", &albedo[0]),
+            channel(precision, &mut clamped_to_half, "albedo.G", &albedo[1]),
+            channel(precision, &mut clamped_to_half, "albedo.B", &albedo[2]),
         ]);
     }
     if aovs.contains(Aov::Normal) {
         channel_list.extend([
-            samples("N.X", &fb.normal[0]),
-            samples("N.Y", &fb.normal[1]),
-            samples("N.Z", &fb.normal[2]),
+            channel(precision, &mut clamped_to_half, "N.X", &fb.normal[0]),
+            channel(precision, &mut clamped_to_half, "N.Y", &fb.normal[1]),
+            channel(precision, &mut clamped_to_half, "N.Z", &fb.normal[2]),
         ]);
     }
     if aovs.contains(Aov::Depth) {
-        channel_list.push(samples("depth.Z", &fb.depth));
-    }
-    if aovs.contains(Aov::Variance) {
-        let variance = converted(
-            space,
-            [&fb.variance[0], &fb.variance[1], &fb.variance[2]],
-            true,
-        );
-        channel_list.extend([
-            samples("variance.R", &variance[0]),
-            samples("variance.G", &variance[1]),
-            samples("variance.B", &variance[2]),
-        ]);
-    }
-    if metadata.adaptive.is_some() {
-        channel_list.push(AnyChannel::new(
-            "samples.count",
-            FlatSamples::U32(fb.sample_counts.clone()),
+        channel_list.push(channel(
+            precision,
+            &mut clamped_to_half,
+            "depth.Z",
+            &fb.depth,
         ));
+    }
+    if let Some(variance) = &variance {
+        channel_list.extend([
+            channel(precision, &mut clamped_to_half, "variance.R", &variance[0]),
+            channel(precision, &mut clamped_to_half, "variance.G", &variance[1]),
+            channel(precision, &mut clamped_to_half, "variance.B", &variance[2]),
+        ]);
     }
     // Spectral channels in the layout of Fichet et al. 2021, "An OpenEXR Layout for Spectral Images"
     // (JCGT 10(3)): `S0.<wavelength>nm`, the decimal separator a comma.
@@ -186,10 +193,26 @@ pub fn write_exr(
     });
     if let Some(bins) = &fb.spectral {
         for (name, values) in spectral_names.iter().zip(&bins.channels) {
-            channel_list.push(samples(name, values));
+            channel_list.push(channel(precision, &mut clamped_to_half, name, values));
         }
     }
-    let channels = AnyChannels::sort(SmallVec::from_vec(channel_list));
+    if metadata.adaptive.is_some() {
+        channel_list.push((
+            Text::from("samples.count"),
+            ChannelSamples::Count(&fb.sample_counts),
+        ));
+    }
+    // OpenEXR lists channels sorted by name, and blocks hold them in that order.
+    channel_list.sort_by(|a, b| a.0.cmp(&b.0));
+    let channel_descriptions = channel_list
+        .iter()
+        .map(|(name, samples)| ChannelDescription {
+            name: name.clone(),
+            sample_type: samples.sample_type(),
+            quantize_linearly: ChannelDescription::guess_quantization_linearity(name),
+            sampling: Vec2(1, 1),
+        })
+        .collect();
     let text = |s: &str| AttributeValue::Text(Text::from(s));
     let other = [
         (
@@ -262,33 +285,30 @@ pub fn write_exr(
         other,
         ..LayerAttributes::default()
     };
-    let encoding = Encoding {
-        compression: ZIP_COMPRESSION,
-        blocks: Blocks::ScanLines,
-        line_order: LineOrder::Increasing,
-    };
-    let layer = Layer::new((fb.width, fb.height), layer_attributes, encoding, channels);
-    let mut image = Image::from_layer(layer);
     // The primaries and white of the channels, stated explicitly (Rec.709 and D65 by default).
     let c = space.chromaticities();
     let xy = |p: [f64; 2]| Vec2(p[0] as f32, p[1] as f32);
-    image.attributes.chromaticities = Some(Chromaticities {
+    let mut image_attributes = ImageAttributes::with_size((fb.width, fb.height));
+    image_attributes.chromaticities = Some(Chromaticities {
         red: xy(c.red),
         green: xy(c.green),
         blue: xy(c.blue),
         white: xy(c.white),
     });
-    let clamped = report.clamped_to_half;
-    // The header as the crate lays it out; the blocks compressed here (see `exr_zip`).
-    let headers = image.write().infer_meta_data();
-    let layer = &image.layer_data;
-    let channel_samples: Vec<&FlatSamples> = layer
-        .channel_data
-        .list
-        .iter()
-        .map(|channel| &channel.sample_data)
-        .collect();
-    let chunks = zip_scanline_chunks(&channel_samples, layer.size.0, layer.size.1, DEFLATE_LEVEL);
+    // The header as the crate lays it out for one scanline part; the blocks compressed here (see
+    // `exr_zip`) straight from the borrowed planes.
+    let header = Header::new(Text::from(""), (fb.width, fb.height), channel_descriptions)
+        .with_encoding(
+            ZIP_COMPRESSION,
+            BlockDescription::ScanLines,
+            LineOrder::Increasing,
+        )
+        .with_attributes(layer_attributes)
+        .with_shared_attributes(image_attributes);
+    let headers: Headers = std::iter::once(header).collect();
+    let channel_samples: Vec<ChannelSamples<'_>> =
+        channel_list.iter().map(|(_, samples)| *samples).collect();
+    let chunks = zip_scanline_chunks(&channel_samples, fb.width, fb.height, DEFLATE_LEVEL);
     write_atomically(path, |writer| {
         exr::block::writer::write_chunks_with(writer, headers, true, |_, chunk_writer| {
             for (index, chunk) in chunks.into_iter().enumerate() {
@@ -302,9 +322,7 @@ pub fn write_exr(
         path: path.to_owned(),
         source: failure.into_exr(),
     })?;
-    Ok(WriteReport {
-        clamped_to_half: clamped,
-    })
+    Ok(WriteReport { clamped_to_half })
 }
 
 /// The spectral layout's channel name for a bin centred at `wavelength_nm`: `S0.552,500000nm`.

@@ -13,7 +13,8 @@
 
 use exr::block::chunk::{Chunk, CompressedBlock, CompressedScanLineBlock};
 use exr::compression::Compression;
-use exr::prelude::FlatSamples;
+use exr::meta::attribute::SampleType;
+use exr::prelude::f16;
 use rayon::prelude::*;
 
 /// The compression these chunks are in, for the header that goes with them (OpenEXR's `ZIP_COMPRESSION`).
@@ -27,6 +28,56 @@ pub const ZIP_LINES_PER_BLOCK: usize = ZIP_COMPRESSION.scan_lines_per_block();
 /// 63.9 ms and 2.18 MB, one thread.
 pub const DEFLATE_LEVEL: u8 = 1;
 
+/// Largest finite half-precision value; half channels are clamped to ±this.
+pub const HALF_MAX: f32 = 65504.0;
+
+/// One channel's samples as the blocks read them, `width × height` row by row, borrowed from wherever
+/// they are kept: no copy of a whole plane is made to write it.
+#[derive(Clone, Copy, Debug)]
+pub enum ChannelSamples<'a> {
+    /// Written as 32-bit floats.
+    Float(&'a [f32]),
+    /// Written as half floats, clamped to ±[`HALF_MAX`] (converted block by block).
+    Half(&'a [f32]),
+    /// Written as 32-bit unsigned integers.
+    Count(&'a [u32]),
+}
+
+impl ChannelSamples<'_> {
+    /// The channel's type in the header.
+    #[must_use]
+    pub fn sample_type(&self) -> SampleType {
+        match self {
+            Self::Float(_) => SampleType::F32,
+            Self::Half(_) => SampleType::F16,
+            Self::Count(_) => SampleType::U32,
+        }
+    }
+
+    /// Number of samples.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        match self {
+            Self::Float(values) | Self::Half(values) => values.len(),
+            Self::Count(values) => values.len(),
+        }
+    }
+
+    /// Whether there are no samples.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Bytes per sample in a block.
+    fn bytes_per_sample(&self) -> usize {
+        match self {
+            Self::Half(_) => 2,
+            Self::Float(_) | Self::Count(_) => 4,
+        }
+    }
+}
+
 /// The ZIP-compressed scanline chunks of one image part, in increasing `y`, for `exr`'s chunk writer:
 /// `channels` in the header's channel order, each holding `width × height` samples row by row.
 ///
@@ -35,17 +86,13 @@ pub const DEFLATE_LEVEL: u8 = 1;
 /// If a channel does not hold `width × height` samples.
 #[must_use]
 pub fn zip_scanline_chunks(
-    channels: &[&FlatSamples],
+    channels: &[ChannelSamples<'_>],
     width: usize,
     height: usize,
     level: u8,
 ) -> Vec<Chunk> {
     for samples in channels {
-        assert_eq!(
-            sample_count(samples),
-            width * height,
-            "a channel of the wrong size"
-        );
+        assert_eq!(samples.len(), width * height, "a channel of the wrong size");
     }
     let block_count = height.div_ceil(ZIP_LINES_PER_BLOCK);
     (0..block_count)
@@ -71,36 +118,29 @@ pub fn zip_scanline_chunks(
         .collect()
 }
 
-/// Number of samples in `samples`.
-fn sample_count(samples: &FlatSamples) -> usize {
-    match samples {
-        FlatSamples::F16(values) => values.len(),
-        FlatSamples::F32(values) => values.len(),
-        FlatSamples::U32(values) => values.len(),
-    }
-}
-
-/// The uncompressed little-endian bytes of `lines`: per line, each channel's samples of that line.
-fn block_bytes(channels: &[&FlatSamples], width: usize, lines: std::ops::Range<usize>) -> Vec<u8> {
-    let bytes_per_pixel: usize = channels
-        .iter()
-        .map(|samples| match samples {
-            FlatSamples::F16(_) => 2,
-            FlatSamples::F32(_) | FlatSamples::U32(_) => 4,
-        })
-        .sum();
+/// The uncompressed bytes of the block of `lines`: each line's channels one after another, little-endian.
+fn block_bytes(
+    channels: &[ChannelSamples<'_>],
+    width: usize,
+    lines: std::ops::Range<usize>,
+) -> Vec<u8> {
+    let bytes_per_pixel: usize = channels.iter().map(ChannelSamples::bytes_per_sample).sum();
     let mut bytes = Vec::with_capacity(bytes_per_pixel * width * lines.len());
     for line in lines {
         let row = line * width..(line + 1) * width;
         for samples in channels {
             match samples {
-                FlatSamples::F16(values) => {
+                ChannelSamples::Float(values) => {
                     bytes.extend(values[row.clone()].iter().flat_map(|v| v.to_le_bytes()));
                 }
-                FlatSamples::F32(values) => {
-                    bytes.extend(values[row.clone()].iter().flat_map(|v| v.to_le_bytes()));
+                ChannelSamples::Half(values) => {
+                    bytes.extend(
+                        values[row.clone()].iter().flat_map(|&v| {
+                            f16::from_f32(v.clamp(-HALF_MAX, HALF_MAX)).to_le_bytes()
+                        }),
+                    );
                 }
-                FlatSamples::U32(values) => {
+                ChannelSamples::Count(values) => {
                     bytes.extend(values[row.clone()].iter().flat_map(|v| v.to_le_bytes()));
                 }
             }
@@ -132,8 +172,6 @@ fn zip_compress(raw: &[u8], level: u8) -> Vec<u8> {
 
 #[cfg(test)]
 mod tests {
-    use exr::prelude::f16;
-
     use super::*;
 
     /// The inverse of [`zip_compress`]'s transform after inflating, as a reader undoes it.
@@ -172,13 +210,19 @@ mod tests {
 
     #[test]
     fn blocks_hold_each_line_s_channels_in_order() {
-        let red = FlatSamples::F32(vec![1.0, 2.0, 3.0, 4.0]);
-        let half = FlatSamples::F16(vec![f16::from_f32(0.5); 4]);
-        let count = FlatSamples::U32(vec![7, 8, 9, 10]);
-        let bytes = block_bytes(&[&half, &red, &count], 2, 1..2);
+        let red = [1.0f32, 2.0, 3.0, 4.0];
+        let half = [0.5f32, 0.5, 1e6, -1e6];
+        let count = [7u32, 8, 9, 10];
+        let channels = [
+            ChannelSamples::Half(&half),
+            ChannelSamples::Float(&red),
+            ChannelSamples::Count(&count),
+        ];
+        let bytes = block_bytes(&channels, 2, 1..2);
         let mut expected = Vec::new();
-        expected.extend(f16::from_f32(0.5).to_le_bytes());
-        expected.extend(f16::from_f32(0.5).to_le_bytes());
+        // Half samples beyond the half range are clamped to it.
+        expected.extend(f16::from_f32(HALF_MAX).to_le_bytes());
+        expected.extend(f16::from_f32(-HALF_MAX).to_le_bytes());
         expected.extend(3.0f32.to_le_bytes());
         expected.extend(4.0f32.to_le_bytes());
         expected.extend(9u32.to_le_bytes());
@@ -201,9 +245,9 @@ mod tests {
             })
             .collect();
         let ramp: Vec<f32> = (0..width * height).map(|i| i as f32 / 100.0).collect();
-        let noise = FlatSamples::U32(noise);
-        let ramp = FlatSamples::F32(ramp);
-        let chunks = zip_scanline_chunks(&[&noise], width, height, DEFLATE_LEVEL);
+        let noise = ChannelSamples::Count(&noise);
+        let ramp = ChannelSamples::Float(&ramp);
+        let chunks = zip_scanline_chunks(&[noise], width, height, DEFLATE_LEVEL);
         assert_eq!(chunks.len(), 3);
         for (block, chunk) in chunks.iter().enumerate() {
             let CompressedBlock::ScanLine(scan_lines) = &chunk.compressed_block else {
@@ -220,7 +264,7 @@ mod tests {
                 "stored raw"
             );
         }
-        for chunk in zip_scanline_chunks(&[&ramp], width, height, DEFLATE_LEVEL) {
+        for chunk in zip_scanline_chunks(&[ramp], width, height, DEFLATE_LEVEL) {
             let CompressedBlock::ScanLine(scan_lines) = &chunk.compressed_block else {
                 panic!("not a scanline block");
             };
