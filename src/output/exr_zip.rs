@@ -2,8 +2,9 @@
 //!
 //! The `exr` crate compresses ZIP blocks with `miniz_oxide` at level 4 alone, which at ~75 MB/s made
 //! compression most of the time spent writing an image (64 ms of CPU for the 4.9 MB of a 640×480 RGBA float
-//! image). Level 1 runs ~4× faster for files ~9 % larger, so prism compresses its blocks itself and hands
-//! the finished chunks to the crate's chunk writer, which lays out the file (header, offset table).
+//! image). Level 1 runs ~4× faster for files ~9 % larger, so prism compresses its blocks itself, reading
+//! the framebuffer's planes in place ([`ChannelSamples`]), and hands the finished chunks to the crate's
+//! chunk writer, which lays out the file (header, offset table).
 //!
 //! The block format is OpenEXR's (`ImfZip.cpp`, `Zip::compress`): the block's lines one after another,
 //! in each line every channel's samples in the header's (alphabetical) channel order, little-endian; the
