@@ -15,7 +15,7 @@ use thiserror::Error;
 use glam::Vec2;
 
 use crate::adaptive::{self, AdaptiveSummary, StratifiedSums};
-use crate::film::aov_selection::AovSelection;
+use crate::film::aov_selection::{Aov, AovSelection};
 use crate::film::{FilmSample, FirstHit, FrameBuffer, FrameBufferRow, PixelSums, SpectralBins};
 use crate::integrators::{CountRays, Integrator, NoRecord, RayCounts, Recorder, TraceTree};
 use crate::math::sampling::{
@@ -535,8 +535,19 @@ fn render_with<R: Radiance, T: TileCounts>(
         }
     }
     let adaptive = target_error.map(|target| AdaptiveSummary::of(&all, &all_strata, target, spp));
-    // Under a target error the variance AOV is the stratified estimate the stopping rule used.
-    for (i, (pixel, strata)) in all.iter().zip(&all_strata).enumerate() {
+    // Under a target error the variance AOV is the stratified estimate the stopping rule used (where the
+    // variance planes are resolved at all).
+    let variance_pixels = if options.aovs.contains(Aov::Variance) {
+        all.len()
+    } else {
+        0
+    };
+    for (i, (pixel, strata)) in all
+        .iter()
+        .zip(&all_strata)
+        .take(variance_pixels)
+        .enumerate()
+    {
         for (c, v) in strata.variance_of_mean(pixel).iter().enumerate() {
             framebuffer.variance[c][i] = *v as f32;
         }

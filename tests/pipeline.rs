@@ -161,6 +161,41 @@ fn a_render_resolves_only_the_aov_planes_it_selects() {
     {
         assert!(!nonzero(plane));
     }
+    // Under a target error the variance planes hold the stratified estimates, and only where selected.
+    let mut adaptive = load("whitted.toml", 24, 18, 32);
+    adaptive.settings.target_error = Some(0.1);
+    let with_variance = render_selected(&adaptive, Traversal::Bvh, 2, AovSelection::ALL);
+    let without = render_selected(&adaptive, Traversal::Bvh, 2, AovSelection::NONE);
+    assert!(with_variance.variance.iter().all(|plane| nonzero(plane)));
+    assert!(without.variance.iter().all(|plane| !nonzero(plane)));
+    assert_eq!(without.red, with_variance.red);
+}
+
+#[test]
+fn a_cancelled_render_leaves_unreached_pixels_empty() {
+    let description = load("whitted.toml", 40, 30, 2);
+    let scene = build(&description, Traversal::Bvh).expect("scene builds");
+    let integrator = Integrator::for_scene(&scene);
+    let options = RenderOptions {
+        threads: Some(2),
+        progress: false,
+        cancel: Some(std::sync::Arc::new(std::sync::atomic::AtomicBool::new(
+            true,
+        ))),
+        aovs: AovSelection::ALL,
+    };
+    let result = render::<Rgb>(&scene, &integrator, &options).expect("render runs");
+    assert!(!result.stats.complete());
+    assert_eq!(result.stats.tiles_completed, 0);
+    let fb = result.framebuffer;
+    assert!(fb.sample_counts.iter().all(|&n| n == 0));
+    assert!(
+        fb.red
+            .iter()
+            .chain(&fb.alpha)
+            .chain(&fb.depth)
+            .all(|&v| v == 0.0)
+    );
 }
 
 #[test]

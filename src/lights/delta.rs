@@ -34,8 +34,9 @@ impl Attenuation {
     #[must_use]
     pub fn factor(&self, distance: f32) -> f32 {
         match *self {
-            // Without a distance term (POV-Ray's lights without fade) the factor is 1/a0: the same value
-            // the polynomial gives at any finite distance, without waiting for the distance's square root.
+            // Without a distance term (POV-Ray's lights without fade) the factor is 1/a0: bit for bit the
+            // value the polynomial gives at any finite distance (for a0 > 0; scene files reject a0 = 0
+            // here), without waiting for the distance's square root.
             Self::Polynomial([a0, 0.0, 0.0]) => 1.0 / a0,
             Self::Polynomial([a0, a1, a2]) => 1.0 / (a0 + distance * (a1 + distance * a2)),
             Self::Fade {
@@ -132,6 +133,25 @@ mod tests {
     use super::*;
     use crate::lights::Light;
     use crate::radiance::Rgb;
+
+    #[test]
+    fn a_constant_factor_is_the_polynomial_s_value_bit_for_bit() {
+        // The shortcut for `[a0, 0, 0]` must give exactly what the general formula gives at every finite
+        // distance, signed zeros in the unused terms included.
+        let general = |[a0, a1, a2]: [f32; 3], d: f32| 1.0 / (a0 + d * (a1 + d * a2));
+        for a0 in [1.0f32, 0.5, 3.0, 1e-30, 7.25e20] {
+            for (a1, a2) in [(0.0f32, 0.0f32), (-0.0, 0.0), (0.0, -0.0), (-0.0, -0.0)] {
+                for d in [0.0f32, 1e-38, 1e-7, 0.3, 1.0, 17.5, 1e19, f32::MAX] {
+                    let factor = Attenuation::Polynomial([a0, a1, a2]).factor(d);
+                    assert_eq!(
+                        factor.to_bits(),
+                        general([a0, a1, a2], d).to_bits(),
+                        "a0 {a0} a1 {a1} a2 {a2} d {d}"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn inverse_square_and_classic_falloff() {

@@ -125,6 +125,33 @@ fn channel<'a>(
     (Text::from(name), samples)
 }
 
+/// The header of a one-part ZIP scanline file of `size` pixels holding `channels` (sorted by name): the
+/// header the `exr` crate infers for an image of those channels and attributes, built without the image.
+fn scanline_header(
+    size: (usize, usize),
+    channels: &[(Text, ChannelSamples<'_>)],
+    layer_attributes: LayerAttributes,
+    image_attributes: ImageAttributes,
+) -> Header {
+    let descriptions = channels
+        .iter()
+        .map(|(name, samples)| ChannelDescription {
+            name: name.clone(),
+            sample_type: samples.sample_type(),
+            quantize_linearly: ChannelDescription::guess_quantization_linearity(name),
+            sampling: Vec2(1, 1),
+        })
+        .collect();
+    Header::new(Text::from(""), size, descriptions)
+        .with_encoding(
+            ZIP_COMPRESSION,
+            BlockDescription::ScanLines,
+            LineOrder::Increasing,
+        )
+        .with_attributes(layer_attributes)
+        .with_shared_attributes(image_attributes)
+}
+
 /// Writes `framebuffer` to `path` atomically (temporary file, then rename).
 pub fn write_exr(
     path: &Path,
@@ -204,15 +231,6 @@ pub fn write_exr(
     }
     // OpenEXR lists channels sorted by name, and blocks hold them in that order.
     channel_list.sort_by(|a, b| a.0.cmp(&b.0));
-    let channel_descriptions = channel_list
-        .iter()
-        .map(|(name, samples)| ChannelDescription {
-            name: name.clone(),
-            sample_type: samples.sample_type(),
-            quantize_linearly: ChannelDescription::guess_quantization_linearity(name),
-            sampling: Vec2(1, 1),
-        })
-        .collect();
     let text = |s: &str| AttributeValue::Text(Text::from(s));
     let other = [
         (
@@ -297,14 +315,12 @@ pub fn write_exr(
     });
     // The header as the crate lays it out for one scanline part; the blocks compressed here (see
     // `exr_zip`) straight from the borrowed planes.
-    let header = Header::new(Text::from(""), (fb.width, fb.height), channel_descriptions)
-        .with_encoding(
-            ZIP_COMPRESSION,
-            BlockDescription::ScanLines,
-            LineOrder::Increasing,
-        )
-        .with_attributes(layer_attributes)
-        .with_shared_attributes(image_attributes);
+    let header = scanline_header(
+        (fb.width, fb.height),
+        &channel_list,
+        layer_attributes,
+        image_attributes,
+    );
     let headers: Headers = std::iter::once(header).collect();
     let channel_samples: Vec<ChannelSamples<'_>> =
         channel_list.iter().map(|(_, samples)| *samples).collect();
@@ -420,5 +436,93 @@ impl WriteFailure {
             Self::Exr(e) => e,
             Self::Io(e) => exr::error::Error::from(e),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_built_header_is_the_one_the_crate_infers_for_the_same_image() {
+        let (width, height) = (5usize, 3usize);
+        let values: Vec<f32> = (0..width * height).map(|i| i as f32 * 0.25).collect();
+        let counts: Vec<u32> = (0..(width * height) as u32).collect();
+        let channels = vec![
+            (Text::from("A"), ChannelSamples::Float(&values)),
+            (Text::from("B"), ChannelSamples::Half(&values)),
+            (Text::from("N.X"), ChannelSamples::Float(&values)),
+            (Text::from("R"), ChannelSamples::Float(&values)),
+            (Text::from("samples.count"), ChannelSamples::Count(&counts)),
+        ];
+        let layer_attributes = LayerAttributes {
+            software_name: Some(Text::from("prism test")),
+            vertical_field_of_view: Some(40.0),
+            other: [(
+                Text::from("prismSeed"),
+                AttributeValue::Text(Text::from("7")),
+            )]
+            .into_iter()
+            .collect(),
+            ..LayerAttributes::default()
+        };
+        let mut image_attributes = ImageAttributes::with_size((width, height));
+        image_attributes.chromaticities = Some(Chromaticities {
+            red: Vec2(0.64, 0.33),
+            green: Vec2(0.3, 0.6),
+            blue: Vec2(0.15, 0.06),
+            white: Vec2(0.3127, 0.329),
+        });
+        let built = scanline_header(
+            (width, height),
+            &channels,
+            layer_attributes.clone(),
+            image_attributes.clone(),
+        );
+        // The crate's own way: an image holding copies of the samples, its header inferred.
+        let list = channels
+            .iter()
+            .map(|(name, samples)| {
+                let data = match samples {
+                    ChannelSamples::Float(v) => FlatSamples::F32(v.to_vec()),
+                    ChannelSamples::Half(v) => {
+                        FlatSamples::F16(v.iter().map(|&x| f16::from_f32(x)).collect())
+                    }
+                    ChannelSamples::Count(v) => FlatSamples::U32(v.to_vec()),
+                };
+                AnyChannel::new(name.clone(), data)
+            })
+            .collect();
+        let encoding = Encoding {
+            compression: ZIP_COMPRESSION,
+            blocks: Blocks::ScanLines,
+            line_order: LineOrder::Increasing,
+        };
+        let layer = Layer::new(
+            (width, height),
+            layer_attributes,
+            encoding,
+            AnyChannels::sort(list),
+        );
+        let mut image = Image::from_layer(layer);
+        image.attributes = image_attributes;
+        let inferred = image.write().infer_meta_data();
+        assert_eq!(inferred.len(), 1);
+        assert_eq!(built, inferred[0]);
+    }
+
+    #[test]
+    fn half_channels_count_the_values_they_clamp_but_not_nan() {
+        let values = [1.0f32, 65504.0, 65505.0, -1e9, f32::INFINITY, f32::NAN];
+        let mut clamped = 0;
+        let (name, samples) = channel(Precision::Half, &mut clamped, "R", &values);
+        assert_eq!(
+            (name, samples.sample_type()),
+            (Text::from("R"), SampleType::F16)
+        );
+        assert_eq!(clamped, 3);
+        let (_, samples) = channel(Precision::Float, &mut clamped, "G", &values);
+        assert_eq!(samples.sample_type(), SampleType::F32);
+        assert_eq!(clamped, 3);
     }
 }
