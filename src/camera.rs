@@ -86,8 +86,11 @@ impl Camera {
     #[inline]
     #[must_use]
     pub fn generate_ray(&self, x: f32, y: f32) -> Ray {
-        let ndc_x = 2.0 * x / self.width as f32 - 1.0;
-        let ndc_y = 1.0 - 2.0 * y / self.height as f32;
+        // Scaled by 2/width rather than divided by the width: the division then depends on the camera
+        // alone and runs beside the sample's own work instead of delaying its ray (the last bit of the
+        // film position may differ from `2x/width`).
+        let ndc_x = x * (2.0 / self.width as f32) - 1.0;
+        let ndc_y = 1.0 - y * (2.0 / self.height as f32);
         let direction = self.forward
             + (ndc_x * self.tan_half_width) * self.right
             + (ndc_y * self.tan_half_height) * self.up;
