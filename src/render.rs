@@ -537,19 +537,11 @@ fn render_with<R: Radiance, T: TileCounts>(
     let adaptive = target_error.map(|target| AdaptiveSummary::of(&all, &all_strata, target, spp));
     // Under a target error the variance AOV is the stratified estimate the stopping rule used (where the
     // variance planes are resolved at all).
-    let variance_pixels = if options.aovs.contains(Aov::Variance) {
-        all.len()
-    } else {
-        0
-    };
-    for (i, (pixel, strata)) in all
-        .iter()
-        .zip(&all_strata)
-        .take(variance_pixels)
-        .enumerate()
-    {
-        for (c, v) in strata.variance_of_mean(pixel).iter().enumerate() {
-            framebuffer.variance[c][i] = *v as f32;
+    if options.aovs.contains(Aov::Variance) {
+        for (i, (pixel, strata)) in all.iter().zip(&all_strata).enumerate() {
+            for (c, v) in strata.variance_of_mean(pixel).iter().enumerate() {
+                framebuffer.variance[c][i] = *v as f32;
+            }
         }
     }
     if let Some(filtered) = filtered {
