@@ -11,7 +11,7 @@
 //! N (POV-Ray's `max_trace_level`). A ray passing straight through an index-matched surface does not use up
 //! depth.
 //!
-//! Each branch carries the stack of objects it is inside ([`Media`]), so an interface refracts with the
+//! Each branch carries the stack of objects it is inside (`Media`), so an interface refracts with the
 //! ratio of the indices on its two sides (glass in water is a water–glass interface) and absorption is
 //! charged to the medium a segment really crosses. A hit that leaves an object the stack does not hold
 //! (a camera inside glass) shows the segment ran inside it; surfaces that coincide with the hit within their

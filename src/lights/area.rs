@@ -143,7 +143,7 @@ impl AreaLight {
         })
     }
 
-    /// The point [`Self::sample_li`] draws with `u` when it falls on a triangle (`None` for other
+    /// The point `Self::sample_li` draws with `u` when it falls on a triangle (`None` for other
     /// primitives, whose sampling may depend on the receiver: the cone of a sphere).
     #[inline]
     #[must_use]
@@ -158,7 +158,7 @@ impl AreaLight {
         }
     }
 
-    /// [`Self::sample_li`] from `reference` completed from the point it draws, `point`: the conversion
+    /// `Self::sample_li` from `reference` completed from the point it draws, `point`: the conversion
     /// from area to solid angle that [`Shape::sample_solid_angle`] makes ([`AreaSample::seen_from`]), then
     /// the same checks.
     #[inline]

@@ -272,7 +272,7 @@ impl EnvironmentMap {
         })
     }
 
-    /// Density per unit solid angle with which [`Self::sample_li`] returns the world direction `wi`.
+    /// Density per unit solid angle with which `Self::sample_li` returns the world direction `wi`.
     #[inline]
     #[must_use]
     pub fn pdf(&self, wi: Vec3) -> f32 {

@@ -11,8 +11,8 @@
 //! 4. Otherwise (no integrator renders everything): the ray tree when classic (POV-Ray) materials are used,
 //!    which the path tracer renders black; else the one dropping fewer effects, the path tracer on a tie.
 //!
-//! Radiance: RGB, unless dispersion or spectral data is found ([`super::findings::dispersion_sources`],
-//! [`super::findings::spectral_sources`]); [`RadianceKind::mode`] is the variant `prism render` runs
+//! Radiance: RGB, unless dispersion or spectral data is found (`super::findings::dispersion_sources`,
+//! `super::findings::spectral_sources`); `RadianceKind::mode` is the variant `prism render` runs
 //! when `--spectral` forces none.
 
 use super::effect::{Effect, EffectUse, Finding, group};

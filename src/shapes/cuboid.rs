@@ -2,7 +2,7 @@
 //!
 //! Each face maps onto `[0, 1]²` exactly as Mitsuba 3's `cube` mesh lays out its uvs (`src/shapes/cube.cpp`:
 //! the per-face vertex uvs `(0,1), (1,1), (1,0), (0,0)` on the corners it lists), with the box rescaled to
-//! `[−1, 1]³` (see [`face_uv`]). Sampling picks a face by world area and a point uniformly on it, exact
+//! `[−1, 1]³` (see `face_uv`). Sampling picks a face by world area and a point uniformly on it, exact
 //! under any affine transform.
 
 use glam::{DVec3, Vec2, Vec3};

@@ -1,6 +1,6 @@
 //! The CIE data spectral transport integrates against: the CIE 1931 2° colour-matching functions, the
 //! standard illuminants D65 and A, and the XYZ → linear Rec.709 matrix, all from the generated
-//! [`super::cie_tables`] (tools/make-spectral-tables records their sources). Each function interpolates
+//! `super::cie_tables` (tools/make-spectral-tables records their sources). Each function interpolates
 //! linearly between the 1 nm samples and is zero outside 360–830 nm.
 
 use super::cie_tables::{

@@ -17,7 +17,7 @@
 //!   (`BlackBodySpectrum::eval` throws "Not implemented for non-spectral modes"); prism converts it like any
 //!   emitter spectrum above, Planck's law evaluated exactly at the 1000 wavelengths: the colour a spectral
 //!   Mitsuba render records for the emitter seen directly (its film integrates radiance against the same
-//!   matching functions with the same normalisation; [`super::tables::BLACKBODY_CHECKS`] holds such renders).
+//!   matching functions with the same normalisation; `super::tables::BLACKBODY_CHECKS` holds such renders).
 //!   The result is in absolute units, e.g. a luminance of about 4.2·10⁴ for 6500 K (Planck's value at
 //!   555 nm), so a scene modelled in metres gets physical radiance, as in Mitsuba.
 //!
