@@ -107,20 +107,12 @@ fn imath_matrix(m: Mat4) -> [f32; 16] {
     m.to_cols_array()
 }
 
-/// One float channel of the file, borrowing its samples; a half channel's clamped values are counted into
-/// `clamped_to_half` (they are converted block by block as they are compressed).
-fn channel<'a>(
-    precision: Precision,
-    clamped_to_half: &mut u64,
-    name: &str,
-    values: &'a [f32],
-) -> (Text, ChannelSamples<'a>) {
+/// One float channel of the file at `precision`, borrowing its samples (half samples are converted block
+/// by block as they are compressed).
+fn channel<'a>(precision: Precision, name: &str, values: &'a [f32]) -> (Text, ChannelSamples<'a>) {
     let samples = match precision {
         Precision::Float => ChannelSamples::Float(values),
-        Precision::Half => {
-            *clamped_to_half += values.iter().filter(|v| v.abs() > HALF_MAX).count() as u64;
-            ChannelSamples::Half(values)
-        }
+        Precision::Half => ChannelSamples::Half(values),
     };
     (Text::from(name), samples)
 }
@@ -161,7 +153,6 @@ pub fn write_exr(
 ) -> std::result::Result<WriteReport, ExrWriteError> {
     // The channels borrow the framebuffer's planes (or their conversion to another colour space): the
     // blocks read them in place, and half samples are converted block by block.
-    let mut clamped_to_half = 0u64;
     let fb = framebuffer;
     let space = metadata.color_space;
     let [red, green, blue] = converted(space, [&fb.red, &fb.green, &fb.blue], false);
@@ -177,38 +168,33 @@ pub fn write_exr(
         )
     });
     let mut channel_list = vec![
-        channel(precision, &mut clamped_to_half, "R", &red),
-        channel(precision, &mut clamped_to_half, "G", &green),
-        channel(precision, &mut clamped_to_half, "B", &blue),
-        channel(precision, &mut clamped_to_half, "A", &fb.alpha),
+        channel(precision, "R", &red),
+        channel(precision, "G", &green),
+        channel(precision, "B", &blue),
+        channel(precision, "A", &fb.alpha),
     ];
     if let Some(albedo) = &albedo {
         channel_list.extend([
-            channel(precision, &mut clamped_to_half, "albedo.R", &albedo[0]),
-            channel(precision, &mut clamped_to_half, "albedo.G", &albedo[1]),
-            channel(precision, &mut clamped_to_half, "albedo.B", &albedo[2]),
+            channel(precision, "albedo.R", &albedo[0]),
+            channel(precision, "albedo.G", &albedo[1]),
+            channel(precision, "albedo.B", &albedo[2]),
         ]);
     }
     if aovs.contains(Aov::Normal) {
         channel_list.extend([
-            channel(precision, &mut clamped_to_half, "N.X", &fb.normal[0]),
-            channel(precision, &mut clamped_to_half, "N.Y", &fb.normal[1]),
-            channel(precision, &mut clamped_to_half, "N.Z", &fb.normal[2]),
+            channel(precision, "N.X", &fb.normal[0]),
+            channel(precision, "N.Y", &fb.normal[1]),
+            channel(precision, "N.Z", &fb.normal[2]),
         ]);
     }
     if aovs.contains(Aov::Depth) {
-        channel_list.push(channel(
-            precision,
-            &mut clamped_to_half,
-            "depth.Z",
-            &fb.depth,
-        ));
+        channel_list.push(channel(precision, "depth.Z", &fb.depth));
     }
     if let Some(variance) = &variance {
         channel_list.extend([
-            channel(precision, &mut clamped_to_half, "variance.R", &variance[0]),
-            channel(precision, &mut clamped_to_half, "variance.G", &variance[1]),
-            channel(precision, &mut clamped_to_half, "variance.B", &variance[2]),
+            channel(precision, "variance.R", &variance[0]),
+            channel(precision, "variance.G", &variance[1]),
+            channel(precision, "variance.B", &variance[2]),
         ]);
     }
     // Spectral channels in the layout of Fichet et al. 2021, "An OpenEXR Layout for Spectral Images"
@@ -220,7 +206,7 @@ pub fn write_exr(
     });
     if let Some(bins) = &fb.spectral {
         for (name, values) in spectral_names.iter().zip(&bins.channels) {
-            channel_list.push(channel(precision, &mut clamped_to_half, name, values));
+            channel_list.push(channel(precision, name, values));
         }
     }
     if metadata.adaptive.is_some() {
@@ -338,7 +324,12 @@ pub fn write_exr(
         path: path.to_owned(),
         source: failure.into_exr(),
     })?;
-    Ok(WriteReport { clamped_to_half })
+    Ok(WriteReport {
+        clamped_to_half: channel_samples
+            .iter()
+            .map(ChannelSamples::clamped_to_half)
+            .sum(),
+    })
 }
 
 /// The spectral layout's channel name for a bin centred at `wavelength_nm`: `S0.552,500000nm`.
@@ -514,15 +505,14 @@ mod tests {
     #[test]
     fn half_channels_count_the_values_they_clamp_but_not_nan() {
         let values = [1.0f32, 65504.0, 65505.0, -1e9, f32::INFINITY, f32::NAN];
-        let mut clamped = 0;
-        let (name, samples) = channel(Precision::Half, &mut clamped, "R", &values);
+        let (name, samples) = channel(Precision::Half, "R", &values);
         assert_eq!(
             (name, samples.sample_type()),
             (Text::from("R"), SampleType::F16)
         );
-        assert_eq!(clamped, 3);
-        let (_, samples) = channel(Precision::Float, &mut clamped, "G", &values);
+        assert_eq!(samples.clamped_to_half(), 3);
+        let (_, samples) = channel(Precision::Float, "G", &values);
         assert_eq!(samples.sample_type(), SampleType::F32);
-        assert_eq!(clamped, 3);
+        assert_eq!(samples.clamped_to_half(), 0);
     }
 }

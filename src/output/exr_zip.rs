@@ -70,6 +70,15 @@ impl ChannelSamples<'_> {
         self.len() == 0
     }
 
+    /// How many samples a half channel clamps to ±[`HALF_MAX`] (NaN is not clamped); 0 for other channels.
+    #[must_use]
+    pub fn clamped_to_half(&self) -> u64 {
+        match self {
+            Self::Half(values) => values.iter().filter(|v| v.abs() > HALF_MAX).count() as u64,
+            Self::Float(_) | Self::Count(_) => 0,
+        }
+    }
+
     /// Bytes per sample in a block.
     fn bytes_per_sample(&self) -> usize {
         match self {
