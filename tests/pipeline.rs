@@ -407,3 +407,133 @@ fn path_tracer_matches_the_closed_form_lambert_pixel() {
         );
     }
 }
+
+#[test]
+fn filtered_shadows_through_a_few_spheres_in_one_pass_match_the_walk() {
+    // Every kind of crossing a shadow ray can make through spheres: a checkered filter, a fading interior,
+    // a sphere inside another, an index-matched dielectric that absorbs, an opaque sphere inside a glass
+    // one (its shadow rays leave a sphere they never entered), a light inside a sphere, and an opaque
+    // sphere behind glass. The few-spheres search lists a shadow ray's crossings in one pass; brute force
+    // walks them with one query from each crossing to the next. Both follow one line, from different
+    // origins, so they may differ by rounding alone.
+    let text = r#"
+background = [0.1, 0.1, 0.1]
+ambient_light = 0.2
+
+[camera]
+position = [0.0, 3.0, 9.0]
+look_at = [0.0, 0.8, 0.0]
+fov = 45.0
+width = 96
+height = 72
+
+[render]
+spp = 2
+max_depth = 6
+
+[material.floor.classic]
+pigment = { checker = { even = [0.9, 0.9, 0.9], odd = [0.3, 0.5, 0.8] } }
+diffuse = 0.8
+
+[material.checkered_glass.classic]
+pigment = { checker = { even = [1.0, 0.6, 0.3], odd = [0.4, 0.9, 1.0], transform = [{ scale = 0.4 }] }, filter = 0.7, transmit = 0.2 }
+diffuse = 0.1
+interior = { ior = 1.4 }
+
+[material.fading_glass.classic]
+pigment = { color = [1.0, 1.0, 1.0], filter = 0.9 }
+diffuse = 0.05
+interior = { ior = 1.5, fade_distance = 0.8, fade_power = 2.0, fade_color = [0.9, 0.4, 0.2] }
+
+[material.clear_absorbing.dielectric]
+ior = 1.0
+absorption = [0.3, 0.1, 0.6]
+
+[material.opaque.classic]
+pigment = { color = [0.8, 0.3, 0.2] }
+diffuse = 0.7
+phong = 0.4
+
+[[plane]]
+normal = [0.0, 1.0, 0.0]
+material = "floor"
+
+[[sphere]]
+center = [-2.0, 1.2, 0.0]
+radius = 1.2
+material = "checkered_glass"
+
+[[sphere]]
+center = [0.6, 1.3, -0.5]
+radius = 1.3
+material = "fading_glass"
+
+[[sphere]]
+center = [0.6, 1.3, -0.5]
+radius = 0.5
+material = "opaque"
+
+[[sphere]]
+center = [-2.0, 1.2, 0.0]
+radius = 0.6
+material = "fading_glass"
+
+[[sphere]]
+center = [2.6, 0.9, 1.2]
+radius = 0.9
+material = "clear_absorbing"
+
+[[sphere]]
+center = [2.0, 3.5, -2.5]
+radius = 0.5
+material = "opaque"
+
+[[sphere]]
+center = [-1.0, 5.0, 2.0]
+radius = 1.0
+material = "fading_glass"
+
+[[point_light]]
+position = [-1.0, 5.0, 2.0]
+intensity = 0.8
+
+[[point_light]]
+position = [5.0, 6.0, -5.0]
+intensity = 0.6
+"#;
+    let description = prism::scene::toml_format::parse(text, Path::new("spheres.toml"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let scene = build(&description, Traversal::Bvh).expect("builds");
+    assert!(
+        scene.aggregate.bounding_spheres().is_some(),
+        "the scene is searched as a few spheres"
+    );
+    let one_pass = render_description(&description, Traversal::Bvh, 2);
+    let walk = render_description(&description, Traversal::BruteForce, 2);
+    let planes = |fb: &FrameBuffer| [fb.red.clone(), fb.green.clone(), fb.blue.clone()].concat();
+    let (one_pass, walk) = (planes(&one_pass), planes(&walk));
+    let largest = one_pass
+        .iter()
+        .zip(&walk)
+        .map(|(a, b)| (a - b).abs() / b.abs().max(1e-3))
+        .fold(0.0f32, f32::max);
+    assert!(largest <= 1e-5, "one pass and walk differ by {largest:e}");
+    // The transparent spheres' shadows are in the image: without them, it differs.
+    let shadowless_text = text.replace(
+        "material = \"checkered_glass\"",
+        "material = \"checkered_glass\"\nshadows = false",
+    );
+    let shadowless =
+        prism::scene::toml_format::parse(&shadowless_text, Path::new("shadowless.toml"))
+            .unwrap_or_else(|e| panic!("{e}"));
+    let shadowless = planes(&render_description(&shadowless, Traversal::Bvh, 2));
+    let brighter = shadowless
+        .iter()
+        .zip(&one_pass)
+        .filter(|(unshadowed, filtered)| **unshadowed > **filtered * 1.02)
+        .count();
+    assert!(
+        brighter > 100,
+        "{brighter} values lit more without the shadows"
+    );
+}

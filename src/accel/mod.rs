@@ -284,6 +284,101 @@ impl Aggregate {
         self.any_hit_primitive_counted(ray, t_max, accept, counter)
             .is_some()
     }
+
+    /// Every crossing of the segment `(0, t_max)` with a primitive `accept` admits, in one pass, written to
+    /// `crossings` in no particular order, unless one of them is a primitive `blocks` names (then that
+    /// primitive alone, found by its plain [`Shape::intersect`]); `None` where this aggregate cannot list
+    /// the crossings (it is not a [`BoundingSpheres`] search over spheres and planes, or they are more
+    /// than `crossings` holds). A sphere gives the two roots of [`crate::shapes::Sphere::crossings`], a
+    /// plane its one hit; each crossing says whether the ray leaves the primitive's inside there.
+    #[inline]
+    pub fn segment_crossings(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        accept: impl Fn(u32) -> bool,
+        blocks: impl Fn(u32) -> bool,
+        counter: &mut impl NodeCounter,
+        crossings: &mut [Crossing],
+    ) -> Option<SegmentCrossings> {
+        let spheres = self.spheres.as_ref()?;
+        let mut count = 0;
+        for &index in &self.unbounded {
+            let Shape::Plane(plane) = &self.shapes[index as usize] else {
+                return None;
+            };
+            if accept(index)
+                && let Some(candidate) = plane.intersect(ray, t_max)
+            {
+                if blocks(index) {
+                    return Some(SegmentCrossings::Blocked(index));
+                }
+                let exiting = ray.direction.as_dvec3().dot(plane.normal) > 0.0;
+                *crossings.get_mut(count)? = Crossing {
+                    primitive: index,
+                    candidate,
+                    exiting,
+                };
+                count += 1;
+            }
+        }
+        // Why the search stopped early: a blocker found, or no room left.
+        let mut blocker = None;
+        let mut overflow = false;
+        spheres.visit_candidates(ray, t_max, counter, |index| {
+            let Shape::Sphere(sphere) = &self.shapes[index as usize] else {
+                return false;
+            };
+            if !accept(index) {
+                return false;
+            }
+            if blocks(index) {
+                blocker = sphere.intersect(ray, t_max).map(|_| index);
+                return blocker.is_some();
+            }
+            let [entry, exit] = sphere.crossings(ray, t_max);
+            for (candidate, exiting) in [(entry, false), (exit, true)] {
+                if let Some(candidate) = candidate {
+                    let Some(slot) = crossings.get_mut(count) else {
+                        overflow = true;
+                        return true;
+                    };
+                    *slot = Crossing {
+                        primitive: index,
+                        candidate,
+                        exiting,
+                    };
+                    count += 1;
+                }
+            }
+            false
+        });
+        match (blocker, overflow) {
+            (Some(primitive), _) => Some(SegmentCrossings::Blocked(primitive)),
+            (None, true) => None,
+            (None, false) => Some(SegmentCrossings::Listed(count)),
+        }
+    }
+}
+
+/// What [`Aggregate::segment_crossings`] found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SegmentCrossings {
+    /// A primitive that blocks the segment.
+    Blocked(u32),
+    /// No blocker; this many crossings listed.
+    Listed(usize),
+}
+
+/// One crossing of a segment with a primitive's surface ([`Aggregate::segment_crossings`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Crossing {
+    /// The primitive crossed.
+    pub primitive: u32,
+    /// Where along the ray.
+    pub candidate: Candidate,
+    /// Whether the ray leaves the primitive's inside there (its direction along the outward normal).
+    pub exiting: bool,
 }
 
 /// The closest hit found so far by a closest-hit query, its fields apart: stored one by one as traversal
@@ -466,5 +561,161 @@ mod tests {
             }
         }
         assert!(hits > 10_000, "{hits} hits");
+    }
+
+    #[test]
+    fn segment_crossings_are_every_crossing_of_every_admitted_primitive() {
+        // Spheres (overlapping, one inside another) over two planes; rays from everywhere, some from inside
+        // the spheres. The one-pass listing must hold exactly what each admitted primitive's own test gives
+        // (the bounding-sphere search drops none), report a blocker exactly when one is hit, and give up
+        // where it cannot list (too many crossings, or a BVH).
+        let mut rng = Pcg32::new(4, 9);
+        let mut shapes: Vec<Shape> = (0..7)
+            .map(|k| {
+                let center = DVec3::new(
+                    f64::from(rng.next_f32()) * 4.0 - 2.0,
+                    f64::from(rng.next_f32()) * 2.0,
+                    f64::from(rng.next_f32()) * 4.0 - 2.0,
+                );
+                let radius = if k == 6 {
+                    0.3
+                } else {
+                    0.4 + f64::from(rng.next_f32())
+                };
+                Shape::Sphere(Sphere::new(center, radius, &Transform::IDENTITY))
+            })
+            .collect();
+        // The last sphere sits inside the first.
+        if let Shape::Sphere(first) = &shapes[0] {
+            let center = first.center;
+            shapes[6] = Shape::Sphere(Sphere::new(center, 0.3, &Transform::IDENTITY));
+        }
+        shapes.push(Shape::Plane(Plane::new(
+            DVec3::Y,
+            -0.2,
+            &Transform::IDENTITY,
+        )));
+        shapes.push(Shape::Plane(Plane::new(
+            DVec3::new(1.0, 0.2, 0.0).normalize(),
+            2.5,
+            &Transform::IDENTITY,
+        )));
+        let aggregate = Aggregate::new(shapes.clone(), Traversal::Bvh);
+        assert!(aggregate.bounding_spheres().is_some());
+        let filters: [&dyn Fn(u32) -> bool; 2] = [&|_| true, &|index| index % 3 != 1];
+        let (mut listed, mut blocked) = (0, 0);
+        for k in 0..20_000 {
+            let origin = Vec3::new(
+                rng.next_f32() * 6.0 - 3.0,
+                rng.next_f32() * 3.0 - 0.5,
+                rng.next_f32() * 6.0 - 3.0,
+            );
+            let direction = Vec3::new(
+                rng.next_f32() - 0.5,
+                rng.next_f32() - 0.5,
+                rng.next_f32() - 0.5,
+            )
+            .normalize();
+            let ray = Ray::new(origin, direction);
+            let t_max = [f32::INFINITY, 3.0, 0.5][k % 3];
+            let accept = filters[k % 2];
+            let mut expected: Vec<(u32, u32, bool)> = Vec::new();
+            for (index, shape) in shapes.iter().enumerate() {
+                let index = index as u32;
+                if !accept(index) {
+                    continue;
+                }
+                match shape {
+                    Shape::Sphere(sphere) => {
+                        let [entry, exit] = sphere.crossings(&ray, t_max);
+                        expected.extend(entry.map(|c| (index, c.t.to_bits(), false)));
+                        expected.extend(exit.map(|c| (index, c.t.to_bits(), true)));
+                    }
+                    Shape::Plane(plane) => expected.extend(plane.intersect(&ray, t_max).map(|c| {
+                        (
+                            index,
+                            c.t.to_bits(),
+                            direction.as_dvec3().dot(plane.normal) > 0.0,
+                        )
+                    })),
+                    _ => unreachable!(),
+                }
+            }
+            expected.sort_unstable();
+            let mut crossings = [Crossing::default(); 32];
+            let got = aggregate.segment_crossings(
+                &ray,
+                t_max,
+                accept,
+                |_| false,
+                &mut NoNodeCount,
+                &mut crossings,
+            );
+            let Some(SegmentCrossings::Listed(count)) = got else {
+                panic!("{got:?} for {ray:?}");
+            };
+            let mut got: Vec<(u32, u32, bool)> = crossings[..count]
+                .iter()
+                .map(|c| (c.primitive, c.candidate.t.to_bits(), c.exiting))
+                .collect();
+            got.sort_unstable();
+            assert_eq!(got, expected, "{ray:?}, t_max {t_max}");
+            listed += count;
+            // A blocker is reported exactly when that primitive is hit on the segment.
+            let blocker = (k % 9) as u32;
+            let blocks = |index: u32| index == blocker;
+            let hit = accept(blocker) && shapes[blocker as usize].intersect(&ray, t_max).is_some();
+            let got = aggregate.segment_crossings(
+                &ray,
+                t_max,
+                accept,
+                blocks,
+                &mut NoNodeCount,
+                &mut crossings,
+            );
+            if hit {
+                assert_eq!(got, Some(SegmentCrossings::Blocked(blocker)), "{ray:?}");
+                blocked += 1;
+            } else {
+                assert!(matches!(got, Some(SegmentCrossings::Listed(_))), "{got:?}");
+            }
+            // No room for every crossing: no listing.
+            if count > 1 {
+                let got = aggregate.segment_crossings(
+                    &ray,
+                    t_max,
+                    accept,
+                    |_| false,
+                    &mut NoNodeCount,
+                    &mut crossings[..count - 1],
+                );
+                assert_eq!(got, None, "{ray:?}");
+            }
+        }
+        assert!(
+            listed > 10_000 && blocked > 1_000,
+            "{listed} crossings, {blocked} blocked"
+        );
+        // A BVH's aggregate lists nothing.
+        let mut with_triangle = shapes;
+        with_triangle.push(Shape::Triangle(Triangle::new(
+            [Vec3::ZERO, Vec3::X, Vec3::Y],
+            None,
+            None,
+        )));
+        let bvh = Aggregate::new(with_triangle, Traversal::Bvh);
+        let ray = Ray::new(Vec3::new(0.2, 0.2, -1.0), Vec3::Z);
+        let mut crossings = [Crossing::default(); 32];
+        assert_eq!(
+            bvh.segment_crossings(
+                &ray,
+                f32::INFINITY,
+                |_| true,
+                |_| false,
+                &mut NoNodeCount,
+                &mut crossings
+            ),
+            None
+        );
     }
 }

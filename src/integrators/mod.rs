@@ -5,6 +5,7 @@ pub mod path;
 pub mod radiance_bound;
 pub mod ray_counts;
 pub mod ray_tree;
+mod shadow_filter;
 pub mod trace_record;
 
 use crate::film::FirstHit;

@@ -28,8 +28,9 @@ use glam::Vec3;
 
 use super::radiance_bound::RadianceBounds;
 use super::ray_counts::RayKind;
+use super::shadow_filter::{Crossed, ShadowFilter};
 use super::trace_record::{NodeKind, Recorder, TraceNode};
-use crate::accel::NodeCounter;
+use crate::accel::{Crossing, NodeCounter, SegmentCrossings};
 use crate::film::FirstHit;
 use crate::lights::Light;
 use crate::materials::classic::{ShadingFrame, povray_greyscale};
@@ -45,6 +46,10 @@ use crate::shapes::{GRAZING_COSINE, SurfaceHit};
 /// Lights whose last opaque shadow blocker each thread remembers (POV-Ray's shadow cache); shadow rays
 /// toward lights beyond these search the scene alone.
 const SHADOW_CACHE_SLOTS: usize = 16;
+
+/// Most crossings a shadow ray's one-pass walk lists (four transparent spheres on one line); beyond, the
+/// walk asks again from each crossing.
+const ONE_PASS_CROSSINGS: usize = 8;
 
 /// A [`SHADOW_CACHE`] entry holding no primitive.
 const NO_BLOCKER: u32 = u32::MAX;
@@ -1005,15 +1010,26 @@ impl RayTree {
                 R::splat(1.0)
             };
         }
+        // A scene of a few spheres over planes: every crossing of the segment from one pass, sorted by
+        // distance (the walk below asks again from each crossing: three queries through one glass sphere).
+        if !describe
+            && let Some(transmittance) = self.shadow_transmittance_in_one_pass::<R>(
+                scene,
+                &ray,
+                distance,
+                casts(unhittable),
+                wavelengths,
+                counter,
+                &remember,
+            )
+        {
+            return transmittance;
+        }
         // One walk through every shadow caster, nearest first: an opaque one ends it in shadow, transparent
         // ones filter and fade the light. (Asking first for any opaque caster with an any-hit query costs a
         // second traversal on every unshadowed segment, the common case.)
-        let mut transmittance = R::splat(1.0);
+        let mut filter = ShadowFilter::<R>::new();
         let mut remaining = distance;
-        // Entry distance into each classic interior the shadow ray is inside (a fixed stack: no allocation
-        // per shadow ray; deeper nesting than this loses only the fade of the outermost objects).
-        let mut inside = [(u32::MAX, 0.0f32); 8];
-        let mut inside_count = 0usize;
         let mut travelled = 0.0f32;
         for _ in 0..1024 {
             let Some((primitive, candidate)) =
@@ -1021,7 +1037,7 @@ impl RayTree {
                     .aggregate
                     .closest_hit_counted(&ray, remaining, casts(unhittable), counter)
             else {
-                return transmittance;
+                return filter.transmittance;
             };
             if !describe && !scene.primitive_transmits_shadows[primitive as usize] {
                 remember(primitive);
@@ -1030,62 +1046,31 @@ impl RayTree {
             let surface =
                 scene.aggregate.shapes[primitive as usize].surface_geometry(&ray, &candidate);
             let object_index = scene.primitive_objects[primitive as usize];
-            let object = &scene.objects[object_index as usize];
-            let interior = match &scene.materials[object.material as usize] {
-                Material::Classic(classic) => {
-                    let color = classic
-                        .pigment
-                        .evaluate(object.texture_point(surface.point));
-                    if color.filter + color.transmit < self.weight_threshold() {
-                        if describe {
-                            *blocker = format!("blocked by {}", object.name);
-                        }
-                        return R::default();
-                    }
-                    transmittance *= R::from_rgb(color.transmitted(), wavelengths);
-                    &classic.interior
-                }
-                // An index-matched dielectric neither deflects nor reflects: light passes straight through
-                // it, absorbed only inside (`Material::may_transmit_shadows`).
-                Material::Dielectric(dielectric) if dielectric.interior.ior == 1.0 => {
-                    &dielectric.interior
-                }
-                _ => {
-                    if describe {
-                        *blocker = format!("blocked by {}", object.name);
-                    }
-                    return R::default();
-                }
-            };
             let cos_outward = ray.direction.dot(surface.geometric_normal);
             let exiting = cos_outward > 0.0;
             travelled += surface.t;
-            if exiting {
-                let open = &inside[..inside_count];
-                if let Some(position) = open.iter().position(|(o, _)| *o == object_index) {
-                    let (_, entered) = inside[position];
-                    inside_count -= 1;
-                    inside[position] = inside[inside_count];
-                    if interior.attenuates_shadows() {
-                        transmittance *=
-                            interior.transmittance::<R>(travelled - entered, wavelengths);
-                    }
-                } else if interior.attenuates_shadows() {
-                    // Leaving an object never entered: the shadow ray started inside it (from the inner
-                    // side of a glass surface), so it fades over the whole way from its origin, as POV-Ray's
-                    // shadow rays, which inherit their parent ray's interiors.
-                    transmittance *= interior.transmittance::<R>(travelled, wavelengths);
-                }
-            } else if inside_count < inside.len() {
-                inside[inside_count] = (object_index, travelled);
-                inside_count += 1;
-            }
+            let crossed = filter.cross(
+                scene,
+                object_index,
+                surface.point,
+                exiting,
+                travelled,
+                self.weight_threshold(),
+                wavelengths,
+            );
             if describe {
-                *blocker = format!("filtered by {}", object.name);
+                let name = &scene.objects[object_index as usize].name;
+                *blocker = match crossed {
+                    Crossed::Filtered => format!("filtered by {name}"),
+                    Crossed::Blocked => format!("blocked by {name}"),
+                };
+            }
+            if crossed == Crossed::Blocked {
+                return R::default();
             }
             remaining -= surface.t;
             if !(remaining > 0.0) {
-                return transmittance;
+                return filter.transmittance;
             }
             let normal = if exiting {
                 -surface.geometric_normal
@@ -1105,6 +1090,71 @@ impl RayTree {
         // More crossings than any real stack of transparent surfaces: treat the segment as blocked
         // rather than lit by what the walk has not reached.
         R::default()
+    }
+
+    /// [`RayTree::shadow_transmittance`]'s walk from one query, where the aggregate can list every crossing
+    /// of the segment at once ([`crate::accel::Aggregate::segment_crossings`]: a few spheres over planes);
+    /// `None` where it cannot. Each crossing is where the walk's query from the crossing before would find
+    /// it, up to rounding: both are computed along one line, this one from the segment's origin. A sphere's
+    /// exit is the far root of the same quadratic rather than a root from a ray spawned at its entry.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn shadow_transmittance_in_one_pass<R: Radiance>(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        distance: f32,
+        casts: impl Fn(u32) -> bool,
+        wavelengths: &R::Wavelengths,
+        counter: &mut impl NodeCounter,
+        remember: &impl Fn(u32),
+    ) -> Option<R> {
+        let mut crossings = [Crossing::default(); ONE_PASS_CROSSINGS];
+        let blocks = |primitive: u32| !scene.primitive_transmits_shadows[primitive as usize];
+        let count = match scene.aggregate.segment_crossings(
+            ray,
+            distance,
+            casts,
+            blocks,
+            counter,
+            &mut crossings,
+        )? {
+            // Any opaque caster on the segment leaves it in shadow, wherever it lies.
+            SegmentCrossings::Blocked(primitive) => {
+                remember(primitive);
+                return Some(R::default());
+            }
+            SegmentCrossings::Listed(count) => count,
+        };
+        let crossings = &mut crossings[..count];
+        // Nearest first (insertion sort: a handful of crossings; equal distances keep their order).
+        for i in 1..crossings.len() {
+            let mut j = i;
+            while j > 0 && crossings[j - 1].candidate.t > crossings[j].candidate.t {
+                crossings.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+        let mut filter = ShadowFilter::<R>::new();
+        let origin = ray.origin.as_dvec3();
+        let direction = ray.direction.as_dvec3();
+        for crossing in crossings.iter() {
+            let point = (origin + crossing.candidate.t_precise * direction).as_vec3();
+            let object_index = scene.primitive_objects[crossing.primitive as usize];
+            let crossed = filter.cross(
+                scene,
+                object_index,
+                point,
+                crossing.exiting,
+                crossing.candidate.t,
+                self.weight_threshold(),
+                wavelengths,
+            );
+            if crossed == Crossed::Blocked {
+                return Some(R::default());
+            }
+        }
+        Some(filter.transmittance)
     }
 
     /// POV-Ray's classic shading (see [`crate::materials::classic`]).

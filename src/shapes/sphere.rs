@@ -300,6 +300,56 @@ impl Sphere {
         nearest_root(discriminant, half_b, c, inverse_a, t_max)
     }
 
+    /// Both crossings of the surface with `0 < t < t_max`, nearest first: where the ray enters
+    /// (`None` when its origin is inside, or the nearer root is out of range) and where it leaves. Each
+    /// root is the one [`Sphere::intersect`] computes and accepts by the same range test, so the entry is
+    /// `intersect`'s hit from outside and the exit its hit from inside.
+    #[inline]
+    #[must_use]
+    pub fn crossings(&self, ray: &Ray, t_max: f32) -> [Option<Candidate>; 2] {
+        let (origin, direction) = self.local_ray(ray);
+        let r = self.radius;
+        let a = direction.length_squared();
+        let half_b = origin.dot(direction);
+        let c = origin.length_squared() - r * r;
+        if c > 0.0 && half_b >= 0.0 {
+            return [None, None];
+        }
+        let inverse_a = 1.0 / a;
+        let closest_squared =
+            closest_approach(origin, direction, half_b, inverse_a).length_squared();
+        let bound = r * r * (1.0 + 1e-12);
+        if closest_squared > bound && a * bound > 1e-200 {
+            return [None, None];
+        }
+        let discriminant = hearn_baker_discriminant(closest_squared, a, r);
+        if discriminant < 0.0 {
+            return [None, None];
+        }
+        // The roots `c/q` and `q/a` of `nearest_root`: with b′ < 0 (q > 0) the near and the far one; with
+        // b′ ≥ 0 (the origin inside or on the surface), `c/q` is the one that can be positive.
+        let root = discriminant.sqrt();
+        let (near, far) = if half_b < 0.0 {
+            let q = root - half_b;
+            (c / q, q * inverse_a)
+        } else {
+            let q = -root - half_b;
+            if q == 0.0 {
+                return [None, None];
+            }
+            (q * inverse_a, c / q)
+        };
+        let accepted = |t: f64| {
+            let t_rounded = t as f32;
+            (t > 0.0 && t < f64::from(t_max) && t_rounded > 0.0).then_some(Candidate {
+                t: t_rounded,
+                t_precise: t,
+                payload: [0.0; 2],
+            })
+        };
+        [if c > 0.0 { accepted(near) } else { None }, accepted(far)]
+    }
+
     /// Surface geometry and parameterisation at an accepted candidate; the point is re-projected onto the
     /// sphere.
     #[must_use]
@@ -535,6 +585,56 @@ mod tests {
         }
         // Both outcomes were exercised.
         assert!(misses > 10_000 && misses < 130_000, "{misses} misses");
+    }
+
+    #[test]
+    fn the_nearest_crossing_is_the_hit_of_intersect_and_both_lie_on_the_sphere() {
+        // Rays near the silhouette, through the middle and from inside, at scales from 10⁻⁶ to 10¹², with
+        // limits before, between and beyond the roots: the nearer crossing listed is `intersect`'s hit bit
+        // for bit (or both are none), and both crossings lie on the sphere, nearest first.
+        let mut rng = crate::math::sampling::Pcg32::new(3, 5);
+        let (mut both, mut exits_only) = (0, 0);
+        for scale in [1e-6f64, 1e-3, 1.0, 37.0, 1e3, 1e6, 1e12] {
+            let center = DVec3::new(0.3, -0.2, 0.1) * scale;
+            let sphere = Sphere::new(center, scale, &Transform::IDENTITY);
+            for k in 0..20_000 {
+                let angle = f64::from(rng.next_f32()) * std::f64::consts::TAU;
+                let spread = if k % 2 == 0 { 1e-6 } else { 1.5 };
+                let offset = 1.0 + (f64::from(rng.next_f32()) - 0.5) * spread;
+                let side = DVec3::new(angle.cos(), angle.sin(), 0.0) * scale * offset;
+                let distance = [10.0, 0.999, 0.0][k % 3];
+                let origin = center + side - DVec3::Z * scale * distance;
+                let tilt = DVec3::new(
+                    f64::from(rng.next_f32()) - 0.5,
+                    f64::from(rng.next_f32()) - 0.5,
+                    0.0,
+                ) * 1e-7;
+                let ray = Ray::new(origin.as_vec3(), (DVec3::Z + tilt).as_vec3());
+                let t_max = [f32::INFINITY, (scale * 10.0) as f32, (scale * 0.5) as f32][k % 3];
+                let [entry, exit] = sphere.crossings(&ray, t_max);
+                let nearest = entry.or(exit);
+                assert_eq!(nearest, sphere.intersect(&ray, t_max), "{ray:?}");
+                if let (Some(entry), Some(exit)) = (entry, exit) {
+                    both += 1;
+                    assert!(entry.t <= exit.t, "{entry:?} {exit:?}");
+                    // Both lie on the sphere (the line's points at either root, in double precision).
+                    for t in [entry.t_precise, exit.t_precise] {
+                        let point = ray.origin.as_dvec3() + t * ray.direction.as_dvec3();
+                        let radius = (point - center).length();
+                        assert!(
+                            (radius - scale).abs() <= 1e-6 * scale,
+                            "{ray:?} at {t}: radius {radius}"
+                        );
+                    }
+                } else if exit.is_some() {
+                    exits_only += 1;
+                }
+            }
+        }
+        assert!(
+            both > 10_000 && exits_only > 1_000,
+            "{both} with both, {exits_only} exits only"
+        );
     }
 
     #[test]
