@@ -315,8 +315,8 @@ impl Aggregate {
                 }
                 let exiting = ray.direction.as_dvec3().dot(plane.normal) > 0.0;
                 *crossings.get_mut(count)? = Crossing {
+                    t: candidate.t_precise,
                     primitive: index,
-                    candidate,
                     exiting,
                 };
                 count += 1;
@@ -344,8 +344,8 @@ impl Aggregate {
                         return true;
                     };
                     *slot = Crossing {
+                        t: candidate.t_precise,
                         primitive: index,
-                        candidate,
                         exiting,
                     };
                     count += 1;
@@ -370,13 +370,14 @@ pub enum SegmentCrossings {
     Listed(usize),
 }
 
-/// One crossing of a segment with a primitive's surface ([`Aggregate::segment_crossings`]).
-#[derive(Clone, Copy, Debug, Default)]
+/// One crossing of a segment with a primitive's surface ([`Aggregate::segment_crossings`]): 16 bytes, so
+/// that a list of them starts as a few wide stores of zeros.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Crossing {
+    /// Where along the ray: the root as the shape's test computed it ([`Candidate::t_precise`]).
+    pub t: f64,
     /// The primitive crossed.
     pub primitive: u32,
-    /// Where along the ray.
-    pub candidate: Candidate,
     /// Whether the ray leaves the primitive's inside there (its direction along the outward normal).
     pub exiting: bool,
 }
@@ -619,7 +620,7 @@ mod tests {
             let ray = Ray::new(origin, direction);
             let t_max = [f32::INFINITY, 3.0, 0.5][k % 3];
             let accept = filters[k % 2];
-            let mut expected: Vec<(u32, u32, bool)> = Vec::new();
+            let mut expected: Vec<(u32, u64, bool)> = Vec::new();
             for (index, shape) in shapes.iter().enumerate() {
                 let index = index as u32;
                 if !accept(index) {
@@ -628,13 +629,13 @@ mod tests {
                 match shape {
                     Shape::Sphere(sphere) => {
                         let [entry, exit] = sphere.crossings(&ray, t_max);
-                        expected.extend(entry.map(|c| (index, c.t.to_bits(), false)));
-                        expected.extend(exit.map(|c| (index, c.t.to_bits(), true)));
+                        expected.extend(entry.map(|c| (index, c.t_precise.to_bits(), false)));
+                        expected.extend(exit.map(|c| (index, c.t_precise.to_bits(), true)));
                     }
                     Shape::Plane(plane) => expected.extend(plane.intersect(&ray, t_max).map(|c| {
                         (
                             index,
-                            c.t.to_bits(),
+                            c.t_precise.to_bits(),
                             direction.as_dvec3().dot(plane.normal) > 0.0,
                         )
                     })),
@@ -654,9 +655,9 @@ mod tests {
             let Some(SegmentCrossings::Listed(count)) = got else {
                 panic!("{got:?} for {ray:?}");
             };
-            let mut got: Vec<(u32, u32, bool)> = crossings[..count]
+            let mut got: Vec<(u32, u64, bool)> = crossings[..count]
                 .iter()
-                .map(|c| (c.primitive, c.candidate.t.to_bits(), c.exiting))
+                .map(|c| (c.primitive, c.t.to_bits(), c.exiting))
                 .collect();
             got.sort_unstable();
             assert_eq!(got, expected, "{ray:?}, t_max {t_max}");

@@ -1130,7 +1130,7 @@ impl RayTree {
         // Nearest first (insertion sort: a handful of crossings; equal distances keep their order).
         for i in 1..crossings.len() {
             let mut j = i;
-            while j > 0 && crossings[j - 1].candidate.t > crossings[j].candidate.t {
+            while j > 0 && crossings[j - 1].t > crossings[j].t {
                 crossings.swap(j - 1, j);
                 j -= 1;
             }
@@ -1139,14 +1139,14 @@ impl RayTree {
         let origin = ray.origin.as_dvec3();
         let direction = ray.direction.as_dvec3();
         for crossing in crossings.iter() {
-            let point = (origin + crossing.candidate.t_precise * direction).as_vec3();
+            let point = (origin + crossing.t * direction).as_vec3();
             let object_index = scene.primitive_objects[crossing.primitive as usize];
             let crossed = filter.cross(
                 scene,
                 object_index,
                 point,
                 crossing.exiting,
-                crossing.candidate.t,
+                crossing.t as f32,
                 self.weight_threshold(),
                 wavelengths,
             );
