@@ -120,9 +120,7 @@ impl BoundingSpheres {
         mut visit: impl FnMut(u32) -> bool,
     ) -> bool {
         let direction = ray.direction;
-        let length_squared = direction.length_squared();
-        let length = Vec4::splat(length_squared.sqrt());
-        let length_squared = Vec4::splat(length_squared);
+        let length_squared = Vec4::splat(direction.length_squared());
         let reach_limit = Vec4::splat(t_max) * length_squared;
         let [dx, dy, dz] = direction.to_array().map(Vec4::splat);
         let [ox, oy, oz] = ray.origin.to_array().map(Vec4::splat);
@@ -139,11 +137,16 @@ impl BoundingSpheres {
             let radius = quad.radius + RELATIVE_MARGIN * (vx.abs() + vy.abs() + vz.abs());
             let scale = radius * radius * length_squared;
             let off_line = distance_squared.cmpgt(scale);
-            // v·d is the closest approach's parameter times |d|²; the sphere spans ±r·|d| around it.
+            // v·d is the closest approach's parameter times |d|²; the sphere spans ±r·|d| around it. Both
+            // ends are compared squared, with `scale` = (r·|d|)², so that no square root of |d|² delays
+            // the tests (it waited on the direction's own normalisation): `v·d + r·|d| < 0` is
+            // `v·d < 0 ∧ (v·d)² > r²|d|²`, and `v·d − r·|d| > t·|d|²` is `x > 0 ∧ x² > r²|d|²` with
+            // `x = v·d − t·|d|²`. A square that overflows culls only where the unsquared test would (its
+            // operand is then far beyond `r·|d|`); with an infinite `t`, `x` is −∞ and culls nothing.
             let along = vx * dx + vy * dy + vz * dz;
-            let reach = radius * length;
-            let behind = (along + reach).cmplt(Vec4::ZERO);
-            let beyond = (along - reach).cmpgt(reach_limit);
+            let behind = along.cmplt(Vec4::ZERO) & (along * along).cmpgt(scale);
+            let past = along - reach_limit;
+            let beyond = past.cmpgt(Vec4::ZERO) & (past * past).cmpgt(scale);
             // Culled only where a comparison says so: a NaN (a degenerate ray) or a scale small enough for
             // underflow leaves the sphere to its exact test.
             let cullable = scale.cmpge(Vec4::splat(SMALLEST_CULLED_SCALE));

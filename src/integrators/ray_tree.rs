@@ -1126,6 +1126,9 @@ impl RayTree {
             }
             SegmentCrossings::Listed(count) => count,
         };
+        if count == 0 {
+            return Some(R::splat(1.0));
+        }
         let crossings = &mut crossings[..count];
         // Nearest first (insertion sort: a handful of crossings; equal distances keep their order).
         for i in 1..crossings.len() {

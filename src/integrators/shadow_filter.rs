@@ -20,7 +20,8 @@ const TRACKED_INTERIORS: usize = 8;
 pub(super) struct ShadowFilter<R> {
     /// The fraction of the light that passed the crossings so far.
     pub(super) transmittance: R,
-    /// Each interior the ray is inside with the distance from the ray's origin where it entered.
+    /// Each interior the ray is inside with the distance from the ray's origin where it entered; only the
+    /// first `inside_count` entries mean anything (the rest start as zeros: one wide store).
     inside: [(u32, f32); TRACKED_INTERIORS],
     inside_count: usize,
 }
@@ -39,7 +40,7 @@ impl<R: Radiance> ShadowFilter<R> {
     pub(super) fn new() -> Self {
         Self {
             transmittance: R::splat(1.0),
-            inside: [(u32::MAX, 0.0); TRACKED_INTERIORS],
+            inside: [(0, 0.0); TRACKED_INTERIORS],
             inside_count: 0,
         }
     }
