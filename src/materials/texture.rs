@@ -64,6 +64,14 @@ pub enum Texture {
 /// fall consistently into one cell despite rounding (POV-Ray's checker uses the same idea).
 const CELL_EPSILON: f64 = 1e-10;
 
+/// Whether the checker cell whose floored coordinates sum to `sum` (an integer) is even. `sum − 2⌊sum/2⌋` is
+/// `sum.rem_euclid(2.0)` exactly (each step is exact for integers; ±∞ and NaN give NaN, odd, either way)
+/// without the software `fmod` that `rem_euclid` calls (~1 % of scenes/whitted.toml's instructions).
+#[inline]
+fn is_even_cell(sum: f64) -> bool {
+    sum - 2.0 * (sum * 0.5).floor() < 0.5
+}
+
 impl Texture {
     /// The colour at an object-space point.
     #[inline]
@@ -83,11 +91,7 @@ impl Texture {
                 let sum = (p.x + CELL_EPSILON).floor()
                     + (p.y + CELL_EPSILON).floor()
                     + (p.z + CELL_EPSILON).floor();
-                if sum.rem_euclid(2.0) < 0.5 {
-                    *even
-                } else {
-                    *odd
-                }
+                if is_even_cell(sum) { *even } else { *odd }
             }
         }
     }
@@ -105,6 +109,26 @@ impl Texture {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cell_parity_is_that_of_rem_euclid() {
+        let mut sums: Vec<f64> = (-1000..=1000).map(f64::from).collect();
+        for power in [30, 52, 53, 54, 80, 1000] {
+            let big = 2f64.powi(power);
+            sums.extend([big - 1.0, big, big + 2.0, -big, -big + 1.0, -big - 2.0]);
+        }
+        sums.extend([
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MAX,
+            -f64::MAX,
+            -0.0,
+        ]);
+        for sum in sums {
+            assert_eq!(is_even_cell(sum), sum.rem_euclid(2.0) < 0.5, "{sum}");
+        }
+    }
 
     #[test]
     fn checker_alternates_and_is_stable_on_boundaries() {
