@@ -269,9 +269,13 @@ impl Sphere {
 
     /// Nearest hit with `0 < t < t_max`.
     ///
-    /// The discriminant is formed as `a·(r + |v|)(r − |v|)` with `v` the ray's closest approach to the centre
-    /// (Hearn & Baker; pbrt-v4 `Sphere::BasicIntersect`), avoiding the cancellation of `b² − 4ac` for small or
-    /// distant spheres, and the roots as `q/a`, `c/q` (Numerical Recipes) so the near root keeps precision.
+    /// The discriminant is formed as `a·r² − |o × d|²`: `|o × d|²/a` is the squared distance from the centre to
+    /// the ray's line, so this is `a·(r² − |v|²)` with `v` the ray's closest approach to the centre, the
+    /// quantity Hearn & Baker's `a·(r + |v|)(r − |v|)` forms (pbrt-v4 `Sphere::BasicIntersect`), with the
+    /// same accuracy: both avoid the cancellation of `b² − 4ac` for small or distant spheres (each is off by
+    /// about `ε·|o|·r·a`, where `b² − 4ac` is off by `ε·|o|²·a`). It needs neither `1/a` nor `|v|`'s square
+    /// root first, so a miss is told after a few products and a hit waits on one square root. The roots are
+    /// `q/a` and `c/q` (Numerical Recipes), so the near root keeps precision.
     #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Candidate> {
@@ -284,20 +288,8 @@ impl Sphere {
         if c > 0.0 && half_b >= 0.0 {
             return None;
         }
-        let inverse_a = 1.0 / a;
-        let closest_squared =
-            closest_approach(origin, direction, half_b, inverse_a).length_squared();
-        // A ray passing clearly outside the sphere (most box hits that miss it) is told by the squared
-        // closest approach, before the square root the discriminant takes: the miss branch then no longer
-        // waits on its latency (it was mispredicted ~1 in 8 times). Exact: past this bound `√` rounds above
-        // `r`, so `r − |v|` is negative and the discriminant below would be too (the second test keeps its
-        // product clear of underflow, where a zero discriminant would not have been rejected).
-        let bound = r * r * (1.0 + 1e-12);
-        if closest_squared > bound && a * bound > 1e-200 {
-            return None;
-        }
-        let discriminant = hearn_baker_discriminant(closest_squared, a, r);
-        nearest_root(discriminant, half_b, c, inverse_a, t_max)
+        let discriminant = line_discriminant(origin, direction, a, r);
+        nearest_root(discriminant, half_b, c, a, t_max)
     }
 
     /// Both crossings of the surface with `0 < t < t_max`, nearest first: where the ray enters
@@ -315,14 +307,7 @@ impl Sphere {
         if c > 0.0 && half_b >= 0.0 {
             return [None, None];
         }
-        let inverse_a = 1.0 / a;
-        let closest_squared =
-            closest_approach(origin, direction, half_b, inverse_a).length_squared();
-        let bound = r * r * (1.0 + 1e-12);
-        if closest_squared > bound && a * bound > 1e-200 {
-            return [None, None];
-        }
-        let discriminant = hearn_baker_discriminant(closest_squared, a, r);
+        let discriminant = line_discriminant(origin, direction, a, r);
         if discriminant < 0.0 {
             return [None, None];
         }
@@ -331,13 +316,13 @@ impl Sphere {
         let root = discriminant.sqrt();
         let (near, far) = if half_b < 0.0 {
             let q = root - half_b;
-            (c / q, q * inverse_a)
+            (c / q, q / a)
         } else {
             let q = -root - half_b;
             if q == 0.0 {
                 return [None, None];
             }
-            (q * inverse_a, c / q)
+            (q / a, c / q)
         };
         let accepted = |t: f64| {
             let t_rounded = t as f32;
@@ -426,13 +411,7 @@ impl Sphere {
 /// The nearest root in `(0, t_max)` of the ray's quadratic, from its discriminant `Δ`, `b′` (`half_b`), `c`
 /// and `1/a`, as a candidate.
 #[inline(always)]
-fn nearest_root(
-    discriminant: f64,
-    half_b: f64,
-    c: f64,
-    inverse_a: f64,
-    t_max: f32,
-) -> Option<Candidate> {
+fn nearest_root(discriminant: f64, half_b: f64, c: f64, a: f64, t_max: f32) -> Option<Candidate> {
     // A negative discriminant: no hit. An infinite or NaN one needs no test of its own (the test's bit
     // manipulation costs ~20 instructions): its root makes `q` infinite or NaN below, so `t` is
     // infinite (≥ `t_max`), zero (`c/±∞`) or NaN, all rejected by the range test.
@@ -444,7 +423,7 @@ fn nearest_root(
     // q/a the far one. With b′ ≥ 0 (so c ≤ 0 here), c/q is the only non-negative root.
     let t = if half_b < 0.0 {
         let q = root - half_b;
-        if c > 0.0 { c / q } else { q * inverse_a }
+        if c > 0.0 { c / q } else { q / a }
     } else {
         let q = -root - half_b;
         if q == 0.0 {
@@ -463,19 +442,12 @@ fn nearest_root(
     })
 }
 
-/// The ray's closest approach `v` to the centre: the origin less its projection on the direction.
+/// The quarter discriminant `b′² − a·c` of the ray `o + t·d` against a sphere of radius `r` at the origin, as
+/// `a·r² − |o × d|²` (Lagrange's identity: `|o|²|d|² − (o·d)² = |o × d|²`), which takes the line's distance
+/// from the centre straight from the cross product instead of subtracting two large squares.
 #[inline(always)]
-fn closest_approach(origin: DVec3, direction: DVec3, half_b: f64, inverse_a: f64) -> DVec3 {
-    origin - (half_b * inverse_a) * direction
-}
-
-/// The discriminant `a·(r + |v|)(r − |v|)` from `|v|²`, with `v` the ray's closest approach to the centre
-/// (Hearn & Baker; pbrt-v4 `Sphere::BasicIntersect`): no cancellation of `b′² − a·c` for small or distant
-/// spheres.
-#[inline(always)]
-fn hearn_baker_discriminant(closest_squared: f64, a: f64, r: f64) -> f64 {
-    let distance = closest_squared.sqrt();
-    a * (r + distance) * (r - distance)
+fn line_discriminant(origin: DVec3, direction: DVec3, a: f64, r: f64) -> f64 {
+    a * (r * r) - origin.cross(direction).length_squared()
 }
 
 /// Mitsuba's sphere uv of a unit direction in the object's frame: `(φ/2π, θ/π)`, `φ ∈ [0, 2π)`.
@@ -531,13 +503,9 @@ mod tests {
         }
     }
 
-    /// The sphere test as it was before its early reject of clear misses: the discriminant formed for
-    /// every ray that is not outside and moving away.
-    fn intersect_without_early_reject(
-        sphere: &Sphere,
-        ray: &Ray,
-        t_max: f32,
-    ) -> Option<(u32, u64)> {
+    /// The sphere test with Hearn & Baker's discriminant `a·(r + |v|)(r − |v|)` (pbrt-v4's form, and
+    /// prism's before the cross-product form): `v` the ray's closest approach to the centre.
+    fn intersect_hearn_baker(sphere: &Sphere, ray: &Ray, t_max: f32) -> Option<f64> {
         let (origin, direction) = sphere.local_ray(ray);
         let r = sphere.radius;
         let a = direction.length_squared();
@@ -546,26 +514,32 @@ mod tests {
         if c > 0.0 && half_b >= 0.0 {
             return None;
         }
-        let inverse_a = 1.0 / a;
-        let distance = (origin - (half_b * inverse_a) * direction).length();
+        let distance = (origin - (half_b / a) * direction).length();
         let discriminant = a * (r + distance) * (r - distance);
-        nearest_root(discriminant, half_b, c, inverse_a, t_max)
-            .map(|candidate| (candidate.t.to_bits(), candidate.t_precise.to_bits()))
+        nearest_root(discriminant, half_b, c, a, t_max).map(|candidate| candidate.t_precise)
     }
 
     #[test]
-    fn the_early_reject_of_clear_misses_changes_no_result() {
-        // Rays aimed within a few parts in 10⁷ of the silhouette (the f32 ray's own resolution), at scales
-        // from 10⁻⁶ to 10¹², from outside and from just inside: hit or miss and both distances must be what
-        // the test without the early reject gives, bit for bit.
+    fn the_cross_product_discriminant_is_as_accurate_as_hearn_and_baker_s() {
+        // Rays at scales from 10⁻⁶ to 10¹², from 10 radii away and from just inside, every other one aimed
+        // within a few parts in 10⁷ of the silhouette (the f32 ray's own resolution), the others anywhere
+        // across the disc. Both forms agree on hit or miss except for lines within 10⁻¹⁰ of the radius
+        // from the centre (where either is rounding), and on the distance: to 10⁻¹² of the size across
+        // the disc; near the silhouette, where the chord's half-length √Δ turns a rounding of Δ (about
+        // 10⁻¹⁵ of r², the origin 10 radii out) into one of ~√10⁻¹⁵ = 3·10⁻⁸ of r, to 10⁻⁷.
         let mut rng = crate::math::sampling::Pcg32::new(7, 11);
-        let mut misses = 0;
+        let (mut hits, mut misses) = (0, 0);
         for scale in [1e-6f64, 1e-3, 1.0, 37.0, 1e3, 1e6, 1e12] {
             let center = DVec3::new(0.3, -0.2, 0.1) * scale;
             let sphere = Sphere::new(center, scale, &Transform::IDENTITY);
-            for _ in 0..20_000 {
+            for k in 0..20_000 {
+                let grazing = k % 2 == 0;
                 let angle = f64::from(rng.next_f32()) * std::f64::consts::TAU;
-                let offset = 1.0 + (f64::from(rng.next_f32()) - 0.5) * 1e-6;
+                let offset = if grazing {
+                    1.0 + (f64::from(rng.next_f32()) - 0.5) * 1e-6
+                } else {
+                    f64::from(rng.next_f32()) * 0.99
+                };
                 let side = DVec3::new(angle.cos(), angle.sin(), 0.0) * scale * offset;
                 let distance = if rng.next_f32() < 0.9 { 10.0 } else { 0.999 };
                 let origin = center + side - DVec3::Z * scale * distance;
@@ -575,16 +549,33 @@ mod tests {
                     0.0,
                 ) * 1e-7;
                 let ray = Ray::new(origin.as_vec3(), (DVec3::Z + tilt).as_vec3());
-                let expected = intersect_without_early_reject(&sphere, &ray, f32::INFINITY);
-                let got = sphere
-                    .intersect(&ray, f32::INFINITY)
-                    .map(|c| (c.t.to_bits(), c.t_precise.to_bits()));
-                assert_eq!(got, expected, "scale {scale}, ray {ray:?}");
-                misses += usize::from(expected.is_none());
+                let expected = intersect_hearn_baker(&sphere, &ray, f32::INFINITY);
+                let got = sphere.intersect(&ray, f32::INFINITY).map(|c| c.t_precise);
+                // The line's distance from the centre, relative to the radius, in double precision.
+                let (o, d) = sphere.local_ray(&ray);
+                let line = o.cross(d).length() / d.length() / scale;
+                let tolerance = if grazing { 1e-7 } else { 1e-12 } * scale;
+                match (got, expected) {
+                    (Some(got), Some(expected)) => {
+                        assert!(
+                            (got - expected).abs() <= tolerance,
+                            "{got} against {expected}"
+                        );
+                        hits += 1;
+                    }
+                    (None, None) => misses += 1,
+                    _ => assert!(
+                        (line - 1.0).abs() < 1e-10,
+                        "{ray:?}: {got:?} against {expected:?}"
+                    ),
+                }
             }
         }
         // Both outcomes were exercised.
-        assert!(misses > 10_000 && misses < 130_000, "{misses} misses");
+        assert!(
+            misses > 10_000 && hits > 50_000,
+            "{hits} hits, {misses} misses"
+        );
     }
 
     #[test]
