@@ -355,8 +355,10 @@ impl Sphere {
         let local = origin + candidate.t_precise * direction;
         let length = local.length();
         // Re-project onto the sphere; the unit normal comes with it.
+        // One division and three products rather than three divisions: the normal's f64 components may
+        // differ in their last bit, far below the f32 rounding of the point and normal that leave here.
         let object_normal = if length > 0.0 {
-            local / length
+            local * (1.0 / length)
         } else {
             DVec3::Z
         };
