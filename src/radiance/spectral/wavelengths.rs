@@ -79,8 +79,17 @@ pub fn visible_wavelength_pdf(wavelength_nm: f32) -> f32 {
 /// The density at the wavelength whose `tanh(a(λ − μ))` is `tanh`, using `sech² = 1 − tanh²`.
 #[inline]
 fn pdf_from_tanh(tanh: f32) -> f32 {
-    VISIBLE_RATE_PER_NM * (1.0 - tanh * tanh) / (VISIBLE_TANH_MAX - VISIBLE_TANH_MIN)
+    (1.0 - tanh * tanh) * PDF_PER_SECH_SQUARED
 }
+
+/// `a / (tanh(a(λ_max − μ)) − tanh(a(λ_min − μ)))`: the density per unit of `sech²(a(λ − μ))`.
+const PDF_PER_SECH_SQUARED: f32 = VISIBLE_RATE_PER_NM / (VISIBLE_TANH_MAX - VISIBLE_TANH_MIN);
+
+/// `1/a`, nm: the density's width (a product where the inverse CDF divided by `a`).
+const VISIBLE_WIDTH_NM: f32 = 1.0 / VISIBLE_RATE_PER_NM;
+
+/// `1/(λ_max − λ_min)`, per nm: the scale of the upsampling polynomials' normalised wavelength.
+const INVERSE_RANGE_PER_NM: f32 = 1.0 / (WAVELENGTH_MAX_NM - WAVELENGTH_MIN_NM);
 
 /// The film's weight `x̄ȳz̄(λ) / (N p(λ) ∫ȳ)` of a wavelength drawn with density `pdf` among `count`
 /// (a zero density weighs nothing).
@@ -116,7 +125,7 @@ pub fn sample_visible_wavelength(u: f32) -> f32 {
 #[inline]
 fn sample_visible_with_pdf(u: f32) -> (f32, f32) {
     let tanh = VISIBLE_TANH_MIN + u * (VISIBLE_TANH_MAX - VISIBLE_TANH_MIN);
-    let wavelength_nm = VISIBLE_CENTRE_NM + atanh(tanh) / VISIBLE_RATE_PER_NM;
+    let wavelength_nm = VISIBLE_CENTRE_NM + atanh(tanh) * VISIBLE_WIDTH_NM;
     (
         wavelength_nm.clamp(WAVELENGTH_MIN_NM, WAVELENGTH_MAX_NM),
         pdf_from_tanh(tanh),
@@ -155,21 +164,30 @@ impl<const N: usize> HeroWavelengths<N> {
             white_light: [0.0; N],
             film_weight: [[0.0; 3]; N],
         };
-        // Each wavelength's values in one pass, with one table lookup for its matching functions and its
-        // white light.
-        for i in 0..N {
+        // In phases, each an element-wise loop over the wavelengths that the compiler can vectorise (the
+        // divisions above all), with the logarithm and the table lookup apart: the same operations on
+        // each wavelength as `sample_visible_with_pdf` and `film_weight`, so the same values, bit for bit.
+        // Two divisions a wavelength, with products by constants where the formulas divide.
+        let tanh: [f32; N] = std::array::from_fn(|i| {
             let mut shifted = u + i as f32 / N as f32;
             if shifted >= 1.0 {
                 shifted -= 1.0;
             }
-            let (wavelength_nm, pdf) = sample_visible_with_pdf(shifted);
-            let (matching, white_light) = cie_xyz_and_white(wavelength_nm);
+            VISIBLE_TANH_MIN + shifted * (VISIBLE_TANH_MAX - VISIBLE_TANH_MIN)
+        });
+        let ratio: [f32; N] = std::array::from_fn(|i| (1.0 + tanh[i]) / (1.0 - tanh[i]));
+        let logarithm = ratio.map(f32::ln);
+        for i in 0..N {
+            let wavelength_nm = (VISIBLE_CENTRE_NM + 0.5 * logarithm[i] * VISIBLE_WIDTH_NM)
+                .clamp(WAVELENGTH_MIN_NM, WAVELENGTH_MAX_NM);
             wavelengths.wavelength_nm[i] = wavelength_nm;
-            wavelengths.pdf_per_nm[i] = pdf;
-            wavelengths.normalised[i] =
-                (wavelength_nm - WAVELENGTH_MIN_NM) / (WAVELENGTH_MAX_NM - WAVELENGTH_MIN_NM);
+            wavelengths.pdf_per_nm[i] = pdf_from_tanh(tanh[i]);
+            wavelengths.normalised[i] = (wavelength_nm - WAVELENGTH_MIN_NM) * INVERSE_RANGE_PER_NM;
+        }
+        for i in 0..N {
+            let (matching, white_light) = cie_xyz_and_white(wavelengths.wavelength_nm[i]);
             wavelengths.white_light[i] = white_light;
-            wavelengths.film_weight[i] = film_weight(matching, pdf, N);
+            wavelengths.film_weight[i] = film_weight(matching, wavelengths.pdf_per_nm[i], N);
         }
         wavelengths
     }
@@ -268,6 +286,30 @@ mod tests {
             assert!((WAVELENGTH_MIN_NM..=WAVELENGTH_MAX_NM).contains(a));
         }
         assert!(w.pdf_per_nm().iter().all(|&p| p > 0.0));
+    }
+
+    #[test]
+    fn the_phased_loop_gives_each_wavelength_of_the_single_formula_bit_for_bit() {
+        for k in 0..10_000 {
+            let u = k as f32 / 10_000.0;
+            let w = SampledWavelengths::sample_visible(u);
+            for i in 0..WAVELENGTH_SAMPLES {
+                let mut shifted = u + i as f32 / WAVELENGTH_SAMPLES as f32;
+                if shifted >= 1.0 {
+                    shifted -= 1.0;
+                }
+                let (wavelength_nm, pdf) = sample_visible_with_pdf(shifted);
+                assert_eq!(
+                    w.wavelength_nm()[i].to_bits(),
+                    wavelength_nm.to_bits(),
+                    "u {u}"
+                );
+                assert_eq!(w.pdf_per_nm()[i].to_bits(), pdf.to_bits(), "u {u}");
+                let (matching, _) = cie_xyz_and_white(wavelength_nm);
+                let film = film_weight(matching, pdf, WAVELENGTH_SAMPLES);
+                assert_eq!(w.film_weight()[i].map(f32::to_bits), film.map(f32::to_bits));
+            }
+        }
     }
 
     fn check_stratification<const N: usize>(u: f32) {
