@@ -410,7 +410,7 @@ fn path_tracer_matches_the_closed_form_lambert_pixel() {
 
 #[test]
 fn filtered_shadows_through_a_few_spheres_in_one_pass_match_the_walk() {
-    // Every kind of crossing a shadow ray can make through spheres: a checkered filter, a fading interior,
+    // Every kind of crossing a shadow ray can make through spheres and planes: a checkered filter, a fading interior,
     // a sphere inside another, an index-matched dielectric that absorbs, an opaque sphere inside a glass
     // one (its shadow rays leave a sphere they never entered), a light inside a sphere, and an opaque
     // sphere behind glass. The few-spheres search lists a shadow ray's crossings in one pass; brute force
@@ -454,9 +454,21 @@ pigment = { color = [0.8, 0.3, 0.2] }
 diffuse = 0.7
 phong = 0.4
 
+[material.window.classic]
+pigment = { checker = { even = [1.0, 0.9, 0.6], odd = [0.6, 0.8, 1.0] }, filter = 0.6, transmit = 0.3 }
+diffuse = 0.0
+interior = { ior = 1.0 }
+
 [[plane]]
 normal = [0.0, 1.0, 0.0]
 material = "floor"
+
+# A filtered checkered plane between the spheres and the lights, its inside (above) holding both lights:
+# shadow rays enter it and end inside.
+[[plane]]
+normal = [0.0, -1.0, 0.0]
+offset = -3.7
+material = "window"
 
 [[sphere]]
 center = [-2.0, 1.2, 0.0]

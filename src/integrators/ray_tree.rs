@@ -1013,6 +1013,7 @@ impl RayTree {
         // A scene of a few spheres over planes: every crossing of the segment from one pass, sorted by
         // distance (the walk below asks again from each crossing: three queries through one glass sphere).
         if !describe
+            && scene.aggregate.bounding_spheres().is_some()
             && let Some(transmittance) = self.shadow_transmittance_in_one_pass::<R>(
                 scene,
                 &ray,

@@ -226,7 +226,7 @@ impl ClassicMaterial {
     /// POV-Ray's model is the pigment times a scalar (diffuse, the metallic share of highlights) or white
     /// times one (highlights), so a spectral variant needs the pigment's spectrum once per hit, not once
     /// per light.
-    // In line at its one call per light (`RayTree::shade_classic`): its weights then stay in registers
+    // In line at its calls (`RayTree::shade_classic`, once per light, and `direct`): its weights then stay in registers
     // instead of coming back through memory (scenes/whitted.toml: −1.3 % instructions, −6 % time, portable).
     #[inline(always)]
     #[must_use]

@@ -30,7 +30,7 @@ pub use sphere::Sphere;
 pub use triangle::Triangle;
 
 /// A candidate hit found by [`Shape::intersect`]; only the closest one is turned into a [`SurfaceHit`].
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Candidate {
     /// Ray parameter, rounded to `f32`, used to order candidates.
     pub t: f32,

@@ -316,7 +316,10 @@ impl Sphere {
         let root = discriminant.sqrt();
         let (near, far) = if half_b < 0.0 {
             let q = root - half_b;
-            (c / q, q / a)
+            // Near the silhouette of a far sphere `c/q` can round above `q/a` (`c` carries the rounding of
+            // |o|²): keep the entry first, so that the ray never leaves before it enters.
+            let (near, far) = (c / q, q / a);
+            (near.min(far), near.max(far))
         } else {
             let q = -root - half_b;
             if q == 0.0 {
@@ -411,7 +414,7 @@ impl Sphere {
 }
 
 /// The nearest root in `(0, t_max)` of the ray's quadratic, from its discriminant `Δ`, `b′` (`half_b`), `c`
-/// and `1/a`, as a candidate.
+/// and `a`, as a candidate.
 #[inline(always)]
 fn nearest_root(discriminant: f64, half_b: f64, c: f64, a: f64, t_max: f32) -> Option<Candidate> {
     // A negative discriminant: no hit. An infinite or NaN one needs no test of its own (the test's bit
@@ -586,7 +589,7 @@ mod tests {
         // limits before, between and beyond the roots: the nearer crossing listed is `intersect`'s hit bit
         // for bit (or both are none), and both crossings lie on the sphere, nearest first.
         let mut rng = crate::math::sampling::Pcg32::new(3, 5);
-        let (mut both, mut exits_only) = (0, 0);
+        let (mut both, mut exits_only, mut entries_only) = (0, 0, 0);
         for scale in [1e-6f64, 1e-3, 1.0, 37.0, 1e3, 1e6, 1e12] {
             let center = DVec3::new(0.3, -0.2, 0.1) * scale;
             let sphere = Sphere::new(center, scale, &Transform::IDENTITY);
@@ -603,10 +606,32 @@ mod tests {
                     0.0,
                 ) * 1e-7;
                 let ray = Ray::new(origin.as_vec3(), (DVec3::Z + tilt).as_vec3());
-                let t_max = [f32::INFINITY, (scale * 10.0) as f32, (scale * 0.5) as f32][k % 3];
+                // Independent of the origin's distance, so that every origin meets every limit (an entry
+                // listed with its exit beyond the limit is a shadow ray toward a light inside the sphere).
+                let t_max =
+                    [f32::INFINITY, (scale * 10.0) as f32, (scale * 0.5) as f32][(k / 3) % 3];
                 let [entry, exit] = sphere.crossings(&ray, t_max);
+                for crossing in [entry, exit].into_iter().flatten() {
+                    assert!(
+                        crossing.t_precise < f64::from(t_max),
+                        "{crossing:?} beyond {t_max}"
+                    );
+                }
                 let nearest = entry.or(exit);
-                assert_eq!(nearest, sphere.intersect(&ray, t_max), "{ray:?}");
+                let hit = sphere.intersect(&ray, t_max);
+                // The same root, unless the two rounded out of order (a near-tangent ray) and were swapped.
+                if nearest != hit {
+                    let (Some(nearest), Some(hit)) = (nearest, hit) else {
+                        panic!("{ray:?}: {nearest:?} against {hit:?}");
+                    };
+                    assert!(
+                        (nearest.t_precise - hit.t_precise).abs() <= 1e-9 * hit.t_precise,
+                        "{ray:?}: {nearest:?} against {hit:?}"
+                    );
+                }
+                if entry.is_some() && exit.is_none() {
+                    entries_only += 1;
+                }
                 if let (Some(entry), Some(exit)) = (entry, exit) {
                     both += 1;
                     assert!(entry.t <= exit.t, "{entry:?} {exit:?}");
@@ -625,8 +650,8 @@ mod tests {
             }
         }
         assert!(
-            both > 10_000 && exits_only > 1_000,
-            "{both} with both, {exits_only} exits only"
+            both > 10_000 && exits_only > 1_000 && entries_only > 1_000,
+            "{both} with both, {exits_only} exits only, {entries_only} entries only"
         );
     }
 

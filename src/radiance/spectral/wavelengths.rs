@@ -288,13 +288,12 @@ mod tests {
         assert!(w.pdf_per_nm().iter().all(|&p| p > 0.0));
     }
 
-    #[test]
-    fn the_phased_loop_gives_each_wavelength_of_the_single_formula_bit_for_bit() {
+    fn check_phased<const N: usize>() {
         for k in 0..10_000 {
             let u = k as f32 / 10_000.0;
-            let w = SampledWavelengths::sample_visible(u);
-            for i in 0..WAVELENGTH_SAMPLES {
-                let mut shifted = u + i as f32 / WAVELENGTH_SAMPLES as f32;
+            let w = HeroWavelengths::<N>::sample_visible(u);
+            for i in 0..N {
+                let mut shifted = u + i as f32 / N as f32;
                 if shifted >= 1.0 {
                     shifted -= 1.0;
                 }
@@ -305,11 +304,22 @@ mod tests {
                     "u {u}"
                 );
                 assert_eq!(w.pdf_per_nm()[i].to_bits(), pdf.to_bits(), "u {u}");
-                let (matching, _) = cie_xyz_and_white(wavelength_nm);
-                let film = film_weight(matching, pdf, WAVELENGTH_SAMPLES);
+                let normalised = (wavelength_nm - WAVELENGTH_MIN_NM) * INVERSE_RANGE_PER_NM;
+                assert_eq!(w.normalised()[i].to_bits(), normalised.to_bits(), "u {u}");
+                let (matching, white_light) = cie_xyz_and_white(wavelength_nm);
+                assert_eq!(w.white_light()[i].to_bits(), white_light.to_bits(), "u {u}");
+                let film = film_weight(matching, pdf, N);
                 assert_eq!(w.film_weight()[i].map(f32::to_bits), film.map(f32::to_bits));
             }
         }
+    }
+
+    #[test]
+    fn the_phased_loop_gives_each_wavelength_of_the_single_formula_bit_for_bit() {
+        check_phased::<1>();
+        check_phased::<2>();
+        check_phased::<4>();
+        check_phased::<8>();
     }
 
     fn check_stratification<const N: usize>(u: f32) {
