@@ -508,6 +508,17 @@ mod tests {
         }
     }
 
+    /// A ray from `origin` along +z tilted by up to 5·10⁻⁸ on each side: an f32 ray aimed with about its own
+    /// resolution.
+    fn tilted_ray_along_z(rng: &mut crate::math::sampling::Pcg32, origin: DVec3) -> Ray {
+        let tilt = DVec3::new(
+            f64::from(rng.next_f32()) - 0.5,
+            f64::from(rng.next_f32()) - 0.5,
+            0.0,
+        ) * 1e-7;
+        Ray::new(origin.as_vec3(), (DVec3::Z + tilt).as_vec3())
+    }
+
     /// The sphere test with Hearn & Baker's discriminant `a·(r + |v|)(r − |v|)` (pbrt-v4's form, and
     /// prism's before the cross-product form): `v` the ray's closest approach to the centre.
     fn intersect_hearn_baker(sphere: &Sphere, ray: &Ray, t_max: f32) -> Option<f64> {
@@ -548,12 +559,7 @@ mod tests {
                 let side = DVec3::new(angle.cos(), angle.sin(), 0.0) * scale * offset;
                 let distance = if rng.next_f32() < 0.9 { 10.0 } else { 0.999 };
                 let origin = center + side - DVec3::Z * scale * distance;
-                let tilt = DVec3::new(
-                    f64::from(rng.next_f32()) - 0.5,
-                    f64::from(rng.next_f32()) - 0.5,
-                    0.0,
-                ) * 1e-7;
-                let ray = Ray::new(origin.as_vec3(), (DVec3::Z + tilt).as_vec3());
+                let ray = tilted_ray_along_z(&mut rng, origin);
                 let expected = intersect_hearn_baker(&sphere, &ray, f32::INFINITY);
                 let got = sphere.intersect(&ray, f32::INFINITY).map(|c| c.t_precise);
                 // The line's distance from the centre, relative to the radius, in double precision.
@@ -600,12 +606,7 @@ mod tests {
                 let side = DVec3::new(angle.cos(), angle.sin(), 0.0) * scale * offset;
                 let distance = [10.0, 0.999, 0.0][k % 3];
                 let origin = center + side - DVec3::Z * scale * distance;
-                let tilt = DVec3::new(
-                    f64::from(rng.next_f32()) - 0.5,
-                    f64::from(rng.next_f32()) - 0.5,
-                    0.0,
-                ) * 1e-7;
-                let ray = Ray::new(origin.as_vec3(), (DVec3::Z + tilt).as_vec3());
+                let ray = tilted_ray_along_z(&mut rng, origin);
                 // Independent of the origin's distance, so that every origin meets every limit (an entry
                 // listed with its exit beyond the limit is a shadow ray toward a light inside the sphere).
                 let t_max =
