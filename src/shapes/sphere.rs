@@ -279,17 +279,24 @@ impl Sphere {
     #[inline]
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Candidate> {
+        let (a, half_b, c, discriminant) = self.quadratic(ray)?;
+        nearest_root(discriminant, half_b, c, a, t_max)
+    }
+
+    /// The ray's quadratic `a·t² + 2b′·t + c` against the sphere and its quarter discriminant
+    /// ([`line_discriminant`]) as `(a, b′, c, Δ)`; `None` where the ray starts outside (`c > 0`) and moves
+    /// away (`b′ ≥ 0`), so that both roots are negative.
+    #[inline(always)]
+    fn quadratic(&self, ray: &Ray) -> Option<(f64, f64, f64, f64)> {
         let (origin, direction) = self.local_ray(ray);
         let r = self.radius;
         let a = direction.length_squared();
         let half_b = origin.dot(direction);
         let c = origin.length_squared() - r * r;
-        // Outside the sphere (c > 0) and moving away (half_b ≥ 0): both roots are negative.
         if c > 0.0 && half_b >= 0.0 {
             return None;
         }
-        let discriminant = line_discriminant(origin, direction, a, r);
-        nearest_root(discriminant, half_b, c, a, t_max)
+        Some((a, half_b, c, line_discriminant(origin, direction, a, r)))
     }
 
     /// Both crossings of the surface with `0 < t < t_max`, nearest first: where the ray enters
@@ -299,15 +306,9 @@ impl Sphere {
     #[inline]
     #[must_use]
     pub fn crossings(&self, ray: &Ray, t_max: f32) -> [Option<Candidate>; 2] {
-        let (origin, direction) = self.local_ray(ray);
-        let r = self.radius;
-        let a = direction.length_squared();
-        let half_b = origin.dot(direction);
-        let c = origin.length_squared() - r * r;
-        if c > 0.0 && half_b >= 0.0 {
+        let Some((a, half_b, c, discriminant)) = self.quadratic(ray) else {
             return [None, None];
-        }
-        let discriminant = line_discriminant(origin, direction, a, r);
+        };
         if discriminant < 0.0 {
             return [None, None];
         }
