@@ -314,12 +314,9 @@ impl Aggregate {
                     return Some(SegmentCrossings::Blocked(index));
                 }
                 let exiting = ray.direction.as_dvec3().dot(plane.normal) > 0.0;
-                *crossings.get_mut(count)? = Crossing {
-                    t: candidate.t_precise,
-                    primitive: index,
-                    exiting,
-                };
-                count += 1;
+                if !record(crossings, &mut count, index, candidate, exiting) {
+                    return None;
+                }
             }
         }
         // Why the search stopped early: a blocker found, or no room left.
@@ -338,17 +335,11 @@ impl Aggregate {
             }
             let [entry, exit] = sphere.crossings(ray, t_max);
             for (candidate, exiting) in [(entry, false), (exit, true)] {
-                if let Some(candidate) = candidate {
-                    let Some(slot) = crossings.get_mut(count) else {
-                        overflow = true;
-                        return true;
-                    };
-                    *slot = Crossing {
-                        t: candidate.t_precise,
-                        primitive: index,
-                        exiting,
-                    };
-                    count += 1;
+                if let Some(candidate) = candidate
+                    && !record(crossings, &mut count, index, candidate, exiting)
+                {
+                    overflow = true;
+                    return true;
                 }
             }
             false
@@ -359,6 +350,28 @@ impl Aggregate {
             (None, false) => Some(SegmentCrossings::Listed(count)),
         }
     }
+}
+
+/// Writes primitive `primitive`'s crossing at `candidate` as the `count`-th of `crossings` and counts it;
+/// `false` when there is no room.
+#[inline(always)]
+fn record(
+    crossings: &mut [Crossing],
+    count: &mut usize,
+    primitive: u32,
+    candidate: Candidate,
+    exiting: bool,
+) -> bool {
+    let Some(slot) = crossings.get_mut(*count) else {
+        return false;
+    };
+    *slot = Crossing {
+        t: candidate.t_precise,
+        primitive,
+        exiting,
+    };
+    *count += 1;
+    true
 }
 
 /// What [`Aggregate::segment_crossings`] found.

@@ -1131,14 +1131,9 @@ impl RayTree {
             return Some(R::splat(1.0));
         }
         let crossings = &mut crossings[..count];
-        // Nearest first (insertion sort: a handful of crossings; equal distances keep their order).
-        for i in 1..crossings.len() {
-            let mut j = i;
-            while j > 0 && crossings[j - 1].t > crossings[j].t {
-                crossings.swap(j - 1, j);
-                j -= 1;
-            }
-        }
+        // Nearest first; the sort is stable, so a tangent sphere's entry stays ahead of its exit (the
+        // distances are positive and finite: `total_cmp` orders them as `<` does).
+        crossings.sort_by(|a, b| a.t.total_cmp(&b.t));
         let mut filter = ShadowFilter::<R>::new();
         let origin = ray.origin.as_dvec3();
         let direction = ray.direction.as_dvec3();

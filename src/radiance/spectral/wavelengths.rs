@@ -107,12 +107,6 @@ fn film_weight(matching: [f32; 3], pdf: f32, count: usize) -> [f32; 3] {
     }
 }
 
-/// `atanh(v) = ½ ln((1 + v)/(1 − v))`, one logarithm.
-#[inline]
-fn atanh(v: f32) -> f32 {
-    0.5 * ((1.0 + v) / (1.0 - v)).ln()
-}
-
 /// A wavelength (nm) drawn from [`visible_wavelength_pdf`] by inverting its CDF at `u ∈ [0, 1)`:
 /// `λ = μ + atanh(tanh(a(λ_min − μ)) + u·(tanh(a(λ_max − μ)) − tanh(a(λ_min − μ)))) / a`.
 #[inline]
@@ -124,12 +118,31 @@ pub fn sample_visible_wavelength(u: f32) -> f32 {
 /// [`sample_visible_wavelength`] and its density, the latter without another transcendental function.
 #[inline]
 fn sample_visible_with_pdf(u: f32) -> (f32, f32) {
-    let tanh = VISIBLE_TANH_MIN + u * (VISIBLE_TANH_MAX - VISIBLE_TANH_MIN);
-    let wavelength_nm = VISIBLE_CENTRE_NM + atanh(tanh) * VISIBLE_WIDTH_NM;
+    let tanh = visible_tanh(u);
     (
-        wavelength_nm.clamp(WAVELENGTH_MIN_NM, WAVELENGTH_MAX_NM),
+        wavelength_from_atanh_ratio(atanh_ratio(tanh).ln()),
         pdf_from_tanh(tanh),
     )
+}
+
+/// `tanh(a(λ − μ))` of the wavelength drawn at `u`: the CDF is linear in it.
+#[inline(always)]
+fn visible_tanh(u: f32) -> f32 {
+    VISIBLE_TANH_MIN + u * (VISIBLE_TANH_MAX - VISIBLE_TANH_MIN)
+}
+
+/// `(1 + v)/(1 − v)`, whose logarithm is `2 atanh(v)`.
+#[inline(always)]
+fn atanh_ratio(v: f32) -> f32 {
+    (1.0 + v) / (1.0 - v)
+}
+
+/// The wavelength (nm, within the tables) whose `tanh(a(λ − μ))` has [`atanh_ratio`] of logarithm
+/// `logarithm`: `λ = μ + atanh(v)/a`.
+#[inline(always)]
+fn wavelength_from_atanh_ratio(logarithm: f32) -> f32 {
+    (VISIBLE_CENTRE_NM + 0.5 * logarithm * VISIBLE_WIDTH_NM)
+        .clamp(WAVELENGTH_MIN_NM, WAVELENGTH_MAX_NM)
 }
 
 /// The `N` hero wavelengths of one sample and the density each was drawn with, plus what every spectral
@@ -173,13 +186,11 @@ impl<const N: usize> HeroWavelengths<N> {
             if shifted >= 1.0 {
                 shifted -= 1.0;
             }
-            VISIBLE_TANH_MIN + shifted * (VISIBLE_TANH_MAX - VISIBLE_TANH_MIN)
+            visible_tanh(shifted)
         });
-        let ratio: [f32; N] = std::array::from_fn(|i| (1.0 + tanh[i]) / (1.0 - tanh[i]));
-        let logarithm = ratio.map(f32::ln);
+        let logarithm = tanh.map(atanh_ratio).map(f32::ln);
         for i in 0..N {
-            let wavelength_nm = (VISIBLE_CENTRE_NM + 0.5 * logarithm[i] * VISIBLE_WIDTH_NM)
-                .clamp(WAVELENGTH_MIN_NM, WAVELENGTH_MAX_NM);
+            let wavelength_nm = wavelength_from_atanh_ratio(logarithm[i]);
             wavelengths.wavelength_nm[i] = wavelength_nm;
             wavelengths.pdf_per_nm[i] = pdf_from_tanh(tanh[i]);
             wavelengths.normalised[i] = (wavelength_nm - WAVELENGTH_MIN_NM) * INVERSE_RANGE_PER_NM;
