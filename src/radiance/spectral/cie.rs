@@ -7,6 +7,8 @@ use super::cie_tables::{
     CIE_A, CIE_D65, CIE_XYZ, CIE_Y_INTEGRAL, D65_Y_INTEGRAL, TABLE_WAVELENGTH_MAX_NM,
     TABLE_WAVELENGTH_MIN_NM, XYZ_TO_REC709,
 };
+use glam::Vec4;
+
 use crate::radiance::Rgb;
 
 /// Shortest wavelength spectral transport samples, nm.
@@ -62,8 +64,9 @@ const CIE_XYZ_D65: [[f32; 4]; CIE_XYZ.len()] = {
 #[must_use]
 pub fn cie_xyz_and_white(wavelength_nm: f32) -> ([f32; 3], f32) {
     table_position(wavelength_nm).map_or(([0.0; 3], 0.0), |(i, t)| {
-        let (a, b) = (CIE_XYZ_D65[i], CIE_XYZ_D65[i + 1]);
-        let value: [f32; 4] = std::array::from_fn(|c| a[c] + (b[c] - a[c]) * t);
+        // Four lanes side by side (one vector operation each), the same operations as `interpolate`'s.
+        let (a, b) = (Vec4::from(CIE_XYZ_D65[i]), Vec4::from(CIE_XYZ_D65[i + 1]));
+        let value = (a + (b - a) * t).to_array();
         (
             [value[0], value[1], value[2]],
             value[3] * (CIE_Y_INTEGRAL / D65_Y_INTEGRAL),

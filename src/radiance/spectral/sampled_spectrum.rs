@@ -29,6 +29,14 @@ impl<const N: usize> Default for HeroSpectrum<N> {
 }
 
 impl<const N: usize> HeroSpectrum<N> {
+    /// [`Radiance::from_rgb_illuminant`] of a colour that is not grey: its spectrum times white light.
+    #[inline(never)]
+    fn coloured_illuminant(rgb: Rgb, wavelengths: &HeroWavelengths<N>) -> Self {
+        let spectrum = RgbSpectrum::new(rgb);
+        Self::new(wavelengths.white_light())
+            * Self::new(spectrum.evaluate_normalised_at(&wavelengths.normalised()))
+    }
+
     /// A spectrum from its values.
     #[inline]
     #[must_use]
@@ -128,16 +136,15 @@ impl<const N: usize> Radiance for HeroSpectrum<N> {
         Self::new(spectrum.evaluate_normalised_at(&wavelengths.normalised()))
     }
 
-    #[inline]
+    #[inline(always)]
     fn from_rgb_illuminant(rgb: Rgb, wavelengths: &HeroWavelengths<N>) -> Self {
         // The colour's spectrum times D65 of luminance 1, so (1, 1, 1) light is D65 and films as
-        // (1, 1, 1) (pbrt-v4's RGBIlluminantSpectrum makes the same choice for sRGB).
-        let white = Self::new(wavelengths.white_light());
+        // (1, 1, 1) (pbrt-v4's RGBIlluminantSpectrum makes the same choice for sRGB). Greys (white light,
+        // most lights) are a product in line; a colour is upsampled out of line.
         if rgb.r == rgb.g && rgb.g == rgb.b {
-            return white * rgb.r.max(0.0);
+            return Self::new(wavelengths.white_light()) * rgb.r.max(0.0);
         }
-        let spectrum = RgbSpectrum::new(rgb);
-        white * Self::new(spectrum.evaluate_normalised_at(&wavelengths.normalised()))
+        Self::coloured_illuminant(rgb, wavelengths)
     }
 
     #[inline]

@@ -1,7 +1,9 @@
 //! The wavelengths one camera sample carries: `N` hero wavelengths (Wilkie et al. 2014, "Hero Wavelength
 //! Spectral Sampling"; four by default, [`WavelengthCount`] lists the counts prism renders with),
 //! importance-sampled over the visible range with the density of Radziszewski, Boryczko and Alda 2009, "An
-//! improved technique for full spectral rendering", as pbrt-v4 does.
+//! improved technique for full spectral rendering", as pbrt-v4 does, with its inverse CDF tabulated.
+
+use std::sync::LazyLock;
 
 use super::cie::{CIE_Y_INTEGRAL_NM, WAVELENGTH_MAX_NM, WAVELENGTH_MIN_NM, cie_xyz_and_white};
 
@@ -54,95 +56,132 @@ impl WavelengthCount {
 }
 
 /// Centre of the visible-range density, nm (Radziszewski et al.: `sech²(a(λ − 538 nm))`).
-const VISIBLE_CENTRE_NM: f32 = 538.0;
+const VISIBLE_CENTRE_NM: f64 = 538.0;
 /// Its inverse width, 1/nm.
-const VISIBLE_RATE_PER_NM: f32 = 0.0072;
+const VISIBLE_RATE_PER_NM: f64 = 0.0072;
 
-/// `tanh(a(λ_min − μ))` and `tanh(a(λ_max − μ))`: the density's CDF is linear in `tanh(a(λ − μ))`
-/// between them. Written out (`tanh` is not `const`); a test checks them against the formula.
-const VISIBLE_TANH_MIN: f32 = -0.856_910_6;
-const VISIBLE_TANH_MAX: f32 = 0.970_591_35;
+/// Segments of equal probability in the tabulated inverse CDF.
+const VISIBLE_SEGMENTS: usize = 256;
 
-/// Density (per nm) of [`sample_visible_wavelength`]: `a·sech²(a(λ − μ)) / (tanh(a(λ_max − μ)) −
-/// tanh(a(λ_min − μ)))` on 360–830 nm, zero outside. It follows the product of the colour-matching functions
-/// with a typical illuminant, so the film's estimate of XYZ has low variance.
-#[inline]
+/// One segment of the tabulated inverse CDF: `u ∈ [k/K, (k+1)/K)` maps linearly onto
+/// `[start_nm, start_nm + span_nm)`, so the density there is the constant `1/(K · span_nm)`.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(16))]
+struct VisibleSegment {
+    start_nm: f32,
+    span_nm: f32,
+    pdf_per_nm: f32,
+    /// `1/pdf_per_nm` (`K · span_nm`), nm: the film's weight multiplies by it where it would divide.
+    inverse_pdf_nm: f32,
+}
+
+/// The visible-range density's inverse CDF, tabulated: wavelengths are drawn without a logarithm or a
+/// division, and with the exact density of the draw (piecewise constant, from the same table).
+struct VisibleTable {
+    segments: [VisibleSegment; VISIBLE_SEGMENTS],
+}
+
+/// The analytic inverse CDF of Radziszewski et al.'s density `a·sech²(a(λ − μ))` restricted to
+/// 360–830 nm, at `u ∈ [0, 1]`: `λ = μ + atanh(tanh(a(λ_min − μ)) + u·(tanh(a(λ_max − μ)) −
+/// tanh(a(λ_min − μ))))/a` (the CDF is linear in `tanh(a(λ − μ))`). The table's knots, in `f64`.
+fn analytic_inverse_cdf_nm(u: f64) -> f64 {
+    let at = |wavelength_nm: f32| {
+        (VISIBLE_RATE_PER_NM * (f64::from(wavelength_nm) - VISIBLE_CENTRE_NM)).tanh()
+    };
+    let (low, high) = (at(WAVELENGTH_MIN_NM), at(WAVELENGTH_MAX_NM));
+    VISIBLE_CENTRE_NM + (low + u * (high - low)).atanh() / VISIBLE_RATE_PER_NM
+}
+
+static VISIBLE_TABLE: LazyLock<VisibleTable> = LazyLock::new(|| {
+    let knot_nm = |k: usize| match k {
+        0 => WAVELENGTH_MIN_NM,
+        VISIBLE_SEGMENTS => WAVELENGTH_MAX_NM,
+        _ => analytic_inverse_cdf_nm(k as f64 / VISIBLE_SEGMENTS as f64) as f32,
+    };
+    VisibleTable {
+        segments: std::array::from_fn(|k| {
+            let (start_nm, end_nm) = (knot_nm(k), knot_nm(k + 1));
+            let span_nm = end_nm - start_nm;
+            let inverse_pdf_nm = VISIBLE_SEGMENTS as f32 * span_nm;
+            VisibleSegment {
+                start_nm,
+                span_nm,
+                pdf_per_nm: 1.0 / inverse_pdf_nm,
+                inverse_pdf_nm,
+            }
+        }),
+    }
+});
+
+impl VisibleTable {
+    /// The segment holding the 32-bit fixed-point fraction `u` (`u / 2³²` ∈ [0, 1)), and `u`'s fraction
+    /// of the way through it: the top eight bits are the segment, the other 24 the fraction (exact in
+    /// `f32`), so there is no float-to-integer conversion and no clamping.
+    #[inline(always)]
+    fn locate(&self, u: u32) -> (&VisibleSegment, f32) {
+        const FRACTION_BITS: u32 = 32 - VISIBLE_SEGMENTS.trailing_zeros();
+        let index = (u >> FRACTION_BITS) as usize;
+        let fraction =
+            (u & ((1 << FRACTION_BITS) - 1)) as f32 * (1.0 / (1 << FRACTION_BITS) as f32);
+        (&self.segments[index], fraction)
+    }
+}
+
+/// `u ∈ [0, 1)` as a 32-bit fixed-point fraction, truncated (exact for `u ≥ 2⁻⁸`: an `f32` has 24
+/// significant bits).
+#[inline(always)]
+fn fixed_point(u: f32) -> u32 {
+    // Saturating: a `u` of 1 or more (never given) would be the last fraction.
+    (f64::from(u) * 4_294_967_296.0) as u32
+}
+
+/// Density (per nm) of [`sample_visible_wavelength`] on 360–830 nm, zero outside: Radziszewski et al.'s
+/// `a·sech²(a(λ − μ))`, normalised to the range, averaged over each of 256 segments of equal probability
+/// (the density of drawing by the tabulated inverse CDF). Segments are ~1 nm wide near the centre, where
+/// this is the analytic density to 0.05 %, and 15 nm at the red end, where it departs by up to 12 %: the
+/// draw stays exact for its own density, which still follows the product of the colour-matching
+/// functions with a typical illuminant, so the film's estimate of XYZ keeps its low variance.
 #[must_use]
 pub fn visible_wavelength_pdf(wavelength_nm: f32) -> f32 {
     if !(WAVELENGTH_MIN_NM..=WAVELENGTH_MAX_NM).contains(&wavelength_nm) {
         return 0.0;
     }
-    let tanh = (VISIBLE_RATE_PER_NM * (wavelength_nm - VISIBLE_CENTRE_NM)).tanh();
-    pdf_from_tanh(tanh)
+    let segments = &VISIBLE_TABLE.segments;
+    // The last segment starting at or before the wavelength.
+    let index = segments
+        .partition_point(|s| s.start_nm <= wavelength_nm)
+        .saturating_sub(1);
+    segments[index].pdf_per_nm
 }
-
-/// The density at the wavelength whose `tanh(a(λ − μ))` is `tanh`, using `sech² = 1 − tanh²`.
-#[inline]
-fn pdf_from_tanh(tanh: f32) -> f32 {
-    (1.0 - tanh * tanh) * PDF_PER_SECH_SQUARED
-}
-
-/// `a / (tanh(a(λ_max − μ)) − tanh(a(λ_min − μ)))`: the density per unit of `sech²(a(λ − μ))`.
-const PDF_PER_SECH_SQUARED: f32 = VISIBLE_RATE_PER_NM / (VISIBLE_TANH_MAX - VISIBLE_TANH_MIN);
-
-/// `1/a`, nm: the density's width (a product where the inverse CDF divided by `a`).
-const VISIBLE_WIDTH_NM: f32 = 1.0 / VISIBLE_RATE_PER_NM;
 
 /// `1/(λ_max − λ_min)`, per nm: the scale of the upsampling polynomials' normalised wavelength.
 const INVERSE_RANGE_PER_NM: f32 = 1.0 / (WAVELENGTH_MAX_NM - WAVELENGTH_MIN_NM);
 
-/// The film's weight `x̄ȳz̄(λ) / (N p(λ) ∫ȳ)` of a wavelength drawn with density `pdf` among `count`
-/// (a zero density weighs nothing).
-#[inline]
-fn film_weight(matching: [f32; 3], pdf: f32, count: usize) -> [f32; 3] {
-    if pdf > 0.0 {
-        let scale = 1.0 / (count as f32 * pdf * CIE_Y_INTEGRAL_NM);
-        [
-            matching[0] * scale,
-            matching[1] * scale,
-            matching[2] * scale,
-        ]
-    } else {
-        [0.0; 3]
-    }
-}
-
-/// A wavelength (nm) drawn from [`visible_wavelength_pdf`] by inverting its CDF at `u ∈ [0, 1)`:
-/// `λ = μ + atanh(tanh(a(λ_min − μ)) + u·(tanh(a(λ_max − μ)) − tanh(a(λ_min − μ)))) / a`.
+/// A wavelength (nm) drawn from [`visible_wavelength_pdf`] at `u ∈ [0, 1)`, by its tabulated inverse CDF.
 #[inline]
 #[must_use]
 pub fn sample_visible_wavelength(u: f32) -> f32 {
-    sample_visible_with_pdf(u).0
+    sample_visible_with_inverse_pdf(fixed_point(u)).0
 }
 
-/// [`sample_visible_wavelength`] and its density, the latter without another transcendental function.
-#[inline]
-fn sample_visible_with_pdf(u: f32) -> (f32, f32) {
-    let tanh = visible_tanh(u);
+/// [`sample_visible_wavelength`] at the fixed-point fraction `u` ([`fixed_point`]), the density of the
+/// draw and its inverse, all from one table entry.
+#[inline(always)]
+fn sample_visible_with_inverse_pdf(u: u32) -> (f32, f32, f32) {
+    let (segment, fraction) = VISIBLE_TABLE.locate(u);
     (
-        wavelength_from_atanh_ratio(atanh_ratio(tanh).ln()),
-        pdf_from_tanh(tanh),
+        (segment.start_nm + fraction * segment.span_nm).min(WAVELENGTH_MAX_NM),
+        segment.pdf_per_nm,
+        segment.inverse_pdf_nm,
     )
 }
 
-/// `tanh(a(λ − μ))` of the wavelength drawn at `u`: the CDF is linear in it.
+/// The film's weight `x̄ȳz̄(λ) / (N p(λ) ∫ȳ)` of a wavelength drawn among `count` with density
+/// `1/inverse_pdf_nm`.
 #[inline(always)]
-fn visible_tanh(u: f32) -> f32 {
-    VISIBLE_TANH_MIN + u * (VISIBLE_TANH_MAX - VISIBLE_TANH_MIN)
-}
-
-/// `(1 + v)/(1 − v)`, whose logarithm is `2 atanh(v)`.
-#[inline(always)]
-fn atanh_ratio(v: f32) -> f32 {
-    (1.0 + v) / (1.0 - v)
-}
-
-/// The wavelength (nm, within the tables) whose `tanh(a(λ − μ))` has [`atanh_ratio`] of logarithm
-/// `logarithm`: `λ = μ + atanh(v)/a`.
-#[inline(always)]
-fn wavelength_from_atanh_ratio(logarithm: f32) -> f32 {
-    (VISIBLE_CENTRE_NM + 0.5 * logarithm * VISIBLE_WIDTH_NM)
-        .clamp(WAVELENGTH_MIN_NM, WAVELENGTH_MAX_NM)
+fn film_weight(matching: [f32; 3], inverse_pdf_nm: f32, count: usize) -> [f32; 3] {
+    let scale = inverse_pdf_nm * (1.0 / (count as f32 * CIE_Y_INTEGRAL_NM));
+    matching.map(|m| m * scale)
 }
 
 /// The `N` hero wavelengths of one sample and the density each was drawn with, plus what every spectral
@@ -177,28 +216,19 @@ impl<const N: usize> HeroWavelengths<N> {
             white_light: [0.0; N],
             film_weight: [[0.0; 3]; N],
         };
-        // In phases, each an element-wise loop over the wavelengths that the compiler can vectorise (the
-        // divisions above all), with the logarithm and the table lookup apart: the same operations on
-        // each wavelength as `sample_visible_with_pdf` and `film_weight`, so the same values, bit for bit.
-        // Two divisions a wavelength, with products by constants where the formulas divide.
-        let tanh: [f32; N] = std::array::from_fn(|i| {
-            let mut shifted = u + i as f32 / N as f32;
-            if shifted >= 1.0 {
-                shifted -= 1.0;
-            }
-            visible_tanh(shifted)
-        });
-        let logarithm = tanh.map(atanh_ratio).map(f32::ln);
+        // `u + i/N` wrapped into [0, 1) is a wrapping sum in fixed point, exact for the counts prism
+        // renders with (N divides 2³²).
+        let fixed = fixed_point(u);
+        let stride = ((1u64 << 32) / N as u64) as u32;
         for i in 0..N {
-            let wavelength_nm = wavelength_from_atanh_ratio(logarithm[i]);
+            let shifted = fixed.wrapping_add(stride.wrapping_mul(i as u32));
+            let (wavelength_nm, pdf, inverse_pdf_nm) = sample_visible_with_inverse_pdf(shifted);
+            let (matching, white_light) = cie_xyz_and_white(wavelength_nm);
             wavelengths.wavelength_nm[i] = wavelength_nm;
-            wavelengths.pdf_per_nm[i] = pdf_from_tanh(tanh[i]);
+            wavelengths.pdf_per_nm[i] = pdf;
             wavelengths.normalised[i] = (wavelength_nm - WAVELENGTH_MIN_NM) * INVERSE_RANGE_PER_NM;
-        }
-        for i in 0..N {
-            let (matching, white_light) = cie_xyz_and_white(wavelengths.wavelength_nm[i]);
             wavelengths.white_light[i] = white_light;
-            wavelengths.film_weight[i] = film_weight(matching, wavelengths.pdf_per_nm[i], N);
+            wavelengths.film_weight[i] = film_weight(matching, inverse_pdf_nm, N);
         }
         wavelengths
     }
@@ -245,15 +275,82 @@ mod tests {
     use super::*;
     use crate::radiance::spectral::cie::cie_xyz;
 
+    /// The analytic CDF, the inverse of [`analytic_inverse_cdf_nm`].
+    fn analytic_cdf(wavelength_nm: f64) -> f64 {
+        let at = |w: f64| (VISIBLE_RATE_PER_NM * (w - VISIBLE_CENTRE_NM)).tanh();
+        let (low, high) = (
+            at(f64::from(WAVELENGTH_MIN_NM)),
+            at(f64::from(WAVELENGTH_MAX_NM)),
+        );
+        (at(wavelength_nm) - low) / (high - low)
+    }
+
     #[test]
-    fn the_written_out_constants_are_the_formula() {
-        let at = |w: f32| (VISIBLE_RATE_PER_NM * (w - VISIBLE_CENTRE_NM)).tanh();
-        assert!((at(WAVELENGTH_MIN_NM) - VISIBLE_TANH_MIN).abs() < 1e-6);
-        assert!((at(WAVELENGTH_MAX_NM) - VISIBLE_TANH_MAX).abs() < 1e-6);
-        for u in [0.01, 0.3, 0.77, 0.99] {
-            let (w, pdf) = sample_visible_with_pdf(u);
-            assert!((pdf - visible_wavelength_pdf(w)).abs() < 1e-5 * pdf);
+    fn the_table_holds_the_analytic_inverse_cdf_at_equal_steps_of_probability() {
+        let segments = &VISIBLE_TABLE.segments;
+        assert_eq!(segments[0].start_nm, WAVELENGTH_MIN_NM);
+        let last = segments[VISIBLE_SEGMENTS - 1];
+        assert_eq!(last.start_nm + last.span_nm, WAVELENGTH_MAX_NM);
+        for (k, segment) in segments.iter().enumerate() {
+            let expected = k as f64 / VISIBLE_SEGMENTS as f64;
+            assert!((analytic_cdf(f64::from(segment.start_nm)) - expected).abs() < 1e-6);
+            // Each segment holds probability 1/K, and the inverse is the inverse.
+            let probability = f64::from(segment.pdf_per_nm) * f64::from(segment.span_nm);
+            assert!((probability * VISIBLE_SEGMENTS as f64 - 1.0).abs() < 1e-6);
+            assert!((segment.pdf_per_nm * segment.inverse_pdf_nm - 1.0).abs() < 1e-6);
+            if k > 0 {
+                let previous = segments[k - 1];
+                assert_eq!(previous.start_nm + previous.span_nm, segment.start_nm);
+            }
         }
+    }
+
+    #[test]
+    fn fixed_point_fractions_are_exact() {
+        assert_eq!(fixed_point(0.0), 0);
+        assert_eq!(fixed_point(0.5), 1 << 31);
+        assert_eq!(fixed_point(0.75), 3 << 30);
+        let below_one = 1.0f32.next_down();
+        assert_eq!(fixed_point(below_one), u32::MAX - 0xFF);
+        // The segment and the fraction within it are u's: u = (k + fraction)/K.
+        for u in [0.0f32, 1e-7, 0.3, 0.5, 0.77, below_one] {
+            let (segment, fraction) = VISIBLE_TABLE.locate(fixed_point(u));
+            let index = VISIBLE_TABLE
+                .segments
+                .iter()
+                .position(|s| std::ptr::eq(s, segment))
+                .unwrap_or(usize::MAX);
+            let rebuilt = (index as f64 + f64::from(fraction)) / VISIBLE_SEGMENTS as f64;
+            let truncation = f64::from(u) - rebuilt;
+            assert!((0.0..2f64.powi(-32)).contains(&truncation), "{u}");
+        }
+    }
+
+    #[test]
+    fn the_tabulated_density_follows_the_analytic_one() {
+        // Near the centre the segments are ~1 nm wide and the density is the analytic one to 0.05 %; at
+        // the red end, where a segment spans 15 nm, to 12 %.
+        let analytic_pdf = |w: f64| {
+            let step = 1e-3;
+            (analytic_cdf(w + step) - analytic_cdf(w - step)) / (2.0 * step)
+        };
+        for (wavelength_nm, tolerance) in [
+            (538.0, 1e-3),
+            (500.0, 1e-3),
+            (600.0, 2e-3),
+            (380.0, 0.05),
+            (820.0, 0.15),
+        ] {
+            let tabulated = f64::from(visible_wavelength_pdf(wavelength_nm));
+            let analytic = analytic_pdf(f64::from(wavelength_nm));
+            assert!(
+                (tabulated / analytic - 1.0).abs() < tolerance,
+                "{wavelength_nm} nm: {tabulated} vs {analytic}"
+            );
+        }
+        assert_eq!(visible_wavelength_pdf(359.0), 0.0);
+        assert_eq!(visible_wavelength_pdf(831.0), 0.0);
+        assert_eq!(visible_wavelength_pdf(f32::NAN), 0.0);
     }
 
     #[test]
@@ -304,29 +401,36 @@ mod tests {
             let u = k as f32 / 10_000.0;
             let w = HeroWavelengths::<N>::sample_visible(u);
             for i in 0..N {
-                let mut shifted = u + i as f32 / N as f32;
-                if shifted >= 1.0 {
-                    shifted -= 1.0;
-                }
-                let (wavelength_nm, pdf) = sample_visible_with_pdf(shifted);
+                // `u + i/N` wrapped, in fixed point; the float sum would round.
+                let shifted =
+                    fixed_point(u).wrapping_add(((i as u64) << 32).div_euclid(N as u64) as u32);
+                let (wavelength_nm, _, _) = sample_visible_with_inverse_pdf(shifted);
                 assert_eq!(
                     w.wavelength_nm()[i].to_bits(),
                     wavelength_nm.to_bits(),
                     "u {u}"
                 );
-                assert_eq!(w.pdf_per_nm()[i].to_bits(), pdf.to_bits(), "u {u}");
+                assert!((WAVELENGTH_MIN_NM..=WAVELENGTH_MAX_NM).contains(&wavelength_nm));
+                let pdf = w.pdf_per_nm()[i];
+                assert_eq!(
+                    pdf.to_bits(),
+                    visible_wavelength_pdf(wavelength_nm).to_bits(),
+                    "u {u}"
+                );
                 let normalised = (wavelength_nm - WAVELENGTH_MIN_NM) * INVERSE_RANGE_PER_NM;
                 assert_eq!(w.normalised()[i].to_bits(), normalised.to_bits(), "u {u}");
                 let (matching, white_light) = cie_xyz_and_white(wavelength_nm);
                 assert_eq!(w.white_light()[i].to_bits(), white_light.to_bits(), "u {u}");
-                let film = film_weight(matching, pdf, N);
-                assert_eq!(w.film_weight()[i].map(f32::to_bits), film.map(f32::to_bits));
+                let film = matching.map(|m| m / (N as f32 * pdf * CIE_Y_INTEGRAL_NM));
+                for (a, b) in w.film_weight()[i].iter().zip(film) {
+                    assert!((a - b).abs() <= 1e-6 * b.abs(), "u {u}");
+                }
             }
         }
     }
 
     #[test]
-    fn the_phased_loop_gives_each_wavelength_of_the_single_formula_bit_for_bit() {
+    fn each_wavelength_of_a_sample_is_the_single_draw_with_its_own_density() {
         check_phased::<1>();
         check_phased::<2>();
         check_phased::<4>();
