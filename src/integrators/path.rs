@@ -258,7 +258,7 @@ impl PathTracer {
                     point.as_ref(),
                     &scene.aggregate.shapes,
                 ) && sample.pdf > 0.0
-                    && !sample.radiance.is_black()
+                    && !sample.arriving().is_black()
                 {
                     let wi_local = frame.to_local(sample.wi);
                     let (f, bsdf_pdf) =
@@ -272,11 +272,11 @@ impl PathTracer {
                         };
                         let contribution = throughput
                             * f
-                            * R::from_emission(
+                            * (R::from_emission(
                                 sample.radiance,
                                 || light.measured_spectrum(),
                                 wavelengths,
-                            )
+                            ) * sample.falloff)
                             * (weight / light_pdf);
                         shadowed_contribution = Some((
                             self.shadow_test(scene, surface.point, &origins, &sample, recorder),

@@ -873,8 +873,10 @@ impl RayTree {
         {
             return None;
         }
+        // The light's own colour upsampled, then attenuated: its spectrum keeps its shape with distance.
         let mut arriving =
-            R::from_emission(sample.arriving(), || light.measured_spectrum(), wavelengths);
+            R::from_emission(sample.emitted, || light.measured_spectrum(), wavelengths)
+                * sample.attenuation;
         let mut transmittance = R::splat(1.0);
         let mut blocker = String::new();
         // No shadow ray where nothing casts shadows (the answer would be "unblocked").

@@ -132,6 +132,7 @@ impl AreaLight {
             wi: sample.wi,
             distance: sample.distance,
             radiance: self.radiance.rgb(),
+            falloff: 1.0,
             pdf,
             delta: false,
             target: Some(SurfacePoint {
@@ -179,6 +180,7 @@ impl AreaLight {
             wi,
             distance,
             radiance: self.radiance.rgb(),
+            falloff: 1.0,
             pdf,
             delta: false,
             target: Some(SurfacePoint {

@@ -87,8 +87,14 @@ pub struct LightSampleLi {
     pub wi: Vec3,
     /// Distance to the sampled point (∞ for lights at infinity).
     pub distance: f32,
-    /// Incident radiance along `wi` before shadowing (for delta lights, the arriving quantity).
+    /// Incident radiance along `wi` before shadowing and before `falloff` (for delta lights, the light's
+    /// intensity or irradiance).
     pub radiance: Rgb,
+    /// A delta light's radial attenuation at the receiver, 1 for other lights: what arrives is
+    /// `radiance × falloff` ([`LightSampleLi::arriving`]). Kept apart so that spectral variants upsample
+    /// the light's own colour and then scale it: a light's spectrum keeps its shape with distance (and
+    /// the colour's upsampling is remembered, not redone for each distance).
+    pub falloff: f32,
     /// Density of `wi` per unit solid angle (1 for delta lights).
     pub pdf: f32,
     /// Whether the light is a delta light (point, directional): no other technique can sample it.
@@ -97,6 +103,15 @@ pub struct LightSampleLi {
     pub target: Option<SurfacePoint>,
     /// Whether a shadow ray must be traced (false for shadowless classic lights).
     pub casts_shadows: bool,
+}
+
+impl LightSampleLi {
+    /// What arrives before shadowing: `radiance × falloff`.
+    #[inline]
+    #[must_use]
+    pub fn arriving(&self) -> Rgb {
+        self.radiance * self.falloff
+    }
 }
 
 /// Where a ray from a shading point hit an area light's primitive (for [`Light::pdf_li`]).
@@ -149,7 +164,8 @@ impl Light {
                 Some(LightSampleLi {
                     wi: sample.wi,
                     distance: sample.distance,
-                    radiance: sample.arriving(),
+                    radiance: sample.emitted,
+                    falloff: sample.attenuation,
                     pdf: 1.0,
                     delta: true,
                     target: None,

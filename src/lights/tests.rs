@@ -702,7 +702,10 @@ fn delta_lights_sample_with_unit_pdf_and_cannot_be_hit() {
     assert!(s.delta && s.pdf == 1.0 && s.target.is_none());
     assert_eq!(s.wi, Vec3::Y);
     assert_eq!(s.distance, 2.0);
-    assert_eq!(s.radiance, Rgb::new(2.0, 2.0, 2.0));
+    // The intensity, and its inverse-square falloff apart.
+    assert_eq!(s.radiance, Rgb::new(8.0, 8.0, 8.0));
+    assert_eq!(s.falloff, 0.25);
+    assert_eq!(s.arriving(), Rgb::new(2.0, 2.0, 2.0));
     assert_eq!(point.pdf_li(Vec3::ZERO, Vec3::Y, None, &[]), 0.0);
     assert!(
         point
@@ -718,7 +721,8 @@ fn delta_lights_sample_with_unit_pdf_and_cannot_be_hit() {
     });
     let s = sun.sample_li(Vec3::ZERO, Vec2::ZERO, &[]).expect("lit");
     assert!(s.delta && !s.casts_shadows && s.distance.is_infinite());
-    assert_eq!(s.radiance, Rgb::new(3.0, 3.0, 3.0));
+    assert_eq!(s.arriving(), Rgb::new(3.0, 3.0, 3.0));
+    assert_eq!(s.falloff, 1.0);
     assert_eq!(sun.environment_radiance(Vec3::Y), Rgb::BLACK);
     // Classic sampling: area and environment lights deliver nothing to the ray tree.
     let shapes = vec![sphere(DVec3::new(0.0, 0.0, 3.0), 1.0)];
