@@ -12,12 +12,13 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use rayon::prelude::*;
 use thiserror::Error;
 
-use glam::Vec2;
+use glam::{Vec2, Vec3};
 
 use crate::adaptive::{self, AdaptiveSummary, StratifiedSums};
 use crate::film::aov_selection::{Aov, AovSelection};
 use crate::film::{FilmSample, FirstHit, FrameBuffer, FrameBufferRow, PixelSums, SpectralBins};
 use crate::integrators::{CountRays, Integrator, NoRecord, RayCounts, Recorder, TraceTree};
+use crate::math::Ray;
 use crate::math::sampling::{
     PixelPattern, PixelStreams, StratifiedLayout, pixel_pattern, stratified_sample,
 };
@@ -27,6 +28,9 @@ use crate::scene::Scene;
 
 /// Edge length of a square tile, pixels.
 pub const TILE_SIZE: u32 = 16;
+
+/// Camera rays generated together, ahead of the samples that trace them.
+const CAMERA_RAY_BATCH: usize = 16;
 
 /// How to run a render.
 #[derive(Clone, Debug, Default)]
@@ -131,9 +135,8 @@ pub fn sample_pixel<R: Radiance, T: Recorder>(
     let radiance = sample_pixel_at::<R, T>(
         scene,
         integrator,
-        (x, y, &streams),
-        index,
-        offset,
+        (&streams, index),
+        &camera_ray(scene, x, y, offset),
         recorder,
         &mut [],
         &mut first_hit,
@@ -144,18 +147,25 @@ pub fn sample_pixel<R: Radiance, T: Recorder>(
     }
 }
 
-/// The camera sample of pixel `(x, y)` through `offset` inside the pixel (`[0, 1)²`, from the stratified
-/// set the sample belongs to), its random stream seeded by `(seed, x, y, index)` (`streams`, the pixel's);
-/// its spectral estimate is added to `spectral_bins` when that is not empty. Returns the radiance; the
-/// first-hit AOVs go to `first_hit` (see [`Integrator::sample`]).
+/// The camera ray of pixel `(x, y)` through `offset` inside the pixel (`[0, 1)²`, from the stratified set
+/// its sample belongs to).
 #[inline]
-#[allow(clippy::too_many_arguments)]
+fn camera_ray(scene: &Scene, x: u32, y: u32, offset: Vec2) -> Ray {
+    scene
+        .camera
+        .generate_ray(x as f32 + offset.x, y as f32 + offset.y)
+}
+
+/// The camera sample `index` of a pixel along its camera ray `ray` ([`camera_ray`]), its random stream
+/// seeded by `(seed, x, y, index)` (`streams`, the pixel's); its spectral estimate is added to
+/// `spectral_bins` when that is not empty. Returns the radiance; the first-hit AOVs go to `first_hit`
+/// (see [`Integrator::sample`]).
+#[inline]
 fn sample_pixel_at<R: Radiance, T: Recorder>(
     scene: &Scene,
     integrator: &Integrator,
-    (x, y, streams): (u32, u32, &PixelStreams),
-    index: u32,
-    offset: Vec2,
+    (streams, index): (&PixelStreams, u32),
+    ray: &Ray,
     recorder: &mut T,
     spectral_bins: &mut [f64],
     first_hit: &mut Option<FirstHit>,
@@ -167,10 +177,7 @@ fn sample_pixel_at<R: Radiance, T: Recorder>(
         0.0
     };
     let wavelengths = R::sample_wavelengths(u);
-    let ray = scene
-        .camera
-        .generate_ray(x as f32 + offset.x, y as f32 + offset.y);
-    let value = integrator.sample::<R, T>(scene, &ray, &wavelengths, &mut rng, recorder, first_hit);
+    let value = integrator.sample::<R, T>(scene, ray, &wavelengths, &mut rng, recorder, first_hit);
     if !spectral_bins.is_empty() && value.is_finite() {
         value.add_to_spectral_bins(&wavelengths, spectral_bins);
     }
@@ -375,38 +382,38 @@ fn render_with<R: Radiance, T: TileCounts>(
                 // Spectral channel sums, `bins` per pixel of the tile (empty unless asked for).
                 let tile_pixels = ((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize;
                 let mut tile_bins = vec![0.0f64; tile_pixels * bins];
-                let mut take_sample = |pixel: &mut PixelSums,
-                                       slot: usize,
-                                       (x, y, streams): (u32, u32, &PixelStreams),
-                                       index: u32,
-                                       offset: Vec2| {
-                    let mut first_hit = None;
-                    let mut radiance = sample_pixel_at::<R, T>(
-                        scene,
-                        integrator,
-                        (x, y, streams),
-                        index,
-                        offset,
-                        &mut recorder,
-                        &mut tile_bins[slot * bins..(slot + 1) * bins],
-                        &mut first_hit,
-                    );
-                    if !radiance.is_finite() {
-                        tile_non_finite += 1;
-                        radiance = Rgb::BLACK;
-                    }
-                    if let Some(splats) = &mut splats {
-                        splats.add(
-                            &filter,
-                            x as f32 + offset.x,
-                            y as f32 + offset.y,
-                            radiance,
-                            (width, height),
+                let mut take_sample =
+                    |pixel: &mut PixelSums,
+                     slot: usize,
+                     (x, y, streams): (u32, u32, &PixelStreams),
+                     index: u32,
+                     (offset, ray): (Vec2, &Ray)| {
+                        let mut first_hit = None;
+                        let mut radiance = sample_pixel_at::<R, T>(
+                            scene,
+                            integrator,
+                            (streams, index),
+                            ray,
+                            &mut recorder,
+                            &mut tile_bins[slot * bins..(slot + 1) * bins],
+                            &mut first_hit,
                         );
-                    }
-                    pixel.add_parts(radiance, first_hit.as_ref());
-                    radiance
-                };
+                        if !radiance.is_finite() {
+                            tile_non_finite += 1;
+                            radiance = Rgb::BLACK;
+                        }
+                        if let Some(splats) = &mut splats {
+                            splats.add(
+                                &filter,
+                                x as f32 + offset.x,
+                                y as f32 + offset.y,
+                                radiance,
+                                (width, height),
+                            );
+                        }
+                        pixel.add_parts(radiance, first_hit.as_ref());
+                        radiance
+                    };
                 for y in tile.y0..tile.y1 {
                     for x in tile.x0..tile.x1 {
                         let mut pixel = PixelSums::default();
@@ -417,9 +424,20 @@ fn render_with<R: Radiance, T: TileCounts>(
                         match target_error {
                             None => {
                                 let pixel_pattern = PixelPattern::new(pattern);
-                                for index in 0..spp {
-                                    let offset = layout.offset(index, &pixel_pattern);
-                                    take_sample(&mut pixel, slot, pixel_at, index, offset);
+                                // The camera rays a batch at a time, ahead of the samples that trace
+                                // them: each ray's normalisation (a square root and a division) then
+                                // overlaps other work instead of delaying its sample's first step.
+                                let mut batch =
+                                    [(Vec2::ZERO, Ray::new(Vec3::ZERO, Vec3::Z)); CAMERA_RAY_BATCH];
+                                for first in (0..spp).step_by(CAMERA_RAY_BATCH) {
+                                    let count = (spp - first).min(CAMERA_RAY_BATCH as u32);
+                                    for (k, entry) in (first..first + count).zip(&mut batch) {
+                                        let offset = layout.offset(k, &pixel_pattern);
+                                        *entry = (offset, camera_ray(scene, x, y, offset));
+                                    }
+                                    for (k, (offset, ray)) in (first..first + count).zip(&batch) {
+                                        take_sample(&mut pixel, slot, pixel_at, k, (*offset, ray));
+                                    }
                                 }
                             }
                             // Rounds of complete stratified sets until the pixel's own estimate reaches
@@ -434,12 +452,13 @@ fn render_with<R: Radiance, T: TileCounts>(
                                     for k in 0..length {
                                         let offset =
                                             adaptive::round_offset(k, length, round, pattern);
+                                        let ray = camera_ray(scene, x, y, offset);
                                         let radiance = take_sample(
                                             &mut pixel,
                                             slot,
                                             pixel_at,
                                             first + k,
-                                            offset,
+                                            (offset, &ray),
                                         );
                                         if k % 2 == 1 {
                                             pixel_strata.add_pair(previous, radiance);
