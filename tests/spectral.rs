@@ -452,3 +452,61 @@ fn spectral_channels_hold_the_spectrum_the_colour_channels_summarise() {
     assert!(String::from_utf8_lossy(&refused.stderr).contains("needs spectral radiance"));
     assert!(!scene.with_file_name("refused.exr").exists());
 }
+
+/// A coloured plane under one coloured point light at `position_z` above it, with inverse-square
+/// attenuation scaled by `quadratic`, in a scratch directory removed when the returned file is dropped.
+fn coloured_plane_under_a_falling_off_light(quadratic: f32) -> common::ScratchFile {
+    let path = common::scratch("light-falloff").file(format!("falloff-{quadratic}.toml"));
+    let text = format!(
+        r#"
+[camera]
+position = [0, 0, 3]
+look_at = [0, 0, 0]
+fov = 40
+width = 12
+height = 12
+[render]
+spp = 4
+[material.orange.lambertian]
+albedo = {{ color = [0.7, 0.35, 0.1] }}
+[[plane]]
+normal = [0, 0, 1]
+material = "orange"
+[[point_light]]
+position = [0, 0, 2]
+color = [0.9, 0.5, 0.2]
+intensity = 1
+attenuation = [0, 0, {quadratic}]
+"#
+    );
+    std::fs::write(&path, text).expect("scene written");
+    path
+}
+
+#[test]
+fn a_light_s_spectrum_keeps_its_shape_as_it_falls_off() {
+    // The light's colour is upsampled and then attenuated: four times the falloff is a quarter of the
+    // light at every wavelength, so the spectral image is a quarter, pixel by pixel (the same seed draws
+    // the same wavelengths). Upsampling the attenuated colour instead fits a dimmer colour, whose
+    // spectrum has another shape: against the plane's coloured reflectance it films differently.
+    let near = coloured_plane_under_a_falling_off_light(1.0);
+    let far = coloured_plane_under_a_falling_off_light(4.0);
+    let near = render(&load(&near, 12, 12, 4), RadianceMode::Spectral);
+    let far = render(&load(&far, 12, 12, 4), RadianceMode::Spectral);
+    let mut compared = 0;
+    for y in 0..12 {
+        for x in 0..12 {
+            let (a, b) = (near.radiance(x, y), far.radiance(x, y));
+            for (a, b) in [(a.r, b.r), (a.g, b.g), (a.b, b.b)] {
+                if a > 1e-4 {
+                    assert!(
+                        (b * 4.0 / a - 1.0).abs() < 1e-5,
+                        "pixel ({x}, {y}): {a} against 4 × {b}"
+                    );
+                    compared += 1;
+                }
+            }
+        }
+    }
+    assert!(compared > 300, "{compared} channels lit");
+}

@@ -73,10 +73,11 @@ impl LightSample {
 
 /// One light sample for next-event estimation ([`Light::sample_li`]).
 ///
-/// The estimate of the light's contribution is `f(wi)·|cos θ|·radiance/pdf` times the shadow ray's
-/// visibility (and divided by the light's selection probability). For delta lights `delta` is true, `pdf` is
-/// 1 and `radiance` is what arrives: intensity × attenuation (`1/d²` for a physical point light) or
-/// irradiance, so the same expression holds.
+/// The estimate of the light's contribution is `f(wi)·|cos θ|·radiance·falloff/pdf` (`radiance·falloff` is
+/// [`LightSampleLi::arriving`]) times the shadow ray's visibility (and divided by the light's selection
+/// probability). For area and environment lights `falloff` is 1. For delta lights `delta` is true, `pdf`
+/// is 1, `radiance` is the intensity or irradiance and `falloff` its attenuation at the receiver (`1/d²`
+/// for a physical point light), so the same expression holds.
 ///
 /// Shadow rays: with a `target` (a point on an area light), trace
 /// [`Ray::spawn_to`](crate::math::Ray::spawn_to) from the receiver to it; otherwise spawn a ray along `wi`
@@ -148,7 +149,7 @@ impl Light {
     }
 
     /// A direction toward the light from `reference` chosen with `u ∈ [0, 1)²`, with the radiance arriving
-    /// along it and its density; `shapes` are the scene's primitives (`Aggregate::shapes`), which area lights
+    /// along it (as `radiance × falloff`) and its density; `shapes` are the scene's primitives (`Aggregate::shapes`), which area lights
     /// sample. `None` when the light sends nothing toward `reference` this time (behind an area light's front
     /// side, exactly at a point light, a zero-density map region).
     ///

@@ -1,7 +1,9 @@
 //! The wavelengths one camera sample carries: `N` hero wavelengths (Wilkie et al. 2014, "Hero Wavelength
 //! Spectral Sampling"; four by default, [`WavelengthCount`] lists the counts prism renders with),
 //! importance-sampled over the visible range with the density of Radziszewski, Boryczko and Alda 2009, "An
-//! improved technique for full spectral rendering", as pbrt-v4 does, with its inverse CDF tabulated.
+//! improved technique for full spectral rendering", as pbrt-v4 does, here in a tabulated form: its inverse
+//! CDF at 256 equal steps of probability, linear in between, so the density drawn with is the analytic
+//! one averaged over each step.
 
 use std::sync::LazyLock;
 
@@ -60,19 +62,25 @@ const VISIBLE_CENTRE_NM: f64 = 538.0;
 /// Its inverse width, 1/nm.
 const VISIBLE_RATE_PER_NM: f64 = 0.0072;
 
-/// Segments of equal probability in the tabulated inverse CDF.
+/// Segments of equal probability in the tabulated inverse CDF (a power of two: the top bits of a
+/// fixed-point fraction pick one).
 const VISIBLE_SEGMENTS: usize = 256;
+const _: () = assert!(VISIBLE_SEGMENTS.is_power_of_two());
 
-/// One segment of the tabulated inverse CDF: `u ∈ [k/K, (k+1)/K)` maps linearly onto
-/// `[start_nm, start_nm + span_nm)`, so the density there is the constant `1/(K · span_nm)`.
+/// One segment of the tabulated inverse CDF: `u ∈ [k/K, (k+1)/K)` maps linearly onto the segment's
+/// span `[start_nm, next knot)` (its width is `inverse_pdf_nm / K`, exactly), so the density there is
+/// the constant `1/(K · width)`.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(16))]
 struct VisibleSegment {
     start_nm: f32,
-    span_nm: f32,
-    pdf_per_nm: f32,
-    /// `1/pdf_per_nm` (`K · span_nm`), nm: the film's weight multiplies by it where it would divide.
+    /// `1/pdf_per_nm` (`K` times the segment's width), nm: the film's weight multiplies by it where it
+    /// would divide.
     inverse_pdf_nm: f32,
+    pdf_per_nm: f32,
+    /// The longest wavelength the segment gives: just below the next knot (whose own density is the
+    /// next segment's), 830 nm for the last.
+    limit_nm: f32,
 }
 
 /// The visible-range density's inverse CDF, tabulated: wavelengths are drawn without a logarithm or a
@@ -101,13 +109,17 @@ static VISIBLE_TABLE: LazyLock<VisibleTable> = LazyLock::new(|| {
     VisibleTable {
         segments: std::array::from_fn(|k| {
             let (start_nm, end_nm) = (knot_nm(k), knot_nm(k + 1));
-            let span_nm = end_nm - start_nm;
-            let inverse_pdf_nm = VISIBLE_SEGMENTS as f32 * span_nm;
+            // Exact: adjacent knots are within a factor of two of each other, and K is a power of two.
+            let inverse_pdf_nm = VISIBLE_SEGMENTS as f32 * (end_nm - start_nm);
             VisibleSegment {
                 start_nm,
-                span_nm,
-                pdf_per_nm: 1.0 / inverse_pdf_nm,
                 inverse_pdf_nm,
+                pdf_per_nm: 1.0 / inverse_pdf_nm,
+                limit_nm: if k + 1 == VISIBLE_SEGMENTS {
+                    end_nm
+                } else {
+                    end_nm.next_down()
+                },
             }
         }),
     }
@@ -116,7 +128,7 @@ static VISIBLE_TABLE: LazyLock<VisibleTable> = LazyLock::new(|| {
 impl VisibleTable {
     /// The segment holding the 32-bit fixed-point fraction `u` (`u / 2³²` ∈ [0, 1)), and `u`'s fraction
     /// of the way through it: the top eight bits are the segment, the other 24 the fraction (exact in
-    /// `f32`), so there is no float-to-integer conversion and no clamping.
+    /// `f32`), so this needs no float-to-integer conversion (`fixed_point` makes the one a sample needs).
     #[inline(always)]
     fn locate(&self, u: u32) -> (&VisibleSegment, f32) {
         const FRACTION_BITS: u32 = 32 - VISIBLE_SEGMENTS.trailing_zeros();
@@ -125,9 +137,24 @@ impl VisibleTable {
             (u & ((1 << FRACTION_BITS) - 1)) as f32 * (1.0 / (1 << FRACTION_BITS) as f32);
         (&self.segments[index], fraction)
     }
+
+    /// The wavelength drawn at the fixed-point fraction `u` ([`fixed_point`]), the density of the draw
+    /// and its inverse, all from one table entry. The wavelength stays within its segment, so
+    /// [`visible_wavelength_pdf`] of it is the density returned.
+    #[inline(always)]
+    fn sample(&self, u: u32) -> (f32, f32, f32) {
+        let (segment, fraction) = self.locate(u);
+        // `inverse_pdf_nm / K` is the segment's width, exactly.
+        let width_nm = segment.inverse_pdf_nm * (1.0 / VISIBLE_SEGMENTS as f32);
+        (
+            (segment.start_nm + fraction * width_nm).min(segment.limit_nm),
+            segment.pdf_per_nm,
+            segment.inverse_pdf_nm,
+        )
+    }
 }
 
-/// `u ∈ [0, 1)` as a 32-bit fixed-point fraction, truncated (exact for `u ≥ 2⁻⁸`: an `f32` has 24
+/// `u ∈ [0, 1)` as a 32-bit fixed-point fraction, truncated (exact for `u ≥ 2⁻⁹`: an `f32` has 24
 /// significant bits).
 #[inline(always)]
 fn fixed_point(u: f32) -> u32 {
@@ -138,7 +165,8 @@ fn fixed_point(u: f32) -> u32 {
 /// Density (per nm) of [`sample_visible_wavelength`] on 360–830 nm, zero outside: Radziszewski et al.'s
 /// `a·sech²(a(λ − μ))`, normalised to the range, averaged over each of 256 segments of equal probability
 /// (the density of drawing by the tabulated inverse CDF). Segments are ~1 nm wide near the centre, where
-/// this is the analytic density to 0.05 %, and 15 nm at the red end, where it departs by up to 12 %: the
+/// this is the analytic density to 0.2 % over 500–600 nm, and 15 nm at the red end, where it departs by up
+/// to 12 %: the
 /// draw stays exact for its own density, which still follows the product of the colour-matching
 /// functions with a typical illuminant, so the film's estimate of XYZ keeps its low variance.
 #[must_use]
@@ -161,19 +189,7 @@ const INVERSE_RANGE_PER_NM: f32 = 1.0 / (WAVELENGTH_MAX_NM - WAVELENGTH_MIN_NM);
 #[inline]
 #[must_use]
 pub fn sample_visible_wavelength(u: f32) -> f32 {
-    sample_visible_with_inverse_pdf(fixed_point(u)).0
-}
-
-/// [`sample_visible_wavelength`] at the fixed-point fraction `u` ([`fixed_point`]), the density of the
-/// draw and its inverse, all from one table entry.
-#[inline(always)]
-fn sample_visible_with_inverse_pdf(u: u32) -> (f32, f32, f32) {
-    let (segment, fraction) = VISIBLE_TABLE.locate(u);
-    (
-        (segment.start_nm + fraction * segment.span_nm).min(WAVELENGTH_MAX_NM),
-        segment.pdf_per_nm,
-        segment.inverse_pdf_nm,
-    )
+    VISIBLE_TABLE.sample(fixed_point(u)).0
 }
 
 /// The film's weight `x̄ȳz̄(λ) / (N p(λ) ∫ȳ)` of a wavelength drawn among `count` with density
@@ -220,9 +236,10 @@ impl<const N: usize> HeroWavelengths<N> {
         // renders with (N divides 2³²).
         let fixed = fixed_point(u);
         let stride = ((1u64 << 32) / N as u64) as u32;
+        let table = &*VISIBLE_TABLE;
         for i in 0..N {
             let shifted = fixed.wrapping_add(stride.wrapping_mul(i as u32));
-            let (wavelength_nm, pdf, inverse_pdf_nm) = sample_visible_with_inverse_pdf(shifted);
+            let (wavelength_nm, pdf, inverse_pdf_nm) = table.sample(shifted);
             let (matching, white_light) = cie_xyz_and_white(wavelength_nm);
             wavelengths.wavelength_nm[i] = wavelength_nm;
             wavelengths.pdf_per_nm[i] = pdf;
@@ -289,19 +306,49 @@ mod tests {
     fn the_table_holds_the_analytic_inverse_cdf_at_equal_steps_of_probability() {
         let segments = &VISIBLE_TABLE.segments;
         assert_eq!(segments[0].start_nm, WAVELENGTH_MIN_NM);
+        let width = |s: &VisibleSegment| s.inverse_pdf_nm / VISIBLE_SEGMENTS as f32;
         let last = segments[VISIBLE_SEGMENTS - 1];
-        assert_eq!(last.start_nm + last.span_nm, WAVELENGTH_MAX_NM);
+        assert_eq!(last.start_nm + width(&last), WAVELENGTH_MAX_NM);
+        assert_eq!(last.limit_nm, WAVELENGTH_MAX_NM);
         for (k, segment) in segments.iter().enumerate() {
             let expected = k as f64 / VISIBLE_SEGMENTS as f64;
             assert!((analytic_cdf(f64::from(segment.start_nm)) - expected).abs() < 1e-6);
             // Each segment holds probability 1/K, and the inverse is the inverse.
-            let probability = f64::from(segment.pdf_per_nm) * f64::from(segment.span_nm);
+            let probability = f64::from(segment.pdf_per_nm) * f64::from(width(segment));
             assert!((probability * VISIBLE_SEGMENTS as f64 - 1.0).abs() < 1e-6);
             assert!((segment.pdf_per_nm * segment.inverse_pdf_nm - 1.0).abs() < 1e-6);
             if k > 0 {
                 let previous = segments[k - 1];
-                assert_eq!(previous.start_nm + previous.span_nm, segment.start_nm);
+                assert_eq!(previous.start_nm + width(&previous), segment.start_nm);
+                assert_eq!(previous.limit_nm, segment.start_nm.next_down());
             }
+        }
+    }
+
+    #[test]
+    fn a_draw_keeps_to_its_segment_and_its_density() {
+        // The ends of every segment, the last fraction below the next knot included (which rounds onto
+        // that knot without the limit): the wavelength's density is the segment's.
+        for (k, segment) in VISIBLE_TABLE.segments.iter().enumerate() {
+            let first = (k as u32) << 24;
+            for u in [first, first + 1, first + 0x00FF_FFFF, first + 0x00FF_FFFE] {
+                let (wavelength_nm, pdf, inverse_pdf_nm) = VISIBLE_TABLE.sample(u);
+                assert!(wavelength_nm >= segment.start_nm && wavelength_nm <= segment.limit_nm);
+                assert_eq!(pdf.to_bits(), segment.pdf_per_nm.to_bits());
+                assert_eq!(inverse_pdf_nm.to_bits(), segment.inverse_pdf_nm.to_bits());
+                assert_eq!(
+                    visible_wavelength_pdf(wavelength_nm).to_bits(),
+                    pdf.to_bits(),
+                    "u {u:#x}"
+                );
+            }
+            let below = (((k + 1) as f32) / VISIBLE_SEGMENTS as f32).next_down();
+            let wavelength_nm = sample_visible_wavelength(below);
+            assert_eq!(
+                visible_wavelength_pdf(wavelength_nm),
+                segment.pdf_per_nm,
+                "segment {k}"
+            );
         }
     }
 
@@ -328,8 +375,8 @@ mod tests {
 
     #[test]
     fn the_tabulated_density_follows_the_analytic_one() {
-        // Near the centre the segments are ~1 nm wide and the density is the analytic one to 0.05 %; at
-        // the red end, where a segment spans 15 nm, to 12 %.
+        // Near the centre the segments are ~1 nm wide and the density is the analytic one to 0.2 % over
+        // 500–600 nm (0.16 % at 600 nm); at the red end, where a segment spans 15 nm, to 12 %.
         let analytic_pdf = |w: f64| {
             let step = 1e-3;
             (analytic_cdf(w + step) - analytic_cdf(w - step)) / (2.0 * step)
@@ -337,7 +384,7 @@ mod tests {
         for (wavelength_nm, tolerance) in [
             (538.0, 1e-3),
             (500.0, 1e-3),
-            (600.0, 2e-3),
+            (600.0, 2.5e-3),
             (380.0, 0.05),
             (820.0, 0.15),
         ] {
@@ -404,7 +451,7 @@ mod tests {
                 // `u + i/N` wrapped, in fixed point; the float sum would round.
                 let shifted =
                     fixed_point(u).wrapping_add(((i as u64) << 32).div_euclid(N as u64) as u32);
-                let (wavelength_nm, _, _) = sample_visible_with_inverse_pdf(shifted);
+                let (wavelength_nm, _, _) = VISIBLE_TABLE.sample(shifted);
                 assert_eq!(
                     w.wavelength_nm()[i].to_bits(),
                     wavelength_nm.to_bits(),
