@@ -149,9 +149,10 @@ impl Light {
     }
 
     /// A direction toward the light from `reference` chosen with `u ∈ [0, 1)²`, with the radiance arriving
-    /// along it (as `radiance × falloff`) and its density; `shapes` are the scene's primitives (`Aggregate::shapes`), which area lights
-    /// sample. `None` when the light sends nothing toward `reference` this time (behind an area light's front
-    /// side, exactly at a point light, a zero-density map region).
+    /// along it (as `radiance × falloff`) and its density; `shapes` are the scene's primitives
+    /// (`Aggregate::shapes`), which area lights sample. `None` when the light sends nothing toward
+    /// `reference` this time (behind an area light's front side, exactly at a point light, a zero-density
+    /// map region).
     ///
     /// Strategies: point and directional as delta lights; area lights choose a primitive by area and then
     /// [`Shape::sample_solid_angle`]; the constant environment uniformly over the sphere (Mitsuba); the map by

@@ -3,12 +3,12 @@
 //! `super::cie_tables` (tools/make-spectral-tables records their sources). Each function interpolates
 //! linearly between the 1 nm samples and is zero outside 360–830 nm.
 
+use glam::Vec4;
+
 use super::cie_tables::{
     CIE_A, CIE_D65, CIE_XYZ, CIE_Y_INTEGRAL, D65_Y_INTEGRAL, TABLE_WAVELENGTH_MAX_NM,
     TABLE_WAVELENGTH_MIN_NM, XYZ_TO_REC709,
 };
-use glam::Vec4;
-
 use crate::radiance::Rgb;
 
 /// Shortest wavelength spectral transport samples, nm.
