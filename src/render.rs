@@ -414,6 +414,8 @@ fn render_with<R: Radiance, T: TileCounts>(
                         pixel.add_parts(radiance, first_hit.as_ref());
                         radiance
                     };
+                // The camera-ray batch of the pixel loop below, set up once per tile.
+                let mut batch = [(Vec2::ZERO, Ray::new(Vec3::ZERO, Vec3::Z)); CAMERA_RAY_BATCH];
                 for y in tile.y0..tile.y1 {
                     for x in tile.x0..tile.x1 {
                         let mut pixel = PixelSums::default();
@@ -427,8 +429,6 @@ fn render_with<R: Radiance, T: TileCounts>(
                                 // The camera rays a batch at a time, ahead of the samples that trace
                                 // them: each ray's normalisation (a square root and a division) then
                                 // overlaps other work instead of delaying its sample's first step.
-                                let mut batch =
-                                    [(Vec2::ZERO, Ray::new(Vec3::ZERO, Vec3::Z)); CAMERA_RAY_BATCH];
                                 for first in (0..spp).step_by(CAMERA_RAY_BATCH) {
                                     let count = (spp - first).min(CAMERA_RAY_BATCH as u32);
                                     for (k, entry) in (first..first + count).zip(&mut batch) {
