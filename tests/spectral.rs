@@ -269,9 +269,11 @@ fn lit_plane(spectrum: &str) -> common::ScratchFile {
         .chars()
         .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
         .collect();
-    let path = common::scratch("light-spectrum").file(format!("{name}.toml"));
-    let text = format!(
-        r#"
+    scene_file(
+        "light-spectrum",
+        &format!("{name}.toml"),
+        &format!(
+            r#"
 [camera]
 position = [0, 0, 3]
 look_at = [0, 0, 0]
@@ -290,7 +292,14 @@ position = [0, 0, 2]
 {spectrum}
 intensity = 4
 "#
-    );
+        ),
+    )
+}
+
+/// `text` written as `file` in a fresh scratch directory for `directory`, removed when the returned file
+/// is dropped.
+fn scene_file(directory: &str, file: &str, text: &str) -> common::ScratchFile {
+    let path = common::scratch(directory).file(file);
     std::fs::write(&path, text).expect("scene written");
     path
 }
@@ -453,12 +462,14 @@ fn spectral_channels_hold_the_spectrum_the_colour_channels_summarise() {
     assert!(!scene.with_file_name("refused.exr").exists());
 }
 
-/// A coloured plane under one coloured point light at `position_z` above it, with inverse-square
-/// attenuation scaled by `quadratic`, in a scratch directory removed when the returned file is dropped.
+/// A coloured plane under one coloured point light 2 units above it, with inverse-square attenuation
+/// scaled by `quadratic`, in a scratch directory removed when the returned file is dropped.
 fn coloured_plane_under_a_falling_off_light(quadratic: f32) -> common::ScratchFile {
-    let path = common::scratch("light-falloff").file(format!("falloff-{quadratic}.toml"));
-    let text = format!(
-        r#"
+    scene_file(
+        "light-falloff",
+        &format!("falloff-{quadratic}.toml"),
+        &format!(
+            r#"
 [camera]
 position = [0, 0, 3]
 look_at = [0, 0, 0]
@@ -478,9 +489,8 @@ color = [0.9, 0.5, 0.2]
 intensity = 1
 attenuation = [0, 0, {quadratic}]
 "#
-    );
-    std::fs::write(&path, text).expect("scene written");
-    path
+        ),
+    )
 }
 
 #[test]
