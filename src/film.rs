@@ -175,10 +175,14 @@ impl FrameBufferRow<'_> {
         blue[x] = (pixel.radiance[2] * inverse) as f32;
         alpha[x] = (f64::from(pixel.hits) * inverse) as f32;
         if aovs.contains(Aov::Variance) {
-            let variance = pixel.variance_of_mean();
-            variance_r[x] = variance[0] as f32;
-            variance_g[x] = variance[1] as f32;
-            variance_b[x] = variance[2] as f32;
+            // Finite samples near f32's largest value have squares beyond it: such a variance is
+            // written as the largest finite f32, so no infinity reaches the file.
+            let variance = pixel
+                .variance_of_mean()
+                .map(|v| v.min(f64::from(f32::MAX)) as f32);
+            variance_r[x] = variance[0];
+            variance_g[x] = variance[1];
+            variance_b[x] = variance[2];
         }
         if pixel.hits == 0 {
             return;
@@ -385,6 +389,23 @@ mod tests {
         assert_eq!((v[1], v[2]), (0.0, 0.0));
         let fb = FrameBuffer::resolve(1, 1, &[pixel]);
         assert!((fb.variance[0][0] - 5.0 / 12.0).abs() < 1e-7);
+    }
+
+    #[test]
+    fn variance_beyond_f32_is_written_finite() {
+        // Two finite samples whose spread squared overflows f32: the variance plane holds the largest
+        // finite value, not infinity.
+        let mut pixel = PixelSums::default();
+        for value in [0.0f32, 3e38] {
+            pixel.add(&FilmSample {
+                radiance: Rgb::new(value, 0.0, 0.0),
+                first_hit: None,
+            });
+        }
+        assert!(pixel.variance_of_mean()[0] > f64::from(f32::MAX));
+        let fb = FrameBuffer::resolve(1, 1, &[pixel]);
+        assert_eq!(fb.variance[0][0], f32::MAX);
+        assert!(fb.red[0].is_finite());
     }
 
     #[test]

@@ -673,7 +673,59 @@ fn apply_target_error(
     Ok(())
 }
 
+/// Whether `a` and `b` name the same file: their canonical paths where both exist, otherwise their
+/// absolute paths compared as written.
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => match (std::path::absolute(a), std::path::absolute(b)) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => a == b,
+        },
+    }
+}
+
+/// Refuses an EXR output whose name ends like an 8- or 16-bit image format: prism would write an EXR
+/// under that name (the tonemapped PNG is `--preview`'s).
+fn check_exr_output_name(output: &Path) -> Result<()> {
+    let extension = output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if let Some(extension @ ("png" | "jpg" | "jpeg" | "tif" | "tiff")) = extension.as_deref() {
+        bail!(
+            "-o/--output writes an OpenEXR file, but {} ends in .{extension}: name the EXR with -o and \
+             the tonemapped image with --preview (e.g. -o render.exr --preview render.png)",
+            output.display()
+        );
+    }
+    Ok(())
+}
+
 fn run_render(args: RenderArgs) -> Result<ExitCode> {
+    let output = args.output.clone().unwrap_or_else(|| {
+        PathBuf::from(
+            args.scene
+                .file_stem()
+                .map_or_else(|| "render".into(), |s| s.to_owned()),
+        )
+        .with_extension("exr")
+    });
+    check_exr_output_name(&output)?;
+    if let Some(preview) = &args.preview
+        && same_file(preview, &output)
+    {
+        bail!(
+            "--preview {} names the output EXR itself: the PNG would replace the render",
+            preview.display()
+        );
+    }
+    if same_file(&args.scene, &output) {
+        bail!(
+            "-o/--output {} names the scene file itself",
+            output.display()
+        );
+    }
     let started = Instant::now();
     let mut description = load_scene(&args.scene, &args.overrides)?;
     apply_target_error(
@@ -720,14 +772,6 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         }
     }
     check_wavelength_flag(args.spectral, mode, &args.overrides)?;
-    let output = args.output.clone().unwrap_or_else(|| {
-        PathBuf::from(
-            args.scene
-                .file_stem()
-                .map_or_else(|| "render".into(), |s| s.to_owned()),
-        )
-        .with_extension("exr")
-    });
     if args.threads == Some(0) {
         bail!("--threads must be at least 1");
     }
@@ -938,6 +982,12 @@ fn run_tonemap(args: &TonemapArgs) -> Result<()> {
         && !(white > 0.0 && white.is_finite())
     {
         bail!("--white-point must be a positive number, found {white}");
+    }
+    if same_file(&args.input, &args.output) {
+        bail!(
+            "-o/--output {} names the input EXR itself: the PNG would replace it",
+            args.output.display()
+        );
     }
     let image = read_rgba(&args.input)?;
     let options = TonemapOptions {

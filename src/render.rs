@@ -559,7 +559,7 @@ fn render_with<R: Radiance, T: TileCounts>(
     if options.aovs.contains(Aov::Variance) {
         for (i, (pixel, strata)) in all.iter().zip(&all_strata).enumerate() {
             for (c, v) in strata.variance_of_mean(pixel).iter().enumerate() {
-                framebuffer.variance[c][i] = *v as f32;
+                framebuffer.variance[c][i] = v.min(f64::from(f32::MAX)) as f32;
             }
         }
     }
@@ -568,6 +568,15 @@ fn render_with<R: Radiance, T: TileCounts>(
     }
     if bins > 0 {
         framebuffer.spectral = Some(SpectralBins::resolve(bins, &all_bins, &all));
+    }
+    // Where escaping camera rays show a background, every sample covers its pixel; pixels an
+    // interrupted render never reached keep alpha 0.
+    if integrator.background_is_opaque(scene) {
+        for (alpha, &samples) in framebuffer.alpha.iter_mut().zip(&framebuffer.sample_counts) {
+            if samples > 0 {
+                *alpha = 1.0;
+            }
+        }
     }
     Ok((
         RenderResult {

@@ -82,6 +82,44 @@ fn bad_scenes_report_file_line_and_column() {
 }
 
 #[test]
+fn output_names_that_would_lose_work_are_refused() {
+    let dir = scratch("names");
+    let scene = dir.join("scene.toml");
+    std::fs::write(&scene, GOOD).expect("scene");
+    let exr = dir.join("kept.exr");
+    let first = render_to(&scene, &exr, &["--quiet"]);
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let rendered = std::fs::read(&exr).expect("the first render");
+    // The preview naming the EXR itself, the EXR named as a PNG, and a tonemap onto its own input: each
+    // is refused before anything is written, and the earlier render is untouched.
+    let failures = [
+        render_to(&scene, &exr, &["--quiet", "--preview", utf8(&exr)]),
+        render_to(&scene, &dir.join("render.png"), &["--quiet"]),
+        prism(&["tonemap", utf8(&exr), "-o", utf8(&exr)]),
+    ];
+    for (index, (out, needle)) in failures
+        .iter()
+        .zip([
+            "names the output EXR itself",
+            "--preview",
+            "names the input EXR itself",
+        ])
+        .enumerate()
+    {
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "case {index} should fail");
+        assert!(stderr.contains(needle), "case {index}: {stderr}");
+        assert!(!stderr.contains("panicked"), "case {index}: {stderr}");
+    }
+    assert!(!dir.join("render.png").exists());
+    assert_eq!(std::fs::read(&exr).expect("still there"), rendered);
+}
+
+#[test]
 fn bad_mesh_file_names_its_own_line() {
     let dir = scratch("mesh");
     std::fs::write(dir.join("bad.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n").expect("obj");

@@ -89,6 +89,164 @@ fn lambertian_sphere_centre_pixel_matches_closed_form() {
 }
 
 #[test]
+fn alpha_is_coverage_unless_escaping_camera_rays_show_a_background() {
+    // A black background: alpha is the sphere's coverage, partial along its silhouette, and the colour
+    // there is premultiplied (nothing from the background in it).
+    let mut description = load("analytic-lambert.toml", 21, 21, 16);
+    let coverage = render_description(&description, Traversal::Bvh, 1);
+    assert_eq!(coverage.alpha[0], 0.0);
+    assert_eq!(coverage.alpha[10 * 21 + 10], 1.0);
+    assert!(
+        coverage.alpha.iter().any(|&a| a > 0.0 && a < 1.0),
+        "some silhouette pixel is partly covered"
+    );
+    // A coloured background is part of the image: every pixel is opaque and the corner shows it.
+    description.background = Rgb::new(0.2, 0.3, 0.4);
+    let opaque = render_description(&description, Traversal::Bvh, 1);
+    assert!(opaque.alpha.iter().all(|&a| a == 1.0));
+    assert_eq!(opaque.radiance(0, 0), Rgb::new(0.2, 0.3, 0.4));
+    // The path tracer under a constant environment: opaque where camera rays see it, coverage where
+    // `hide_emitters` leaves it out (Mitsuba's rule).
+    let scene = |hide: bool| {
+        format!(
+            r#"<scene version="3.0.0">
+    <integrator type="path"><boolean name="hide_emitters" value="{hide}"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="35"/>
+        <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="12"/><integer name="height" value="12"/></film>
+    </sensor>
+    <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
+    <shape type="sphere"><bsdf type="diffuse"/></shape>
+</scene>"#
+        )
+    };
+    for (hide, corner_alpha) in [(false, 1.0), (true, 0.0)] {
+        let description = prism::scene::mitsuba::parse(&scene(hide), Path::new("environment.xml"))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let fb = render_description(&description, Traversal::Bvh, 1);
+        assert_eq!(fb.alpha[0], corner_alpha, "hide_emitters = {hide}");
+        assert_eq!(fb.alpha[6 * 12 + 6], 1.0, "hide_emitters = {hide}");
+    }
+}
+
+#[test]
+fn hidden_emitters_are_transparent_to_camera_rays() {
+    // An emitting sphere in front of a white wall it lights. Seen, the centre pixel is its radiance;
+    // hidden (Mitsuba 3's `hide_emitters`), the camera ray goes through it to the wall behind, 5 units
+    // away, which it lights.
+    let scene = |hide: bool| {
+        format!(
+            r#"<scene version="3.0.0">
+    <integrator type="path"><boolean name="hide_emitters" value="{hide}"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="30"/>
+        <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="16"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="9"/><integer name="height" value="9"/></film>
+    </sensor>
+    <shape type="sphere">
+        <float name="radius" value="0.5"/>
+        <emitter type="area"><rgb name="radiance" value="5"/></emitter>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="3"/><translate z="-1"/></transform>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.8"/></bsdf>
+    </shape>
+</scene>"#
+        )
+    };
+    let render_xml = |hide: bool| {
+        let description = prism::scene::mitsuba::parse(&scene(hide), Path::new("hidden.xml"))
+            .unwrap_or_else(|e| panic!("{e}"));
+        render_description(&description, Traversal::Bvh, 1)
+    };
+    let centre = 4 * 9 + 4;
+    let seen = render_xml(false);
+    assert!(
+        (seen.green[centre] - 5.0).abs() < 1e-3,
+        "seen: {}",
+        seen.green[centre]
+    );
+    assert!(
+        (seen.depth[centre] - 3.5).abs() < 0.05,
+        "seen: depth {}",
+        seen.depth[centre]
+    );
+    let hidden = render_xml(true);
+    assert!(
+        hidden.green[centre] > 0.01 && hidden.green[centre] < 1.0,
+        "hidden: the lit wall, {}",
+        hidden.green[centre]
+    );
+    assert!(
+        (hidden.depth[centre] - 5.0).abs() < 0.02,
+        "hidden: depth {}",
+        hidden.depth[centre]
+    );
+    assert_eq!(hidden.alpha[centre], 1.0);
+}
+
+#[test]
+fn anisotropic_roughness_turns_with_the_surface() {
+    // A square rough conductor under a point light, its roughness 0.02 along u and 0.5 along v; turned a
+    // quarter turn about its normal with the two swapped, it is the same surface (u now runs where v
+    // did), so the image is the same. A shading frame built from the normal alone would not turn with it
+    // and render a different highlight.
+    let scene = |angle: f32, alpha_u: f32, alpha_v: f32| {
+        format!(
+            r#"<scene version="3.0.0">
+    <integrator type="path"><integer name="max_depth" value="2"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="40"/>
+        <transform name="to_world"><lookat origin="0, -2, 3" target="0, 0, 0" up="0, 0, 1"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="32"/><integer name="height" value="32"/></film>
+    </sensor>
+    <emitter type="point"><point name="position" x="0.5" y="1" z="2"/><rgb name="intensity" value="10"/></emitter>
+    <shape type="rectangle">
+        <transform name="to_world"><rotate z="1" angle="{angle}"/></transform>
+        <bsdf type="roughconductor">
+            <string name="distribution" value="ggx"/>
+            <float name="alpha_u" value="{alpha_u}"/><float name="alpha_v" value="{alpha_v}"/>
+        </bsdf>
+    </shape>
+</scene>"#
+        )
+    };
+    let render_xml = |text: String| {
+        let description = prism::scene::mitsuba::parse(&text, Path::new("anisotropic.xml"))
+            .unwrap_or_else(|e| panic!("{e}"));
+        render_description(&description, Traversal::Bvh, 1)
+    };
+    let upright = render_xml(scene(0.0, 0.02, 0.5));
+    let turned = render_xml(scene(90.0, 0.5, 0.02));
+    let unswapped = render_xml(scene(90.0, 0.02, 0.5));
+    let difference = |a: &FrameBuffer, b: &FrameBuffer| {
+        let total: f64 = a.green.iter().map(|&v| f64::from(v)).sum();
+        let error: f64 = a
+            .green
+            .iter()
+            .zip(&b.green)
+            .map(|(x, y)| f64::from((x - y).abs()))
+            .sum();
+        error / total
+    };
+    assert!(
+        upright.green.iter().any(|&v| v > 0.0),
+        "the highlight is in the image"
+    );
+    let same = difference(&upright, &turned);
+    assert!(
+        same < 1e-4,
+        "turned and swapped: relative difference {same:e}"
+    );
+    let other = difference(&upright, &unswapped);
+    assert!(other > 0.05, "turned alone: relative difference {other:e}");
+}
+
+#[test]
 fn bvh_and_brute_force_give_identical_images() {
     for name in [
         "whitted.toml",

@@ -90,6 +90,12 @@ impl MicrofacetParameters {
         }
     }
 
+    /// Whether the roughness differs along the shading frame's two tangents.
+    #[must_use]
+    pub fn is_anisotropic(&self) -> bool {
+        self.alpha_u != self.alpha_v
+    }
+
     /// The distribution these parameters describe (roughness clamped to [`MIN_ALPHA`]).
     #[inline]
     #[must_use]

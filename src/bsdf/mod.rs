@@ -183,6 +183,35 @@ impl Bsdf {
         }
     }
 
+    /// Whether the BSDF's response turns with the surface's tangent (anisotropic roughness), so that its
+    /// shading frame must follow `∂p/∂u` ([`Bsdf::shading_frame`]).
+    #[must_use]
+    pub fn is_anisotropic(&self) -> bool {
+        match self {
+            Self::RoughConductor(rough) => rough.parameters().microfacet.is_anisotropic(),
+            Self::RoughDielectric(rough) => rough.parameters().microfacet.is_anisotropic(),
+            Self::TwoSided(two_sided) => {
+                two_sided.front().is_anisotropic() || two_sided.back().is_anisotropic()
+            }
+            _ => false,
+        }
+    }
+
+    /// The local frame this BSDF is evaluated in at a surface with unit shading normal `normal` and
+    /// `∂p/∂u` `dpdu`: Mitsuba 3's (`SurfaceInteraction::initialize_sh_frame`: the tangent is `∂p/∂u`
+    /// made orthogonal to the normal, so `alpha_u` runs along u) for anisotropic BSDFs; for the others,
+    /// whose response does not turn about the normal, the frame from the normal alone (Duff et al. 2017),
+    /// which is also Mitsuba's where `∂p/∂u` is zero or undefined.
+    #[inline]
+    #[must_use]
+    pub fn shading_frame(&self, normal: Vec3, dpdu: Vec3) -> ShadingFrame {
+        if self.is_anisotropic() {
+            ShadingFrame::from_normal_and_tangent(normal, dpdu)
+        } else {
+            ShadingFrame::from_normal(normal)
+        }
+    }
+
     /// `f(wo, wi)·|cos θi|`; 0 for delta lobes and for directions no lobe reaches.
     #[inline]
     #[must_use]

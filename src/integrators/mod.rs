@@ -55,6 +55,22 @@ impl Integrator {
         }
     }
 
+    /// Whether camera rays that hit nothing still show something, so that every sample covers its pixel
+    /// (alpha 1): the ray tree shows the environment light or the background colour (transparent only
+    /// where that is black); the path tracer shows the environment light unless `hide_emitters`, and
+    /// nothing otherwise (Mitsuba 3's rule: its `path` starts `valid_ray` as
+    /// `!hide_emitters && environment`). Elsewhere alpha is the primary rays' coverage, and the colour,
+    /// which then holds nothing from the background, is premultiplied by it as OpenEXR expects.
+    #[must_use]
+    pub fn background_is_opaque(&self, scene: &Scene) -> bool {
+        match self {
+            Self::RayTree(_) => {
+                scene.environment_light.is_some() || scene.background != crate::radiance::Rgb::BLACK
+            }
+            Self::Path(path) => scene.environment_light.is_some() && !path.hide_emitters,
+        }
+    }
+
     /// Name recorded in output metadata.
     #[must_use]
     pub fn name(&self) -> &'static str {

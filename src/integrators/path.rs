@@ -13,8 +13,7 @@ use glam::Vec3;
 use super::ray_counts::RayKind;
 use super::trace_record::Recorder;
 use crate::bsdf::{
-    Bsdf, BsdfContext, Dielectric, DielectricParameters, Diffuse, ShadingFrame, Texture2d,
-    TransportMode,
+    Bsdf, BsdfContext, Dielectric, DielectricParameters, Diffuse, Texture2d, TransportMode,
 };
 use crate::film::FirstHit;
 use crate::materials::Material;
@@ -26,6 +25,10 @@ use crate::scene::Scene;
 /// Mitsuba's default `rr_depth`.
 pub const DEFAULT_RUSSIAN_ROULETTE_DEPTH: u32 = 5;
 
+/// Most area emitters a camera ray passes through under `hide_emitters` before it is taken to end on the
+/// last (where it is hidden): more than any real stack of emitting surfaces.
+const MAX_SKIPPED_EMITTERS: u32 = 64;
+
 /// The path-tracing integrator.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PathTracer {
@@ -33,7 +36,8 @@ pub struct PathTracer {
     pub max_depth: Option<u32>,
     /// Path depth from which Russian roulette may end paths.
     pub rr_depth: u32,
-    /// Whether emitters seen directly by the camera are left out (Mitsuba's `hide_emitters`).
+    /// Whether camera rays pass through area emitters and do not see the environment (Mitsuba's
+    /// `hide_emitters`).
     pub hide_emitters: bool,
     /// Whether the first hit reports its material's albedo (black when off: no AOV asks for it).
     pub first_hit_albedo: bool,
@@ -134,10 +138,38 @@ impl PathTracer {
                             scene.lights[index].sample_point(u_light, &scene.aggregate.shapes);
                         (index, pick_probability, u_light, point)
                     });
-            let hit =
+            let mut hit =
                 scene
                     .aggregate
                     .closest_hit_counted(&ray, f32::INFINITY, |_| true, &mut *recorder);
+            // Mitsuba 3's `hide_emitters` makes area emitters transparent to camera rays
+            // (`Integrator::skip_area_emitters`): the ray goes on through them to what lies behind.
+            // `skipped` is the distance it went through them, for the depth AOV.
+            let mut skipped = 0.0f32;
+            if depth == 0 && self.hide_emitters {
+                for _ in 0..MAX_SKIPPED_EMITTERS {
+                    let Some((primitive, candidate)) = hit else {
+                        break;
+                    };
+                    if scene.emitter_of(primitive).is_none() {
+                        break;
+                    }
+                    let surface = scene.surface_at(primitive, &ray, &candidate);
+                    skipped += surface.t;
+                    ray = Ray::spawn(
+                        surface.point,
+                        surface.point_error.into(),
+                        surface.geometric_normal,
+                        ray.direction,
+                    );
+                    hit = scene.aggregate.closest_hit_counted(
+                        &ray,
+                        f32::INFINITY,
+                        |_| true,
+                        &mut *recorder,
+                    );
+                }
+            }
             let emitter_visible = depth > 0 || !self.hide_emitters;
             // ---- Emission seen by this ray (area light hit, or the environment on a miss) ----
             let Some((primitive, candidate)) = hit else {
@@ -227,7 +259,7 @@ impl PathTracer {
                         _ => Rgb::BLACK,
                     },
                     normal: Vec3::from(surface.shading_normal),
-                    depth: surface.t,
+                    depth: skipped + surface.t,
                 });
             }
             // Mitsuba: the path continues past this vertex only while depth + 1 < max_depth.
@@ -235,7 +267,7 @@ impl PathTracer {
                 break;
             }
             let Some(bsdf) = bsdf else { break };
-            let frame = ShadingFrame::from_normal(Vec3::from(surface.shading_normal));
+            let frame = bsdf.shading_frame(Vec3::from(surface.shading_normal), surface.dpdu);
             let wo = frame.to_local(-ray.direction);
             // Where the shadow ray and the continuation start: both sides of the surface, offset once.
             let origins = SpawnOrigins::new(

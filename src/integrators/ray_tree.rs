@@ -746,9 +746,8 @@ impl RayTree {
                         frame.surface.t,
                     );
                 }
-                let shading = crate::bsdf::ShadingFrame::from_normal(Vec3::from(
-                    frame.surface.shading_normal,
-                ));
+                let shading = bsdf
+                    .shading_frame(Vec3::from(frame.surface.shading_normal), frame.surface.dpdu);
                 let ctx = crate::bsdf::BsdfContext::new(crate::bsdf::TransportMode::Radiance);
                 let wo = shading.to_local(-ray.direction);
                 let mut local = R::default();

@@ -545,7 +545,7 @@ struct CameraSection {
     #[serde(default = "default_up")]
     up: Spanned<Direction>,
     #[serde(default = "default_fov")]
-    fov: Positive,
+    fov: Spanned<Positive>,
     #[serde(default)]
     fov_axis: FovAxisName,
     #[serde(default = "default_width")]
@@ -557,8 +557,8 @@ struct CameraSection {
 fn default_up() -> Spanned<Direction> {
     Spanned::new(0..0, Direction([0.0, 1.0, 0.0]))
 }
-fn default_fov() -> Positive {
-    Positive(45.0)
+fn default_fov() -> Spanned<Positive> {
+    Spanned::new(0..0, Positive(45.0))
 }
 fn default_width() -> Spanned<u32> {
     Spanned::new(0..0, RenderSettings::default().width)
@@ -1199,7 +1199,7 @@ impl SceneFile {
             position: camera.position.vec3(),
             look_at: camera.look_at.get_ref().vec3(),
             up: camera.up.get_ref().vec3(),
-            fov_degrees: camera.fov.0,
+            fov_degrees: camera.fov.get_ref().0,
             fov_axis: match camera.fov_axis {
                 FovAxisName::Vertical => FovAxis::Vertical,
                 FovAxisName::Horizontal => FovAxis::Horizontal,
@@ -1213,8 +1213,9 @@ impl SceneFile {
             );
         }
         if !(camera_description.fov_degrees < 180.0) {
+            // Only a written value can be this large (the default is 45°): the error points at it.
             return context.error(
-                camera_span,
+                camera.fov.span(),
                 format!(
                     "fov must be below 180 degrees, found {}",
                     camera_description.fov_degrees
@@ -2097,6 +2098,13 @@ intensity = 10
             "intensity = 10\nattenuation = [0, 0, 0]",
         ));
         assert!(message.contains("attenuation"), "{message}");
+        // A field of view of 180° or more is located at its key, not at the camera section.
+        let (line, column, message) = error_of(&variant(
+            "look_at = [0, 0, 0]",
+            "look_at = [0, 0, 0]\nfov = 180",
+        ));
+        assert_eq!((line, column), (5, 7));
+        assert!(message.contains("below 180"), "{message}");
     }
 
     #[test]
