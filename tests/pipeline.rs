@@ -189,6 +189,36 @@ fn hidden_emitters_are_transparent_to_camera_rays() {
 }
 
 #[test]
+fn a_flipped_disk_light_shines_the_other_way() {
+    // A disk emitter faces +z; the camera below it, looking up, sees its back, which does not emit,
+    // unless flip_normals turns it over (Mitsuba's flipped disk: the normal negated, the uv kept).
+    let scene = |flip: bool| {
+        format!(
+            r#"<scene version="3.0.0">
+    <integrator type="path"/>
+    <sensor type="perspective">
+        <float name="fov" value="30"/>
+        <transform name="to_world"><lookat origin="0, 0, -4" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="9"/><integer name="height" value="9"/></film>
+    </sensor>
+    <shape type="disk">
+        <boolean name="flip_normals" value="{flip}"/>
+        <emitter type="area"><rgb name="radiance" value="3"/></emitter>
+    </shape>
+</scene>"#
+        )
+    };
+    let centre = |flip: bool| {
+        let description = prism::scene::mitsuba::parse(&scene(flip), Path::new("disk.xml"))
+            .unwrap_or_else(|e| panic!("{e}"));
+        render_description(&description, Traversal::Bvh, 1).green[4 * 9 + 4]
+    };
+    assert_eq!(centre(false), 0.0);
+    assert!((centre(true) - 3.0).abs() < 1e-3, "{}", centre(true));
+}
+
+#[test]
 fn anisotropic_roughness_turns_with_the_surface() {
     // A square rough conductor under a point light, its roughness 0.02 along u and 0.5 along v; turned a
     // quarter turn about its normal with the two swapped, it is the same surface (u now runs where v

@@ -123,6 +123,18 @@ impl Transform {
             .normalize()
     }
 
+    /// World-space surface normal to a unit object-space normal: the transpose of `world_from_object`'s
+    /// linear part, the inverse of [`Transform::normal_to_world`] up to length.
+    #[inline]
+    #[must_use]
+    pub fn normal_to_object(&self, normal: DVec3) -> DVec3 {
+        self.world_from_object
+            .matrix3
+            .transpose()
+            .mul_vec3(normal)
+            .normalize()
+    }
+
     /// Single-precision convenience for [`Transform::point_to_world`].
     #[inline]
     #[must_use]

@@ -22,8 +22,9 @@
 //!   kept as the unit sphere under a similarity `to_world` so that its uv — `(φ/2π, θ/π)` of the
 //!   object-space direction, src/shapes/sphere.cpp — turns with it), `rectangle` and `cube` as Mitsuba's
 //!   triangle meshes with their uv ([`super::geometry`]), `disk` as prism's disc (unit radius, normal +z,
-//!   under `to_world`), `obj` and `ply` meshes (`flip_tex_coords`, `face_normals`, `flip_normals` as
-//!   Mitsuba applies them);
+//!   under `to_world`; `flip_normals` mirrors it in z), `obj` and `ply` meshes (`flip_tex_coords`,
+//!   `face_normals`, `flip_normals` as Mitsuba applies them; a mesh without normals smoothed as Mitsuba
+//!   does);
 //! - BSDFs, all nine plugins the reader knows with Mitsuba's semantics (src/bsdfs/*.cpp, prism's
 //!   [`crate::bsdf`]): `diffuse`, `conductor`, `roughconductor`, `dielectric`, `roughdielectric`,
 //!   `thindielectric` (delta reflection of the slab's summed inter-reflections, straight-through
@@ -806,15 +807,23 @@ fn shape_description(
             });
         }
         ShapeKind::Disk => {
-            if shape.flip_normals {
-                return Err(flip_unsupported("disk"));
-            }
-            ShapeDescription::Disc {
+            let disc = ShapeDescription::Disc {
                 center: DVec3::ZERO,
                 normal: DVec3::Z,
                 radius: 1.0,
                 hole_radius: 0.0,
+            };
+            if shape.flip_normals {
+                // Mitsuba's flipped disk (src/shapes/disk.cpp) negates the normal and keeps the uv and
+                // ∂p/∂u: the disk under to_world · diag(1, 1, −1), whose normal transform turns +z over
+                // and leaves the plane's x and y as they are.
+                let mirror = Transform::from_world_from_object(DAffine3::from_scale(DVec3::new(
+                    1.0, 1.0, -1.0,
+                )))
+                .expect("a mirror is invertible");
+                return Ok((disc, transform.after(&mirror), warning));
             }
+            disc
         }
         ShapeKind::Rectangle => mesh(geometry::rectangle()),
         ShapeKind::Cube => mesh(geometry::cube()),
@@ -824,12 +833,7 @@ fn shape_description(
             flip_tex_coords,
         } => {
             let mut triangles = crate::scene::obj::load_file(filename)?;
-            adjust_mesh(&mut triangles, *face_normals, *flip_tex_coords).map_err(|m| {
-                at_scene(not_supported(
-                    shape.at,
-                    format!("{m} in {}", filename.display()),
-                ))
-            })?;
+            adjust_mesh(&mut triangles, *face_normals, *flip_tex_coords, &transform);
             mesh(triangles)
         }
         ShapeKind::Ply {
@@ -846,12 +850,7 @@ fn shape_description(
                 message,
             })?;
             let mut triangles = parsed.to_triangles();
-            adjust_mesh(&mut triangles, *face_normals, *flip_tex_coords).map_err(|m| {
-                at_scene(not_supported(
-                    shape.at,
-                    format!("{m} in {}", filename.display()),
-                ))
-            })?;
+            adjust_mesh(&mut triangles, *face_normals, *flip_tex_coords, &transform);
             mesh(triangles)
         }
     };
@@ -871,20 +870,17 @@ fn rotation_of(m: DMat3) -> Option<DMat3> {
 }
 
 /// Mitsuba's mesh options: `face_normals` drops the file's normals (flat shading), `flip_tex_coords`
-/// maps v to 1 − v. A mesh without normals is smoothed by Mitsuba, which prism does not do yet.
+/// maps v to 1 − v; the faces of a mesh that has no normals (without `face_normals`) get Mitsuba's
+/// smooth ones ([`smooth_vertex_normals`]), computed where `transform` places the mesh.
 fn adjust_mesh(
     triangles: &mut [crate::shapes::Triangle],
     face_normals: bool,
     flip_tex_coords: bool,
-) -> Result<(), String> {
+    transform: &Transform,
+) {
     for t in triangles.iter_mut() {
         if face_normals {
             t.clear_normals();
-        } else if t.normals().is_none() {
-            return Err(
-                "a mesh without vertex normals (Mitsuba computes smooth ones; set face_normals=true for flat shading)"
-                    .to_owned(),
-            );
         }
         if flip_tex_coords && let Some(uvs) = &mut t.uvs {
             for uv in uvs {
@@ -892,7 +888,55 @@ fn adjust_mesh(
             }
         }
     }
-    Ok(())
+    if !face_normals {
+        smooth_vertex_normals(triangles, transform);
+    }
+}
+
+/// Mitsuba 3's normals for the faces of a mesh file that gives none (`Mesh::recompute_vertex_normals`):
+/// at each vertex, the unit normals of the faces around it weighted by the face's angle there (Thürmer
+/// and Wüthrich, "Computing vertex normals from polygonal facets", JGT 1998), summed and normalised.
+/// Mitsuba computes them on the mesh's world-space positions (its loaders transform a mesh at load), so
+/// they are computed on `transform`'s image of the triangles and returned to object space, where
+/// prism's normal transform maps them back. Corners are one vertex where position and uv are equal: Mitsuba's
+/// loaders merge a file's corners by their position, uv and normal indices, which differ from this only for
+/// a file that repeats a vertex's values under another index. Faces that have normals keep them.
+fn smooth_vertex_normals(triangles: &mut [crate::shapes::Triangle], transform: &Transform) {
+    type Key = [u32; 5];
+    let key = |t: &crate::shapes::Triangle, corner: usize| -> Key {
+        let p = t.vertices()[corner];
+        let uv = t.uvs.map_or(glam::Vec2::NAN, |uvs| uvs[corner]);
+        [p.x, p.y, p.z, uv.x, uv.y].map(f32::to_bits)
+    };
+    let world =
+        |t: &crate::shapes::Triangle| t.vertices().map(|p| transform.point_to_world(p.as_dvec3()));
+    let mut sums: HashMap<Key, DVec3> = HashMap::new();
+    for t in triangles.iter().filter(|t| t.normals().is_none()) {
+        let v = world(t);
+        let Some(face) = (v[1] - v[0]).cross(v[2] - v[0]).try_normalize() else {
+            continue;
+        };
+        for corner in 0..3 {
+            let (Some(d0), Some(d1)) = (
+                (v[(corner + 1) % 3] - v[corner]).try_normalize(),
+                (v[(corner + 2) % 3] - v[corner]).try_normalize(),
+            ) else {
+                continue;
+            };
+            let angle = d0.dot(d1).clamp(-1.0, 1.0).acos();
+            *sums.entry(key(t, corner)).or_insert(DVec3::ZERO) += face * angle;
+        }
+    }
+    for t in triangles.iter_mut().filter(|t| t.normals().is_none()) {
+        let normals = [0, 1, 2].map(|corner| {
+            sums.get(&key(t, corner))
+                .and_then(|sum| sum.try_normalize())
+                .map(|n| transform.normal_to_object(n).as_vec3())
+        });
+        if let [Some(n0), Some(n1), Some(n2)] = normals {
+            *t = crate::shapes::Triangle::new(t.vertices(), Some([n0, n1, n2]), t.uvs);
+        }
+    }
 }
 
 /// An affine 4×4 matrix as prism's transform; `None` when projective or singular.

@@ -1348,3 +1348,33 @@ fn a_mirror_with_a_tabulated_reflectance_stays_prisms_own_conductor() {
         "{material:?}"
     );
 }
+
+#[test]
+fn a_mesh_without_normals_gets_mitsubas_smooth_ones() {
+    // A regular octahedron given by its faces alone: at each corner four faces meet at equal angles, so
+    // the angle-weighted normal points straight out of the corner. With face_normals the faces stay flat.
+    let directory = tempfile::tempdir().expect("scratch directory");
+    let obj = "v 1 0 0\nv -1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 0 0 -1\n\
+               f 1 3 5\nf 3 2 5\nf 2 4 5\nf 4 1 5\nf 3 1 6\nf 2 3 6\nf 4 2 6\nf 1 4 6\n";
+    std::fs::write(directory.path().join("octahedron.obj"), obj).expect("obj");
+    let text = scene(
+        r#"<shape type="obj"><string name="filename" value="octahedron.obj"/></shape>
+        <shape type="obj"><string name="filename" value="octahedron.obj"/><boolean name="face_normals" value="true"/></shape>"#,
+    );
+    let d =
+        parse(&text, &directory.path().join("octahedron.xml")).unwrap_or_else(|e| panic!("{e}"));
+    let ShapeDescription::Mesh { triangles } = &d.objects[0].shape else {
+        panic!("mesh")
+    };
+    assert_eq!(triangles.len(), 8);
+    for t in triangles {
+        let normals = t.normals().expect("smooth normals");
+        for (n, p) in normals.iter().zip(t.vertices()) {
+            assert!((*n - p).length() < 1e-6, "normal {n} at corner {p}");
+        }
+    }
+    let ShapeDescription::Mesh { triangles } = &d.objects[1].shape else {
+        panic!("mesh")
+    };
+    assert!(triangles.iter().all(|t| t.normals().is_none()));
+}
