@@ -35,6 +35,8 @@ struct Context<'a> {
     aliases: &'a HashMap<String, String>,
     folder: PathBuf,
     depth: Cell<usize>,
+    /// The area emitter nodes shapes have taken (by address), each by one shape only.
+    attached_emitters: std::cell::RefCell<std::collections::HashSet<*const Node>>,
 }
 
 fn collect_ids<'a>(node: &'a Node, ids: &mut HashMap<&'a str, &'a Node>) {
@@ -57,6 +59,7 @@ pub fn build(graph: &Graph, path: &Path) -> Read<MitsubaScene> {
         aliases: &graph.aliases,
         folder: path.parent().map_or_else(PathBuf::new, Path::to_path_buf),
         depth: Cell::new(0),
+        attached_emitters: std::cell::RefCell::default(),
     };
     let mut scene = MitsubaScene {
         source: path.to_owned(),
@@ -68,6 +71,7 @@ pub fn build(graph: &Graph, path: &Path) -> Read<MitsubaScene> {
         bsdfs: Vec::new(),
         textures: Vec::new(),
     };
+    let mut top_level_area_emitters = Vec::new();
     for property in &graph.root.properties {
         let node = context.object(property)?;
         match node.category {
@@ -82,12 +86,11 @@ pub fn build(graph: &Graph, path: &Path) -> Read<MitsubaScene> {
             Category::Emitter => {
                 let emitter = context.emitter(node)?;
                 if matches!(emitter.kind, EmitterKind::Area { .. }) {
-                    return Err((
-                        node.at,
-                        "an area emitter must be attached to a <shape>".to_owned(),
-                    ));
+                    // Declared here for a shape to take by reference (Mitsuba allows it), checked below.
+                    top_level_area_emitters.push(node);
+                } else {
+                    scene.emitters.push(emitter);
                 }
-                scene.emitters.push(emitter);
             }
             Category::Bsdf => scene.bsdfs.push(context.bsdf(node)?),
             Category::Texture => scene.textures.push(context.texture(node, Usage::Bounded)?),
@@ -108,6 +111,19 @@ pub fn build(graph: &Graph, path: &Path) -> Read<MitsubaScene> {
             }
         }
     }
+    // Mitsuba refuses an area emitter no shape takes when it builds the scene.
+    let attached = context.attached_emitters.borrow();
+    if let Some(node) = top_level_area_emitters
+        .iter()
+        .find(|node| !attached.contains(&std::ptr::from_ref::<Node>(node)))
+    {
+        return Err((
+            node.at,
+            "an area emitter must be attached to a <shape> (nested in it, or taken by <ref id>)"
+                .to_owned(),
+        ));
+    }
+    drop(attached);
     Ok(scene)
 }
 
@@ -522,6 +538,17 @@ impl<'a> Context<'a> {
                                 "a <{}> emitter cannot be attached to a shape (only area emitters can)",
                                 e.kind.plugin()
                             ),
+                        ));
+                    }
+                    if !self
+                        .attached_emitters
+                        .borrow_mut()
+                        .insert(std::ptr::from_ref(child))
+                    {
+                        return Err((
+                            property.at,
+                            "this area emitter is already attached to another shape (Mitsuba attaches an emitter to one shape only)"
+                                .to_owned(),
                         ));
                     }
                     emitter = Some(e);

@@ -806,6 +806,11 @@ fn errors_name_line_and_column() {
             "must be attached to a <shape>",
         ),
         (
+            "<emitter type=\"area\" id=\"l\"/><shape type=\"cube\"><ref id=\"l\"/></shape><shape type=\"sphere\"><ref id=\"l\"/></shape>",
+            (5, 91),
+            "already attached to another shape",
+        ),
+        (
             "<shape type=\"cube\"><emitter type=\"point\"/></shape>",
             (5, 20),
             "cannot be attached to a shape",
@@ -1377,4 +1382,22 @@ fn a_mesh_without_normals_gets_mitsubas_smooth_ones() {
         panic!("mesh")
     };
     assert!(triangles.iter().all(|t| t.normals().is_none()));
+}
+
+#[test]
+fn a_shape_takes_an_area_emitter_declared_at_the_top_by_reference() {
+    let d = parse(
+        &scene(
+            r#"<emitter type="area" id="light"><rgb name="radiance" value="2"/></emitter>
+<shape type="rectangle"><ref id="light"/></shape>"#,
+        ),
+        Path::new(PATH),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(d.objects.len(), 1);
+    assert!(
+        d.objects[0].emission.is_some(),
+        "the rectangle emits: {:?}",
+        d.objects[0].emission
+    );
 }

@@ -17,11 +17,32 @@ pub fn scale(factors: DVec3) -> DMat4 {
     DMat4::from_scale(factors)
 }
 
-/// `rotate`: a right-handed rotation by `degrees` about `axis` (normalised; must be non-zero), Mitsuba's
-/// `Transform::rotate` (Rodrigues' formula).
+/// `rotate`: a right-handed rotation by `degrees` about `axis`, Mitsuba's `Transform::rotate` (Dr.Jit's
+/// `rotate`, Rodrigues' formula `cos θ·I + sin θ·[a]× + (1 − cos θ)·a·aᵀ`). Like Mitsuba it takes the axis
+/// as written: an axis that is not a unit vector gives a matrix that also scales and shears, as the
+/// same file does in Mitsuba.
 #[must_use]
 pub fn rotate(axis: DVec3, degrees: f64) -> DMat4 {
-    DMat4::from_axis_angle(axis.normalize(), degrees.to_radians())
+    let (s, c) = degrees.to_radians().sin_cos();
+    let cm = 1.0 - c;
+    let a = axis;
+    DMat4::from_mat3(DMat3::from_cols(
+        DVec3::new(
+            c + cm * a.x * a.x,
+            cm * a.x * a.y + s * a.z,
+            cm * a.x * a.z - s * a.y,
+        ),
+        DVec3::new(
+            cm * a.x * a.y - s * a.z,
+            c + cm * a.y * a.y,
+            cm * a.y * a.z + s * a.x,
+        ),
+        DVec3::new(
+            cm * a.x * a.z + s * a.y,
+            cm * a.y * a.z - s * a.x,
+            c + cm * a.z * a.z,
+        ),
+    ))
 }
 
 /// `lookat`: Mitsuba's `Transform::look_at`. The local frame is `x = left = normalize(up × dir)`,
@@ -120,6 +141,23 @@ mod tests {
             m.transform_point3(DVec3::X),
             DVec3::new(1.0, 2.0, 0.0)
         ));
+    }
+
+    #[test]
+    fn rotate_is_mitsubas_for_any_axis() {
+        // A unit axis: the rotation glam makes too.
+        let axis = DVec3::new(1.0, 2.0, -0.5).normalize();
+        let expected = DMat4::from_axis_angle(axis, 40f64.to_radians());
+        assert!(rotate(axis, 40.0).abs_diff_eq(expected, 1e-12));
+        // An axis as written, (1, 1, 0) by 33°: Mitsuba 3.9.1's own matrix, printed by
+        // `mi.ScalarTransform4f().rotate([1, 1, 0], 33)` (rows), not a rotation.
+        let mitsuba = DMat4::from_cols_array_2d(&[
+            [1.0, 0.161329, -0.544639, 0.0],
+            [0.161329, 1.0, 0.544639, 0.0],
+            [0.544639, -0.544639, 0.838671, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ]);
+        assert!(rotate(DVec3::new(1.0, 1.0, 0.0), 33.0).abs_diff_eq(mitsuba, 1e-6));
     }
 
     #[test]
