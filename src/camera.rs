@@ -33,6 +33,10 @@ pub struct Camera {
     pub tan_half_width: f32,
     /// tan(½ vertical field of view).
     pub tan_half_height: f32,
+    /// Distance of the near clip plane along `forward`: camera rays start on it (0: at `position`).
+    pub near_clip: f32,
+    /// Distance of the far clip plane along `forward`: camera rays end on it (infinite: no plane).
+    pub far_clip: f32,
 }
 
 impl Camera {
@@ -69,7 +73,28 @@ impl Camera {
             height,
             tan_half_width,
             tan_half_height,
+            near_clip: 0.0,
+            far_clip: f32::INFINITY,
         })
+    }
+
+    /// Clip planes perpendicular to the view direction at distances `near` and `far` from the camera
+    /// (Mitsuba's `near_clip`/`far_clip`): nothing nearer than `near` or farther than `far` is seen.
+    pub fn set_clip_planes(&mut self, near: f32, far: f32) {
+        self.near_clip = near;
+        self.far_clip = far;
+    }
+
+    /// How far along a camera ray from [`Camera::generate_ray`] the far clip plane lies: infinite
+    /// without one, else `(far − near)/cos`, `cos` the ray's cosine to the view direction (Mitsuba's
+    /// perspective sensor: `maxt = far_t − near_t`).
+    #[inline]
+    #[must_use]
+    pub fn reach(&self, ray: &Ray) -> f32 {
+        if self.far_clip == f32::INFINITY {
+            return f32::INFINITY;
+        }
+        (self.far_clip - self.near_clip) / ray.direction.dot(self.forward)
     }
 
     /// Overrides the width/height ratio of the image plane (normally the pixel grid's), keeping the extent
@@ -94,7 +119,16 @@ impl Camera {
         let direction = self.forward
             + (ndc_x * self.tan_half_width) * self.right
             + (ndc_y * self.tan_half_height) * self.up;
-        Ray::new(self.position, direction.normalize())
+        let unit = direction.normalize();
+        if self.near_clip > 0.0 {
+            // The near plane is `near_clip` along `forward`, whose component of `direction` is 1: the
+            // ray meets it `near_clip·|direction|` from the camera (Mitsuba: `near_t = near_clip/d.z`).
+            return Ray::new(
+                self.position + unit * (self.near_clip * direction.length()),
+                unit,
+            );
+        }
+        Ray::new(self.position, unit)
     }
 
     /// The world-to-camera matrix (camera looks along −z, y up), as OpenEXR's `worldToCamera` attribute.

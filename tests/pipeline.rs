@@ -189,6 +189,107 @@ fn hidden_emitters_are_transparent_to_camera_rays() {
 }
 
 #[test]
+fn a_traced_shadow_ray_carries_its_lights_share_and_its_blockers_distance() {
+    use prism::integrators::trace_record::NodeKind;
+    // The closed-form sphere: one light, no ambient, so the light's share is all of the hit's local
+    // light, and its contribution the pixel's.
+    let description = load("analytic-lambert.toml", 101, 101, 1);
+    let scene = build(&description, Traversal::Bvh).expect("builds");
+    let integrator = Integrator::for_scene(&scene);
+    let (tree, sample) = prism::render::trace_pixel::<Rgb>(&scene, &integrator, 50, 50, 0);
+    let shadow = tree
+        .nodes
+        .iter()
+        .find(|n| n.kind == NodeKind::Shadow)
+        .expect("a shadow ray");
+    let primary = &tree.nodes[shadow.parent.expect("a parent")];
+    assert!((shadow.contribution.g - primary.local.g).abs() < 1e-6 * primary.local.g);
+    assert!((shadow.contribution.g - sample.radiance.g).abs() < 1e-6 * sample.radiance.g);
+    assert!(shadow.weight > 0.0 && shadow.weight < 1.0);
+    // A blocker between the hit and the light: the shadow ray ends on it, not at the light.
+    let text = r#"
+[camera]
+position = [5.0, 0.0, 0.0]
+look_at = [0.0, 0.0, 0.0]
+up = [0.0, 0.0, 1.0]
+width = 11
+height = 11
+
+[material.grey.lambertian]
+albedo = { color = 0.5 }
+
+[[sphere]]
+center = [0.0, 0.0, 0.0]
+radius = 1.0
+material = "grey"
+
+[[sphere]]
+center = [2.0, 0.0, 2.0]
+radius = 0.5
+material = "grey"
+
+[[point_light]]
+position = [3.0, 0.0, 4.0]
+intensity = 10.0
+"#;
+    let description = prism::scene::toml_format::parse(text, Path::new("blocked.toml"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let scene = build(&description, Traversal::Bvh).expect("builds");
+    let integrator = Integrator::for_scene(&scene);
+    let (tree, _) = prism::render::trace_pixel::<Rgb>(&scene, &integrator, 5, 5, 0);
+    let shadow = tree
+        .nodes
+        .iter()
+        .find(|n| n.kind == NodeKind::Shadow)
+        .expect("a shadow ray");
+    // From (1, 0, 0) toward the light at (3, 0, 4), √20 away, through the small sphere's centre
+    // halfway: its near side is √5 − 0.5 along (up to where in the pixel the one sample falls).
+    assert!(shadow.hit.contains("blocked by"), "{}", shadow.hit);
+    let expected = 5f32.sqrt() - 0.5;
+    assert!(
+        (shadow.distance - expected).abs() < 0.06,
+        "{}",
+        shadow.distance
+    );
+    assert_eq!(shadow.contribution, Rgb::BLACK);
+}
+
+#[test]
+fn mitsuba_clip_planes_cut_what_the_camera_sees() {
+    // Along the centre ray: an emitting sphere (radiance 2) from 3.5 to 4.5, an emitting wall
+    // (radiance 1) at 5. A near plane past the sphere shows the wall; a far plane before the wall then
+    // leaves nothing; Mitsuba's defaults (0.01, 10⁴) cut neither.
+    let scene = |clip: &str| {
+        format!(
+            r#"<scene version="3.0.0">
+    <integrator type="path"/>
+    <sensor type="perspective">
+        <float name="fov" value="10"/>{clip}
+        <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="5"/><integer name="height" value="5"/></film>
+    </sensor>
+    <shape type="sphere"><float name="radius" value="0.5"/><emitter type="area"><rgb name="radiance" value="2"/></emitter></shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="3"/><translate z="-1"/></transform>
+        <emitter type="area"><rgb name="radiance" value="1"/></emitter>
+    </shape>
+</scene>"#
+        )
+    };
+    let centre = |clip: &str| {
+        let description = prism::scene::mitsuba::parse(&scene(clip), Path::new("clip.xml"))
+            .unwrap_or_else(|e| panic!("{e}"));
+        render_description(&description, Traversal::Bvh, 1).green[2 * 5 + 2]
+    };
+    assert!((centre("") - 2.0).abs() < 1e-3, "{}", centre(""));
+    let near = r#"<float name="near_clip" value="4.6"/>"#;
+    assert!((centre(near) - 1.0).abs() < 1e-3, "{}", centre(near));
+    let both = r#"<float name="near_clip" value="4.6"/><float name="far_clip" value="4.9"/>"#;
+    assert_eq!(centre(both), 0.0);
+}
+
+#[test]
 fn a_flipped_disk_light_shines_the_other_way() {
     // A disk emitter faces +z; the camera below it, looking up, sees its back, which does not emit,
     // unless flip_normals turns it over (Mitsuba's flipped disk: the normal negated, the uv kept).

@@ -138,10 +138,16 @@ impl PathTracer {
                             scene.lights[index].sample_point(u_light, &scene.aggregate.shapes);
                         (index, pick_probability, u_light, point)
                     });
+            // A camera ray ends at the camera's far clip plane.
+            let mut reach = if depth == 0 {
+                scene.camera.reach(&ray)
+            } else {
+                f32::INFINITY
+            };
             let mut hit =
                 scene
                     .aggregate
-                    .closest_hit_counted(&ray, f32::INFINITY, |_| true, &mut *recorder);
+                    .closest_hit_counted(&ray, reach, |_| true, &mut *recorder);
             // Mitsuba 3's `hide_emitters` makes area emitters transparent to camera rays
             // (`Integrator::skip_area_emitters`): the ray goes on through them to what lies behind.
             // `skipped` is the distance it went through them, for the depth AOV.
@@ -156,18 +162,17 @@ impl PathTracer {
                     }
                     let surface = scene.surface_at(primitive, &ray, &candidate);
                     skipped += surface.t;
+                    reach -= surface.t;
                     ray = Ray::spawn(
                         surface.point,
                         surface.point_error.into(),
                         surface.geometric_normal,
                         ray.direction,
                     );
-                    hit = scene.aggregate.closest_hit_counted(
-                        &ray,
-                        f32::INFINITY,
-                        |_| true,
-                        &mut *recorder,
-                    );
+                    hit =
+                        scene
+                            .aggregate
+                            .closest_hit_counted(&ray, reach, |_| true, &mut *recorder);
                 }
             }
             let emitter_visible = depth > 0 || !self.hide_emitters;

@@ -512,12 +512,17 @@ impl RayTree {
             0
         };
         let unhittable = branch.unhittable;
-        let Some((primitive, candidate)) = scene.aggregate.closest_hit_counted(
-            ray,
-            f32::INFINITY,
-            |index| index != unhittable,
-            recorder,
-        ) else {
+        // A camera ray ends at the camera's far clip plane.
+        let reach = if branch.kind == NodeKind::Primary {
+            scene.camera.reach(ray)
+        } else {
+            f32::INFINITY
+        };
+        let Some((primitive, candidate)) =
+            scene
+                .aggregate
+                .closest_hit_counted(ray, reach, |index| index != unhittable, recorder)
+        else {
             let background = scene.escaped::<R>(ray.direction, wavelengths);
             recorder.finish(node, background.to_rgb(wavelengths));
             return background;
@@ -752,7 +757,7 @@ impl RayTree {
                 let wo = shading.to_local(-ray.direction);
                 let mut local = R::default();
                 for (light_index, light) in scene.lights.iter().enumerate() {
-                    if let Some((wi, arriving)) = self.light_arriving::<R, T>(
+                    if let Some((wi, arriving, shadow_node)) = self.light_arriving::<R, T>(
                         scene,
                         frame,
                         light,
@@ -762,7 +767,17 @@ impl RayTree {
                         recorder,
                     ) {
                         let f: R = bsdf.eval(&ctx, wo, shading.to_local(wi), uv, wavelengths);
-                        local += f * arriving;
+                        let share = f * arriving;
+                        local += share;
+                        if T::ENABLED {
+                            credit_shadow_node(
+                                recorder,
+                                shadow_node,
+                                arriving.to_rgb(wavelengths),
+                                share.to_rgb(wavelengths),
+                                branch.weight,
+                            );
+                        }
                     }
                 }
                 local
@@ -775,7 +790,7 @@ impl RayTree {
                 let albedo_over_pi: R = lambertian.reflectance_over_pi(albedo, wavelengths);
                 let mut local = R::default();
                 for (light_index, light) in scene.lights.iter().enumerate() {
-                    if let Some((wi, arriving)) = self.light_arriving::<R, T>(
+                    if let Some((wi, arriving, shadow_node)) = self.light_arriving::<R, T>(
                         scene,
                         frame,
                         light,
@@ -785,7 +800,17 @@ impl RayTree {
                         recorder,
                     ) {
                         let cos = frame.shading_normal.dot(wi).max(0.0);
-                        local += albedo_over_pi * arriving * cos;
+                        let share = albedo_over_pi * arriving * cos;
+                        local += share;
+                        if T::ENABLED {
+                            credit_shadow_node(
+                                recorder,
+                                shadow_node,
+                                arriving.to_rgb(wavelengths),
+                                share.to_rgb(wavelengths),
+                                branch.weight,
+                            );
+                        }
                     }
                 }
                 if T::ENABLED {
@@ -864,7 +889,7 @@ impl RayTree {
         node: usize,
         wavelengths: &R::Wavelengths,
         recorder: &mut T,
-    ) -> Option<(Vec3, R)> {
+    ) -> Option<(Vec3, R, usize)> {
         let sample = light.sample(frame.surface.point)?;
         // No light from behind the surface, and no shadow ray wasted on it.
         if frame.shading_normal.dot(sample.wi) < 1e-10
@@ -878,6 +903,10 @@ impl RayTree {
                 * sample.attenuation;
         let mut transmittance = R::splat(1.0);
         let mut blocker = String::new();
+        // Where a recorded shadow ray ends on its blocker (the light's distance otherwise).
+        let mut blocker_distance = None;
+        // The recorded shadow node (0 when nothing is recorded).
+        let mut shadow_node = 0;
         // No shadow ray where nothing casts shadows (the answer would be "unblocked").
         if sample.casts_shadows && scene.has_shadow_casters {
             // Toward a point light the segment is measured from the offset origin and ends just short of
@@ -900,7 +929,7 @@ impl RayTree {
                 unhittable,
                 light_index,
                 wavelengths,
-                &mut blocker,
+                (&mut blocker, &mut blocker_distance),
                 T::ENABLED,
                 recorder,
             );
@@ -924,18 +953,19 @@ impl RayTree {
                 blocker
             };
             let mut record = empty_node(&branch, &origin_ray, &hit);
-            record.distance = sample.distance;
+            record.distance = blocker_distance.unwrap_or(sample.distance);
             record.local = arriving.to_rgb(wavelengths);
             let t = transmittance.to_rgb(wavelengths);
             record.attenuation = t * sample.attenuation;
+            // Until the surface credits this light's share (`credit_shadow_node`): nothing.
             record.coefficient = Rgb::BLACK;
-            let index = recorder.push(record);
-            recorder.finish(index, arriving.to_rgb(wavelengths));
+            shadow_node = recorder.push(record);
+            recorder.finish(shadow_node, arriving.to_rgb(wavelengths));
         }
         if arriving.is_black() {
             None
         } else {
-            Some((sample.wi, arriving))
+            Some((sample.wi, arriving, shadow_node))
         }
     }
 
@@ -956,7 +986,7 @@ impl RayTree {
         mut unhittable: u32,
         light_index: usize,
         wavelengths: &R::Wavelengths,
-        blocker: &mut String,
+        (blocker, blocker_distance): (&mut String, &mut Option<f32>),
         describe: bool,
         counter: &mut impl NodeCounter,
     ) -> R {
@@ -995,7 +1025,8 @@ impl RayTree {
                 primitive != unhittable && scene.primitive_casts_shadows[primitive as usize]
             }
         };
-        if !scene.has_transmitting_shadow_casters {
+        // (A recorded tree walks instead, to name the blocker and where it is.)
+        if !scene.has_transmitting_shadow_casters && !describe {
             return if let Some(primitive) = scene.aggregate.any_hit_primitive_counted(
                 &ray,
                 distance,
@@ -1003,9 +1034,6 @@ impl RayTree {
                 counter,
             ) {
                 remember(primitive);
-                if describe {
-                    *blocker = "blocked".to_owned();
-                }
                 R::default()
             } else {
                 R::splat(1.0)
@@ -1066,6 +1094,9 @@ impl RayTree {
                     Crossed::Filtered => format!("filtered by {name}"),
                     Crossed::Blocked => format!("blocked by {name}"),
                 };
+                if crossed == Crossed::Blocked {
+                    *blocker_distance = Some(travelled);
+                }
             }
             if crossed == Crossed::Blocked {
                 return R::default();
@@ -1191,7 +1222,7 @@ impl RayTree {
             R::from_rgb_illuminant(local, wavelengths)
         };
         for (light_index, light) in scene.lights.iter().enumerate() {
-            if let Some((wi, arriving)) = self.light_arriving::<R, T>(
+            if let Some((wi, arriving, shadow_node)) = self.light_arriving::<R, T>(
                 scene,
                 frame,
                 light,
@@ -1210,7 +1241,10 @@ impl RayTree {
                         .get_or_insert_with(|| R::from_rgb(color.rgb, wavelengths));
                     radiance += (pigment * weights.pigment + R::splat(weights.white)) * arriving;
                     if T::ENABLED {
-                        local += weights.apply(color.rgb) * arriving.to_rgb(wavelengths);
+                        let arriving = arriving.to_rgb(wavelengths);
+                        let share = weights.apply(color.rgb) * arriving;
+                        local += share;
+                        credit_shadow_node(recorder, shadow_node, arriving, share, branch.weight);
                     }
                 }
             }
@@ -1369,6 +1403,36 @@ fn coincident_surface(
         ray.direction.dot(other_surface.geometric_normal) > 0.0,
         error + gap,
     ))
+}
+
+/// Credits a light's share of its surface's local light, `share` (RGB), to the recorded shadow ray that
+/// fetched the light, `arriving` (`prism trace`): the node's coefficient becomes what the surface passes
+/// on of the arriving light, per channel, so its contribution is that light's share of the pixel; its
+/// weight is its parent's, `parent_weight`, times the largest of them.
+fn credit_shadow_node<T: Recorder>(
+    recorder: &mut T,
+    shadow_node: usize,
+    arriving: Rgb,
+    share: Rgb,
+    parent_weight: f32,
+) {
+    let ratio = |share: f32, arriving: f32| {
+        if arriving > 0.0 {
+            share / arriving
+        } else {
+            0.0
+        }
+    };
+    let coefficient = Rgb::new(
+        ratio(share.r, arriving.r),
+        ratio(share.g, arriving.g),
+        ratio(share.b, arriving.b),
+    );
+    recorder.annotate(shadow_node, |node| {
+        node.coefficient = coefficient;
+        node.weight = parent_weight * coefficient.max_component();
+    });
+    recorder.finish(shadow_node, arriving);
 }
 
 /// Records a camera ray's first hit in `first_hit`, field by field in place. Building the `FirstHit` in

@@ -22,6 +22,9 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
     if let Some(aspect) = c.image_plane_aspect {
         camera.set_image_plane_aspect(aspect, c.fov_axis);
     }
+    if let Some((near, far)) = c.clip {
+        camera.set_clip_planes(near, far);
+    }
     let mut shapes = Vec::new();
     let mut primitive_objects = Vec::new();
     let mut objects = Vec::new();

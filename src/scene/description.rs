@@ -176,6 +176,9 @@ pub struct CameraDescription {
     /// Width/height ratio of the image plane when it is not the pixel grid's (POV-Ray's `right`/`up`
     /// lengths); `None`: square pixels.
     pub image_plane_aspect: Option<f32>,
+    /// Near and far clip distances along the view direction (Mitsuba's `near_clip`, `far_clip`);
+    /// `None`: no clipping.
+    pub clip: Option<(f32, f32)>,
 }
 
 /// Geometry of one object, in object space.

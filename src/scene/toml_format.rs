@@ -1205,6 +1205,7 @@ impl SceneFile {
                 FovAxisName::Horizontal => FovAxis::Horizontal,
             },
             image_plane_aspect: None,
+            clip: None,
         };
         if camera_description.position == camera_description.look_at {
             return context.error(

@@ -7,8 +7,8 @@
 //!   include/mitsuba/render/sensor.h maps camera +x to screen x = 0). prism's camera has `right =
 //!   forward × up`, which is local −x: the same image. The field of view becomes Mitsuba's horizontal one
 //!   (`parse_fov`), prism's `FovAxis::Horizontal`. Like Mitsuba, a camera transform with scale is refused;
-//!   a mirroring one, a crop window, `sample_border`, a principal point offset and clip planes other than
-//!   the defaults are not supported yet;
+//!   a mirroring one, a crop window, `sample_border` and a principal point offset are not supported yet;
+//!   `near_clip` and `far_clip` clip the camera rays as Mitsuba's (`Camera::set_clip_planes`);
 //! - `hdrfilm` width/height with its `rfilter`: `box`, `tent` (radius 1) or `gaussian` (Mitsuba's default,
 //!   σ 0.5), prism's reconstruction filters having Mitsuba's definitions; `sample_count` and `seed`;
 //! - `path` integrator, and `direct` as `path` with max_depth 2 (the same expected image): `max_depth` (Mitsuba counts path vertices with the emitter's, 2 being direct
@@ -315,12 +315,6 @@ fn camera(sensor: &Sensor) -> Result<CameraDescription, Located> {
     if sensor.principal_point_offset != [0.0, 0.0] {
         return Err(not_supported(sensor.at, "a principal point offset"));
     }
-    if sensor.near_clip != 1e-2 || sensor.far_clip != 1e4 {
-        return Err(not_supported(
-            sensor.at,
-            "near_clip/far_clip other than Mitsuba's defaults (prism's camera does not clip)",
-        ));
-    }
     let position = m.transform_point3(DVec3::ZERO);
     let forward = m.transform_vector3(DVec3::Z).normalize();
     let up = m.transform_vector3(DVec3::Y).normalize();
@@ -331,6 +325,8 @@ fn camera(sensor: &Sensor) -> Result<CameraDescription, Located> {
         fov_degrees: sensor.x_fov_degrees as f32,
         fov_axis: FovAxis::Horizontal,
         image_plane_aspect: None,
+        // Mitsuba clips every camera ray, at its defaults (0.01 and 10⁴) when the file names none.
+        clip: Some((sensor.near_clip as f32, sensor.far_clip as f32)),
     })
 }
 

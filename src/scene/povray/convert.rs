@@ -277,6 +277,7 @@ impl Parser<'_> {
             fov_degrees: fov_degrees as f32,
             fov_axis: FovAxis::Horizontal,
             image_plane_aspect: Some(aspect),
+            clip: None,
         })
     }
 }
