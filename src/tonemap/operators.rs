@@ -386,6 +386,41 @@ mod tests {
         }
     }
 
+    /// `(input, output)` pairs of ACES (Hill) and AgX (three.js) printed by tools/tonemap-known-values.py,
+    /// which computes them with numpy from the published constants and conventions (BakingLab's HLSL
+    /// `mul(M, v)`, three.js's column-major GLSL matrices), independently of this file.
+    const ACES_KNOWN: [([f32; 3], [f64; 3]); 4] = [
+        ([0.18, 0.18, 0.18], [0.105591247, 0.105591247, 0.105590191]),
+        ([1.0, 1.0, 1.0], [0.619115427, 0.619115427, 0.619109236]),
+        ([1.0, 0.1, 0.01], [0.685807843, 0.057676291, 0.006636843]),
+        ([0.05, 0.4, 2.0], [0.081366053, 0.305875782, 0.808629795]),
+    ];
+    const AGX_KNOWN: [([f32; 3], [f64; 3]); 4] = [
+        ([0.18, 0.18, 0.18], [0.214524295, 0.214520372, 0.214514509]),
+        ([1.0, 1.0, 1.0], [0.590195809, 0.590161020, 0.590123550]),
+        ([1.0, 0.1, 0.01], [0.684307040, 0.192322094, 0.088247968]),
+        ([0.05, 0.4, 2.0], [0.218654753, 0.457345373, 0.825305248]),
+    ];
+
+    #[test]
+    fn aces_and_agx_match_an_independent_computation() {
+        for (operator, known) in [(Operator::Aces, ACES_KNOWN), (Operator::Agx, AGX_KNOWN)] {
+            for (input, expected) in known {
+                let mapped = map_pixel(operator, input, f32::INFINITY);
+                for channel in 0..3 {
+                    // f32 input and output; the reference is f64 throughout.
+                    let error = (f64::from(mapped[channel]) - expected[channel]).abs();
+                    assert!(
+                        error < 2e-6,
+                        "{operator:?} {input:?} channel {channel}: {} against {}",
+                        mapped[channel],
+                        expected[channel]
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn agx_matrices_match_three_js() {
         // three.js's AgXOutsetMatrixInv, given there as GLSL columns.
