@@ -85,6 +85,13 @@ impl Camera {
         self.far_clip = far;
     }
 
+    /// Whether camera rays end at a far clip plane ([`Camera::reach`] is then finite).
+    #[inline]
+    #[must_use]
+    pub fn clips_far(&self) -> bool {
+        self.far_clip.is_finite()
+    }
+
     /// How far along a camera ray from [`Camera::generate_ray`] the far clip plane lies: infinite
     /// without one, else `(far − near)/cos`, `cos` the ray's cosine to the view direction (Mitsuba's
     /// perspective sensor: `maxt = far_t − near_t`).

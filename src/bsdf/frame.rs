@@ -34,7 +34,9 @@ impl ShadingFrame {
     /// onto the tangent plane (Gram–Schmidt), so anisotropic roughness `alpha_u` runs along `u`. Falls back
     /// to [`ShadingFrame::from_normal`] when `dpdu` is zero, non-finite or parallel to `n` (its tangential
     /// part below 10⁻⁶ of its length, where Mitsuba tests for exactly zero and would normalise rounding noise).
-    #[inline]
+    // Out of line: only anisotropic BSDFs need it, and inlined into the path tracer's loop it grew the
+    // isotropic path's code.
+    #[inline(never)]
     #[must_use]
     pub fn from_normal_and_tangent(n: Vec3, dpdu: Vec3) -> Self {
         let s = dpdu - n * n.dot(dpdu);

@@ -29,6 +29,55 @@ pub const DEFAULT_RUSSIAN_ROULETTE_DEPTH: u32 = 5;
 /// last (where it is hidden): more than any real stack of emitting surfaces.
 const MAX_SKIPPED_EMITTERS: u32 = 64;
 
+/// The closest hit along `ray` within `reach` (a camera ray with a far clip plane), out of line so that
+/// the common unbounded query keeps its constant bound.
+#[inline(never)]
+fn closest_hit_within(
+    scene: &Scene,
+    ray: &Ray,
+    reach: f32,
+    recorder: &mut impl Recorder,
+) -> Option<(u32, crate::shapes::Candidate)> {
+    scene
+        .aggregate
+        .closest_hit_counted(ray, reach, |_| true, recorder)
+}
+
+/// Mitsuba 3's `skip_area_emitters` for a camera ray under `hide_emitters`: from its first `hit` (within
+/// `reach`), the ray goes on through every area emitter it meets; `ray` is left as the ray that found
+/// the hit returned, with the distance it went through them. Out of line: only such scenes take it.
+#[inline(never)]
+fn skip_area_emitters(
+    scene: &Scene,
+    ray: &mut Ray,
+    mut hit: Option<(u32, crate::shapes::Candidate)>,
+    mut reach: f32,
+    recorder: &mut impl Recorder,
+) -> (Option<(u32, crate::shapes::Candidate)>, f32) {
+    let mut skipped = 0.0f32;
+    for _ in 0..MAX_SKIPPED_EMITTERS {
+        let Some((primitive, candidate)) = hit else {
+            break;
+        };
+        if scene.emitter_of(primitive).is_none() {
+            break;
+        }
+        let surface = scene.surface_at(primitive, ray, &candidate);
+        skipped += surface.t;
+        reach -= surface.t;
+        *ray = Ray::spawn(
+            surface.point,
+            surface.point_error.into(),
+            surface.geometric_normal,
+            ray.direction,
+        );
+        hit = scene
+            .aggregate
+            .closest_hit_counted(ray, reach, |_| true, &mut *recorder);
+    }
+    (hit, skipped)
+}
+
 /// The path-tracing integrator.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PathTracer {
@@ -138,42 +187,27 @@ impl PathTracer {
                             scene.lights[index].sample_point(u_light, &scene.aggregate.shapes);
                         (index, pick_probability, u_light, point)
                     });
-            // A camera ray ends at the camera's far clip plane.
-            let mut reach = if depth == 0 {
+            // A camera ray ends at the camera's far clip plane, where it has one; every other query is
+            // unbounded (a constant bound the inlined traversal folds away).
+            let clipped = depth == 0 && scene.camera.clips_far();
+            let reach = if clipped {
                 scene.camera.reach(&ray)
             } else {
                 f32::INFINITY
             };
-            let mut hit =
+            let mut hit = if clipped {
+                closest_hit_within(scene, &ray, reach, &mut *recorder)
+            } else {
                 scene
                     .aggregate
-                    .closest_hit_counted(&ray, reach, |_| true, &mut *recorder);
+                    .closest_hit_counted(&ray, f32::INFINITY, |_| true, &mut *recorder)
+            };
             // Mitsuba 3's `hide_emitters` makes area emitters transparent to camera rays
             // (`Integrator::skip_area_emitters`): the ray goes on through them to what lies behind.
             // `skipped` is the distance it went through them, for the depth AOV.
             let mut skipped = 0.0f32;
             if depth == 0 && self.hide_emitters {
-                for _ in 0..MAX_SKIPPED_EMITTERS {
-                    let Some((primitive, candidate)) = hit else {
-                        break;
-                    };
-                    if scene.emitter_of(primitive).is_none() {
-                        break;
-                    }
-                    let surface = scene.surface_at(primitive, &ray, &candidate);
-                    skipped += surface.t;
-                    reach -= surface.t;
-                    ray = Ray::spawn(
-                        surface.point,
-                        surface.point_error.into(),
-                        surface.geometric_normal,
-                        ray.direction,
-                    );
-                    hit =
-                        scene
-                            .aggregate
-                            .closest_hit_counted(&ray, reach, |_| true, &mut *recorder);
-                }
+                (hit, skipped) = skip_area_emitters(scene, &mut ray, hit, reach, &mut *recorder);
             }
             let emitter_visible = depth > 0 || !self.hide_emitters;
             // ---- Emission seen by this ray (area light hit, or the environment on a miss) ----

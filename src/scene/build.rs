@@ -247,6 +247,21 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
         lights.push(Light::Area(light));
     }
     let light_sampler = LightSampler::uniform(lights.len());
+    // A far clip plane beyond every shape cuts nothing (Mitsuba's default 10⁴ in nearly every scene):
+    // dropped, so that camera rays keep the unbounded query. Exact: a point at distance d from the camera
+    // lies at most d in front of it.
+    if camera.far_clip.is_finite() {
+        let farthest = shapes.iter().try_fold(0.0f32, |farthest, shape| {
+            let bounds = shape.bounds()?;
+            let corner = (bounds.min - camera.position)
+                .abs()
+                .max((bounds.max - camera.position).abs());
+            Some(farthest.max(corner.length()))
+        });
+        if farthest.is_some_and(|d| d < camera.far_clip) {
+            camera.far_clip = f32::INFINITY;
+        }
+    }
     Ok(Scene {
         aggregate: Aggregate::new(shapes, traversal),
         primitive_objects,
