@@ -861,6 +861,15 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
                 mode.wavelengths_per_sample(settings.wavelength_count)
                     .to_string(),
             ),
+            (
+                "prismAlpha".to_owned(),
+                if integrator.background_is_opaque(&scene) {
+                    "opaque (escaping camera rays show a background)"
+                } else {
+                    "coverage (premultiplied colour)"
+                }
+                .to_owned(),
+            ),
         ],
         aovs: args.aovs,
     };

@@ -647,6 +647,8 @@ fn the_wavelengths_flag_sets_records_and_counts_the_hero_wavelengths() {
     );
     assert_eq!(text_attribute(&exr, "prismWavelengths"), "0");
     assert_eq!(text_attribute(&exr, "prismRadianceMode"), "rgb");
+    // whitted's blue background is part of the image: its alpha is 1 throughout, and the file says so.
+    assert!(text_attribute(&exr, "prismAlpha").starts_with("opaque"));
     // Counts prism is not compiled for, and RGB forced with a count, are errors that write nothing.
     let refused = dir.join("refused.exr");
     let refused_text = refused.to_str().expect("utf-8 path");
