@@ -1,7 +1,8 @@
 //! The POV-Ray cross-check: every POV-Ray reference recorded in `reference/MANIFEST.toml` (rendered by
 //! POV-Ray 3.7 itself with `tools/make-references`) is rendered by prism from the same `.pov` file and
-//! compared after 2×2 box downsampling. The bar is relMAE ≤ 2 % per scene; docs/validation.md lists the
-//! measured figures.
+//! compared after 2×2 box downsampling. The bar is relMAE ≤ 2 % per scene, and every 8×8 block's sum
+//! within 10 % of POV-Ray's (edges' aliasing largely cancels in a block's sum; a highlight or shadow
+//! rendered wrongly in one place does not); docs/validation.md lists the measured figures.
 
 use std::path::{Path, PathBuf};
 
@@ -17,6 +18,41 @@ use prism::scene::{build::build, load_description};
 const SAMPLES_PER_PIXEL: u32 = 36;
 /// The bar.
 const MAX_RELATIVE_MEAN_ABSOLUTE_ERROR: f64 = 0.02;
+/// Side of the blocks compared, in pixels.
+const BLOCK: usize = 8;
+/// Bar of a block's relative difference, `|Σt − Σr| / max(|Σr|, 0.02 · BLOCK²)` per channel (the floor
+/// keeps dark blocks from dividing by nearly nothing). Measured 2026-12-25: at most 6.4 % (adc-bailout),
+/// 5.2 % (whitted) and 4.7 % (fresnel), the others below 2.6 %; the three are the same column of pixels
+/// left of the image centre, where a checker edge lies exactly on the pixel boundary (world x = 0):
+/// POV-Ray's grid of pixel-corner samples puts samples on that line, which the checker assigns to the
+/// other colour, so its pixels there hold ~3 % of it (0.076 against 0.053 in whitted's blue); prism's
+/// samples fall inside the pixel, as a box filter means (the same at 256 spp).
+const MAX_BLOCK_RELATIVE_DIFFERENCE: f64 = 0.10;
+
+/// The largest block difference of `test` against `reference` ([`MAX_BLOCK_RELATIVE_DIFFERENCE`]'s
+/// measure), with the block's first pixel and the channel.
+fn worst_block(test: &LinearImage, reference: &LinearImage) -> (f64, usize, usize, usize) {
+    let mut worst = (0.0f64, 0, 0, 0);
+    for y0 in (0..reference.height / BLOCK).map(|b| b * BLOCK) {
+        for x0 in (0..reference.width / BLOCK).map(|b| b * BLOCK) {
+            for channel in 0..3 {
+                let (mut t, mut r) = (0.0f64, 0.0f64);
+                for y in y0..y0 + BLOCK {
+                    for x in x0..x0 + BLOCK {
+                        let i = y * reference.width + x;
+                        t += f64::from(test.pixels[i][channel]);
+                        r += f64::from(reference.pixels[i][channel]);
+                    }
+                }
+                let difference = (t - r) / r.abs().max(0.02 * (BLOCK * BLOCK) as f64);
+                if difference.abs() > worst.0.abs() {
+                    worst = (difference, x0, y0, channel);
+                }
+            }
+        }
+    }
+    worst
+}
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -95,8 +131,9 @@ fn every_povray_reference_scene_matches_povray() {
         };
         let comparison = compare(&test, &reference, &options).expect("comparable");
         let relmae = comparison.relative_mean_absolute_error;
+        let (block, x, y, channel) = worst_block(&test, &reference);
         eprintln!(
-            "{:<24} relMAE {relmae:.5}",
+            "{:<24} relMAE {relmae:.5}, worst {BLOCK}x{BLOCK} block {block:+.4} at ({x}, {y}) channel {channel}",
             scene
                 .file_name()
                 .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
@@ -104,6 +141,15 @@ fn every_povray_reference_scene_matches_povray() {
         if !(relmae <= MAX_RELATIVE_MEAN_ABSOLUTE_ERROR) {
             failures.push(format!("{}: relMAE {relmae}", scene.display()));
         }
+        if !(block.abs() <= MAX_BLOCK_RELATIVE_DIFFERENCE) {
+            failures.push(format!(
+                "{}: the block at ({x}, {y}) differs by {block:+.4} in channel {channel}",
+                scene.display()
+            ));
+        }
     }
-    assert!(failures.is_empty(), "over the 2 % bar: {failures:?}");
+    assert!(
+        failures.is_empty(),
+        "over the 2 % relMAE or the 10 % block bar: {failures:?}"
+    );
 }
