@@ -185,14 +185,14 @@ impl Bsdf {
 
     /// Whether the BSDF's response turns with the surface's tangent (anisotropic roughness), so that its
     /// shading frame must follow `∂p/∂u` ([`Bsdf::shading_frame`]).
+    #[inline]
     #[must_use]
     pub fn is_anisotropic(&self) -> bool {
         match self {
             Self::RoughConductor(rough) => rough.parameters().microfacet.is_anisotropic(),
             Self::RoughDielectric(rough) => rough.parameters().microfacet.is_anisotropic(),
-            Self::TwoSided(two_sided) => {
-                two_sided.front().is_anisotropic() || two_sided.back().is_anisotropic()
-            }
+            // Out of line (it recurses), so that this test inlines into the integrators.
+            Self::TwoSided(two_sided) => two_sided.is_anisotropic(),
             _ => false,
         }
     }

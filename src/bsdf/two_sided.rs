@@ -31,6 +31,13 @@ impl TwoSided {
         self.front.reads_uv() || self.back.reads_uv()
     }
 
+    /// Whether either side's BSDF is anisotropic ([`Bsdf::is_anisotropic`]).
+    #[inline(never)]
+    #[must_use]
+    pub fn is_anisotropic(&self) -> bool {
+        self.front.is_anisotropic() || self.back.is_anisotropic()
+    }
+
     /// `front` on the side of the normal, `back` (or `front` again) on the other.
     ///
     /// # Errors

@@ -25,57 +25,31 @@ use crate::scene::Scene;
 /// Mitsuba's default `rr_depth`.
 pub const DEFAULT_RUSSIAN_ROULETTE_DEPTH: u32 = 5;
 
-/// Most area emitters a camera ray passes through under `hide_emitters` before it is taken to end on the
-/// last (where it is hidden): more than any real stack of emitting surfaces.
-const MAX_SKIPPED_EMITTERS: u32 = 64;
-
-/// The closest hit along `ray` within `reach` (a camera ray with a far clip plane), out of line so that
-/// the common unbounded query keeps its constant bound.
+/// The first hit of a camera ray where the camera or the integrator asks for more than the plain query:
+/// within the camera's far clip plane ([`crate::camera::Camera::reach`]), and under `hide_emitters` not on
+/// an area emitter (Mitsuba 3's `Integrator::skip_area_emitters`: the camera ray goes on through them to
+/// what lies behind, one query that passes over every emitting primitive). Out of line, so that the
+/// common query keeps its constant, unbounded reach.
 #[inline(never)]
-fn closest_hit_within(
+fn first_camera_hit(
     scene: &Scene,
     ray: &Ray,
-    reach: f32,
+    hide_emitters: bool,
     recorder: &mut impl Recorder,
 ) -> Option<(u32, crate::shapes::Candidate)> {
-    scene
-        .aggregate
-        .closest_hit_counted(ray, reach, |_| true, recorder)
-}
-
-/// Mitsuba 3's `skip_area_emitters` for a camera ray under `hide_emitters`: from its first `hit` (within
-/// `reach`), the ray goes on through every area emitter it meets; `ray` is left as the ray that found
-/// the hit returned, with the distance it went through them. Out of line: only such scenes take it.
-#[inline(never)]
-fn skip_area_emitters(
-    scene: &Scene,
-    ray: &mut Ray,
-    mut hit: Option<(u32, crate::shapes::Candidate)>,
-    mut reach: f32,
-    recorder: &mut impl Recorder,
-) -> (Option<(u32, crate::shapes::Candidate)>, f32) {
-    let mut skipped = 0.0f32;
-    for _ in 0..MAX_SKIPPED_EMITTERS {
-        let Some((primitive, candidate)) = hit else {
-            break;
-        };
-        if scene.emitter_of(primitive).is_none() {
-            break;
-        }
-        let surface = scene.surface_at(primitive, ray, &candidate);
-        skipped += surface.t;
-        reach -= surface.t;
-        *ray = Ray::spawn(
-            surface.point,
-            surface.point_error.into(),
-            surface.geometric_normal,
-            ray.direction,
-        );
-        hit = scene
+    let reach = scene.camera.reach(ray);
+    if hide_emitters {
+        scene.aggregate.closest_hit_counted(
+            ray,
+            reach,
+            |primitive| scene.emitter_of(primitive).is_none(),
+            recorder,
+        )
+    } else {
+        scene
             .aggregate
-            .closest_hit_counted(ray, reach, |_| true, &mut *recorder);
+            .closest_hit_counted(ray, reach, |_| true, recorder)
     }
-    (hit, skipped)
 }
 
 /// The path-tracing integrator.
@@ -187,28 +161,15 @@ impl PathTracer {
                             scene.lights[index].sample_point(u_light, &scene.aggregate.shapes);
                         (index, pick_probability, u_light, point)
                     });
-            // A camera ray ends at the camera's far clip plane, where it has one; every other query is
-            // unbounded (a constant bound the inlined traversal folds away).
-            let clipped = depth == 0 && scene.camera.clips_far();
-            let reach = if clipped {
-                scene.camera.reach(&ray)
-            } else {
-                f32::INFINITY
-            };
-            let mut hit = if clipped {
-                closest_hit_within(scene, &ray, reach, &mut *recorder)
+            // A camera ray ends at the camera's far clip plane, where it has one, and passes through
+            // area emitters under `hide_emitters` ([`first_camera_hit`]); every other query is unbounded.
+            let hit = if depth == 0 && (self.hide_emitters || scene.camera.clips_far()) {
+                first_camera_hit(scene, &ray, self.hide_emitters, &mut *recorder)
             } else {
                 scene
                     .aggregate
                     .closest_hit_counted(&ray, f32::INFINITY, |_| true, &mut *recorder)
             };
-            // Mitsuba 3's `hide_emitters` makes area emitters transparent to camera rays
-            // (`Integrator::skip_area_emitters`): the ray goes on through them to what lies behind.
-            // `skipped` is the distance it went through them, for the depth AOV.
-            let mut skipped = 0.0f32;
-            if depth == 0 && self.hide_emitters {
-                (hit, skipped) = skip_area_emitters(scene, &mut ray, hit, reach, &mut *recorder);
-            }
             let emitter_visible = depth > 0 || !self.hide_emitters;
             // ---- Emission seen by this ray (area light hit, or the environment on a miss) ----
             let Some((primitive, candidate)) = hit else {
@@ -298,7 +259,7 @@ impl PathTracer {
                         _ => Rgb::BLACK,
                     },
                     normal: Vec3::from(surface.shading_normal),
-                    depth: skipped + surface.t,
+                    depth: surface.t,
                 });
             }
             // Mitsuba: the path continues past this vertex only while depth + 1 < max_depth.
@@ -442,7 +403,7 @@ enum Visibility {
 
 impl Visibility {
     /// Whether the light sample is seen: the shadow ray traced, where there is one.
-    #[inline]
+    #[inline(always)]
     fn holds<T: Recorder>(self, scene: &Scene, recorder: &mut T) -> bool {
         match self {
             Self::Seen => true,

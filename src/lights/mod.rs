@@ -193,7 +193,9 @@ impl Light {
 
     /// [`Self::sample_li`] from `reference` with the random numbers `u` that drew `point`, if
     /// [`Self::sample_point`] drew one: the same sample, bit for bit, either way.
-    #[inline]
+    // Always inlined: the path tracer's loop is past the inliner's budget, and out of line this call
+    // (once per vertex) returned its record through memory.
+    #[inline(always)]
     #[must_use]
     pub fn sample_li_from(
         &self,

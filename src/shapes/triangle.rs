@@ -211,7 +211,9 @@ impl Triangle {
 
     /// [`Self::surface`] without the parameterisation (`uv` and `dpdu` zero), for shading that does not
     /// read it: the parameterisation's division and uv interpolation are skipped.
-    #[inline]
+    // Always inlined into `Scene::surface_at` (once per vertex; out of line it returned its record through
+    // memory when the path tracer's loop went past the inliner's budget).
+    #[inline(always)]
     #[must_use]
     pub fn surface_geometry(&self, _ray: &Ray, candidate: &Candidate) -> SurfaceHit {
         let [p0, p1, p2] = self.vertices;
