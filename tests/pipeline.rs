@@ -53,6 +53,48 @@ fn render_selected(
     result.framebuffer
 }
 
+/// The camera of [`mitsuba_scene`]: looking at the origin from `origin` with `up`, `fov` degrees wide,
+/// `extra` more sensor properties, `spp` independent samples a pixel on a `size`² film.
+struct XmlCamera<'a> {
+    fov: f32,
+    origin: &'a str,
+    up: &'a str,
+    extra: &'a str,
+    spp: u32,
+    size: u32,
+}
+
+/// A Mitsuba 3 scene for these tests: the `integrator` element, the `camera`, then `body`.
+fn mitsuba_scene(integrator: &str, camera: &XmlCamera, body: &str) -> String {
+    let XmlCamera {
+        fov,
+        origin,
+        up,
+        extra,
+        spp,
+        size,
+    } = camera;
+    format!(
+        r#"<scene version="3.0.0">
+    {integrator}
+    <sensor type="perspective">
+        <float name="fov" value="{fov}"/>{extra}
+        <transform name="to_world"><lookat origin="{origin}" target="0, 0, 0" up="{up}"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="{spp}"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="{size}"/><integer name="height" value="{size}"/></film>
+    </sensor>
+    {body}
+</scene>"#
+    )
+}
+
+/// Renders a Mitsuba scene's text with one thread.
+fn render_mitsuba(text: &str) -> FrameBuffer {
+    let description =
+        prism::scene::mitsuba::parse(text, Path::new("test.xml")).unwrap_or_else(|e| panic!("{e}"));
+    render_description(&description, Traversal::Bvh, 1)
+}
+
 #[test]
 fn lambertian_sphere_centre_pixel_matches_closed_form() {
     let description = load("analytic-lambert.toml", 101, 101, 16);
@@ -107,25 +149,23 @@ fn alpha_is_coverage_unless_escaping_camera_rays_show_a_background() {
     assert_eq!(opaque.radiance(0, 0), Rgb::new(0.2, 0.3, 0.4));
     // The path tracer under a constant environment: opaque where camera rays see it, coverage where
     // `hide_emitters` leaves it out (Mitsuba's rule).
-    let scene = |hide: bool| {
-        format!(
-            r#"<scene version="3.0.0">
-    <integrator type="path"><boolean name="hide_emitters" value="{hide}"/></integrator>
-    <sensor type="perspective">
-        <float name="fov" value="35"/>
-        <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
-        <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
-        <film type="hdrfilm"><integer name="width" value="12"/><integer name="height" value="12"/></film>
-    </sensor>
-    <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
-    <shape type="sphere"><bsdf type="diffuse"/></shape>
-</scene>"#
-        )
+    let camera = XmlCamera {
+        fov: 35.0,
+        origin: "0, 0, 4",
+        up: "0, 1, 0",
+        extra: "",
+        spp: 4,
+        size: 12,
     };
     for (hide, corner_alpha) in [(false, 1.0), (true, 0.0)] {
-        let description = prism::scene::mitsuba::parse(&scene(hide), Path::new("environment.xml"))
-            .unwrap_or_else(|e| panic!("{e}"));
-        let fb = render_description(&description, Traversal::Bvh, 1);
+        let fb = render_mitsuba(&mitsuba_scene(
+            &format!(
+                r#"<integrator type="path"><boolean name="hide_emitters" value="{hide}"/></integrator>"#
+            ),
+            &camera,
+            r#"<emitter type="constant"><rgb name="radiance" value="1"/></emitter>
+    <shape type="sphere"><bsdf type="diffuse"/></shape>"#,
+        ));
         assert_eq!(fb.alpha[0], corner_alpha, "hide_emitters = {hide}");
         assert_eq!(fb.alpha[6 * 12 + 6], 1.0, "hide_emitters = {hide}");
     }
@@ -136,31 +176,28 @@ fn hidden_emitters_are_transparent_to_camera_rays() {
     // An emitting sphere in front of a white wall it lights. Seen, the centre pixel is its radiance;
     // hidden (Mitsuba 3's `hide_emitters`), the camera ray goes through it to the wall behind, 5 units
     // away, which it lights.
-    let scene = |hide: bool| {
-        format!(
-            r#"<scene version="3.0.0">
-    <integrator type="path"><boolean name="hide_emitters" value="{hide}"/></integrator>
-    <sensor type="perspective">
-        <float name="fov" value="30"/>
-        <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
-        <sampler type="independent"><integer name="sample_count" value="16"/></sampler>
-        <film type="hdrfilm"><integer name="width" value="9"/><integer name="height" value="9"/></film>
-    </sensor>
-    <shape type="sphere">
+    let render_xml = |hide: bool| {
+        render_mitsuba(&mitsuba_scene(
+            &format!(
+                r#"<integrator type="path"><boolean name="hide_emitters" value="{hide}"/></integrator>"#
+            ),
+            &XmlCamera {
+                fov: 30.0,
+                origin: "0, 0, 4",
+                up: "0, 1, 0",
+                extra: "",
+                spp: 16,
+                size: 9,
+            },
+            r#"<shape type="sphere">
         <float name="radius" value="0.5"/>
         <emitter type="area"><rgb name="radiance" value="5"/></emitter>
     </shape>
     <shape type="rectangle">
         <transform name="to_world"><scale value="3"/><translate z="-1"/></transform>
         <bsdf type="diffuse"><rgb name="reflectance" value="0.8"/></bsdf>
-    </shape>
-</scene>"#
-        )
-    };
-    let render_xml = |hide: bool| {
-        let description = prism::scene::mitsuba::parse(&scene(hide), Path::new("hidden.xml"))
-            .unwrap_or_else(|e| panic!("{e}"));
-        render_description(&description, Traversal::Bvh, 1)
+    </shape>"#,
+        ))
     };
     let centre = 4 * 9 + 4;
     let seen = render_xml(false);
@@ -259,28 +296,25 @@ fn mitsuba_clip_planes_cut_what_the_camera_sees() {
     // Along the centre ray: an emitting sphere (radiance 2) from 3.5 to 4.5, an emitting wall
     // (radiance 1) at 5. A near plane past the sphere shows the wall; a far plane before the wall then
     // leaves nothing; Mitsuba's defaults (0.01, 10⁴) cut neither.
-    let scene = |clip: &str| {
-        format!(
-            r#"<scene version="3.0.0">
-    <integrator type="path"/>
-    <sensor type="perspective">
-        <float name="fov" value="10"/>{clip}
-        <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
-        <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
-        <film type="hdrfilm"><integer name="width" value="5"/><integer name="height" value="5"/></film>
-    </sensor>
-    <shape type="sphere"><float name="radius" value="0.5"/><emitter type="area"><rgb name="radiance" value="2"/></emitter></shape>
+    let centre = |clip: &str| {
+        let camera = XmlCamera {
+            fov: 10.0,
+            origin: "0, 0, 4",
+            up: "0, 1, 0",
+            extra: clip,
+            spp: 4,
+            size: 5,
+        };
+        render_mitsuba(&mitsuba_scene(
+            r#"<integrator type="path"/>"#,
+            &camera,
+            r#"<shape type="sphere"><float name="radius" value="0.5"/><emitter type="area"><rgb name="radiance" value="2"/></emitter></shape>
     <shape type="rectangle">
         <transform name="to_world"><scale value="3"/><translate z="-1"/></transform>
         <emitter type="area"><rgb name="radiance" value="1"/></emitter>
-    </shape>
-</scene>"#
-        )
-    };
-    let centre = |clip: &str| {
-        let description = prism::scene::mitsuba::parse(&scene(clip), Path::new("clip.xml"))
-            .unwrap_or_else(|e| panic!("{e}"));
-        render_description(&description, Traversal::Bvh, 1).green[2 * 5 + 2]
+    </shape>"#,
+        ))
+        .green[2 * 5 + 2]
     };
     assert!((centre("") - 2.0).abs() < 1e-3, "{}", centre(""));
     let near = r#"<float name="near_clip" value="4.6"/>"#;
@@ -293,27 +327,26 @@ fn mitsuba_clip_planes_cut_what_the_camera_sees() {
 fn a_flipped_disk_light_shines_the_other_way() {
     // A disk emitter faces +z; the camera below it, looking up, sees its back, which does not emit,
     // unless flip_normals turns it over (Mitsuba's flipped disk: the normal negated, the uv kept).
-    let scene = |flip: bool| {
-        format!(
-            r#"<scene version="3.0.0">
-    <integrator type="path"/>
-    <sensor type="perspective">
-        <float name="fov" value="30"/>
-        <transform name="to_world"><lookat origin="0, 0, -4" target="0, 0, 0" up="0, 1, 0"/></transform>
-        <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
-        <film type="hdrfilm"><integer name="width" value="9"/><integer name="height" value="9"/></film>
-    </sensor>
-    <shape type="disk">
+    let centre = |flip: bool| {
+        let camera = XmlCamera {
+            fov: 30.0,
+            origin: "0, 0, -4",
+            up: "0, 1, 0",
+            extra: "",
+            spp: 4,
+            size: 9,
+        };
+        render_mitsuba(&mitsuba_scene(
+            r#"<integrator type="path"/>"#,
+            &camera,
+            &format!(
+                r#"<shape type="disk">
         <boolean name="flip_normals" value="{flip}"/>
         <emitter type="area"><rgb name="radiance" value="3"/></emitter>
-    </shape>
-</scene>"#
-        )
-    };
-    let centre = |flip: bool| {
-        let description = prism::scene::mitsuba::parse(&scene(flip), Path::new("disk.xml"))
-            .unwrap_or_else(|e| panic!("{e}"));
-        render_description(&description, Traversal::Bvh, 1).green[4 * 9 + 4]
+    </shape>"#
+            ),
+        ))
+        .green[4 * 9 + 4]
     };
     assert_eq!(centre(false), 0.0);
     assert!((centre(true) - 3.0).abs() < 1e-3, "{}", centre(true));
@@ -325,35 +358,33 @@ fn anisotropic_roughness_turns_with_the_surface() {
     // quarter turn about its normal with the two swapped, it is the same surface (u now runs where v
     // did), so the image is the same. A shading frame built from the normal alone would not turn with it
     // and render a different highlight.
-    let scene = |angle: f32, alpha_u: f32, alpha_v: f32| {
-        format!(
-            r#"<scene version="3.0.0">
-    <integrator type="path"><integer name="max_depth" value="2"/></integrator>
-    <sensor type="perspective">
-        <float name="fov" value="40"/>
-        <transform name="to_world"><lookat origin="0, -2, 3" target="0, 0, 0" up="0, 0, 1"/></transform>
-        <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
-        <film type="hdrfilm"><integer name="width" value="32"/><integer name="height" value="32"/></film>
-    </sensor>
-    <emitter type="point"><point name="position" x="0.5" y="1" z="2"/><rgb name="intensity" value="10"/></emitter>
+    let render_xml = |angle: f32, alpha_u: f32, alpha_v: f32| {
+        let camera = XmlCamera {
+            fov: 40.0,
+            origin: "0, -2, 3",
+            up: "0, 0, 1",
+            extra: "",
+            spp: 4,
+            size: 32,
+        };
+        render_mitsuba(&mitsuba_scene(
+            r#"<integrator type="path"><integer name="max_depth" value="2"/></integrator>"#,
+            &camera,
+            &format!(
+                r#"<emitter type="point"><point name="position" x="0.5" y="1" z="2"/><rgb name="intensity" value="10"/></emitter>
     <shape type="rectangle">
         <transform name="to_world"><rotate z="1" angle="{angle}"/></transform>
         <bsdf type="roughconductor">
             <string name="distribution" value="ggx"/>
             <float name="alpha_u" value="{alpha_u}"/><float name="alpha_v" value="{alpha_v}"/>
         </bsdf>
-    </shape>
-</scene>"#
-        )
+    </shape>"#
+            ),
+        ))
     };
-    let render_xml = |text: String| {
-        let description = prism::scene::mitsuba::parse(&text, Path::new("anisotropic.xml"))
-            .unwrap_or_else(|e| panic!("{e}"));
-        render_description(&description, Traversal::Bvh, 1)
-    };
-    let upright = render_xml(scene(0.0, 0.02, 0.5));
-    let turned = render_xml(scene(90.0, 0.5, 0.02));
-    let unswapped = render_xml(scene(90.0, 0.02, 0.5));
+    let upright = render_xml(0.0, 0.02, 0.5);
+    let turned = render_xml(90.0, 0.5, 0.02);
+    let unswapped = render_xml(90.0, 0.02, 0.5);
     let difference = |a: &FrameBuffer, b: &FrameBuffer| {
         let total: f64 = a.green.iter().map(|&v| f64::from(v)).sum();
         let error: f64 = a

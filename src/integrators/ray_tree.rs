@@ -755,32 +755,15 @@ impl RayTree {
                     .shading_frame(Vec3::from(frame.surface.shading_normal), frame.surface.dpdu);
                 let ctx = crate::bsdf::BsdfContext::new(crate::bsdf::TransportMode::Radiance);
                 let wo = shading.to_local(-ray.direction);
-                let mut local = R::default();
-                for (light_index, light) in scene.lights.iter().enumerate() {
-                    if let Some((wi, arriving, shadow_node)) = self.light_arriving::<R, T>(
-                        scene,
-                        frame,
-                        light,
-                        light_index,
-                        node,
-                        wavelengths,
-                        recorder,
-                    ) {
-                        let f: R = bsdf.eval(&ctx, wo, shading.to_local(wi), uv, wavelengths);
-                        let share = f * arriving;
-                        local += share;
-                        if T::ENABLED {
-                            credit_shadow_node(
-                                recorder,
-                                shadow_node,
-                                arriving.to_rgb(wavelengths),
-                                share.to_rgb(wavelengths),
-                                branch.weight,
-                            );
-                        }
-                    }
-                }
-                local
+                self.gather_lights::<R, T>(
+                    scene,
+                    (frame, node, branch.weight),
+                    wavelengths,
+                    recorder,
+                    |wi, arriving| {
+                        bsdf.eval::<R>(&ctx, wo, shading.to_local(wi), uv, wavelengths) * arriving
+                    },
+                )
             }
             Material::Lambertian(lambertian) => {
                 let albedo = lambertian.albedo.evaluate(texture_point).rgb;
@@ -788,31 +771,15 @@ impl RayTree {
                     record_first_hit(first_hit, albedo, frame.shading_normal, frame.surface.t);
                 }
                 let albedo_over_pi: R = lambertian.reflectance_over_pi(albedo, wavelengths);
-                let mut local = R::default();
-                for (light_index, light) in scene.lights.iter().enumerate() {
-                    if let Some((wi, arriving, shadow_node)) = self.light_arriving::<R, T>(
-                        scene,
-                        frame,
-                        light,
-                        light_index,
-                        node,
-                        wavelengths,
-                        recorder,
-                    ) {
-                        let cos = frame.shading_normal.dot(wi).max(0.0);
-                        let share = albedo_over_pi * arriving * cos;
-                        local += share;
-                        if T::ENABLED {
-                            credit_shadow_node(
-                                recorder,
-                                shadow_node,
-                                arriving.to_rgb(wavelengths),
-                                share.to_rgb(wavelengths),
-                                branch.weight,
-                            );
-                        }
-                    }
-                }
+                let local = self.gather_lights::<R, T>(
+                    scene,
+                    (frame, node, branch.weight),
+                    wavelengths,
+                    recorder,
+                    |wi, arriving| {
+                        albedo_over_pi * arriving * frame.shading_normal.dot(wi).max(0.0)
+                    },
+                );
                 if T::ENABLED {
                     let l = local.to_rgb(wavelengths);
                     recorder.annotate(node, |n| n.local = l);
@@ -967,6 +934,41 @@ impl RayTree {
         } else {
             Some((sample.wi, arriving, shadow_node))
         }
+    }
+
+    /// The light every light sends off the surface of `frame` toward the viewer, `share_of(wi, arriving)`
+    /// for each light that reaches it (from `wi`, `arriving` after its shadow ray), summed; in a recorded
+    /// tree each share is credited to its shadow ray ([`credit_shadow_node`]). `node` and `weight` are the
+    /// surface's node and branch weight.
+    fn gather_lights<R: Radiance, T: Recorder>(
+        &self,
+        scene: &Scene,
+        (frame, node, weight): (&HitFrame, usize, f32),
+        wavelengths: &R::Wavelengths,
+        recorder: &mut T,
+        share_of: impl Fn(Vec3, R) -> R,
+    ) -> R {
+        let mut local = R::default();
+        for (light_index, light) in scene.lights.iter().enumerate() {
+            if let Some((wi, arriving, shadow_node)) = self.light_arriving::<R, T>(
+                scene,
+                frame,
+                light,
+                light_index,
+                node,
+                wavelengths,
+                recorder,
+            ) {
+                let share = share_of(wi, arriving);
+                local += share;
+                if T::ENABLED {
+                    let (arriving, share) =
+                        (arriving.to_rgb(wavelengths), share.to_rgb(wavelengths));
+                    credit_shadow_node(recorder, shadow_node, arriving, share, weight);
+                }
+            }
+        }
+        local
     }
 
     /// Fraction of light passing from the shadow ray's origin to `distance` along it: 0 behind an opaque
