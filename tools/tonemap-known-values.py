@@ -5,8 +5,8 @@ published constants, independently of prism's Rust code, for src/tonemap/operato
 ACES: Stephen Hill's fit (BakingLab, ACES.hlsl): out = ACESOutputMat . RRTAndODTFit(ACESInputMat . in),
 HLSL `mul(M, v)` with the matrices' rows as written there.
 AgX: three.js's AgXToneMapping (tonemapping_pars_fragment.glsl.js): GLSL `mat3(a, b, c)` takes columns;
-every matrix is applied as `M * v`; LINEAR_SRGB_TO_LINEAR_REC2020 is the inverse of the Rec.2020 -> sRGB
-matrix written inside `transpose(...)`; AgxOutsetMatrix = inverse(AgxOutsetMatrixInv). The results are
+every matrix is applied as `M * v`, both colour-space matrices as the literal columns three.js writes;
+AgxOutsetMatrix = inverse(AgxOutsetMatrixInv). The results are
 before the final clamp to [0, 1].
 
 Usage: python3 tools/tonemap-known-values.py   (needs numpy)
@@ -29,10 +29,8 @@ def glsl_mat3(*columns):
     return np.array(columns, dtype=np.float64).T
 
 def agx(rgb):
-    rec2020_to_srgb = np.array([[1.6605, -0.5876, -0.0728],
-                                [-0.1246, 1.1329, -0.0083],
-                                [-0.0182, -0.1006, 1.1187]])  # transpose(mat3(rows)) applied as M * v
-    srgb_to_rec2020 = np.linalg.inv(rec2020_to_srgb)
+    rec2020_to_srgb = glsl_mat3([1.6605, -0.1246, -0.0182], [-0.5876, 1.1329, -0.1006], [-0.0728, -0.0083, 1.1187])
+    srgb_to_rec2020 = glsl_mat3([0.6274, 0.0691, 0.0164], [0.3293, 0.9195, 0.0880], [0.0433, 0.0113, 0.8956])
     inset = glsl_mat3([0.856627153315983, 0.137318972929847, 0.11189821299995],
                       [0.0951212405381588, 0.761241990602591, 0.0767994186031903],
                       [0.0482516061458583, 0.101439036467562, 0.811302368396859])
@@ -42,7 +40,6 @@ def agx(rgb):
     outset = np.linalg.inv(outset_inv)
     min_ev, max_ev = -12.47393, 4.026069
     c = srgb_to_rec2020 @ np.asarray(rgb, dtype=np.float64)
-    c = np.maximum(c, 0.0)
     c = inset @ c
     c = np.maximum(c, 1e-10)
     c = np.clip((np.log2(c) - min_ev) / (max_ev - min_ev), 0.0, 1.0)

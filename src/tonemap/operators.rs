@@ -125,6 +125,7 @@ fn multiply(matrix: &Matrix, vector: [f64; 3]) -> [f64; 3] {
 
 /// The inverse of a 3×3 matrix by the adjugate (the matrices used here are
 /// well conditioned).
+#[cfg(test)]
 const fn invert(m: &Matrix) -> Matrix {
     let c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
     let c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
@@ -225,12 +226,14 @@ const REC2020_TO_SRGB: Matrix = [
     [-0.0182, -0.1006, 1.1187],
 ];
 
-/// Linear sRGB → linear Rec.2020: the numerical inverse of
-/// [`REC2020_TO_SRGB`] (as three.js computes it with `inverse()`), which
-/// agrees with the standard BT.2087 matrix
-/// `[0.6274, 0.3293, 0.0433; 0.0691, 0.9195, 0.0114; 0.0164, 0.0880, 0.8956]`
-/// to about 1e-4.
-const SRGB_TO_REC2020: Matrix = invert(&REC2020_TO_SRGB);
+/// Linear sRGB → linear Rec.2020 as three.js writes it (`LINEAR_SRGB_TO_LINEAR_REC2020`, GLSL columns
+/// (0.6274, 0.0691, 0.0164), (0.3293, 0.9195, 0.0880), (0.0433, 0.0113, 0.8956)), row-major: the
+/// four-digit BT.2087 matrix, not the exact inverse of [`REC2020_TO_SRGB`] (they differ by ~1e-4).
+const SRGB_TO_REC2020: Matrix = [
+    [0.6274, 0.3293, 0.0433],
+    [0.0691, 0.9195, 0.0113],
+    [0.0164, 0.0880, 0.8956],
+];
 
 /// AgX inset matrix (Rec.2020 → AgX working space), row-major.
 const AGX_INSET: Matrix = [
@@ -246,10 +249,10 @@ const AGX_OUTSET: Matrix = [
     [-0.141329763498, -0.110606643097, 1.251936406595],
 ];
 
-/// Lower end of the AgX log2 encoding in stops (`log2(2^-10 · 0.18)`).
+/// Lower end of the AgX log2 encoding in stops (three.js's `AgxMinEv`, `log2(2^-10 · 0.18)`).
 const AGX_MINIMUM_EV: f64 = -12.47393;
-/// Width of the AgX log2 encoding in stops.
-const AGX_DYNAMIC_RANGE: f64 = 16.5;
+/// Upper end of the AgX log2 encoding in stops (three.js's `AgxMaxEv`).
+const AGX_MAXIMUM_EV: f64 = 4.026069;
 
 /// The polynomial approximation of AgX's default-contrast sigmoid.
 fn agx_sigmoid(t: f64) -> f64 {
@@ -259,13 +262,13 @@ fn agx_sigmoid(t: f64) -> f64 {
         - 0.00232
 }
 
-/// AgX (three.js variant). Negative Rec.2020 components are clipped to 0
-/// before the inset, as three.js does. Not yet clamped.
+/// AgX (three.js's `AgXToneMapping`, step for step). Not yet clamped.
 fn agx(rgb: [f64; 3]) -> [f64; 3] {
-    let rec2020 = multiply(&SRGB_TO_REC2020, rgb).map(|value| value.max(0.0));
+    let rec2020 = multiply(&SRGB_TO_REC2020, rgb);
     let inset = multiply(&AGX_INSET, rec2020);
     let curved = inset.map(|value| {
-        let encoded = (value.max(1e-10).log2() - AGX_MINIMUM_EV) / AGX_DYNAMIC_RANGE;
+        let encoded =
+            (value.max(1e-10).log2() - AGX_MINIMUM_EV) / (AGX_MAXIMUM_EV - AGX_MINIMUM_EV);
         agx_sigmoid(encoded.clamp(0.0, 1.0))
     });
     let outset = multiply(&AGX_OUTSET, curved).map(|value| value.max(0.0).powf(2.2));
@@ -396,10 +399,10 @@ mod tests {
         ([0.05, 0.4, 2.0], [0.081366053, 0.305875782, 0.808629795]),
     ];
     const AGX_KNOWN: [([f32; 3], [f64; 3]); 4] = [
-        ([0.18, 0.18, 0.18], [0.214524295, 0.214520372, 0.214514509]),
-        ([1.0, 1.0, 1.0], [0.590195809, 0.590161020, 0.590123550]),
-        ([1.0, 0.1, 0.01], [0.684307040, 0.192322094, 0.088247968]),
-        ([0.05, 0.4, 2.0], [0.218654753, 0.457345373, 0.825305248]),
+        ([0.18, 0.18, 0.18], [0.214548629, 0.214502356, 0.214499165]),
+        ([1.0, 1.0, 1.0], [0.590229442, 0.590136120, 0.590102344]),
+        ([1.0, 0.1, 0.01], [0.684324033, 0.192295334, 0.088216424]),
+        ([0.05, 0.4, 2.0], [0.218736720, 0.457308683, 0.825293731]),
     ];
 
     #[test]
@@ -442,15 +445,11 @@ mod tests {
                 );
             }
         }
-        // The numerically inverted sRGB → Rec.2020 matrix is the standard one.
-        let standard: Matrix = [
-            [0.6274, 0.3293, 0.0433],
-            [0.0691, 0.9195, 0.0114],
-            [0.0164, 0.0880, 0.8956],
-        ];
+        // three.js's sRGB → Rec.2020 matrix is the inverse of its Rec.2020 → sRGB one to its four digits.
+        let inverse = invert(&REC2020_TO_SRGB);
         for row in 0..3 {
             for column in 0..3 {
-                assert!((SRGB_TO_REC2020[row][column] - standard[row][column]).abs() < 2e-4);
+                assert!((SRGB_TO_REC2020[row][column] - inverse[row][column]).abs() < 2e-4);
             }
         }
         // Inset rows sum to 1 (greys stay grey).
