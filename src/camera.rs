@@ -150,10 +150,21 @@ impl Camera {
         camera_to_world.inverse()
     }
 
-    /// The world-to-NDC matrix (x, y in [−1, 1] across the image, OpenGL-style depth with near 0.01, far 1e4).
+    /// The world-to-NDC matrix (x, y in [−1, 1] across the image, OpenGL-style depth between the clip
+    /// planes, or near 0.01 and far 1e4 for a camera without them).
     #[must_use]
     pub fn world_to_ndc(&self) -> Mat4 {
-        let (near, far) = (0.01f32, 1.0e4f32);
+        // The camera's clip planes where it has them (Mitsuba's), else the 0.01 and 10⁴ convention.
+        let near = if self.near_clip > 0.0 {
+            self.near_clip
+        } else {
+            0.01
+        };
+        let far = if self.far_clip.is_finite() {
+            self.far_clip
+        } else {
+            1.0e4
+        };
         let projection = Mat4::from_cols_array(&[
             1.0 / self.tan_half_width,
             0.0,

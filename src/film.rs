@@ -25,7 +25,8 @@ pub struct FirstHit {
     pub albedo: Rgb,
     /// World-space unit shading normal.
     pub normal: Vec3,
-    /// Distance from the camera.
+    /// Distance along the camera ray from its origin: the camera, or the near clip plane where the
+    /// camera has one (Mitsuba's `si.t`).
     pub depth: f32,
 }
 

@@ -94,16 +94,24 @@ fn output_names_that_would_lose_work_are_refused() {
         String::from_utf8_lossy(&first.stderr)
     );
     let rendered = std::fs::read(&exr).expect("the first render");
+    std::fs::create_dir(dir.join("sub")).expect("a folder");
     // The preview naming the EXR itself, the EXR named as a PNG, and a tonemap onto its own input: each
     // is refused before anything is written, and the earlier render is untouched.
     let failures = [
         render_to(&scene, &exr, &["--quiet", "--preview", utf8(&exr)]),
+        // The same file through a detour: into a folder and back out.
+        render_to(
+            &scene,
+            &exr,
+            &["--quiet", "--preview", utf8(&dir.join("sub/../kept.exr"))],
+        ),
         render_to(&scene, &dir.join("render.png"), &["--quiet"]),
         prism(&["tonemap", utf8(&exr), "-o", utf8(&exr)]),
     ];
     for (index, (out, needle)) in failures
         .iter()
         .zip([
+            "names the output EXR itself",
             "names the output EXR itself",
             "--preview",
             "names the input EXR itself",

@@ -21,12 +21,7 @@ impl ShadingFrame {
     #[inline]
     #[must_use]
     pub fn from_normal(n: Vec3) -> Self {
-        // copysign(1, n.z): +1 for +0, −1 for −0, as the paper requires.
-        let sign = 1.0f32.copysign(n.z);
-        let a = -1.0 / (sign + n.z);
-        let b = n.x * n.y * a;
-        let s = Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x);
-        let t = Vec3::new(b, sign + n.y * n.y * a, -n.y);
+        let (s, t) = crate::math::orthonormal_basis(n);
         Self { s, t, n }
     }
 

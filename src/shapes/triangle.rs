@@ -261,9 +261,12 @@ impl Triangle {
                 (uv, dpdu)
             }
             // Mitsuba takes `∂p/∂u` of a triangle without texture coordinates from the frame of its
-            // normal (`coordinate_system(n)`); zero here, from which the shading frame falls back to
-            // that same frame (`ShadingFrame::from_normal_and_tangent`).
-            None => (Vec2::new(b1, b2), Vec3::ZERO),
+            // face normal (`coordinate_system(si.n)`), which the shading frame then projects onto the
+            // tangent plane of the (interpolated) shading normal.
+            None => (
+                Vec2::new(b1, b2),
+                crate::math::orthonormal_basis(self.geometric_normal).0,
+            ),
         }
     }
 
@@ -491,13 +494,13 @@ mod tests {
         let ray = Ray::new(Vec3::new(0.5, 1.0, 3.0), -Vec3::Z);
         let c = tri.intersect(&ray, f32::INFINITY).expect("hit");
         let hit = tri.surface(&ray, &c);
-        // Without texture coordinates: (b₁, b₂) = (x/2, y/4), and no ∂p/∂u (the normal's frame is used).
+        // Without texture coordinates: (b₁, b₂) = (x/2, y/4), and ∂p/∂u the face normal's first tangent.
         assert!(
             (hit.uv - Vec2::new(0.25, 0.25)).length() < 1e-6,
             "{}",
             hit.uv
         );
-        assert_eq!(hit.dpdu, Vec3::ZERO);
+        assert_eq!(hit.dpdu, crate::math::orthonormal_basis(Vec3::Z).0);
         // With texture coordinates: interpolated, and ∂p/∂u follows the map (here u = x/4 + 0.5, v = y/8).
         tri.uvs = Some([
             Vec2::new(0.5, 0.0),

@@ -315,6 +315,17 @@ fn camera(sensor: &Sensor) -> Result<CameraDescription, Located> {
     if sensor.principal_point_offset != [0.0, 0.0] {
         return Err(not_supported(sensor.at, "a principal point offset"));
     }
+    // The reader checked 0 < near < far in double precision; in single precision they must still differ.
+    let (near, far) = (sensor.near_clip as f32, sensor.far_clip as f32);
+    if !(near < far) {
+        return Err((
+            sensor.at,
+            format!(
+                "near_clip {} and far_clip {} are too close to tell apart in single precision",
+                sensor.near_clip, sensor.far_clip
+            ),
+        ));
+    }
     let position = m.transform_point3(DVec3::ZERO);
     let forward = m.transform_vector3(DVec3::Z).normalize();
     let up = m.transform_vector3(DVec3::Y).normalize();
@@ -326,7 +337,7 @@ fn camera(sensor: &Sensor) -> Result<CameraDescription, Located> {
         fov_axis: FovAxis::Horizontal,
         image_plane_aspect: None,
         // Mitsuba clips every camera ray, at its defaults (0.01 and 10⁴) when the file names none.
-        clip: Some((sensor.near_clip as f32, sensor.far_clip as f32)),
+        clip: Some((near, far)),
     })
 }
 
@@ -845,6 +856,29 @@ fn shape_description(
                 path: filename.clone(),
                 message,
             })?;
+            let mut parsed = parsed;
+            if parsed.normals.is_none() && !*face_normals {
+                // Mitsuba's PLY loader keeps the file's vertices as they are: faces share a vertex, and
+                // its smooth normal, only where they index the same one.
+                let faces = parsed.triangles.iter().map(|&face| {
+                    face.map(|i| {
+                        (
+                            i,
+                            transform.point_to_world(parsed.positions[i as usize].as_dvec3()),
+                        )
+                    })
+                });
+                let sums = angle_weighted_normals(faces);
+                parsed.normals = Some(
+                    (0..parsed.positions.len() as u32)
+                        .map(|i| {
+                            sums.get(&i)
+                                .and_then(|sum| sum.try_normalize())
+                                .map_or(Vec3::ZERO, |n| transform.normal_to_object(n).as_vec3())
+                        })
+                        .collect(),
+                );
+            }
             let mut triangles = parsed.to_triangles();
             adjust_mesh(&mut triangles, *face_normals, *flip_tex_coords, &transform);
             mesh(triangles)
@@ -889,40 +923,28 @@ fn adjust_mesh(
     }
 }
 
-/// Mitsuba 3's normals for the faces of a mesh file that gives none (`Mesh::recompute_vertex_normals`):
-/// at each vertex, the unit normals of the faces around it weighted by the face's angle there (Thürmer
-/// and Wüthrich, "Computing vertex normals from polygonal facets", JGT 1998), summed and normalised.
-/// Mitsuba computes them on the mesh's world-space positions (its loaders transform a mesh at load), so
-/// they are computed on `transform`'s image of the triangles and returned to object space, where
-/// prism's normal transform maps them back. Corners are one vertex where position and uv are equal: Mitsuba's
-/// loaders merge a file's corners by their position, uv and normal indices, which differ from this only for
-/// a file that repeats a vertex's values under another index. Faces that have normals keep them.
+/// Mitsuba 3's normals for the faces of an OBJ mesh that gives none (`Mesh::recompute_vertex_normals`,
+/// [`angle_weighted_normals`]), computed on `transform`'s image of the triangles, as Mitsuba computes them
+/// on the world-space positions its loaders produce, and returned to object space, where prism's normal
+/// transform maps them back. Corners are one vertex where position and uv are equal: Mitsuba's OBJ loader
+/// merges a file's corners by their position, uv and normal indices, which differ from this only for a
+/// file that repeats a vertex's values under another index. Faces that have normals keep them.
 fn smooth_vertex_normals(triangles: &mut [crate::shapes::Triangle], transform: &Transform) {
-    type Key = [u32; 5];
-    let key = |t: &crate::shapes::Triangle, corner: usize| -> Key {
+    let key = |t: &crate::shapes::Triangle, corner: usize| -> [u32; 5] {
         let p = t.vertices()[corner];
         let uv = t.uvs.map_or(glam::Vec2::NAN, |uvs| uvs[corner]);
         [p.x, p.y, p.z, uv.x, uv.y].map(f32::to_bits)
     };
-    let world =
-        |t: &crate::shapes::Triangle| t.vertices().map(|p| transform.point_to_world(p.as_dvec3()));
-    let mut sums: HashMap<Key, DVec3> = HashMap::new();
-    for t in triangles.iter().filter(|t| t.normals().is_none()) {
-        let v = world(t);
-        let Some(face) = (v[1] - v[0]).cross(v[2] - v[0]).try_normalize() else {
-            continue;
-        };
-        for corner in 0..3 {
-            let (Some(d0), Some(d1)) = (
-                (v[(corner + 1) % 3] - v[corner]).try_normalize(),
-                (v[(corner + 2) % 3] - v[corner]).try_normalize(),
-            ) else {
-                continue;
-            };
-            let angle = d0.dot(d1).clamp(-1.0, 1.0).acos();
-            *sums.entry(key(t, corner)).or_insert(DVec3::ZERO) += face * angle;
-        }
-    }
+    let faces = triangles.iter().filter(|t| t.normals().is_none()).map(|t| {
+        let v = t.vertices();
+        [0, 1, 2].map(|corner| {
+            (
+                key(t, corner),
+                transform.point_to_world(v[corner].as_dvec3()),
+            )
+        })
+    });
+    let sums = angle_weighted_normals(faces);
     for t in triangles.iter_mut().filter(|t| t.normals().is_none()) {
         let normals = [0, 1, 2].map(|corner| {
             sums.get(&key(t, corner))
@@ -933,6 +955,33 @@ fn smooth_vertex_normals(triangles: &mut [crate::shapes::Triangle], transform: &
             *t = crate::shapes::Triangle::new(t.vertices(), Some([n0, n1, n2]), t.uvs);
         }
     }
+}
+
+/// Mitsuba 3's vertex normals (`Mesh::recompute_vertex_normals`): at each vertex, identified by its key,
+/// the unit normals of the faces around it, weighted by the face's angle there (Thürmer and Wüthrich,
+/// "Computing vertex normals from polygonal facets", JGT 1998), summed (not yet normalised). Each face
+/// is its three corners' keys and positions; degenerate faces and corners add nothing.
+fn angle_weighted_normals<K: std::hash::Hash + Eq>(
+    faces: impl Iterator<Item = [(K, DVec3); 3]>,
+) -> HashMap<K, DVec3> {
+    let mut sums: HashMap<K, DVec3> = HashMap::new();
+    for face in faces {
+        let v = face.each_ref().map(|(_, p)| *p);
+        let Some(normal) = (v[1] - v[0]).cross(v[2] - v[0]).try_normalize() else {
+            continue;
+        };
+        for (corner, (key, _)) in face.into_iter().enumerate() {
+            let (Some(d0), Some(d1)) = (
+                (v[(corner + 1) % 3] - v[corner]).try_normalize(),
+                (v[(corner + 2) % 3] - v[corner]).try_normalize(),
+            ) else {
+                continue;
+            };
+            let angle = d0.dot(d1).clamp(-1.0, 1.0).acos();
+            *sums.entry(key).or_insert(DVec3::ZERO) += normal * angle;
+        }
+    }
+    sums
 }
 
 /// An affine 4×4 matrix as prism's transform; `None` when projective or singular.

@@ -1401,3 +1401,59 @@ fn a_shape_takes_an_area_emitter_declared_at_the_top_by_reference() {
         d.objects[0].emission
     );
 }
+
+#[test]
+fn a_ply_without_normals_is_smoothed_only_where_faces_share_a_vertex() {
+    // Two faces folded along the x axis, as a PLY (Mitsuba's loader keeps its vertices as given): with
+    // the fold's two vertices shared, the normals there lean halfway; with them repeated per face, each
+    // face stays flat.
+    let ply = |vertices: &str, count: usize, faces: &str| {
+        format!(
+            "ply\nformat ascii 1.0\nelement vertex {count}\nproperty float x\nproperty float y\nproperty float z\n\
+             element face 2\nproperty list uchar int vertex_indices\nend_header\n{vertices}{faces}"
+        )
+    };
+    let directory = tempfile::tempdir().expect("scratch directory");
+    let shared = ply("0 0 0\n1 0 0\n0 1 0\n0 0 1\n", 4, "3 0 1 2\n3 1 0 3\n");
+    let repeated = ply(
+        "0 0 0\n1 0 0\n0 1 0\n1 0 0\n0 0 0\n0 0 1\n",
+        6,
+        "3 0 1 2\n3 3 4 5\n",
+    );
+    std::fs::write(directory.path().join("shared.ply"), shared).expect("ply");
+    std::fs::write(directory.path().join("repeated.ply"), repeated).expect("ply");
+    let text = scene(
+        r#"<shape type="ply"><string name="filename" value="shared.ply"/></shape>
+        <shape type="ply"><string name="filename" value="repeated.ply"/></shape>"#,
+    );
+    let d = parse(&text, &directory.path().join("fold.xml")).unwrap_or_else(|e| panic!("{e}"));
+    let normals_at_origin = |object: usize| {
+        let ShapeDescription::Mesh { triangles } = &d.objects[object].shape else {
+            panic!("mesh")
+        };
+        triangles
+            .iter()
+            .map(|t| {
+                let corner = t
+                    .vertices()
+                    .iter()
+                    .position(|p| *p == Vec3::ZERO)
+                    .expect("origin");
+                t.normals().expect("normals")[corner]
+            })
+            .collect::<Vec<_>>()
+    };
+    // Faces with normals +z and +y (as wound), each at a right angle at the origin: shared, the origin's
+    // normal is their bisector.
+    let bisector = Vec3::new(0.0, 1.0, 1.0).normalize();
+    assert!(
+        normals_at_origin(0)
+            .iter()
+            .all(|n| (*n - bisector).length() < 1e-6)
+    );
+    let flat = normals_at_origin(1);
+    assert!(
+        (flat[0] - Vec3::Z).length() < 1e-6 && (flat[1] - Vec3::Y).length() < 1e-6,
+        "{flat:?}"
+    );
+}

@@ -149,8 +149,8 @@ mod tests {
         let axis = DVec3::new(1.0, 2.0, -0.5).normalize();
         let expected = DMat4::from_axis_angle(axis, 40f64.to_radians());
         assert!(rotate(axis, 40.0).abs_diff_eq(expected, 1e-12));
-        // An axis as written, (1, 1, 0) by 33°: Mitsuba 3.9.1's own matrix, printed by
-        // `mi.ScalarTransform4f().rotate([1, 1, 0], 33)` (rows), not a rotation.
+        // An axis as written, (1, 1, 0) by 33°: Mitsuba 3.9.1's own matrix, printed (row by row) by
+        // `mi.ScalarTransform4f().rotate([1, 1, 0], 33)`, not a rotation; given here column by column.
         let mitsuba = DMat4::from_cols_array_2d(&[
             [1.0, 0.161329, -0.544639, 0.0],
             [0.161329, 1.0, 0.544639, 0.0],
