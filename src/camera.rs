@@ -37,6 +37,9 @@ pub struct Camera {
     pub near_clip: f32,
     /// Distance of the far clip plane along `forward`: camera rays end on it (infinite: no plane).
     pub far_clip: f32,
+    /// Whether the far clip plane can cut anything, i.e. camera rays must stop at it ([`Camera::reach`]);
+    /// false without one, or where the scene's shapes all lie nearer ([`Camera::far_clip_cuts_nothing`]).
+    far_clip_cuts: bool,
 }
 
 impl Camera {
@@ -75,6 +78,7 @@ impl Camera {
             tan_half_height,
             near_clip: 0.0,
             far_clip: f32::INFINITY,
+            far_clip_cuts: false,
         })
     }
 
@@ -83,22 +87,30 @@ impl Camera {
     pub fn set_clip_planes(&mut self, near: f32, far: f32) {
         self.near_clip = near;
         self.far_clip = far;
+        self.far_clip_cuts = far.is_finite();
+    }
+
+    /// Notes that nothing lies beyond the far clip plane (every shape is bounded and nearer): camera rays
+    /// then need not stop at it, and keep the unbounded query. The plane itself stays as the scene
+    /// states it (in `worldToNDC`).
+    pub fn far_clip_cuts_nothing(&mut self) {
+        self.far_clip_cuts = false;
     }
 
     /// Whether camera rays end at a far clip plane ([`Camera::reach`] is then finite).
     #[inline]
     #[must_use]
     pub fn clips_far(&self) -> bool {
-        self.far_clip.is_finite()
+        self.far_clip_cuts
     }
 
     /// How far along a camera ray from [`Camera::generate_ray`] the far clip plane lies: infinite
-    /// without one, else `(far − near)/cos`, `cos` the ray's cosine to the view direction (Mitsuba's
+    /// without one (or where it cuts nothing), else `(far − near)/cos`, `cos` the ray's cosine to the view direction (Mitsuba's
     /// perspective sensor: `maxt = far_t − near_t`).
     #[inline]
     #[must_use]
     pub fn reach(&self, ray: &Ray) -> f32 {
-        if self.far_clip == f32::INFINITY {
+        if !self.far_clip_cuts {
             return f32::INFINITY;
         }
         (self.far_clip - self.near_clip) / ray.direction.dot(self.forward)

@@ -248,9 +248,9 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
     }
     let light_sampler = LightSampler::uniform(lights.len());
     // A far clip plane beyond every shape cuts nothing (Mitsuba's default 10⁴ in nearly every scene):
-    // dropped, so that camera rays keep the unbounded query. Exact: a point at distance d from the camera
-    // lies at most d in front of it.
-    if camera.far_clip.is_finite() {
+    // camera rays then keep the unbounded query. Exact: a point at distance d from the camera lies at most
+    // d in front of it.
+    if camera.clips_far() {
         let farthest = shapes.iter().try_fold(0.0f32, |farthest, shape| {
             let bounds = shape.bounds()?;
             let corner = (bounds.min - camera.position)
@@ -259,7 +259,7 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
             Some(farthest.max(corner.length()))
         });
         if farthest.is_some_and(|d| d < camera.far_clip) {
-            camera.far_clip = f32::INFINITY;
+            camera.far_clip_cuts_nothing();
         }
     }
     Ok(Scene {
