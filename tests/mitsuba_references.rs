@@ -42,6 +42,7 @@ const CHECKED: &[&str] = &[
     "spectral-conductors",
     "blackbody",
     "spectral-reflectance",
+    "inward-spheres",
 ];
 /// Samples per pixel for prism's side.
 const SAMPLES_PER_PIXEL: u32 = 32;

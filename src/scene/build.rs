@@ -59,8 +59,17 @@ pub fn build(description: &SceneDescription, traversal: Traversal) -> Result<Sce
             });
         }
         let kind = match &object.shape {
-            ShapeDescription::Sphere { center, radius } => {
-                shapes.push(Shape::Sphere(Sphere::new(*center, *radius, transform)));
+            ShapeDescription::Sphere {
+                center,
+                radius,
+                inward,
+            } => {
+                let sphere = Sphere::new(*center, *radius, transform);
+                shapes.push(Shape::Sphere(if *inward {
+                    sphere.with_inward_normals()
+                } else {
+                    sphere
+                }));
                 primitive_objects.push(object_index);
                 "sphere"
             }

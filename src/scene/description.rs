@@ -190,6 +190,9 @@ pub enum ShapeDescription {
         center: DVec3,
         /// Radius (> 0).
         radius: f64,
+        /// Whether its normals point inward (Mitsuba's `flip_normals`; see
+        /// [`crate::shapes::Sphere::inward`]).
+        inward: bool,
     },
     /// The plane `p·normal = offset`.
     Plane {

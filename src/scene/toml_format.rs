@@ -1310,6 +1310,7 @@ impl SceneFile {
                 ShapeDescription::Sphere {
                     center: e.center.dvec3(),
                     radius: f64::from(e.radius.0),
+                    inward: false,
                 },
                 &e.material,
                 &e.transform,

@@ -184,7 +184,8 @@ impl Shape {
 
     /// Whether a ray spawned off this shape's surface, its origin offset to the side its direction points
     /// to, can never hit the shape again, given `cos_outward`, the direction's cosine against the hit's
-    /// (outward) geometric normal: a flat shape (plane, triangle, disc) lies in the plane the ray leaves,
+    /// geometric normal as the shape orients it (outward, but for a sphere with inward normals,
+    /// [`Sphere::inward`]): a flat shape (plane, triangle, disc) lies in the plane the ray leaves,
     /// and a convex solid (sphere or ellipsoid, box) behind the tangent plane a ray leaving its outside
     /// moves away from. Queries then skip the shape's exact test, whose answer is known. Rays within
     /// [`GRAZING_COSINE`] of the tangent plane keep it: the `f32` normal the cosine is measured against is
@@ -197,6 +198,8 @@ impl Shape {
             Self::Plane(_) | Self::Triangle(_) | Self::Disc(_) => {
                 cos_outward.abs() > GRAZING_COSINE
             }
+            // An inward-facing sphere's normal points into the solid: its outside is behind it.
+            Self::Sphere(s) if s.inward => cos_outward < -GRAZING_COSINE,
             Self::Sphere(_) | Self::Cuboid(_) => cos_outward > GRAZING_COSINE,
             // Open ones are not convex; closed ones are left to their exact test.
             Self::Cylinder(_) | Self::Cone(_) => false,
@@ -438,6 +441,11 @@ mod tests {
             Shape::Sphere(Sphere::new(offset, 1.3, &Transform::IDENTITY)),
             Shape::Sphere(Sphere::new(DVec3::ZERO, 1.0, &transform(skew, offset))),
             Shape::Sphere(Sphere::new(DVec3::ZERO, 1.0, &transform(mirror, offset))),
+            // Normals turned inward (Mitsuba's flipped sphere), plain and under a transform.
+            Shape::Sphere(Sphere::new(offset, 1.3, &Transform::IDENTITY).with_inward_normals()),
+            Shape::Sphere(
+                Sphere::new(DVec3::ZERO, 1.0, &transform(skew, offset)).with_inward_normals(),
+            ),
             Shape::Cuboid(Cuboid::new(-DVec3::ONE, DVec3::ONE, &Transform::IDENTITY)),
             Shape::Cuboid(Cuboid::new(
                 -DVec3::ONE,
@@ -542,8 +550,19 @@ mod tests {
     fn only_flat_shapes_and_convex_solids_left_outward_and_not_grazing_cannot_be_met_again() {
         for shape in shapes() {
             let flat = matches!(shape, Shape::Plane(_) | Shape::Triangle(_) | Shape::Disc(_));
-            assert!(shape.cannot_meet_again(0.5));
-            assert_eq!(shape.cannot_meet_again(-0.5), flat, "{}", shape.kind_name());
+            // Against an inward normal, leaving the outside is a negative cosine.
+            let outward = if matches!(&shape, Shape::Sphere(s) if s.inward) {
+                -1.0
+            } else {
+                1.0
+            };
+            assert!(shape.cannot_meet_again(0.5 * outward));
+            assert_eq!(
+                shape.cannot_meet_again(-0.5 * outward),
+                flat,
+                "{}",
+                shape.kind_name()
+            );
             // Grazing rays keep their test, on either side.
             for cos in [0.0, 1e-6, -1e-6, GRAZING_COSINE, -GRAZING_COSINE, f32::NAN] {
                 assert!(

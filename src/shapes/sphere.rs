@@ -32,12 +32,20 @@ pub struct Sphere {
     /// For a similarity transform with a rotation (or reflection): the orthonormal object-from-world map of
     /// directions, used only by the uv parameterisation. `None`: the object's axes are the world's.
     pub rotation: Option<Box<DMat3>>,
+    /// Whether its normals point inward, toward the centre (Mitsuba's `flip_normals`): one-sided BSDFs and
+    /// area emission then face the inside. The solid is the same: a ray leaving its outside still cannot
+    /// meet it again ([`crate::shapes::Shape::cannot_meet_again`] measures against the flipped normal).
+    pub inward: bool,
 }
 
 /// Seen from farther than this fraction of the radius from the centre, a point is outside the sphere for
 /// cone sampling (Mitsuba's `radius·(1 − RayEpsilon)` test, with room for a reference point rounded onto the
 /// surface).
 const OUTSIDE: f64 = 1.0 - 1e-5;
+
+/// The same for a sphere with inward normals: outside only beyond the surface (Mitsuba's
+/// `radius·(1 + RayEpsilon)` for flipped spheres), so points on it sample its area, which faces them.
+const OUTSIDE_INWARD: f64 = 1.0 + 1e-5;
 
 /// Below this `sin²θ_max` (1.5°) the cone is sampled by its small-angle expansion (Mitsuba's threshold).
 const SMALL_CONE: f64 = 0.000_685_23;
@@ -56,6 +64,7 @@ impl Sphere {
                 radius: radius * scale,
                 transform: None,
                 rotation: turned.then(|| Box::new(rotation)),
+                inward: false,
             }
         } else {
             Self {
@@ -63,8 +72,22 @@ impl Sphere {
                 radius,
                 transform: Some(Box::new(*transform)),
                 rotation: None,
+                inward: false,
             }
         }
+    }
+
+    /// The same sphere with its normals turned inward ([`Sphere::inward`]).
+    #[must_use]
+    pub fn with_inward_normals(mut self) -> Self {
+        self.inward = true;
+        self
+    }
+
+    /// The outward unit normal `n` turned inward where the sphere's normals point inward.
+    #[inline(always)]
+    fn oriented<V: std::ops::Neg<Output = V>>(&self, n: V) -> V {
+        if self.inward { -n } else { n }
     }
 
     /// The unit object-space direction `n` from the centre as a world point, world normal and uv.
@@ -73,11 +96,15 @@ impl Sphere {
         match &self.transform {
             None => {
                 let frame_n = self.rotation.as_ref().map_or(n, |r| r.mul_vec3(n));
-                (local.as_vec3(), n.as_vec3(), sphere_uv(frame_n))
+                (
+                    local.as_vec3(),
+                    self.oriented(n.as_vec3()),
+                    sphere_uv(frame_n),
+                )
             }
             Some(t) => (
                 t.point_to_world(local).as_vec3(),
-                t.normal_to_world(n).as_vec3().normalize_or(Vec3::Z),
+                self.oriented(t.normal_to_world(n).as_vec3().normalize_or(Vec3::Z)),
                 sphere_uv(n),
             ),
         }
@@ -168,7 +195,8 @@ impl Sphere {
         let offset = reference.as_dvec3() - self.center;
         let distance_squared = offset.length_squared();
         let r = self.radius;
-        if !(distance_squared > r * r * OUTSIDE * OUTSIDE) || !distance_squared.is_finite() {
+        let outside = if self.inward { OUTSIDE_INWARD } else { OUTSIDE };
+        if !(distance_squared > r * r * outside * outside) || !distance_squared.is_finite() {
             return None;
         }
         let distance = distance_squared.sqrt();
@@ -377,7 +405,7 @@ impl Sphere {
                 (
                     point,
                     f64_point_error(point, magnitude),
-                    object_normal.as_vec3(),
+                    self.oriented(object_normal.as_vec3()),
                 )
             }
             Some(t) => {
@@ -387,7 +415,7 @@ impl Sphere {
                     .normal_to_world(object_normal)
                     .as_vec3()
                     .normalize_or(Vec3::Z);
-                (point, error, normal)
+                (point, error, self.oriented(normal))
             }
         };
         let (uv, dpdu) = if parametric {

@@ -21,7 +21,9 @@
 //! - shapes: `sphere` (Mitsuba's world sphere: centre `to_world·center`, radius `radius·|to_world·x̂|`,
 //!   kept as the unit sphere under a similarity `to_world` so that its uv — `(φ/2π, θ/π)` of the
 //!   object-space direction, src/shapes/sphere.cpp — turns with it), `rectangle` and `cube` as Mitsuba's
-//!   triangle meshes with their uv ([`super::geometry`]), `disk` as prism's disc (unit radius, normal +z,
+//!   triangle meshes with their uv ([`super::geometry`]); `flip_normals`, or a mirroring `to_world`
+//!   (Mitsuba flips where its scale is negative), turns a sphere's normals inward
+//!   ([`crate::shapes::Sphere::inward`]); `disk` as prism's disc (unit radius, normal +z,
 //!   under `to_world`; `flip_normals` mirrors it in z), `obj` and `ply` meshes (`flip_tex_coords`,
 //!   `face_normals`, `flip_normals` as Mitsuba applies them; a mesh without normals smoothed as Mitsuba
 //!   does);
@@ -729,12 +731,6 @@ fn shape_description(
             "the shape's to_world is singular, not finite or projective".to_owned(),
         ))
     })?;
-    let flip_unsupported = |what: &str| {
-        at_scene(not_supported(
-            shape.at,
-            format!("flip_normals on a {what} (prism's {what}s have a fixed outside)"),
-        ))
-    };
     let mesh = |triangles: Vec<crate::shapes::Triangle>| {
         let triangles = if shape.flip_normals {
             geometry::flipped(triangles)
@@ -757,10 +753,8 @@ fn shape_description(
                 * DMat4::from_translation(*center)
                 * DMat4::from_scale(DVec3::splat(*radius));
             let linear = glam::DMat3::from_mat4(m);
-            let flipped = shape.flip_normals != (linear.determinant() < 0.0);
-            if flipped {
-                return Err(flip_unsupported("sphere"));
-            }
+            // A mirroring `m` turns the normals inward as `flip_normals` does; both cancel.
+            let inward = shape.flip_normals != (linear.determinant() < 0.0);
             let world_radius = m.transform_vector3(DVec3::X).length();
             let gram = linear.transpose() * linear;
             let similar = (0..3).all(|i| {
@@ -799,6 +793,7 @@ fn shape_description(
                     ShapeDescription::Sphere {
                         center: DVec3::ZERO,
                         radius: 1.0,
+                        inward,
                     },
                     transform,
                     warning,
@@ -807,6 +802,7 @@ fn shape_description(
                     ShapeDescription::Sphere {
                         center,
                         radius: world_radius,
+                        inward,
                     },
                     Transform::IDENTITY,
                     warning,

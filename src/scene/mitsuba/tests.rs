@@ -631,10 +631,6 @@ fn what_the_description_cannot_hold_is_named_with_its_place() {
             "not supported yet: a texture as eta",
         ),
         (
-            r#"<shape type="sphere"><boolean name="flip_normals" value="true"/></shape>"#,
-            "not supported yet: flip_normals on a sphere",
-        ),
-        (
             r#"<integrator type="path"><integer name="max_depth" value="0"/></integrator>"#,
             "not supported yet: max_depth 0",
         ),
@@ -964,7 +960,7 @@ fn spheres_become_mitsubas_world_spheres() {
     // to_world · translate(center) · scale(radius): the centre (1, 0, 0) turns to (0, 0, −1), doubles and
     // rises by 3; the radius doubles.
     // A similarity stays the unit sphere under the whole map, so that the uv turns with it.
-    let ShapeDescription::Sphere { center, radius } = d.objects[0].shape else {
+    let ShapeDescription::Sphere { center, radius, .. } = d.objects[0].shape else {
         panic!("sphere")
     };
     let transform = &d.objects[0].transform;
@@ -985,14 +981,23 @@ fn spheres_become_mitsubas_world_spheres() {
         "{:?}",
         d.warnings
     );
-    let mirrored = scene(
-        r#"<shape type="sphere"><transform name="to_world"><scale x="-1"/></transform></shape>"#,
-    );
-    assert!(
-        convert_error(&mirrored)
-            .2
-            .contains("flip_normals on a sphere")
-    );
+    // Normals inward: flipped, or under a mirroring to_world (Mitsuba's sphere.cpp flips them where
+    // the transform's scale is negative); both together cancel.
+    let inward = |shape: &str| {
+        let d = parse(&scene(shape), Path::new(PATH)).expect("converts");
+        let ShapeDescription::Sphere { inward, .. } = d.objects[0].shape else {
+            panic!("not a sphere: {:?}", d.objects[0].shape);
+        };
+        inward
+    };
+    let mirror = r#"<transform name="to_world"><scale x="-1"/></transform>"#;
+    let flip = r#"<boolean name="flip_normals" value="true"/>"#;
+    assert!(!inward(r#"<shape type="sphere"/>"#));
+    assert!(inward(&format!(r#"<shape type="sphere">{flip}</shape>"#)));
+    assert!(inward(&format!(r#"<shape type="sphere">{mirror}</shape>"#)));
+    assert!(!inward(&format!(
+        r#"<shape type="sphere">{mirror}{flip}</shape>"#
+    )));
 }
 
 /// The converted material's BSDF (scene materials that are Mitsuba BSDFs).
@@ -1246,7 +1251,7 @@ fn a_turned_sphere_turns_its_uv() {
         r#"<shape type="sphere"><float name="radius" value="0.5"/><transform name="to_world"><rotate y="1" angle="90"/><scale value="2"/><translate y="3"/></transform></shape>"#,
     );
     let d = parse(&text, Path::new(PATH)).expect("converts");
-    let ShapeDescription::Sphere { center, radius } = d.objects[0].shape else {
+    let ShapeDescription::Sphere { center, radius, .. } = d.objects[0].shape else {
         panic!("sphere")
     };
     let sphere = crate::shapes::Sphere::new(center, radius, &d.objects[0].transform);

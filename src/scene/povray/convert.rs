@@ -52,9 +52,14 @@ fn flip(v: DVec3) -> DVec3 {
 pub fn mirror_shape(shape: &ShapeDescription) -> ShapeDescription {
     let m = flip;
     match shape {
-        ShapeDescription::Sphere { center, radius } => ShapeDescription::Sphere {
+        ShapeDescription::Sphere {
+            center,
+            radius,
+            inward,
+        } => ShapeDescription::Sphere {
             center: m(*center),
             radius: *radius,
+            inward: *inward,
         },
         ShapeDescription::Plane { normal, offset } => ShapeDescription::Plane {
             normal: m(*normal),

@@ -239,7 +239,7 @@ fn write_light(out: &mut String, light: &Light) -> Result<(), ExportError> {
 /// Writes the opening of the object statement.
 fn write_shape(out: &mut String, shape: &ShapeDescription) {
     match shape {
-        ShapeDescription::Sphere { center, radius } => {
+        ShapeDescription::Sphere { center, radius, .. } => {
             let _ = writeln!(out, "sphere {{\n  {}, {radius:?}", vector(*center));
         }
         ShapeDescription::Plane { normal, offset } => {

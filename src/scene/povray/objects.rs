@@ -78,7 +78,11 @@ impl Parser<'_> {
                 let center = self.vector3()?;
                 self.optional_comma();
                 let radius = self.positive_float("the sphere's radius")?;
-                object.shape = ObjectShape::Primitive(ShapeDescription::Sphere { center, radius });
+                object.shape = ObjectShape::Primitive(ShapeDescription::Sphere {
+                    center,
+                    radius,
+                    inward: false,
+                });
             }
             "plane" => {
                 let normal_offset = self.offset();

@@ -48,17 +48,17 @@ fn declares_expressions_and_promotion() {
          sphere { W + y * P, sqrt(4) / 2 }
          sphere { <0, 0, vlength(<3, 4, 0>)>, max(0.5, min(3, 1)) }",
     );
-    let ShapeDescription::Sphere { center, radius } = &s.objects[0].shape else {
+    let ShapeDescription::Sphere { center, radius, .. } = &s.objects[0].shape else {
         panic!()
     };
     // Object space is mirrored with the world (z negated), see `convert::mirror_shape`.
     assert_eq!((*center, *radius), (DVec3::new(3.0, 5.0, -7.0), 2.0));
-    let ShapeDescription::Sphere { center, radius } = &s.objects[1].shape else {
+    let ShapeDescription::Sphere { center, radius, .. } = &s.objects[1].shape else {
         panic!()
     };
     assert!((*center - DVec3::new(-0.5, -2.5 + std::f64::consts::PI, 3.5)).length() < 1e-12);
     assert_eq!(*radius, 1.0);
-    let ShapeDescription::Sphere { center, radius } = &s.objects[2].shape else {
+    let ShapeDescription::Sphere { center, radius, .. } = &s.objects[2].shape else {
         panic!()
     };
     assert_eq!((*center, *radius), (DVec3::new(0.0, 0.0, -5.0), 1.0));
