@@ -527,13 +527,27 @@ fn install_interrupt_handler(cancel: &Arc<AtomicBool>, first_message: &'static s
     }
 }
 
+/// The most render threads `--threads` may ask for: each reserves a stack of at least 8 MiB of address
+/// space, and past a few per core they only add start-up time (10 000 threads took over 30 s to start on a
+/// tiny image).
+const MAX_THREADS: usize = 1024;
+
+/// Refuses a `--threads` of 0 or above [`MAX_THREADS`].
+fn check_threads(threads: Option<usize>) -> Result<()> {
+    match threads {
+        Some(0) => bail!("--threads must be at least 1"),
+        Some(n) if n > MAX_THREADS => {
+            bail!("--threads {n} is more than prism starts (at most {MAX_THREADS})")
+        }
+        _ => Ok(()),
+    }
+}
+
 fn run_sweep(args: &SweepArgs) -> Result<()> {
     use prism::sweep::{Parameter, ReferenceSource, SweepOptions};
     let parameter = Parameter::from_name(&args.vary)?;
     let values = parameter.parse_values(&args.values)?;
-    if args.threads == Some(0) {
-        bail!("--threads must be at least 1");
-    }
+    check_threads(args.threads)?;
     if args.repeats == 0 {
         bail!("--repeats must be at least 1");
     }
@@ -772,9 +786,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         }
     }
     check_wavelength_flag(args.spectral, mode, &args.overrides)?;
-    if args.threads == Some(0) {
-        bail!("--threads must be at least 1");
-    }
+    check_threads(args.threads)?;
     let cancel = Arc::new(AtomicBool::new(false));
     install_interrupt_handler(
         &cancel,

@@ -694,3 +694,37 @@ fn the_wavelengths_flag_sets_records_and_counts_the_hero_wavelengths() {
         String::from_utf8_lossy(&output.stderr)
     );
 }
+
+#[test]
+fn thread_counts_of_zero_or_past_the_limit_are_refused_without_output() {
+    let dir = scratch("threads");
+    let out = dir.join("never.exr");
+    let out_text = utf8(&out);
+    for (threads, message) in [
+        ("0", "--threads must be at least 1"),
+        (
+            "1025",
+            "--threads 1025 is more than prism starts (at most 1024)",
+        ),
+    ] {
+        let output = prism(&[
+            "render",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/whitted.toml"),
+            "-o",
+            out_text,
+            "--width",
+            "8",
+            "--height",
+            "6",
+            "--threads",
+            threads,
+        ]);
+        assert!(!output.status.success(), "--threads {threads} must fail");
+        assert!(
+            String::from_utf8_lossy(&output.stderr).contains(message),
+            "--threads {threads}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        assert!(!out.exists());
+    }
+}
