@@ -17,6 +17,7 @@ use glam::{Vec2, Vec3};
 use crate::adaptive::{self, AdaptiveSummary, StratifiedSums};
 use crate::film::aov_selection::{Aov, AovSelection};
 use crate::film::{FilmSample, FirstHit, FrameBuffer, FrameBufferRow, PixelSums, SpectralBins};
+use crate::integrators::wavefront::Wavefront;
 use crate::integrators::{CountRays, Integrator, NoRecord, RayCounts, Recorder, TraceTree};
 use crate::math::Ray;
 use crate::math::sampling::{
@@ -248,15 +249,19 @@ impl Splats {
 
 /// What a render tile's recorder contributes to the render's ray counts: nothing for [`NoRecord`].
 trait TileCounts: Recorder + Default + Send + Sync {
+    /// Whether it counts rays (the lane executor does not).
+    const COUNTS: bool;
     fn add_to(&self, total: &mut RayCounts);
 }
 
 impl TileCounts for NoRecord {
+    const COUNTS: bool = false;
     #[inline(always)]
     fn add_to(&self, _total: &mut RayCounts) {}
 }
 
 impl TileCounts for CountRays {
+    const COUNTS: bool = true;
     fn add_to(&self, total: &mut RayCounts) {
         total.add(&self.counts);
     }
@@ -356,6 +361,15 @@ fn render_with<R: Radiance, T: TileCounts>(
     // finishes and its sums die with it, so their memory is reused by the next tile instead of being
     // committed afresh for the whole image (112 bytes a pixel).
     let gather = target_error.is_some() || bins > 0;
+    // Small triangle scenes' paths are traced a lane's width at a time where the loop below would trace
+    // them one by one to the same image (crate::integrators::wavefront).
+    let wavefront = (!T::COUNTS
+        && target_error.is_none()
+        && bins == 0
+        && filter.is_box()
+        && Wavefront::renders::<R>())
+    .then(|| Wavefront::for_scene(scene, integrator))
+    .flatten();
     let mut framebuffer = FrameBuffer::zeroed(width as usize, height as usize);
     // One lock per row of tiles: a tile writes only its own rows' columns, and the threads rarely work
     // on the same row of tiles at once.
@@ -376,6 +390,8 @@ fn render_with<R: Radiance, T: TileCounts>(
                     Vec::with_capacity(((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize);
                 let mut splats = (!filter.is_box()).then(|| Splats::new(tile, filter.radius()));
                 let mut tile_non_finite = 0u64;
+                // Non-finite samples of the lane executor's tiles.
+                let mut non_finite_in_tile = 0u64;
                 // Filled only under a target error.
                 let mut strata = Vec::new();
                 let mut recorder = T::default();
@@ -414,9 +430,25 @@ fn render_with<R: Radiance, T: TileCounts>(
                         pixel.add_parts(radiance, first_hit.as_ref());
                         radiance
                     };
+                if let Some(wavefront) = &wavefront {
+                    let (tile_sums, tile_non_finite) = wavefront.render_tile::<R>(
+                        scene,
+                        (tile.x0, tile.y0, tile.x1, tile.y1),
+                        spp,
+                        &layout,
+                    );
+                    sums = tile_sums;
+                    non_finite_in_tile = tile_non_finite;
+                }
                 // The camera-ray batch of the pixel loop below, set up once per tile.
                 let mut batch = [(Vec2::ZERO, Ray::new(Vec3::ZERO, Vec3::Z)); CAMERA_RAY_BATCH];
-                for y in tile.y0..tile.y1 {
+                // (Rows left empty for the lane executor's tiles.)
+                let rows = if wavefront.is_some() {
+                    0..0
+                } else {
+                    tile.y0..tile.y1
+                };
+                for y in rows {
                     for x in tile.x0..tile.x1 {
                         let mut pixel = PixelSums::default();
                         let slot = sums.len();
@@ -487,7 +519,7 @@ fn render_with<R: Radiance, T: TileCounts>(
                         }
                     }
                 }
-                non_finite.fetch_add(tile_non_finite, Ordering::Relaxed);
+                non_finite.fetch_add(tile_non_finite + non_finite_in_tile, Ordering::Relaxed);
                 progress.inc(sums.len() as u64);
                 if !gather {
                     sums = Vec::new();

@@ -4,6 +4,7 @@
 
 pub mod bounding_spheres;
 pub mod bvh;
+pub mod triangle_lanes;
 
 use rayon::prelude::*;
 

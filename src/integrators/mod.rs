@@ -7,6 +7,7 @@ pub mod ray_counts;
 pub mod ray_tree;
 mod shadow_filter;
 pub mod trace_record;
+pub mod wavefront;
 
 use crate::film::FirstHit;
 use crate::math::Ray;

@@ -119,6 +119,86 @@ fn bsdf_at<'a>(
     }
 }
 
+/// A path in flight between two vertices: what [`PathTracer::shade`] carries from one to the next, so
+/// that a path can wait for its search while others are searched with it ([`super::wavefront`]).
+#[derive(Clone, Debug)]
+pub(crate) struct PathState<R: Radiance> {
+    /// Radiance gathered so far.
+    pub(crate) result: R,
+    throughput: R,
+    eta: f32,
+    /// The ray the path follows next.
+    pub(crate) ray: Ray,
+    /// The previous vertex, for MIS on emitters hit by a BSDF-sampled ray.
+    previous_point: Vec3,
+    previous_bsdf_pdf: f32,
+    previous_bsdf_delta: bool,
+    /// Segments followed so far (0: the camera ray).
+    pub(crate) depth: u32,
+    /// The wavelength the path carries alone since a dispersive interface (pbrt-v4's
+    /// `TerminateSecondary`: the hero wavelength goes on, weighted by the number of wavelengths).
+    wavelength_nm: Option<f32>,
+    /// The sample's random stream.
+    pub(crate) rng: Pcg32,
+    /// The generator before the light choice of the vertex the ray is about to find was drawn.
+    before_light_draws: Pcg32,
+    /// That light choice: the light, its probability, the random numbers and the point they choose on
+    /// an area light's triangle.
+    light_choice: Option<(usize, f32, glam::Vec2, Option<crate::lights::LightPoint>)>,
+    /// The primitive the ray leaves and its geometric normal there (`u32::MAX` for a camera ray).
+    pub(crate) leaving: (u32, Vec3),
+}
+
+impl<R: Radiance> PathState<R> {
+    /// A path starting along the camera ray `ray` with the sample's random stream `rng`.
+    #[inline(always)]
+    pub(crate) fn start(ray: Ray, rng: Pcg32) -> Self {
+        Self {
+            result: R::default(),
+            throughput: R::splat(1.0),
+            eta: 1.0,
+            ray,
+            previous_point: ray.origin,
+            previous_bsdf_pdf: 1.0,
+            previous_bsdf_delta: true,
+            depth: 0,
+            wavelength_nm: None,
+            before_light_draws: rng.clone(),
+            rng,
+            light_choice: None,
+            leaving: (u32::MAX, Vec3::ZERO),
+        }
+    }
+
+    /// Next-event estimation's random numbers for the vertex the path's ray is about to find, and the
+    /// point they choose on an area light, drawn before the ray is traced: they do not depend on where
+    /// it lands, and that work then does not wait behind the traversal. A vertex that does not estimate
+    /// (a purely specular BSDF) puts the generator back, so every later number is the one it would have
+    /// drawn; where the path ends first, none is drawn after them.
+    #[inline(always)]
+    pub(crate) fn draw_light_choice(&mut self, scene: &Scene) {
+        self.before_light_draws = self.rng.clone();
+        let rng = &mut self.rng;
+        self.light_choice =
+            scene
+                .light_sampler
+                .pick(rng.next_f32())
+                .map(|(index, pick_probability, _)| {
+                    let u_light = rng.next_2d();
+                    let point = scene.lights[index].sample_point(u_light, &scene.aggregate.shapes);
+                    (index, pick_probability, u_light, point)
+                });
+    }
+}
+
+/// What a path vertex leaves to its caller ([`PathTracer::shade`]).
+pub(crate) struct Vertex<R> {
+    /// Next-event estimation's shadow ray, untraced, and the contribution it lets through.
+    pub(crate) shadowed: Option<(Visibility, R)>,
+    /// Whether the path goes on along its new ray.
+    pub(crate) continues: bool,
+}
+
 impl PathTracer {
     /// Radiance along a camera ray; its first-hit AOVs go to `first_hit` (`None` on entry, and left so
     /// when the ray escapes).
@@ -131,233 +211,246 @@ impl PathTracer {
         recorder: &mut T,
         first_hit: &mut Option<FirstHit>,
     ) -> R {
-        let ctx = BsdfContext::new(TransportMode::Radiance);
-        let mut result = R::default();
-        let mut throughput = R::splat(1.0);
-        let mut eta = 1.0f32;
-        let mut ray = *camera_ray;
-        // The previous vertex, for MIS on emitters hit by a BSDF-sampled ray.
-        let mut previous_point = ray.origin;
-        let mut previous_bsdf_pdf = 1.0f32;
-        let mut previous_bsdf_delta = true;
-        let mut depth = 0u32;
-        // The wavelength the path carries alone since a dispersive interface (pbrt-v4's
-        // `TerminateSecondary`: the hero wavelength goes on, weighted by the number of wavelengths).
-        let mut wavelength_nm: Option<f32> = None;
+        let mut path = PathState::<R>::start(*camera_ray, rng.clone());
         loop {
-            // Next-event estimation's random numbers for the vertex this ray finds, and the point they
-            // choose on an area light, drawn before the ray is traced: they do not depend on where it
-            // lands, and that work then does not wait behind the traversal. A vertex that does not
-            // estimate (a purely specular BSDF) puts the generator back, so every later number is the
-            // one it would have drawn; where the path ends first, none is drawn after them.
-            let before_light_draws = rng.clone();
-            let light_choice =
-                scene
-                    .light_sampler
-                    .pick(rng.next_f32())
-                    .map(|(index, pick_probability, _)| {
-                        let u_light = rng.next_2d();
-                        let point =
-                            scene.lights[index].sample_point(u_light, &scene.aggregate.shapes);
-                        (index, pick_probability, u_light, point)
-                    });
+            path.draw_light_choice(scene);
             // A camera ray ends at the camera's far clip plane, where it has one, and passes through
             // area emitters under `hide_emitters` ([`first_camera_hit`]); every other query is unbounded.
-            let hit = if depth == 0 && (self.hide_emitters || scene.camera.clips_far()) {
-                first_camera_hit(scene, &ray, self.hide_emitters, &mut *recorder)
+            let hit = if path.depth == 0 && (self.hide_emitters || scene.camera.clips_far()) {
+                first_camera_hit(scene, &path.ray, self.hide_emitters, &mut *recorder)
             } else {
-                scene
-                    .aggregate
-                    .closest_hit_counted(&ray, f32::INFINITY, |_| true, &mut *recorder)
-            };
-            let emitter_visible = depth > 0 || !self.hide_emitters;
-            // ---- Emission seen by this ray (area light hit, or the environment on a miss) ----
-            let Some((primitive, candidate)) = hit else {
-                if emitter_visible && let Some(index) = scene.environment_light {
-                    let light = &scene.lights[index as usize];
-                    let radiance = light.environment_radiance(ray.direction);
-                    let weight = if previous_bsdf_delta {
-                        1.0
-                    } else {
-                        let light_pdf = scene.light_sampler.probability(index as usize)
-                            * light.pdf_li(
-                                previous_point,
-                                ray.direction,
-                                None,
-                                &scene.aggregate.shapes,
-                            );
-                        power_heuristic(previous_bsdf_pdf, light_pdf)
-                    };
-                    result +=
-                        throughput * scene.emission::<R>(index, radiance, wavelengths) * weight;
-                }
-                break;
-            };
-            // Only Mitsuba's BSDFs read uv (their textures); the physical materials' BSDFs are uniform or
-            // textured at the 3-D point, so their hits skip the parameterisation. Computed into its own
-            // variable, not into an `Option` with the primitive: moved out of that, the record was copied
-            // with loads that straddled the stores `surface_at` had just made (a store-forwarding stall).
-            let surface = scene.surface_at(primitive, &ray, &candidate);
-            if emitter_visible
-                && let Some((index, radiance, emitter_hit)) = scene.emitted(
-                    primitive,
-                    surface.point,
-                    surface.geometric_normal,
-                    -ray.direction,
+                scene.aggregate.closest_hit_counted(
+                    &path.ray,
+                    f32::INFINITY,
+                    |_| true,
+                    &mut *recorder,
                 )
-                && !radiance.is_black()
-            {
-                let weight = if previous_bsdf_delta {
-                    1.0
-                } else {
-                    let light = &scene.lights[index as usize];
-                    let light_pdf = scene.light_sampler.probability(index as usize)
-                        * light.pdf_li(
-                            previous_point,
-                            ray.direction,
-                            Some(&emitter_hit),
-                            &scene.aggregate.shapes,
-                        );
-                    power_heuristic(previous_bsdf_pdf, light_pdf)
-                };
-                result += throughput * scene.emission::<R>(index, radiance, wavelengths) * weight;
-            }
-            // Beer–Lambert absorption inside a physical dielectric: a segment that ends on the inner side of
-            // such an object's surface ran through its interior (closed objects, not nested in one another;
-            // the ray tree's media stack handles nesting).
-            if ray.direction.dot(surface.geometric_normal) > 0.0
-                && let Material::Dielectric(dielectric) =
-                    &scene.materials[scene.object_of(primitive).material as usize]
-                && dielectric.interior.attenuates()
-            {
-                throughput *= dielectric
-                    .interior
-                    .transmittance::<R>(surface.t, wavelengths);
-            }
-            if R::WAVELENGTH_COUNT > 0
-                && wavelength_nm.is_none()
-                && let Material::Dielectric(dielectric) =
-                    &scene.materials[scene.object_of(primitive).material as usize]
-                && dielectric.interior.is_dispersive()
-            {
-                throughput *= R::single_wavelength(0, R::WAVELENGTH_COUNT as f32);
-                recorder.count_dispersive_split();
-                wavelength_nm = R::wavelength_nm(wavelengths, 0);
-            }
-            let mut bsdf_storage = None;
-            let bsdf = bsdf_at(
-                scene,
-                primitive,
-                surface.point,
-                wavelength_nm,
-                &mut bsdf_storage,
-            );
-            if depth == 0 {
-                *first_hit = Some(FirstHit {
-                    albedo: match bsdf {
-                        Some(bsdf) if self.first_hit_albedo => bsdf.albedo(surface.uv),
-                        _ => Rgb::BLACK,
-                    },
-                    normal: Vec3::from(surface.shading_normal),
-                    depth: surface.t,
-                });
-            }
-            // Mitsuba: the path continues past this vertex only while depth + 1 < max_depth.
-            if self.max_depth.is_some_and(|m| depth + 1 >= m) {
-                break;
-            }
-            let Some(bsdf) = bsdf else { break };
-            let frame = bsdf.shading_frame(Vec3::from(surface.shading_normal), surface.dpdu);
-            let wo = frame.to_local(-ray.direction);
-            // Where the shadow ray and the continuation start: both sides of the surface, offset once.
-            let origins = SpawnOrigins::new(
-                surface.point,
-                surface.point_error.into(),
-                surface.geometric_normal,
-            );
-            // ---- Next-event estimation ----
-            // The light sample and its contribution come first (their random numbers are drawn before the
-            // BSDF's), the shadow ray last, after the continuation is set up: that work then does not wait
-            // behind the shadow ray's traversal, whose mispredicted branches would discard it.
-            let mut shadowed_contribution = None;
-            if bsdf.is_purely_delta() {
-                *rng = before_light_draws;
-            } else if let Some((index, pick_probability, u_light, point)) = light_choice {
-                let light = &scene.lights[index];
-                if let Some(sample) = light.sample_li_from(
-                    surface.point,
-                    u_light,
-                    point.as_ref(),
-                    &scene.aggregate.shapes,
-                ) && sample.pdf > 0.0
-                    && !sample.arriving().is_black()
-                {
-                    let wi_local = frame.to_local(sample.wi);
-                    let (f, bsdf_pdf) =
-                        bsdf.eval_pdf::<R>(&ctx, wo, wi_local, surface.uv, wavelengths);
-                    if !f.is_black() {
-                        let light_pdf = sample.pdf * pick_probability;
-                        let weight = if sample.delta {
-                            1.0
-                        } else {
-                            power_heuristic(light_pdf, bsdf_pdf)
-                        };
-                        let contribution = throughput
-                            * f
-                            * (R::from_emission(
-                                sample.radiance,
-                                || light.measured_spectrum(),
-                                wavelengths,
-                            ) * sample.falloff)
-                            * (weight / light_pdf);
-                        shadowed_contribution = Some((
-                            self.shadow_test(scene, surface.point, &origins, &sample, recorder),
-                            contribution,
-                        ));
-                    }
-                }
-            }
-            // ---- BSDF sampling ----
-            let u_lobe = rng.next_f32();
-            let u = rng.next_2d();
-            let continuation = bsdf.sample::<R>(&ctx, wo, surface.uv, u_lobe, u, wavelengths);
-            if let Some((visibility, contribution)) = shadowed_contribution
+            };
+            let vertex = self.shade(scene, &mut path, hit, wavelengths, recorder, first_hit);
+            if let Some((visibility, contribution)) = vertex.shadowed
                 && visibility.holds(scene, recorder)
             {
-                result += contribution;
+                path.result += contribution;
             }
-            let Some(sample) = continuation else {
+            if !vertex.continues {
                 break;
-            };
-            let wi = frame.to_world(sample.wi);
-            recorder.count_ray(RayKind::PathBounce);
-            // A bounce to the other side of the surface is a transmission (refraction).
-            recorder.count_ray(if sample.wi.z * wo.z < 0.0 {
-                RayKind::Refracted
-            } else {
-                RayKind::Reflected
-            });
-            throughput *= sample.weight;
-            eta *= sample.eta;
-            previous_point = surface.point;
-            previous_bsdf_pdf = sample.pdf;
-            previous_bsdf_delta = sample.delta;
-            ray = Ray::new(origins.toward(wi), wi);
-            depth += 1;
-            // ---- Russian roulette ----
-            let throughput_max = throughput.max_component();
-            if !(throughput_max > 0.0) {
-                break;
-            }
-            if depth >= self.rr_depth {
-                let q = (throughput_max * eta * eta).min(0.95);
-                if rng.next_f32() >= q {
-                    break;
-                }
-                throughput = throughput * (1.0 / q);
             }
         }
-        result
+        *rng = path.rng;
+        path.result
+    }
+
+    /// The vertex the path's ray found (`hit`; `None` where it escaped): the emission it sees, weighted
+    /// by MIS, then next-event estimation toward the light drawn before the ray was traced
+    /// ([`PathState::draw_light_choice`]), returned with its shadow ray untraced, and the BSDF-sampled
+    /// continuation and Russian roulette, which set the path's next ray. The caller traces the shadow ray
+    /// and adds the contribution where it holds ([`Visibility::holds`]): one path at a time in
+    /// [`PathTracer::sample`], or many at once by a lane search ([`super::wavefront`]).
+    #[inline(always)]
+    pub(crate) fn shade<R: Radiance, T: Recorder>(
+        &self,
+        scene: &Scene,
+        path: &mut PathState<R>,
+        hit: Option<(u32, crate::shapes::Candidate)>,
+        wavelengths: &R::Wavelengths,
+        recorder: &mut T,
+        first_hit: &mut Option<FirstHit>,
+    ) -> Vertex<R> {
+        let ended = Vertex {
+            shadowed: None,
+            continues: false,
+        };
+        let ctx = BsdfContext::new(TransportMode::Radiance);
+        let ray = path.ray;
+        let depth = path.depth;
+        let emitter_visible = depth > 0 || !self.hide_emitters;
+        // ---- Emission seen by this ray (area light hit, or the environment on a miss) ----
+        let Some((primitive, candidate)) = hit else {
+            if emitter_visible && let Some(index) = scene.environment_light {
+                let light = &scene.lights[index as usize];
+                let radiance = light.environment_radiance(ray.direction);
+                let weight = if path.previous_bsdf_delta {
+                    1.0
+                } else {
+                    let light_pdf = scene.light_sampler.probability(index as usize)
+                        * light.pdf_li(
+                            path.previous_point,
+                            ray.direction,
+                            None,
+                            &scene.aggregate.shapes,
+                        );
+                    power_heuristic(path.previous_bsdf_pdf, light_pdf)
+                };
+                path.result +=
+                    path.throughput * scene.emission::<R>(index, radiance, wavelengths) * weight;
+            }
+            return ended;
+        };
+        // Only Mitsuba's BSDFs read uv (their textures); the physical materials' BSDFs are uniform or
+        // textured at the 3-D point, so their hits skip the parameterisation. Computed into its own
+        // variable, not into an `Option` with the primitive: moved out of that, the record was copied
+        // with loads that straddled the stores `surface_at` had just made (a store-forwarding stall).
+        let surface = scene.surface_at(primitive, &ray, &candidate);
+        if emitter_visible
+            && let Some((index, radiance, emitter_hit)) = scene.emitted(
+                primitive,
+                surface.point,
+                surface.geometric_normal,
+                -ray.direction,
+            )
+            && !radiance.is_black()
+        {
+            let weight = if path.previous_bsdf_delta {
+                1.0
+            } else {
+                let light = &scene.lights[index as usize];
+                let light_pdf = scene.light_sampler.probability(index as usize)
+                    * light.pdf_li(
+                        path.previous_point,
+                        ray.direction,
+                        Some(&emitter_hit),
+                        &scene.aggregate.shapes,
+                    );
+                power_heuristic(path.previous_bsdf_pdf, light_pdf)
+            };
+            path.result +=
+                path.throughput * scene.emission::<R>(index, radiance, wavelengths) * weight;
+        }
+        // Beer–Lambert absorption inside a physical dielectric: a segment that ends on the inner side of
+        // such an object's surface ran through its interior (closed objects, not nested in one another;
+        // the ray tree's media stack handles nesting).
+        if ray.direction.dot(surface.geometric_normal) > 0.0
+            && let Material::Dielectric(dielectric) =
+                &scene.materials[scene.object_of(primitive).material as usize]
+            && dielectric.interior.attenuates()
+        {
+            path.throughput *= dielectric
+                .interior
+                .transmittance::<R>(surface.t, wavelengths);
+        }
+        if R::WAVELENGTH_COUNT > 0
+            && path.wavelength_nm.is_none()
+            && let Material::Dielectric(dielectric) =
+                &scene.materials[scene.object_of(primitive).material as usize]
+            && dielectric.interior.is_dispersive()
+        {
+            path.throughput *= R::single_wavelength(0, R::WAVELENGTH_COUNT as f32);
+            recorder.count_dispersive_split();
+            path.wavelength_nm = R::wavelength_nm(wavelengths, 0);
+        }
+        let mut bsdf_storage = None;
+        let bsdf = bsdf_at(
+            scene,
+            primitive,
+            surface.point,
+            path.wavelength_nm,
+            &mut bsdf_storage,
+        );
+        if depth == 0 {
+            *first_hit = Some(FirstHit {
+                albedo: match bsdf {
+                    Some(bsdf) if self.first_hit_albedo => bsdf.albedo(surface.uv),
+                    _ => Rgb::BLACK,
+                },
+                normal: Vec3::from(surface.shading_normal),
+                depth: surface.t,
+            });
+        }
+        // Mitsuba: the path continues past this vertex only while depth + 1 < max_depth.
+        if self.max_depth.is_some_and(|m| depth + 1 >= m) {
+            return ended;
+        }
+        let Some(bsdf) = bsdf else { return ended };
+        let frame = bsdf.shading_frame(Vec3::from(surface.shading_normal), surface.dpdu);
+        let wo = frame.to_local(-ray.direction);
+        // Where the shadow ray and the continuation start: both sides of the surface, offset once.
+        let origins = SpawnOrigins::new(
+            surface.point,
+            surface.point_error.into(),
+            surface.geometric_normal,
+        );
+        // ---- Next-event estimation ----
+        // The light sample and its contribution come first (their random numbers are drawn before the
+        // BSDF's), the shadow ray last, after the continuation is set up: that work then does not wait
+        // behind the shadow ray's traversal, whose mispredicted branches would discard it.
+        let mut shadowed = None;
+        if bsdf.is_purely_delta() {
+            path.rng = path.before_light_draws.clone();
+        } else if let Some((index, pick_probability, u_light, point)) = path.light_choice.take() {
+            let light = &scene.lights[index];
+            if let Some(sample) = light.sample_li_from(
+                surface.point,
+                u_light,
+                point.as_ref(),
+                &scene.aggregate.shapes,
+            ) && sample.pdf > 0.0
+                && !sample.arriving().is_black()
+            {
+                let wi_local = frame.to_local(sample.wi);
+                let (f, bsdf_pdf) = bsdf.eval_pdf::<R>(&ctx, wo, wi_local, surface.uv, wavelengths);
+                if !f.is_black() {
+                    let light_pdf = sample.pdf * pick_probability;
+                    let weight = if sample.delta {
+                        1.0
+                    } else {
+                        power_heuristic(light_pdf, bsdf_pdf)
+                    };
+                    let contribution = path.throughput
+                        * f
+                        * (R::from_emission(
+                            sample.radiance,
+                            || light.measured_spectrum(),
+                            wavelengths,
+                        ) * sample.falloff)
+                        * (weight / light_pdf);
+                    shadowed = Some((
+                        self.shadow_test(scene, surface.point, &origins, &sample, recorder),
+                        contribution,
+                    ));
+                }
+            }
+        }
+        // ---- BSDF sampling ----
+        let u_lobe = path.rng.next_f32();
+        let u = path.rng.next_2d();
+        let continuation = bsdf.sample::<R>(&ctx, wo, surface.uv, u_lobe, u, wavelengths);
+        let Some(sample) = continuation else {
+            return Vertex {
+                shadowed,
+                continues: false,
+            };
+        };
+        let wi = frame.to_world(sample.wi);
+        recorder.count_ray(RayKind::PathBounce);
+        // A bounce to the other side of the surface is a transmission (refraction).
+        recorder.count_ray(if sample.wi.z * wo.z < 0.0 {
+            RayKind::Refracted
+        } else {
+            RayKind::Reflected
+        });
+        path.throughput *= sample.weight;
+        path.eta *= sample.eta;
+        path.previous_point = surface.point;
+        path.previous_bsdf_pdf = sample.pdf;
+        path.previous_bsdf_delta = sample.delta;
+        path.ray = Ray::new(origins.toward(wi), wi);
+        path.leaving = (primitive, surface.geometric_normal);
+        path.depth += 1;
+        // ---- Russian roulette ----
+        let throughput_max = path.throughput.max_component();
+        let mut continues = throughput_max > 0.0;
+        if continues && path.depth >= self.rr_depth {
+            let q = (throughput_max * path.eta * path.eta).min(0.95);
+            if path.rng.next_f32() >= q {
+                continues = false;
+            } else {
+                path.throughput = path.throughput * (1.0 / q);
+            }
+        }
+        Vertex {
+            shadowed,
+            continues,
+        }
     }
 
     /// The test of whether nothing blocks the way from the surface point `point` (whose ray origins are
@@ -392,7 +485,7 @@ impl PathTracer {
 
 /// Whether a light sample is seen from a path vertex, as far as is known before tracing its shadow ray.
 #[derive(Clone, Copy, Debug)]
-enum Visibility {
+pub(crate) enum Visibility {
     /// Seen without a test (the light casts no shadows, or nothing in the scene does).
     Seen,
     /// Hidden without a test (the shadow ray has no length).
@@ -404,7 +497,7 @@ enum Visibility {
 impl Visibility {
     /// Whether the light sample is seen: the shadow ray traced, where there is one.
     #[inline(always)]
-    fn holds<T: Recorder>(self, scene: &Scene, recorder: &mut T) -> bool {
+    pub(crate) fn holds<T: Recorder>(self, scene: &Scene, recorder: &mut T) -> bool {
         match self {
             Self::Seen => true,
             Self::Hidden => false,

@@ -1,0 +1,307 @@
+//! The path tracer's lane executor: the samples of a tile traced [`LANES`] paths at a time, each step's
+//! closest-hit and shadow queries answered for all of them at once by the lane search of a small
+//! triangle scene ([`TriangleLanes`]), the shading between the searches done path by path by the very
+//! code [`PathTracer::sample`] runs ([`PathTracer::shade`]). A path that ends hands its lane to the
+//! tile's next sample, so the lanes stay full until the tile's last samples.
+//!
+//! It computes what [`PathTracer::sample`] computes, sample for sample: the same camera rays and random
+//! streams (seeded by pixel and sample index), the same vertices and weights; only the triangle test
+//! differs (watertight in both, rounded differently), and the samples of a pixel are summed in the order
+//! their paths end. It runs where the render loop can use it ([`Wavefront::for_scene`]): a scene of at
+//! most [`MAX_TRIANGLES`] triangles and nothing else, rendered by the path tracer without a far clip
+//! plane or `hide_emitters` (whose camera rays take their own query), RGB, box-filtered, without ray
+//! counts, adaptive sampling or spectral channels.
+
+use super::NoRecord;
+use super::path::{PathState, PathTracer, Visibility};
+use crate::accel::triangle_lanes::{
+    LANES, LaneHits, MAX_TRIANGLES, NO_PRIMITIVE, RayLanes, TriangleLanes,
+};
+use crate::film::{FirstHit, PixelSums};
+use crate::integrators::Integrator;
+use crate::math::Ray;
+use crate::math::sampling::{PixelPattern, PixelStreams, StratifiedLayout, pixel_pattern};
+use crate::radiance::Radiance;
+use crate::scene::Scene;
+
+/// Whether the lane search beats the BVH in this build: with AVX2 or wider (`-C target-cpu=native` on
+/// a recent x86-64 CPU, as `tools/build-fast` builds) its loops over lanes become eight- or sixteen-wide
+/// vector code; the portable x86-64 build has only SSE2's four lanes without blends, where the Cornell
+/// box took 10.6 s against the BVH's 2.9 s (docs/performance.md). Elsewhere the render loop keeps the
+/// one-path-at-a-time loop; [`Wavefront::render_tile`] itself works in every build.
+pub const PAYS: bool = cfg!(any(target_feature = "avx2", target_feature = "avx512f"));
+
+/// The lane executor of a scene ([`Wavefront::for_scene`]).
+#[derive(Clone, Debug)]
+pub struct Wavefront {
+    triangles: TriangleLanes,
+    path: PathTracer,
+}
+
+/// One path in a lane: its state, the pixel of the tile it belongs to, and its first hit's AOVs.
+struct Lane<R: Radiance> {
+    path: PathState<R>,
+    pixel: usize,
+    first_hit: Option<FirstHit>,
+}
+
+/// The primitive a ray leaving `primitive` (whose geometric normal there is `normal`) along `direction`
+/// cannot meet again, or [`NO_PRIMITIVE`] ([`crate::shapes::Shape::cannot_meet_again`]).
+#[inline]
+fn skip_for(scene: &Scene, primitive: u32, normal: glam::Vec3, direction: glam::Vec3) -> u32 {
+    match scene.aggregate.shapes.get(primitive as usize) {
+        Some(shape) if shape.cannot_meet_again(direction.dot(normal)) => primitive,
+        _ => NO_PRIMITIVE,
+    }
+}
+
+impl Wavefront {
+    /// The lane executor for `scene` rendered by `integrator`, where it computes what the path tracer's
+    /// own loop does: the path tracer, without `hide_emitters` or a far clip plane, over a scene of at
+    /// most [`MAX_TRIANGLES`] triangles and no other shape. The render loop adds its own conditions (no
+    /// ray counts, box filter, RGB radiance, no adaptive sampling or spectral channels).
+    #[must_use]
+    pub fn for_scene(scene: &Scene, integrator: &Integrator) -> Option<Self> {
+        let Integrator::Path(path) = integrator else {
+            return None;
+        };
+        if path.hide_emitters || scene.camera.clips_far() {
+            return None;
+        }
+        let triangles =
+            TriangleLanes::new(&scene.aggregate.shapes, &scene.primitive_casts_shadows)?;
+        Some(Self {
+            triangles,
+            path: path.clone(),
+        })
+    }
+
+    /// Whether the render loop should trace radiance type `R` this way: one that samples no wavelengths
+    /// (RGB), in a build whose lanes are at least AVX2's eight wide ([`PAYS`]).
+    #[must_use]
+    pub fn renders<R: Radiance>() -> bool {
+        PAYS && !R::SAMPLES_WAVELENGTHS
+    }
+
+    /// The pixel sums of the tile `[x0, x1) × [y0, y1)` (row by row), `samples_per_pixel` each laid out
+    /// by `layout`, and how many samples were not finite (counted, and added as black).
+    #[must_use]
+    pub fn render_tile<R: Radiance>(
+        &self,
+        scene: &Scene,
+        (x0, y0, x1, y1): (u32, u32, u32, u32),
+        samples_per_pixel: u32,
+        layout: &StratifiedLayout,
+    ) -> (Vec<PixelSums>, u64) {
+        let width = (x1 - x0) as usize;
+        let pixels = width * (y1 - y0) as usize;
+        let spp = samples_per_pixel as usize;
+        let mut sums = vec![PixelSums::default(); pixels];
+        let total = pixels * spp;
+        let seed = scene.settings.seed;
+        let wavelengths = R::sample_wavelengths(0.0);
+        let mut lanes: [Option<Lane<R>>; LANES] = std::array::from_fn(|_| None);
+        let mut next = 0;
+        let mut non_finite = 0;
+        // The pixel whose samples are being started, with its pattern and streams.
+        let mut current: Option<(usize, PixelPattern, PixelStreams)> = None;
+        let mut start = |sample: usize| -> Lane<R> {
+            let (pixel, index) = (sample / spp, (sample % spp) as u32);
+            let (x, y) = (x0 + (pixel % width) as u32, y0 + (pixel / width) as u32);
+            if current.as_ref().is_none_or(|(p, ..)| *p != pixel) {
+                current = Some((
+                    pixel,
+                    PixelPattern::new(pixel_pattern(seed, x, y)),
+                    PixelStreams::new(seed, x, y),
+                ));
+            }
+            let Some((_, pattern, streams)) = &current else {
+                unreachable!("set above")
+            };
+            let offset = layout.offset(index, pattern);
+            let ray = scene
+                .camera
+                .generate_ray(x as f32 + offset.x, y as f32 + offset.y);
+            Lane {
+                path: PathState::start(ray, streams.sample(index)),
+                pixel,
+                first_hit: None,
+            }
+        };
+        let mut rays = RayLanes::default();
+        let mut shadow_rays = RayLanes::default();
+        loop {
+            for lane in &mut lanes {
+                if lane.is_none() && next < total {
+                    *lane = Some(start(next));
+                    next += 1;
+                }
+            }
+            if lanes.iter().all(Option::is_none) {
+                break;
+            }
+            for (index, lane) in lanes.iter_mut().enumerate() {
+                match lane {
+                    Some(lane) => {
+                        lane.path.draw_light_choice(scene);
+                        let (primitive, normal) = lane.path.leaving;
+                        let ray = &lane.path.ray;
+                        let skip = skip_for(scene, primitive, normal, ray.direction);
+                        rays.set(index, ray, f32::INFINITY, skip);
+                    }
+                    None => rays.clear(index),
+                }
+            }
+            let hits: LaneHits = self.triangles.closest(&rays);
+            let mut pending: [Option<R>; LANES] = std::array::from_fn(|_| None);
+            let mut continues = [false; LANES];
+            for (index, slot) in lanes.iter_mut().enumerate() {
+                shadow_rays.clear(index);
+                let Some(lane) = slot else { continue };
+                let hit = hits.get(index);
+                let vertex = self.path.shade(
+                    scene,
+                    &mut lane.path,
+                    hit,
+                    &wavelengths,
+                    &mut NoRecord,
+                    &mut lane.first_hit,
+                );
+                match vertex.shadowed {
+                    Some((Visibility::Seen, contribution)) => lane.path.result += contribution,
+                    Some((Visibility::Unless(ray, t_max), contribution)) => {
+                        let skip = hit.map_or(NO_PRIMITIVE, |(primitive, _)| {
+                            self.leaving_skip(scene, primitive, &ray)
+                        });
+                        shadow_rays.set(index, &ray, t_max, skip);
+                        pending[index] = Some(contribution);
+                    }
+                    Some((Visibility::Hidden, _)) | None => {}
+                }
+                continues[index] = vertex.continues;
+            }
+            if pending.iter().any(Option::is_some) {
+                let blocked = self.triangles.occluded(&shadow_rays);
+                for ((lane, contribution), blocked) in
+                    lanes.iter_mut().zip(&mut pending).zip(blocked)
+                {
+                    if let (Some(lane), Some(contribution)) = (lane, contribution.take())
+                        && !blocked
+                    {
+                        lane.path.result += contribution;
+                    }
+                }
+            }
+            for (slot, continues) in lanes.iter_mut().zip(continues) {
+                if continues {
+                    continue;
+                }
+                if let Some(lane) = slot.take() {
+                    let mut radiance = lane.path.result.to_rgb(&wavelengths);
+                    if !radiance.is_finite() {
+                        non_finite += 1;
+                        radiance = crate::radiance::Rgb::BLACK;
+                    }
+                    sums[lane.pixel].add_parts(radiance, lane.first_hit.as_ref());
+                }
+            }
+        }
+        (sums, non_finite)
+    }
+
+    /// [`skip_for`] of a shadow ray leaving the vertex on `primitive`: the triangle's own normal.
+    #[inline]
+    fn leaving_skip(&self, scene: &Scene, primitive: u32, ray: &Ray) -> u32 {
+        match scene.aggregate.shapes.get(primitive as usize) {
+            Some(crate::shapes::Shape::Triangle(triangle)) => {
+                skip_for(scene, primitive, triangle.geometric_normal(), ray.direction)
+            }
+            _ => NO_PRIMITIVE,
+        }
+    }
+}
+
+const _: () = assert!(MAX_TRIANGLES >= LANES);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::film::FilmSample;
+    use crate::radiance::Rgb;
+
+    /// The Cornell box at 24×24, 16 samples a pixel, with and without its area light's shadows.
+    fn cornell_box(width: u32) -> Scene {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mitsuba/cornell-box.xml");
+        let mut description = crate::scene::load_description(&path).expect("scene");
+        description.settings.width = width;
+        description.settings.height = width;
+        description.settings.samples_per_pixel = 16;
+        crate::scene::build::build(&description, crate::accel::Traversal::Bvh).expect("builds")
+    }
+
+    #[test]
+    fn the_lanes_compute_what_the_path_tracer_computes_sample_for_sample() {
+        let scene = cornell_box(24);
+        let integrator = Integrator::for_scene(&scene);
+        let wavefront = Wavefront::for_scene(&scene, &integrator).expect("a small triangle scene");
+        let spp = scene.settings.samples_per_pixel;
+        let layout = StratifiedLayout::new(spp);
+        // Two tiles, one not square, so that lanes end and restart across pixels and rows.
+        for tile in [(0, 0, 16, 16), (16, 8, 24, 19)] {
+            let (sums, non_finite) = wavefront.render_tile::<Rgb>(&scene, tile, spp, &layout);
+            assert_eq!(non_finite, 0);
+            let (x0, y0, x1, _) = tile;
+            let mut differing = 0;
+            for (k, lanes) in sums.iter().enumerate() {
+                let (x, y) = (x0 + k as u32 % (x1 - x0), y0 + k as u32 / (x1 - x0));
+                let mut scalar = PixelSums::default();
+                for index in 0..spp {
+                    let sample: FilmSample = crate::render::sample_pixel::<Rgb, NoRecord>(
+                        &scene,
+                        &integrator,
+                        x,
+                        y,
+                        index,
+                        spp,
+                        &mut NoRecord,
+                    );
+                    scalar.add(&sample);
+                }
+                assert_eq!(lanes.sample_count(), spp);
+                let (a, b) = (lanes.mean_radiance(), scalar.mean_radiance());
+                for c in 0..3 {
+                    // Summed in another order, and hit points rounded differently by the two
+                    // triangle tests: equal but for the last bits, unless a path took another turn.
+                    if (a[c] - b[c]).abs() > 1e-5 * (1.0 + b[c].abs()) {
+                        differing += 1;
+                    }
+                }
+            }
+            // A path whose hit point moved by a rounding error can take another turn at a later vertex
+            // (a Russian roulette draw on the edge): a handful of pixels at most.
+            assert!(
+                differing <= sums.len() * 3 / 50,
+                "{differing} channels differ in tile {tile:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn only_small_triangle_scenes_traced_by_the_path_tracer_take_the_lanes() {
+        let scene = cornell_box(8);
+        assert!(Wavefront::for_scene(&scene, &Integrator::for_scene(&scene)).is_some());
+        // The ray tree, and a scene with spheres, keep their own loops.
+        let mut tree = Integrator::for_scene(&scene);
+        if let Integrator::Path(_) = tree {
+            tree = Integrator::RayTree(crate::integrators::ray_tree::RayTree::for_scene(&scene));
+        }
+        assert!(Wavefront::for_scene(&scene, &tree).is_none());
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenes/mitsuba/inward-spheres.xml");
+        let description = crate::scene::load_description(&path).expect("scene");
+        let spheres =
+            crate::scene::build::build(&description, crate::accel::Traversal::Bvh).expect("builds");
+        assert!(Wavefront::for_scene(&spheres, &Integrator::for_scene(&spheres)).is_none());
+    }
+}
