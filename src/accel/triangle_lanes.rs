@@ -89,6 +89,13 @@ impl RayLanes {
     pub fn clear(&mut self, lane: usize) {
         self.t_max[lane] = 0.0;
     }
+
+    /// Whether lane `lane` holds a ray that can find something (a positive `t_max`).
+    #[inline]
+    #[must_use]
+    pub fn is_set(&self, lane: usize) -> bool {
+        self.t_max[lane] > 0.0
+    }
 }
 
 /// The closest hit of each lane: the primitive ([`NO_PRIMITIVE`] where none), its distance and

@@ -1,6 +1,7 @@
 //! Integrators: how radiance along a camera ray is computed. One interface, generic over the radiance type
 //! and monomorphized per variant: the recursive ray tree and the path tracer. No I/O here.
 
+mod diffuse_lanes;
 pub mod path;
 pub mod radiance_bound;
 pub mod ray_counts;

@@ -1,7 +1,7 @@
 //! The path tracer's lane executor: the samples of a tile traced [`LANES`] paths at a time, each step's
 //! closest-hit and shadow queries answered for all of them at once by the lane search of a small
 //! triangle scene ([`TriangleLanes`]), the shading between the searches done path by path by the very
-//! code [`PathTracer::sample`] runs ([`PathTracer::shade`]). A path that ends hands its lane to the
+//! code [`PathTracer::sample`] runs (`PathTracer::shade`). A path that ends hands its lane to the
 //! tile's next sample, so the lanes stay full until the tile's last samples.
 //!
 //! It computes what [`PathTracer::sample`] computes, sample for sample: the same camera rays and random
@@ -13,6 +13,7 @@
 //! counts, adaptive sampling or spectral channels.
 
 use super::NoRecord;
+use super::diffuse_lanes::{DiffuseLanes, DiffuseScene};
 use super::path::{PathState, PathTracer, Visibility};
 use crate::accel::triangle_lanes::{
     LANES, LaneHits, MAX_TRIANGLES, NO_PRIMITIVE, RayLanes, TriangleLanes,
@@ -21,7 +22,7 @@ use crate::film::{FirstHit, PixelSums};
 use crate::integrators::Integrator;
 use crate::math::Ray;
 use crate::math::sampling::{PixelPattern, PixelStreams, StratifiedLayout, pixel_pattern};
-use crate::radiance::Radiance;
+use crate::radiance::{Radiance, Rgb};
 use crate::scene::Scene;
 
 /// Whether the lane search beats the BVH in this build: with AVX2 or wider (`-C target-cpu=native` on
@@ -36,6 +37,9 @@ pub const PAYS: bool = cfg!(any(target_feature = "avx2", target_feature = "avx51
 pub struct Wavefront {
     triangles: TriangleLanes,
     path: PathTracer,
+    /// The tables of the specialised vertex, where every surface is diffuse and every light an area
+    /// light ([`DiffuseScene::for_scene`]).
+    diffuse: Option<DiffuseScene>,
 }
 
 /// One path in a lane: its state, the pixel of the tile it belongs to, and its first hit's AOVs.
@@ -73,6 +77,7 @@ impl Wavefront {
         Some(Self {
             triangles,
             path: path.clone(),
+            diffuse: DiffuseScene::for_scene(scene),
         })
     }
 
@@ -93,6 +98,15 @@ impl Wavefront {
         samples_per_pixel: u32,
         layout: &StratifiedLayout,
     ) -> (Vec<PixelSums>, u64) {
+        if let Some(tables) = &self.diffuse {
+            return self.render_tile_diffuse(
+                scene,
+                tables,
+                (x0, y0, x1, y1),
+                samples_per_pixel,
+                layout,
+            );
+        }
         let width = (x1 - x0) as usize;
         let pixels = width * (y1 - y0) as usize;
         let spp = samples_per_pixel as usize;
@@ -204,6 +218,108 @@ impl Wavefront {
                     }
                     sums[lane.pixel].add_parts(radiance, lane.first_hit.as_ref());
                 }
+            }
+        }
+        (sums, non_finite)
+    }
+
+    /// [`Wavefront::render_tile`] with the specialised diffuse vertex ([`DiffuseLanes::shade`]).
+    fn render_tile_diffuse(
+        &self,
+        scene: &Scene,
+        tables: &DiffuseScene,
+        (x0, y0, x1, y1): (u32, u32, u32, u32),
+        samples_per_pixel: u32,
+        layout: &StratifiedLayout,
+    ) -> (Vec<PixelSums>, u64) {
+        let width = (x1 - x0) as usize;
+        let pixels = width * (y1 - y0) as usize;
+        let spp = samples_per_pixel as usize;
+        let mut sums = vec![PixelSums::default(); pixels];
+        let total = pixels * spp;
+        let seed = scene.settings.seed;
+        let mut lanes = DiffuseLanes::new();
+        let mut next = 0;
+        let mut non_finite = 0;
+        let mut current: Option<(usize, PixelPattern, PixelStreams)> = None;
+        let mut rays = RayLanes::default();
+        let mut shadow_rays = RayLanes::default();
+        loop {
+            for lane in 0..LANES {
+                if lanes.active[lane] || next >= total {
+                    continue;
+                }
+                let (pixel, index) = (next / spp, (next % spp) as u32);
+                next += 1;
+                let (x, y) = (x0 + (pixel % width) as u32, y0 + (pixel / width) as u32);
+                if current.as_ref().is_none_or(|(p, ..)| *p != pixel) {
+                    current = Some((
+                        pixel,
+                        PixelPattern::new(pixel_pattern(seed, x, y)),
+                        PixelStreams::new(seed, x, y),
+                    ));
+                }
+                let Some((_, pattern, streams)) = &current else {
+                    unreachable!("set above")
+                };
+                let offset = layout.offset(index, pattern);
+                let ray = scene
+                    .camera
+                    .generate_ray(x as f32 + offset.x, y as f32 + offset.y);
+                lanes.start(lane, ray, streams.sample(index), pixel);
+            }
+            if !lanes.active.iter().any(|&a| a) {
+                break;
+            }
+            lanes.draw_light_choices(scene, tables);
+            for lane in 0..LANES {
+                if lanes.active[lane] {
+                    let (primitive, normal) = lanes.leaving[lane];
+                    let ray = lanes.ray[lane];
+                    let skip = skip_for(scene, primitive, normal, ray.direction);
+                    rays.set(lane, &ray, f32::INFINITY, skip);
+                } else {
+                    rays.clear(lane);
+                }
+            }
+            let hits = self.triangles.closest(&rays);
+            let mut pending = [Rgb::BLACK; LANES];
+            let mut any_pending = false;
+            let mut continues = [false; LANES];
+            for lane in 0..LANES {
+                shadow_rays.clear(lane);
+                if !lanes.active[lane] {
+                    continue;
+                }
+                let (shadowed, goes_on) =
+                    lanes.shade(lane, scene, tables, &self.path, hits.get(lane));
+                if let Some((ray, t_max, primitive, contribution)) = shadowed {
+                    let skip = self.leaving_skip(scene, primitive, &ray);
+                    shadow_rays.set(lane, &ray, t_max, skip);
+                    pending[lane] = contribution;
+                    any_pending = true;
+                }
+                continues[lane] = goes_on;
+            }
+            if any_pending {
+                let blocked = self.triangles.occluded(&shadow_rays);
+                for lane in 0..LANES {
+                    if shadow_rays.is_set(lane) && !blocked[lane] {
+                        lanes.result[lane] += pending[lane];
+                    }
+                }
+            }
+            for lane in 0..LANES {
+                if !lanes.active[lane] || continues[lane] {
+                    continue;
+                }
+                lanes.active[lane] = false;
+                let mut radiance = lanes.result[lane];
+                if !radiance.is_finite() {
+                    non_finite += 1;
+                    radiance = Rgb::BLACK;
+                }
+                sums[lanes.pixel[lane]].add_parts(radiance, lanes.first_hit[lane].as_ref());
             }
         }
         (sums, non_finite)

@@ -47,6 +47,13 @@ pub struct AreaLight {
 }
 
 impl AreaLight {
+    /// The choice of one of its primitives, by area.
+    #[inline]
+    #[must_use]
+    pub(crate) fn selection(&self) -> &crate::math::distribution::Distribution1D {
+        &self.selection
+    }
+
     /// An area light of `radiance` on `shapes[primitives]`; an error naming the problem when the range is
     /// empty, a primitive cannot be sampled (planes, cylinders, cones) or the total area is not positive.
     pub fn new(
