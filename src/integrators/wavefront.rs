@@ -345,11 +345,24 @@ mod tests {
     use crate::film::FilmSample;
     use crate::radiance::Rgb;
 
-    /// The Cornell box at 24×24, 16 samples a pixel, with and without its area light's shadows.
-    fn cornell_box(width: u32) -> Scene {
+    /// The Cornell box, `width` pixels square at 16 samples a pixel; with `glossy`, its white walls and
+    /// blocks are a rough plastic instead of diffuse (so the general vertex shades them).
+    fn cornell_box(width: u32, glossy: bool) -> Scene {
         let path =
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/mitsuba/cornell-box.xml");
-        let mut description = crate::scene::load_description(&path).expect("scene");
+        let mut text = std::fs::read_to_string(&path).expect("scene");
+        if glossy {
+            let white = r#"<bsdf type="diffuse" id="white">
+        <rgb name="reflectance" value="0.725, 0.71, 0.68"/>"#;
+            assert!(text.contains(white));
+            text = text.replace(
+                white,
+                r#"<bsdf type="roughplastic" id="white">
+        <rgb name="diffuse_reflectance" value="0.725, 0.71, 0.68"/>
+        <float name="alpha" value="0.2"/>"#,
+            );
+        }
+        let mut description = crate::scene::mitsuba::parse(&text, &path).expect("parses");
         description.settings.width = width;
         description.settings.height = width;
         description.settings.samples_per_pixel = 16;
@@ -358,14 +371,21 @@ mod tests {
 
     #[test]
     fn the_lanes_compute_what_the_path_tracer_computes_sample_for_sample() {
-        let scene = cornell_box(24);
-        let integrator = Integrator::for_scene(&scene);
-        let wavefront = Wavefront::for_scene(&scene, &integrator).expect("a small triangle scene");
+        // The diffuse vertex (the Cornell box as it is) and the general one (glossy walls).
+        for glossy in [false, true] {
+            lanes_match_the_path_tracer(&cornell_box(24, glossy), !glossy);
+        }
+    }
+
+    fn lanes_match_the_path_tracer(scene: &Scene, diffuse: bool) {
+        let integrator = Integrator::for_scene(scene);
+        let wavefront = Wavefront::for_scene(scene, &integrator).expect("a small triangle scene");
+        assert_eq!(wavefront.diffuse.is_some(), diffuse);
         let spp = scene.settings.samples_per_pixel;
         let layout = StratifiedLayout::new(spp);
         // Two tiles, one not square, so that lanes end and restart across pixels and rows.
         for tile in [(0, 0, 16, 16), (16, 8, 24, 19)] {
-            let (sums, non_finite) = wavefront.render_tile::<Rgb>(&scene, tile, spp, &layout);
+            let (sums, non_finite) = wavefront.render_tile::<Rgb>(scene, tile, spp, &layout);
             assert_eq!(non_finite, 0);
             let (x0, y0, x1, _) = tile;
             let mut differing = 0;
@@ -374,7 +394,7 @@ mod tests {
                 let mut scalar = PixelSums::default();
                 for index in 0..spp {
                     let sample: FilmSample = crate::render::sample_pixel::<Rgb, NoRecord>(
-                        &scene,
+                        scene,
                         &integrator,
                         x,
                         y,
@@ -405,7 +425,7 @@ mod tests {
 
     #[test]
     fn only_small_triangle_scenes_traced_by_the_path_tracer_take_the_lanes() {
-        let scene = cornell_box(8);
+        let scene = cornell_box(8, false);
         assert!(Wavefront::for_scene(&scene, &Integrator::for_scene(&scene)).is_some());
         // The ray tree, and a scene with spheres, keep their own loops.
         let mut tree = Integrator::for_scene(&scene);
