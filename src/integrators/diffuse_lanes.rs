@@ -26,7 +26,7 @@ use crate::math::warp::{square_to_cosine_hemisphere, square_to_uniform_triangle}
 use crate::math::{Ray, SpawnOrigins, orthonormal_basis};
 use crate::radiance::{Radiance, Rgb};
 use crate::scene::Scene;
-use crate::shapes::{Candidate, Shape};
+use crate::shapes::{AreaSample, Candidate, Shape};
 
 /// Per primitive, what a diffuse vertex reads.
 #[derive(Clone, Debug)]
@@ -45,14 +45,13 @@ pub(crate) struct DiffuseScene {
 
 /// A point drawn on an area light for the vertex a ray is about to find (`AreaLight::sample_point`
 /// without the uv, which uniform emitters do not read).
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug)]
 struct DrawnPoint {
     light: usize,
     pick_probability: f32,
-    point: Vec3,
-    point_error: Vec3,
-    normal: Vec3,
-    area_pdf: f32,
+    /// The point (its uv left zero).
+    surface: AreaSample,
+    /// Probability of the triangle it lies on.
     probability: f32,
 }
 
@@ -154,27 +153,13 @@ pub(crate) struct DiffuseLanes {
 /// pick left out); `None` where the point cannot light `reference`.
 #[inline(always)]
 fn seen_from(drawn: &DrawnPoint, reference: Vec3) -> Option<(Vec3, f32)> {
-    let offset = drawn.point - reference;
-    let distance_squared = offset.length_squared();
-    let distance = distance_squared.sqrt();
-    if !(distance > 0.0) || !distance.is_finite() {
-        return None;
-    }
-    let wi = offset / distance;
-    let cos = wi.dot(drawn.normal).abs();
-    if !(cos > 0.0) {
-        return None;
-    }
-    let pdf = drawn.area_pdf * distance_squared / cos;
-    if !pdf.is_finite() {
-        return None;
-    }
+    let sample = drawn.surface.seen_from(reference)?;
     // Only the front side emits.
-    if drawn.normal.dot(-wi) <= 0.0 {
+    if drawn.surface.normal.dot(-sample.wi) <= 0.0 {
         return None;
     }
-    let pdf = pdf * drawn.probability;
-    (pdf > 0.0 && pdf.is_finite()).then_some((wi, pdf))
+    let pdf = sample.pdf * drawn.probability;
+    (pdf > 0.0 && pdf.is_finite()).then_some((sample.wi, pdf))
 }
 
 /// A shadow ray set up by a vertex and the contribution it lets through.
@@ -238,11 +223,14 @@ impl DiffuseLanes {
                     Some(DrawnPoint {
                         light,
                         pick_probability,
-                        point: b0 * p0 + b.x * p1 + b.y * p2,
-                        point_error: gamma(6)
-                            * ((b0 * p0).abs() + (b.x * p1).abs() + (b.y * p2).abs()),
-                        normal: tables.geometric_normal[primitive],
-                        area_pdf: tables.area_pdf[primitive],
+                        surface: AreaSample {
+                            point: b0 * p0 + b.x * p1 + b.y * p2,
+                            point_error: gamma(6)
+                                * ((b0 * p0).abs() + (b.x * p1).abs() + (b.y * p2).abs()),
+                            normal: tables.geometric_normal[primitive],
+                            pdf: tables.area_pdf[primitive],
+                            uv: glam::Vec2::ZERO,
+                        },
                         probability,
                     })
                 },
@@ -341,9 +329,9 @@ impl DiffuseLanes {
                         point,
                         &origins,
                         SurfacePoint {
-                            point: drawn.point,
-                            error: drawn.point_error,
-                            normal: drawn.normal,
+                            point: drawn.surface.point,
+                            error: drawn.surface.point_error,
+                            normal: drawn.surface.normal,
                         },
                     ) {
                         shadowed = Some((shadow, t_max, primitive, contribution));

@@ -21,7 +21,7 @@ use crate::accel::triangle_lanes::{
 use crate::film::{FirstHit, PixelSums};
 use crate::integrators::Integrator;
 use crate::math::Ray;
-use crate::math::sampling::{PixelPattern, PixelStreams, StratifiedLayout, pixel_pattern};
+use crate::math::sampling::{Pcg32, PixelPattern, PixelStreams, StratifiedLayout, pixel_pattern};
 use crate::radiance::{Radiance, Rgb};
 use crate::scene::Scene;
 
@@ -31,6 +31,63 @@ use crate::scene::Scene;
 /// box took 10.6 s against the BVH's 2.9 s (docs/performance.md). Elsewhere the render loop keeps the
 /// one-path-at-a-time loop; [`Wavefront::render_tile`] itself works in every build.
 pub const PAYS: bool = cfg!(any(target_feature = "avx2", target_feature = "avx512f"));
+
+/// The camera samples of a tile, numbered pixel by pixel (row by row) and within a pixel by sample
+/// index: each one's camera ray and random stream as the one-path loop makes them.
+struct TileSamples<'a> {
+    scene: &'a Scene,
+    layout: &'a StratifiedLayout,
+    /// The tile's first column and row, and its width.
+    origin: (u32, u32, usize),
+    samples_per_pixel: usize,
+    /// The pixel whose samples were asked for last, with its pattern and streams.
+    current: Option<(usize, PixelPattern, PixelStreams)>,
+}
+
+impl<'a> TileSamples<'a> {
+    fn new(
+        scene: &'a Scene,
+        layout: &'a StratifiedLayout,
+        origin: (u32, u32, usize),
+        samples_per_pixel: usize,
+    ) -> Self {
+        Self {
+            scene,
+            layout,
+            origin,
+            samples_per_pixel,
+            current: None,
+        }
+    }
+
+    /// Sample `number` of the tile: its pixel (in the tile), camera ray and random stream.
+    fn camera_sample(&mut self, number: usize) -> (usize, Ray, Pcg32) {
+        let (x0, y0, width) = self.origin;
+        let (pixel, index) = (
+            number / self.samples_per_pixel,
+            (number % self.samples_per_pixel) as u32,
+        );
+        let (x, y) = (x0 + (pixel % width) as u32, y0 + (pixel / width) as u32);
+        let seed = self.scene.settings.seed;
+        let (pattern, streams) = match &mut self.current {
+            Some((p, pattern, streams)) if *p == pixel => (pattern, streams),
+            current => {
+                let (_, pattern, streams) = current.insert((
+                    pixel,
+                    PixelPattern::new(pixel_pattern(seed, x, y)),
+                    PixelStreams::new(seed, x, y),
+                ));
+                (pattern, streams)
+            }
+        };
+        let offset = self.layout.offset(index, pattern);
+        let ray = self
+            .scene
+            .camera
+            .generate_ray(x as f32 + offset.x, y as f32 + offset.y);
+        (pixel, ray, streams.sample(index))
+    }
+}
 
 /// The lane executor of a scene ([`Wavefront::for_scene`]).
 #[derive(Clone, Debug)]
@@ -112,32 +169,15 @@ impl Wavefront {
         let spp = samples_per_pixel as usize;
         let mut sums = vec![PixelSums::default(); pixels];
         let total = pixels * spp;
-        let seed = scene.settings.seed;
         let wavelengths = R::sample_wavelengths(0.0);
         let mut lanes: [Option<Lane<R>>; LANES] = std::array::from_fn(|_| None);
         let mut next = 0;
         let mut non_finite = 0;
-        // The pixel whose samples are being started, with its pattern and streams.
-        let mut current: Option<(usize, PixelPattern, PixelStreams)> = None;
+        let mut samples = TileSamples::new(scene, layout, (x0, y0, width), spp);
         let mut start = |sample: usize| -> Lane<R> {
-            let (pixel, index) = (sample / spp, (sample % spp) as u32);
-            let (x, y) = (x0 + (pixel % width) as u32, y0 + (pixel / width) as u32);
-            if current.as_ref().is_none_or(|(p, ..)| *p != pixel) {
-                current = Some((
-                    pixel,
-                    PixelPattern::new(pixel_pattern(seed, x, y)),
-                    PixelStreams::new(seed, x, y),
-                ));
-            }
-            let Some((_, pattern, streams)) = &current else {
-                unreachable!("set above")
-            };
-            let offset = layout.offset(index, pattern);
-            let ray = scene
-                .camera
-                .generate_ray(x as f32 + offset.x, y as f32 + offset.y);
+            let (pixel, ray, rng) = samples.camera_sample(sample);
             Lane {
-                path: PathState::start(ray, streams.sample(index)),
+                path: PathState::start(ray, rng),
                 pixel,
                 first_hit: None,
             }
@@ -237,11 +277,10 @@ impl Wavefront {
         let spp = samples_per_pixel as usize;
         let mut sums = vec![PixelSums::default(); pixels];
         let total = pixels * spp;
-        let seed = scene.settings.seed;
         let mut lanes = DiffuseLanes::new();
         let mut next = 0;
         let mut non_finite = 0;
-        let mut current: Option<(usize, PixelPattern, PixelStreams)> = None;
+        let mut samples = TileSamples::new(scene, layout, (x0, y0, width), spp);
         let mut rays = RayLanes::default();
         let mut shadow_rays = RayLanes::default();
         loop {
@@ -249,24 +288,9 @@ impl Wavefront {
                 if lanes.active[lane] || next >= total {
                     continue;
                 }
-                let (pixel, index) = (next / spp, (next % spp) as u32);
+                let (pixel, ray, rng) = samples.camera_sample(next);
                 next += 1;
-                let (x, y) = (x0 + (pixel % width) as u32, y0 + (pixel / width) as u32);
-                if current.as_ref().is_none_or(|(p, ..)| *p != pixel) {
-                    current = Some((
-                        pixel,
-                        PixelPattern::new(pixel_pattern(seed, x, y)),
-                        PixelStreams::new(seed, x, y),
-                    ));
-                }
-                let Some((_, pattern, streams)) = &current else {
-                    unreachable!("set above")
-                };
-                let offset = layout.offset(index, pattern);
-                let ray = scene
-                    .camera
-                    .generate_ray(x as f32 + offset.x, y as f32 + offset.y);
-                lanes.start(lane, ray, streams.sample(index), pixel);
+                lanes.start(lane, ray, rng, pixel);
             }
             if !lanes.active.iter().any(|&a| a) {
                 break;
