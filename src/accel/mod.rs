@@ -335,7 +335,9 @@ impl Aggregate {
                 return blocker.is_some();
             }
             let [entry, exit] = sphere.crossings(ray, t_max);
-            for (candidate, exiting) in [(entry, false), (exit, true)] {
+            // Exiting as the ray tree tells it, by the normal's side: an inward sphere's geometric
+            // entry is where the ray goes along its (flipped) normal.
+            for (candidate, exiting) in [(entry, sphere.inward), (exit, !sphere.inward)] {
                 if let Some(candidate) = candidate
                     && !record(crossings, &mut count, index, candidate, exiting)
                 {

@@ -57,8 +57,8 @@ const NO_BLOCKER: u32 = u32::MAX;
 /// A ray's [`Branch::unhittable`] when every primitive may be hit.
 const NO_PRIMITIVE: u32 = u32::MAX;
 
-/// `primitive` where a ray leaving it with cosine `cos_outward` against its outward geometric normal
-/// cannot hit it again ([`crate::shapes::Shape::cannot_meet_again`]), [`NO_PRIMITIVE`] otherwise.
+/// `primitive` where a ray leaving it with cosine `cos_outward` against its geometric normal (as the
+/// shape orients it: outward but for inward spheres) cannot hit it again ([`crate::shapes::Shape::cannot_meet_again`]), [`NO_PRIMITIVE`] otherwise.
 #[inline(always)]
 fn unhittable_leaving(scene: &Scene, primitive: u32, cos_outward: f32) -> u32 {
     if scene.aggregate.shapes[primitive as usize].cannot_meet_again(cos_outward) {
