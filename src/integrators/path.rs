@@ -145,8 +145,6 @@ pub(crate) struct PathState<R: Radiance> {
     /// That light choice: the light, its probability, the random numbers and the point they choose on
     /// an area light's triangle.
     light_choice: Option<(usize, f32, glam::Vec2, Option<crate::lights::LightPoint>)>,
-    /// The primitive the ray leaves and its geometric normal there (`u32::MAX` for a camera ray).
-    pub(crate) leaving: (u32, Vec3),
 }
 
 impl<R: Radiance> PathState<R> {
@@ -166,7 +164,6 @@ impl<R: Radiance> PathState<R> {
             before_light_draws: rng.clone(),
             rng,
             light_choice: None,
-            leaving: (u32::MAX, Vec3::ZERO),
         }
     }
 
@@ -434,7 +431,6 @@ impl PathTracer {
         path.previous_bsdf_pdf = sample.pdf;
         path.previous_bsdf_delta = sample.delta;
         path.ray = Ray::new(origins.toward(wi), wi);
-        path.leaving = (primitive, surface.geometric_normal);
         path.depth += 1;
         // ---- Russian roulette ----
         let throughput_max = path.throughput.max_component();

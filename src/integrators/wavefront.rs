@@ -99,11 +99,13 @@ pub struct Wavefront {
     diffuse: Option<DiffuseScene>,
 }
 
-/// One path in a lane: its state, the pixel of the tile it belongs to, and its first hit's AOVs.
+/// One path in a lane: its state, the pixel of the tile it belongs to, its first hit's AOVs, and the
+/// primitive its ray leaves ([`NO_PRIMITIVE`] for a camera ray).
 struct Lane<R: Radiance> {
     path: PathState<R>,
     pixel: usize,
     first_hit: Option<FirstHit>,
+    leaving: u32,
 }
 
 /// The primitive a ray leaving `primitive` (whose geometric normal there is `normal`) along `direction`
@@ -180,6 +182,7 @@ impl Wavefront {
                 path: PathState::start(ray, rng),
                 pixel,
                 first_hit: None,
+                leaving: NO_PRIMITIVE,
             }
         };
         let mut rays = RayLanes::default();
@@ -198,9 +201,8 @@ impl Wavefront {
                 match lane {
                     Some(lane) => {
                         lane.path.draw_light_choice(scene);
-                        let (primitive, normal) = lane.path.leaving;
                         let ray = &lane.path.ray;
-                        let skip = skip_for(scene, primitive, normal, ray.direction);
+                        let skip = self.leaving_skip(scene, lane.leaving, ray);
                         rays.set(index, ray, f32::INFINITY, skip);
                     }
                     None => rays.clear(index),
@@ -233,6 +235,7 @@ impl Wavefront {
                     Some((Visibility::Hidden, _)) | None => {}
                 }
                 continues[index] = vertex.continues;
+                lane.leaving = hit.map_or(NO_PRIMITIVE, |(primitive, _)| primitive);
             }
             if pending.iter().any(Option::is_some) {
                 let blocked = self.triangles.occluded(&shadow_rays);
@@ -349,7 +352,8 @@ impl Wavefront {
         (sums, non_finite)
     }
 
-    /// [`skip_for`] of a shadow ray leaving the vertex on `primitive`: the triangle's own normal.
+    /// [`skip_for`] of a ray leaving the vertex on `primitive` (a shadow ray or the path's next): the
+    /// triangle's own normal.
     #[inline]
     fn leaving_skip(&self, scene: &Scene, primitive: u32, ray: &Ray) -> u32 {
         match scene.aggregate.shapes.get(primitive as usize) {
