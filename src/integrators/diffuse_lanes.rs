@@ -5,8 +5,9 @@
 //!
 //! It computes what the general vertex computes for these scenes, operation for operation: the same
 //! surface point and error bound (`Triangle::surface_geometry`), emission and its MIS weight (through the
-//! scene's own `emitted` and `pdf_li`), next-event estimation (the light's own `sample_li_from`, Mitsuba's
-//! diffuse `eval` and `pdf`), cosine-weighted BSDF sampling in the normal's orthonormal basis, the
+//! scene's own `emitted` and `pdf_li`), next-event estimation (the light point drawn as
+//! `AreaLight::sample_point` draws it, seen through `AreaSample::seen_from` with `sample_li_at`'s checks;
+//! Mitsuba's diffuse `eval` and `pdf`), cosine-weighted BSDF sampling in the normal's orthonormal basis, the
 //! spawned origins of [`SpawnOrigins`] and Russian roulette, drawing the same random numbers in the same
 //! order. [`DiffuseScene::for_scene`] says where it applies.
 
