@@ -93,28 +93,7 @@ impl DiffuseScene {
                 return None;
             };
             // Flat faces only: a hit's shading normal is then the face's, whatever the barycentrics.
-            let probe = Ray::new(Vec3::ZERO, Vec3::Z);
-            let candidate = Candidate {
-                t: 1.0,
-                t_precise: 1.0,
-                payload: [0.25, 0.25],
-            };
-            let shading = match triangle.normals() {
-                None => triangle.geometric_normal(),
-                Some(_) => {
-                    let a =
-                        Vec3::from(triangle.surface_geometry(&probe, &candidate).shading_normal);
-                    let other = Candidate {
-                        payload: [0.6, 0.1],
-                        ..candidate
-                    };
-                    let b = Vec3::from(triangle.surface_geometry(&probe, &other).shading_normal);
-                    if a != b {
-                        return None;
-                    }
-                    a
-                }
-            };
+            let shading = triangle.uniform_shading_normal()?;
             tables.vertices.push(triangle.vertices());
             tables.geometric_normal.push(triangle.geometric_normal());
             tables.shading_normal.push(shading);
@@ -142,8 +121,8 @@ pub(crate) struct DiffuseLanes {
     previous_pdf: [f32; LANES],
     previous_delta: [bool; LANES],
     pub(crate) depth: [u32; LANES],
-    /// The primitive each ray leaves and its geometric normal.
-    pub(crate) leaving: [(u32, Vec3); LANES],
+    /// The primitive each ray leaves.
+    pub(crate) leaving: [u32; LANES],
     pub(crate) first_hit: [Option<FirstHit>; LANES],
     /// The light point drawn for the vertex each ray will find, where one was.
     light: [Option<DrawnPoint>; LANES],
@@ -180,7 +159,7 @@ impl DiffuseLanes {
             previous_pdf: [1.0; LANES],
             previous_delta: [true; LANES],
             depth: [0; LANES],
-            leaving: [(NO_PRIMITIVE, Vec3::ZERO); LANES],
+            leaving: [NO_PRIMITIVE; LANES],
             first_hit: [None; LANES],
             light: [None; LANES],
         }
@@ -198,7 +177,7 @@ impl DiffuseLanes {
         self.previous_pdf[lane] = 1.0;
         self.previous_delta[lane] = true;
         self.depth[lane] = 0;
-        self.leaving[lane] = (NO_PRIMITIVE, Vec3::ZERO);
+        self.leaving[lane] = NO_PRIMITIVE;
         self.first_hit[lane] = None;
     }
 
@@ -358,7 +337,7 @@ impl DiffuseLanes {
         self.previous_pdf[lane] = pdf;
         self.previous_delta[lane] = false;
         self.ray[lane] = Ray::new(origins.toward(wi), wi);
-        self.leaving[lane] = (primitive, geometric_normal);
+        self.leaving[lane] = primitive;
         let depth = depth + 1;
         self.depth[lane] = depth;
         // Russian roulette (η stays 1 at diffuse vertices).

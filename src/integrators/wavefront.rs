@@ -8,16 +8,14 @@
 //! streams (seeded by pixel and sample index), the same vertices and weights; only the triangle test
 //! differs (watertight in both, rounded differently), and the samples of a pixel are summed in the order
 //! their paths end. It runs where the render loop can use it ([`Wavefront::for_scene`]): a scene of at
-//! most [`MAX_TRIANGLES`] triangles and nothing else, rendered by the path tracer without a far clip
+//! most [`MAX_TRIANGLES`](crate::accel::triangle_lanes::MAX_TRIANGLES) triangles and nothing else, rendered by the path tracer without a far clip
 //! plane or `hide_emitters` (whose camera rays take their own query), RGB, box-filtered, without ray
 //! counts, adaptive sampling or spectral channels.
 
 use super::NoRecord;
 use super::diffuse_lanes::{DiffuseLanes, DiffuseScene};
 use super::path::{PathState, PathTracer, Visibility};
-use crate::accel::triangle_lanes::{
-    LANES, LaneHits, MAX_TRIANGLES, NO_PRIMITIVE, RayLanes, TriangleLanes,
-};
+use crate::accel::triangle_lanes::{LANES, LaneHits, NO_PRIMITIVE, RayLanes, TriangleLanes};
 use crate::film::{FirstHit, PixelSums};
 use crate::integrators::Integrator;
 use crate::math::Ray;
@@ -108,12 +106,17 @@ struct Lane<R: Radiance> {
     leaving: u32,
 }
 
-/// The primitive a ray leaving `primitive` (whose geometric normal there is `normal`) along `direction`
-/// cannot meet again, or [`NO_PRIMITIVE`] ([`crate::shapes::Shape::cannot_meet_again`]).
+/// The primitive a ray leaving triangle `primitive` (a shadow ray, or a path's next ray) cannot meet
+/// again, or [`NO_PRIMITIVE`] ([`crate::shapes::Shape::cannot_meet_again`], against the triangle's own
+/// normal); [`NO_PRIMITIVE`] for a camera ray's `u32::MAX`.
 #[inline]
-fn skip_for(scene: &Scene, primitive: u32, normal: glam::Vec3, direction: glam::Vec3) -> u32 {
+fn leaving_skip(scene: &Scene, primitive: u32, ray: &Ray) -> u32 {
     match scene.aggregate.shapes.get(primitive as usize) {
-        Some(shape) if shape.cannot_meet_again(direction.dot(normal)) => primitive,
+        Some(shape @ crate::shapes::Shape::Triangle(triangle))
+            if shape.cannot_meet_again(ray.direction.dot(triangle.geometric_normal())) =>
+        {
+            primitive
+        }
         _ => NO_PRIMITIVE,
     }
 }
@@ -121,7 +124,7 @@ fn skip_for(scene: &Scene, primitive: u32, normal: glam::Vec3, direction: glam::
 impl Wavefront {
     /// The lane executor for `scene` rendered by `integrator`, where it computes what the path tracer's
     /// own loop does: the path tracer, without `hide_emitters` or a far clip plane, over a scene of at
-    /// most [`MAX_TRIANGLES`] triangles and no other shape. The render loop adds its own conditions (no
+    /// most [`MAX_TRIANGLES`](crate::accel::triangle_lanes::MAX_TRIANGLES) triangles and no other shape. The render loop adds its own conditions (no
     /// ray counts, box filter, RGB radiance, no adaptive sampling or spectral channels).
     #[must_use]
     pub fn for_scene(scene: &Scene, integrator: &Integrator) -> Option<Self> {
@@ -202,7 +205,7 @@ impl Wavefront {
                     Some(lane) => {
                         lane.path.draw_light_choice(scene);
                         let ray = &lane.path.ray;
-                        let skip = self.leaving_skip(scene, lane.leaving, ray);
+                        let skip = leaving_skip(scene, lane.leaving, ray);
                         rays.set(index, ray, f32::INFINITY, skip);
                     }
                     None => rays.clear(index),
@@ -227,7 +230,7 @@ impl Wavefront {
                     Some((Visibility::Seen, contribution)) => lane.path.result += contribution,
                     Some((Visibility::Unless(ray, t_max), contribution)) => {
                         let skip = hit.map_or(NO_PRIMITIVE, |(primitive, _)| {
-                            self.leaving_skip(scene, primitive, &ray)
+                            leaving_skip(scene, primitive, &ray)
                         });
                         shadow_rays.set(index, &ray, t_max, skip);
                         pending[index] = Some(contribution);
@@ -301,9 +304,8 @@ impl Wavefront {
             lanes.draw_light_choices(scene, tables);
             for lane in 0..LANES {
                 if lanes.active[lane] {
-                    let (primitive, normal) = lanes.leaving[lane];
                     let ray = lanes.ray[lane];
-                    let skip = skip_for(scene, primitive, normal, ray.direction);
+                    let skip = leaving_skip(scene, lanes.leaving[lane], &ray);
                     rays.set(lane, &ray, f32::INFINITY, skip);
                 } else {
                     rays.clear(lane);
@@ -321,7 +323,7 @@ impl Wavefront {
                 let (shadowed, goes_on) =
                     lanes.shade(lane, scene, tables, &self.path, hits.get(lane));
                 if let Some((ray, t_max, primitive, contribution)) = shadowed {
-                    let skip = self.leaving_skip(scene, primitive, &ray);
+                    let skip = leaving_skip(scene, primitive, &ray);
                     shadow_rays.set(lane, &ray, t_max, skip);
                     pending[lane] = contribution;
                     any_pending = true;
@@ -351,21 +353,7 @@ impl Wavefront {
         }
         (sums, non_finite)
     }
-
-    /// [`skip_for`] of a ray leaving the vertex on `primitive` (a shadow ray or the path's next): the
-    /// triangle's own normal.
-    #[inline]
-    fn leaving_skip(&self, scene: &Scene, primitive: u32, ray: &Ray) -> u32 {
-        match scene.aggregate.shapes.get(primitive as usize) {
-            Some(crate::shapes::Shape::Triangle(triangle)) => {
-                skip_for(scene, primitive, triangle.geometric_normal(), ray.direction)
-            }
-            _ => NO_PRIMITIVE,
-        }
-    }
 }
-
-const _: () = assert!(MAX_TRIANGLES >= LANES);
 
 #[cfg(test)]
 mod tests {

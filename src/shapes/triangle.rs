@@ -72,6 +72,19 @@ impl Triangle {
         self.normals
     }
 
+    /// The shading normal of every hit where it does not depend on where the triangle is hit: the face's
+    /// common vertex normal, or the geometric normal when there are no vertex normals; `None` for
+    /// interpolated (smooth) normals.
+    #[inline]
+    #[must_use]
+    pub fn uniform_shading_normal(&self) -> Option<Vec3> {
+        match (self.flat_normal, self.normals) {
+            (Some(flat), _) => Some(flat),
+            (None, Some(_)) => None,
+            (None, None) => Some(self.geometric_normal),
+        }
+    }
+
     /// Drops the per-vertex shading normals: the face is shaded with its geometric normal.
     pub fn clear_normals(&mut self) {
         self.normals = None;
